@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(bead LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# Warnings are errors, everywhere in the project.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS system)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+
+# bead_engine: Eigen + ODE only.
+file(GLOB_RECURSE BEAD_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
+add_library(bead_engine STATIC ${BEAD_ENGINE_SOURCES})
+target_include_directories(bead_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bead_engine PUBLIC Eigen3::Eigen PkgConfig::ODE Threads::Threads)
+
+# bead_db: SQLite schema, store, telemetry writer, exports.
+file(GLOB_RECURSE BEAD_DB_SOURCES CONFIGURE_DEPENDS db/*.cpp)
+add_library(bead_db STATIC ${BEAD_DB_SOURCES})
+target_include_directories(bead_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bead_db PUBLIC bead_engine SQLite::SQLite3 nlohmann_json::nlohmann_json)
+
+# bead_server: Beast HTTP + WebSocket, routes, JSON mapping, CLI (all but main.cpp).
+file(GLOB_RECURSE BEAD_SERVER_SOURCES CONFIGURE_DEPENDS server/*.cpp)
+list(FILTER BEAD_SERVER_SOURCES EXCLUDE REGEX ".*/server/main\\.cpp$")
+add_library(bead_server STATIC ${BEAD_SERVER_SOURCES})
+target_include_directories(bead_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohmann_json::nlohmann_json
+                                         PkgConfig::SODIUM Threads::Threads)
+target_compile_definitions(bead_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW
+                                              BEAD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
+
+add_executable(bead server/main.cpp)
+target_link_libraries(bead PRIVATE bead_server)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,36 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One unit-test binary per library; the sources mirror the source tree under tests/unit/.
+function(bead_unit_tests name dir lib)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${dir}/*_test.cpp)
+  if(sources)
+    add_executable(${name} ${sources})
+    target_link_libraries(${name} PRIVATE ${lib} GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE BEAD_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  endif()
+endfunction()
+
+bead_unit_tests(bead_engine_tests engine bead_engine)
+bead_unit_tests(bead_db_tests db bead_db)
+bead_unit_tests(bead_server_tests server bead_server)
+
+# Integration and browser suites: node:test against the real `bead` binary on a loopback port.
+find_program(NODE_EXECUTABLE node REQUIRED)
+file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.test.mjs)
+foreach(t ${integration_tests})
+  get_filename_component(n ${t} NAME_WE)
+  add_test(NAME integration.${n} COMMAND ${NODE_EXECUTABLE} --test ${t})
+  set_tests_properties(integration.${n} PROPERTIES LABELS integration TIMEOUT 600
+                       ENVIRONMENT "BEAD_BIN=$<TARGET_FILE:bead>;BEAD_WEB=${CMAKE_SOURCE_DIR}/web")
+endforeach()
+file(GLOB browser_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.test.mjs)
+foreach(t ${browser_tests})
+  get_filename_component(n ${t} NAME_WE)
+  add_test(NAME browser.${n} COMMAND ${NODE_EXECUTABLE} --test ${t})
+  set_tests_properties(browser.${n} PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
+                       ENVIRONMENT "BEAD_BIN=$<TARGET_FILE:bead>;BEAD_WEB=${CMAKE_SOURCE_DIR}/web;BEAD_ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts")
+endforeach()
+
+add_subdirectory(bench)

@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${bench_sources})
+  get_filename_component(n ${src} NAME_WE)
+  add_executable(${n} ${src})
+  target_link_libraries(${n} PRIVATE bead_server benchmark::benchmark)
+endforeach()
