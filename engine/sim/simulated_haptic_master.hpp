@@ -1,0 +1,43 @@
+#pragma once
+
+#include <memory>
+
+#include "engine/sim/haptic_device.hpp"
+#include "engine/sim/patient_arm_config.hpp"
+#include "engine/sim/robot_config.hpp"
+
+namespace bead::engine {
+
+// HapticMaster-class admittance robot and a limp patient arm, simulated together in one ODE
+// world (see DESIGN.md "Simulation notes": implicit admittance, joint feedback as the sensor).
+// Construct on the thread that will step it (ODE per-thread data must be allocated there;
+// call ode_thread_init() once per worker thread first).
+class SimulatedHapticMaster final : public HapticDevice {
+ public:
+  SimulatedHapticMaster(const RobotConfig& robot, const PatientArmConfig& arm,
+                        const Eigen::Vector3d& start_position_m);
+  ~SimulatedHapticMaster() override;
+  SimulatedHapticMaster(const SimulatedHapticMaster&) = delete;
+  SimulatedHapticMaster& operator=(const SimulatedHapticMaster&) = delete;
+
+  DeviceState read() const override;
+  void command_force(const Eigen::Vector3d& force_n) override;
+  void step(double dt_s) override;
+  void set_enabled(bool enabled) override;
+
+  // Force on the wrist the patient's own muscles produce (zero for a limp arm). A seam for the
+  // patient motor model of a later issue.
+  void set_patient_force(const Eigen::Vector3d& force_n);
+  Eigen::Vector3d hand_position() const;  // patient's wrist, for tracking metrics
+  bool broke_away() const;                // the orthosis released during the last step
+
+ private:
+  struct World;
+  std::unique_ptr<World> world_;
+};
+
+// ODE global init (dInitODE2) once per process and dAllocateODEDataForThread once per thread;
+// safe to call repeatedly.
+void ode_thread_init();
+
+}  // namespace bead::engine

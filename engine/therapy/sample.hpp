@@ -1,0 +1,62 @@
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "engine/therapy/session_state.hpp"
+
+namespace bead::engine {
+
+// One control tick's telemetry, produced by the tick into a lock-free ring. Plain data: it is
+// copied by value and packed into BLOBs by db/telemetry_codec (layout documented there).
+struct Sample {
+  double t_s = 0.0;                                             // session time
+  Eigen::Vector3d hand_position = Eigen::Vector3d::Zero();      // end effector, m
+  Eigen::Vector3d hand_velocity = Eigen::Vector3d::Zero();      // m/s
+  Eigen::Vector3d interaction_force = Eigen::Vector3d::Zero();  // force sensor, N
+  Eigen::Vector3d bead_position = Eigen::Vector3d::Zero();      // trajectory point, m
+  Eigen::Vector3d command_force = Eigen::Vector3d::Zero();      // after safety limits, N
+  std::int32_t trial_index = -1;  // -1 while resting between movements
+  SessionState state = SessionState::running;
+  std::uint8_t safety_flags = 0;  // engine/control/safety_limits.hpp SafetyFlag bits
+};
+
+// A finished movement (trial): what the tick measured while it ran.
+struct TrialRecord {
+  std::int32_t index = 0;
+  std::int32_t exercise_index = 0;
+  std::int32_t repetition = 0;
+  bool is_return = false;  // the movement back to the start point
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double planned_duration_s = 0.0;
+  double movement_time_s = 0.0;     // hand onset to offset (speed above 5% of its peak)
+  double rms_hand_bead_m = 0.0;     // RMS distance between hand and bead over the movement
+  double max_hand_bead_m = 0.0;
+  double endpoint_error_m = 0.0;    // hand to target at the movement's end
+  double peak_speed_m_per_s = 0.0;
+  bool completed = true;            // false when the session ended during the movement
+};
+
+enum class SessionEventKind : std::uint8_t {
+  state_changed,
+  force_clamped,
+  speed_limited,
+  breakaway,
+  telemetry_overflow,
+};
+
+// A state change or safety event, carried to the database and the dashboard.
+struct SessionEvent {
+  double t_s = 0.0;
+  SessionEventKind kind = SessionEventKind::state_changed;
+  SessionState state = SessionState::running;  // the new state for state_changed
+  double value = 0.0;                          // e.g. requested force for force_clamped
+};
+
+std::string_view to_string(SessionEventKind kind);
+
+}  // namespace bead::engine
