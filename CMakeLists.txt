@@ -21,22 +21,27 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
+# Every library gets this empty unit too, so a library whose sources are still being written
+# configures.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bead_empty_unit.cpp "// intentionally empty\n")
+set(BEAD_EMPTY_UNIT ${CMAKE_CURRENT_BINARY_DIR}/bead_empty_unit.cpp)
+
 # bead_engine: Eigen + ODE only.
 file(GLOB_RECURSE BEAD_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
-add_library(bead_engine STATIC ${BEAD_ENGINE_SOURCES})
+add_library(bead_engine STATIC ${BEAD_ENGINE_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bead_engine PUBLIC Eigen3::Eigen PkgConfig::ODE Threads::Threads)
 
 # bead_db: SQLite schema, store, telemetry writer, exports.
 file(GLOB_RECURSE BEAD_DB_SOURCES CONFIGURE_DEPENDS db/*.cpp)
-add_library(bead_db STATIC ${BEAD_DB_SOURCES})
+add_library(bead_db STATIC ${BEAD_DB_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bead_db PUBLIC bead_engine SQLite::SQLite3 nlohmann_json::nlohmann_json)
 
 # bead_server: Beast HTTP + WebSocket, routes, JSON mapping, CLI (all but main.cpp).
 file(GLOB_RECURSE BEAD_SERVER_SOURCES CONFIGURE_DEPENDS server/*.cpp)
 list(FILTER BEAD_SERVER_SOURCES EXCLUDE REGEX ".*/server/main\\.cpp$")
-add_library(bead_server STATIC ${BEAD_SERVER_SOURCES})
+add_library(bead_server STATIC ${BEAD_SERVER_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohmann_json::nlohmann_json
                                          PkgConfig::SODIUM Threads::Threads)

@@ -1,0 +1,13 @@
+#include "engine/therapy/sample.hpp"
+
+#include <array>
+
+namespace bead::engine {
+
+std::string_view to_string(SessionEventKind kind) {
+  static constexpr std::array<std::string_view, 5> kNames = {
+      "state_changed", "force_clamped", "speed_limited", "breakaway", "telemetry_overflow"};
+  return kNames[static_cast<std::size_t>(kind)];
+}
+
+}  // namespace bead::engine

@@ -1,0 +1,208 @@
+#include "engine/therapy/session.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bead::engine {
+namespace {
+
+std::uint32_t bit(SessionCommand command) { return 1u << static_cast<unsigned>(command); }
+
+std::size_t longest_trial_ticks(const MovementSchedule& schedule, double dt_s) {
+  double longest = 0.0;
+  for (const Movement& m : schedule.movements) longest = std::max(longest, m.end_s - m.start_s);
+  return static_cast<std::size_t>(std::ceil(longest / dt_s)) + 16;
+}
+
+}  // namespace
+
+Session::Session(SessionConfig config, MovementSchedule schedule, PatientModel patient)
+    : config_(std::move(config)),
+      schedule_(std::move(schedule)),
+      patient_(patient),
+      dt_s_(1.0 / config_.control_rate_hz),
+      samples_(std::make_unique<SampleRing>()),
+      trials_(std::make_unique<TrialRing>()),
+      events_(std::make_unique<EventRing>()) {
+  config_.arm.weight_support = patient_.weight_support;
+  bead_.position = schedule_.home;
+}
+
+Session::~Session() = default;
+
+void Session::attach() {
+  if (device_) return;
+  ode_thread_init();
+  device_ = std::make_unique<SimulatedHapticMaster>(config_.robot, config_.arm, schedule_.home);
+  device_->set_enabled(true);
+  tracker_.reserve(longest_trial_ticks(schedule_, dt_s_));
+}
+
+Status Session::request(SessionCommand command) {
+  std::lock_guard lock(request_mutex_);
+  const SessionState actual = state();
+  const SessionState from = is_terminal(actual) ? actual : requested_;
+  const auto next = transition(from, command);
+  if (!next) {
+    return Error{"invalid_transition",
+                 "cannot " + std::string(to_string(command)) + " a session that is " +
+                     std::string(to_string(from)),
+                 ""};
+  }
+  requested_ = *next;
+  pending_.fetch_or(bit(command), std::memory_order_release);
+  return Ok{};
+}
+
+void Session::apply_commands() {
+  const std::uint32_t pending = pending_.exchange(0, std::memory_order_acq_rel);
+  if (pending == 0) return;
+  // E-stop first: whatever else was asked in the same period, the robot stops.
+  static constexpr SessionCommand kOrder[] = {SessionCommand::estop, SessionCommand::stop,
+                                              SessionCommand::start, SessionCommand::resume,
+                                              SessionCommand::pause};
+  for (SessionCommand command : kOrder) {
+    if ((pending & bit(command)) == 0) continue;
+    if (const auto next = transition(state(), command)) enter(*next);
+  }
+}
+
+void Session::emit(const SessionEvent& event) { events_->push(event); }
+
+void Session::enter(SessionState next) {
+  if (next == state()) return;
+  state_.store(next, std::memory_order_release);
+  emit(SessionEvent{t_s(), SessionEventKind::state_changed, next, 0.0});
+  if (is_terminal(next)) {
+    device_->set_enabled(false);
+    run_out_ticks_left_ = static_cast<std::uint64_t>(std::llround(config_.run_out_s / dt_s_));
+    if (tracker_.active()) {
+      trials_->push(tracker_.finish(last_sample_, false));
+    }
+  }
+}
+
+TrajectoryPoint Session::bead_point() {
+  const double plan_t = static_cast<double>(plan_ticks_) * dt_s_;
+  const std::int32_t m = schedule_.movement_at(plan_t, movement_hint_);
+  const auto n = static_cast<std::int32_t>(schedule_.movements.size());
+  if (m >= 0) movement_hint_ = m;
+  TrajectoryPoint p;
+  if (m < 0) {
+    p.position = schedule_.home;
+  } else if (m >= n) {
+    p.position = n > 0 ? schedule_.movements.back().path.to : schedule_.home;
+  } else {
+    const Movement& movement = schedule_.movements[static_cast<std::size_t>(m)];
+    p = movement.path.at(plan_t - movement.start_s);
+  }
+  return p;
+}
+
+void Session::track_trial(const Sample& sample) {
+  const auto n = static_cast<std::int32_t>(schedule_.movements.size());
+  const std::int32_t m = sample.trial_index;
+  if (tracker_.active() && tracker_.index() != m) {
+    trials_->push(tracker_.finish(last_sample_, true));
+    trials_completed_.fetch_add(1, std::memory_order_relaxed);
+  }
+  if (m >= 0 && m < n && !tracker_.active()) tracker_.begin(schedule_.movements[m]);
+  if (tracker_.active()) tracker_.add(sample);
+}
+
+void Session::report_safety(unsigned flags, double requested_n, double speed) {
+  const unsigned rising = flags & ~last_safety_flags_;
+  last_safety_flags_ = flags;
+  if (rising & kForceClamped)
+    emit(SessionEvent{t_s(), SessionEventKind::force_clamped, state(), requested_n});
+  if (rising & kSpeedLimited)
+    emit(SessionEvent{t_s(), SessionEventKind::speed_limited, state(), speed});
+}
+
+void Session::tick() {
+  if (!device_ || finished()) return;
+  apply_commands();
+  const SessionState current = state();
+  const bool terminal = is_terminal(current);
+
+  const auto n = static_cast<std::int32_t>(schedule_.movements.size());
+  std::int32_t trial_index = -1;
+  if (current == SessionState::running) {
+    bead_ = bead_point();
+    const double plan_t = static_cast<double>(plan_ticks_) * dt_s_;
+    trial_index = schedule_.movement_at(plan_t, movement_hint_);
+    if (trial_index >= n) {
+      trial_index = -1;
+    }
+  } else if (current == SessionState::paused) {
+    // The bead holds where it was; the spring keeps the hand there.
+    bead_.velocity.setZero();
+    bead_.acceleration.setZero();
+    bead_.jerk.setZero();
+    trial_index = last_sample_.trial_index;
+  }
+
+  const DeviceState before = device_->read();
+  Eigen::Vector3d requested = Eigen::Vector3d::Zero();
+  SafetyLimitsConfig limits = config_.limits;
+  if (!terminal) {
+    BeadSpringConfig spring;
+    const std::int32_t m = std::clamp(movement_hint_, 0, std::max(0, n - 1));
+    if (n > 0) {
+      const Movement& movement = schedule_.movements[static_cast<std::size_t>(m)];
+      spring = {movement.stiffness_n_per_m, movement.damping_ns_per_m, movement.assistance};
+      limits.force_cap_n = std::min(limits.force_cap_n, movement.force_cap_n);
+    }
+    requested = bead_spring_force(spring, bead_, before);
+  }
+  limits.force_cap_n = std::min(limits.force_cap_n, config_.robot.force_cap_n);
+  const SafeCommand command = apply_safety_limits(limits, before, requested);
+  const Eigen::Vector3d force = terminal ? Eigen::Vector3d::Zero() : command.force_n;
+  device_->command_force(force);
+  device_->step(dt_s_);
+  const DeviceState after = device_->read();
+
+  Sample sample;
+  sample.t_s = t_s();
+  sample.hand_position = after.position;
+  sample.hand_velocity = after.velocity;
+  sample.interaction_force = after.interaction_force;
+  sample.bead_position = bead_.position;
+  sample.command_force = force;
+  sample.trial_index = trial_index;
+  sample.state = current;
+  sample.safety_flags = static_cast<std::uint8_t>(terminal ? 0u : command.flags);
+
+  if (!terminal) report_safety(command.flags, command.requested_force_n, before.velocity.norm());
+  if (current == SessionState::running) track_trial(sample);
+  if (samples_->push(sample)) {
+    overflowing_ = false;
+  } else {
+    sample_overflows_.fetch_add(1, std::memory_order_relaxed);
+    if (!overflowing_) emit(SessionEvent{sample.t_s, SessionEventKind::telemetry_overflow, current, 1.0});
+    overflowing_ = true;
+  }
+  last_sample_ = sample;
+  ticks_.fetch_add(1, std::memory_order_relaxed);
+
+  if (current == SessionState::running) {
+    ++plan_ticks_;
+    if (static_cast<double>(plan_ticks_) * dt_s_ >= schedule_.duration_s) {
+      if (tracker_.active()) {
+        trials_->push(tracker_.finish(last_sample_, true));
+        trials_completed_.fetch_add(1, std::memory_order_relaxed);
+      }
+      enter(SessionState::completed);
+    }
+  }
+  if (!terminal && device_->broke_away()) {
+    emit(SessionEvent{t_s(), SessionEventKind::breakaway, current, after.interaction_force.norm()});
+    enter(SessionState::aborted);
+  }
+  if (terminal) {
+    if (run_out_ticks_left_ > 0) --run_out_ticks_left_;
+    if (run_out_ticks_left_ == 0) finished_.store(true, std::memory_order_release);
+  }
+}
+
+}  // namespace bead::engine

@@ -1,0 +1,117 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+
+#include "engine/control/bead_spring.hpp"
+#include "engine/control/safety_limits.hpp"
+#include "engine/core/result.hpp"
+#include "engine/core/spsc_ring.hpp"
+#include "engine/sim/patient_arm_config.hpp"
+#include "engine/sim/robot_config.hpp"
+#include "engine/sim/simulated_haptic_master.hpp"
+#include "engine/therapy/movement_schedule.hpp"
+#include "engine/therapy/plan.hpp"
+#include "engine/therapy/sample.hpp"
+#include "engine/therapy/session_state.hpp"
+#include "engine/therapy/trial_tracker.hpp"
+
+namespace bead::engine {
+
+enum class Pacing : std::uint8_t { realtime, fast };
+
+struct SessionConfig {
+  double control_rate_hz = 1000.0;  // up to 2500 (the HapticMaster's loop rate)
+  Pacing pacing = Pacing::realtime;
+  RobotConfig robot;
+  PatientArmConfig arm;
+  SafetyLimitsConfig limits;
+  // After a terminal state the robot is disabled and telemetry goes on this long, so the
+  // record shows it coming to rest.
+  double run_out_s = 0.5;
+};
+
+using SampleRing = SpscRing<Sample, 8192>;
+using TrialRing = SpscRing<TrialRecord, 256>;
+using EventRing = SpscRing<SessionEvent, 512>;
+
+// One therapy session's live state. A control worker owns it: attach() and tick() run on the
+// worker's thread only. request() and the read accessors may be called from any thread; the
+// rings have exactly one consumer (the telemetry pump).
+class Session {
+ public:
+  Session(SessionConfig config, MovementSchedule schedule, PatientModel patient);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // Builds the simulated device and reserves every buffer; on the ticking thread, before tick().
+  void attach();
+  bool attached() const { return device_ != nullptr; }
+  // One control period. Never blocks, allocates or does I/O.
+  void tick();
+  // Terminal and the run-out elapsed: the worker drops the session.
+  bool finished() const { return finished_.load(std::memory_order_acquire); }
+
+  // Validates the command against the state the session is heading for and queues it for the
+  // next tick. An invalid transition is an Error with code "invalid_transition".
+  Status request(SessionCommand command);
+
+  SessionState state() const { return state_.load(std::memory_order_acquire); }
+  double t_s() const { return static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_; }
+  std::int32_t trials_completed() const { return trials_completed_.load(std::memory_order_relaxed); }
+  std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
+  std::uint64_t deadline_misses() const { return deadline_misses_.load(std::memory_order_relaxed); }
+  void add_deadline_miss() { deadline_misses_.fetch_add(1, std::memory_order_relaxed); }
+  std::uint64_t sample_overflows() const { return sample_overflows_.load(std::memory_order_relaxed); }
+
+  const MovementSchedule& schedule() const { return schedule_; }
+  const SessionConfig& config() const { return config_; }
+  double dt_s() const { return dt_s_; }
+
+  SampleRing& samples() { return *samples_; }
+  TrialRing& trials() { return *trials_; }
+  EventRing& events() { return *events_; }
+
+ private:
+  void apply_commands();
+  void enter(SessionState next);
+  TrajectoryPoint bead_point();
+  void track_trial(const Sample& sample);
+  void emit(const SessionEvent& event);
+  void report_safety(unsigned flags, double requested_n, double speed);
+
+  SessionConfig config_;
+  MovementSchedule schedule_;
+  PatientModel patient_;
+  double dt_s_;
+  std::unique_ptr<SimulatedHapticMaster> device_;
+  std::unique_ptr<SampleRing> samples_;
+  std::unique_ptr<TrialRing> trials_;
+  std::unique_ptr<EventRing> events_;
+  TrialTracker tracker_;
+
+  // Tick-owned state.
+  std::uint64_t plan_ticks_ = 0;  // plan time stands still while paused
+  std::int32_t movement_hint_ = 0;
+  TrajectoryPoint bead_;
+  unsigned last_safety_flags_ = 0;
+  std::uint64_t run_out_ticks_left_ = 0;
+  bool overflowing_ = false;
+  Sample last_sample_;
+
+  // Shared with other threads.
+  std::atomic<SessionState> state_{SessionState::created};
+  std::atomic<std::uint32_t> pending_{0};  // bit per SessionCommand
+  std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<std::int32_t> trials_completed_{0};
+  std::atomic<std::uint64_t> deadline_misses_{0};
+  std::atomic<std::uint64_t> sample_overflows_{0};
+  std::atomic<bool> finished_{false};
+  std::mutex request_mutex_;  // serialises request() callers; never taken by tick()
+  SessionState requested_ = SessionState::created;
+};
+
+}  // namespace bead::engine

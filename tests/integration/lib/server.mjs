@@ -1,0 +1,245 @@
+// Starts the real `bead serve` as a child process on an ephemeral loopback port, with a real
+// SQLite file in a fresh temporary directory, and talks HTTP to it.
+//
+// Environment: BEAD_BIN = path of the bead binary, BEAD_WEB = the web root.
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import http from 'node:http';
+
+const STARTUP_TIMEOUT_MS = 15_000;
+const STOP_GRACE_MS = 5_000;
+const REQUEST_TIMEOUT_MS = 15_000;
+
+const live = new Set();
+process.on('exit', () => {
+  for (const child of live) {
+    try {
+      child.kill('SIGKILL');
+    } catch {
+      // already gone
+    }
+  }
+});
+
+export function requiredEnv(name) {
+  const value = process.env[name];
+  if (!value) {
+    throw new Error(`environment variable ${name} must be set (BEAD_BIN = the bead binary, ` +
+                    `BEAD_WEB = the web root); ctest sets both`);
+  }
+  return value;
+}
+
+// A fresh temporary directory; removed by the returned cleanup unless BEAD_KEEP_TMP is set.
+export function makeTempDir(prefix = 'bead-it-') {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), prefix));
+  const cleanup = () => {
+    if (process.env.BEAD_KEEP_TMP) return;
+    fs.rmSync(dir, { recursive: true, force: true });
+  };
+  return { dir, cleanup };
+}
+
+export class BeadServer {
+  constructor(child, port, dbPath, logPath) {
+    this.child = child;
+    this.port = port;
+    this.url = `http://127.0.0.1:${port}`;
+    this.wsUrl = `ws://127.0.0.1:${port}`;
+    this.dbPath = dbPath;
+    this.logPath = logPath;
+    this.exit = new Promise((resolve) => {
+      if (child.exitCode !== null || child.signalCode !== null) {
+        resolve({ code: child.exitCode, signal: child.signalCode });
+      } else {
+        child.once('exit', (code, signal) => resolve({ code, signal }));
+      }
+    });
+  }
+
+  get running() {
+    return this.child.exitCode === null && this.child.signalCode === null;
+  }
+
+  // SIGTERM, wait for the exit; SIGKILL after 5 s. Returns {code, signal, killed}.
+  async stop() {
+    if (!this.running) return { ...(await this.exit), killed: false };
+    this.child.kill('SIGTERM');
+    let timer;
+    const timeout = new Promise((resolve) => {
+      timer = setTimeout(() => resolve('timeout'), STOP_GRACE_MS);
+    });
+    const first = await Promise.race([this.exit, timeout]);
+    clearTimeout(timer);
+    if (first !== 'timeout') return { ...first, killed: false };
+    this.child.kill('SIGKILL');
+    return { ...(await this.exit), killed: true };
+  }
+
+  // Sends `signal` (e.g. SIGKILL) and waits for the process to be gone.
+  async kill(signal = 'SIGKILL') {
+    if (this.running) this.child.kill(signal);
+    return this.exit;
+  }
+
+  log() {
+    try {
+      return fs.readFileSync(this.logPath, 'utf8');
+    } catch {
+      return '';
+    }
+  }
+
+  logTail(n = 40) {
+    return this.log().split('\n').slice(-n).join('\n');
+  }
+
+  // HTTP request. `json` is serialised as the body; `body` is sent as is (string or Buffer).
+  // Resolves with {status, headers, text, json} (json undefined when the body is not JSON).
+  request(method, urlPath, { json, body, headers = {} } = {}) {
+    return httpRequest(this.url + urlPath, method, { json, body, headers });
+  }
+
+  get(urlPath, opts) {
+    return this.request('GET', urlPath, opts);
+  }
+
+  post(urlPath, json, opts = {}) {
+    return this.request('POST', urlPath, { ...opts, json });
+  }
+}
+
+// A plain node:http request (not fetch), so that a server which answers before it has read the
+// whole body (413) is still seen: the response is taken even if writing the rest then fails.
+export function httpRequest(url, method, { json, body, headers = {} } = {}) {
+  let payload = body;
+  const hdrs = { ...headers };
+  if (json !== undefined) {
+    payload = JSON.stringify(json);
+    if (!Object.keys(hdrs).some((h) => h.toLowerCase() === 'content-type')) {
+      hdrs['Content-Type'] = 'application/json';
+    }
+  }
+  if (payload !== undefined) {
+    if (typeof payload === 'string') payload = Buffer.from(payload, 'utf8');
+    hdrs['Content-Length'] = String(payload.length);
+  }
+  return new Promise((resolve, reject) => {
+    let settled = false;
+    let writeError = null;
+    const req = http.request(url, { method, headers: hdrs, agent: false }, (res) => {
+      const chunks = [];
+      res.on('data', (c) => chunks.push(c));
+      res.on('error', (e) => {
+        if (!settled) {
+          settled = true;
+          reject(new Error(`${method} ${url}: reading the response failed: ${e.message}`));
+        }
+      });
+      res.on('end', () => {
+        if (settled) return;
+        settled = true;
+        const raw = Buffer.concat(chunks);
+        const text = raw.toString('utf8');
+        let parsed;
+        try {
+          parsed = text.length ? JSON.parse(text) : undefined;
+        } catch {
+          parsed = undefined;
+        }
+        resolve({ status: res.statusCode, headers: res.headers, text, raw, json: parsed, writeError });
+      });
+    });
+    req.setTimeout(REQUEST_TIMEOUT_MS, () => {
+      req.destroy(new Error(`no answer within ${REQUEST_TIMEOUT_MS} ms`));
+    });
+    req.on('error', (e) => {
+      // A reset while still writing a body the server refused: wait for the response if any.
+      if (['EPIPE', 'ECONNRESET'].includes(e.code) && payload && payload.length > 65536) {
+        writeError = e;
+        setTimeout(() => {
+          if (!settled) {
+            settled = true;
+            reject(new Error(`${method} ${url}: connection failed with ${e.code} and no response ` +
+                             `was received`));
+          }
+        }, 1000);
+        return;
+      }
+      if (!settled) {
+        settled = true;
+        reject(new Error(`${method} ${url}: ${e.message}`));
+      }
+    });
+    if (payload !== undefined) req.end(payload);
+    else req.end();
+  });
+}
+
+// Starts `bead serve --bind 127.0.0.1 --port 0 --db FILE --web-root WEB` and waits for the line
+// `listening on http://127.0.0.1:PORT` on stdout.
+export async function startServer({ dbPath, dir } = {}) {
+  const bin = requiredEnv('BEAD_BIN');
+  const web = requiredEnv('BEAD_WEB');
+  if (!fs.existsSync(bin)) throw new Error(`BEAD_BIN=${bin} does not exist: build the bead target first`);
+  if (!dir) dir = path.dirname(dbPath ?? makeTempDir().dir);
+  if (!dbPath) dbPath = path.join(dir, 'bead.db');
+  const logPath = path.join(dir, `server-${Date.now()}-${Math.random().toString(16).slice(2, 8)}.log`);
+  const log = fs.openSync(logPath, 'a');
+
+  const args = ['serve', '--bind', '127.0.0.1', '--port', '0', '--db', dbPath, '--web-root', web];
+  const child = spawn(bin, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+  live.add(child);
+  child.once('exit', () => live.delete(child));
+
+  let stdoutText = '';
+  let stderrText = '';
+  child.stdout.on('data', (c) => {
+    stdoutText += c.toString('utf8');
+    fs.writeSync(log, c);
+  });
+  child.stderr.on('data', (c) => {
+    stderrText += c.toString('utf8');
+    fs.writeSync(log, c);
+  });
+  child.once('exit', () => {
+    try {
+      fs.closeSync(log);
+    } catch {
+      // closed already
+    }
+  });
+
+  const port = await new Promise((resolve, reject) => {
+    const onData = () => {
+      const m = /listening on http:\/\/127\.0\.0\.1:(\d+)/.exec(stdoutText);
+      if (m) {
+        cleanupWait();
+        resolve(Number(m[1]));
+      }
+    };
+    const onExit = (code, signal) => {
+      cleanupWait();
+      reject(new Error(`bead serve exited before listening (code ${code}, signal ${signal}); ` +
+                       `command: ${bin} ${args.join(' ')}\nstdout:\n${stdoutText}\nstderr:\n${stderrText}`));
+    };
+    const timer = setTimeout(() => {
+      cleanupWait();
+      child.kill('SIGKILL');
+      const onStderr = /listening on/.test(stderrText) ? ' (the line was printed on stderr, not stdout)' : '';
+      reject(new Error(`bead serve did not print "listening on http://127.0.0.1:PORT" on stdout within ` +
+                       `${STARTUP_TIMEOUT_MS} ms${onStderr}; command: ${bin} ${args.join(' ')}\n` +
+                       `stdout:\n${stdoutText}\nstderr:\n${stderrText}`));
+    }, STARTUP_TIMEOUT_MS);
+    function cleanupWait() {
+      clearTimeout(timer);
+      child.stdout.off('data', onData);
+      child.off('exit', onExit);
+    }
+    child.stdout.on('data', onData);
+    child.once('exit', onExit);
+  });
+  return new BeadServer(child, port, dbPath, logPath);
+}

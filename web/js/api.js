@@ -1,0 +1,55 @@
+// REST client for the Bead API (docs/api.md). Every error becomes an ApiError carrying the
+// server's {"error": {"code", "message", "field"}} so forms can show it next to the field.
+
+export class ApiError extends Error {
+  constructor(status, body, fallback) {
+    const e = body && typeof body === 'object' && body.error ? body.error : null;
+    super((e && e.message) || fallback || `HTTP ${status}`);
+    this.name = 'ApiError';
+    this.status = status; // 0 = no answer (network error)
+    this.code = (e && e.code) || (status ? `http_${status}` : 'network_error');
+    this.field = (e && e.field) || null;
+  }
+}
+
+async function request(method, path, body) {
+  const init = { method, headers: { Accept: 'application/json' }, cache: 'no-store' };
+  if (body !== undefined) {
+    init.headers['Content-Type'] = 'application/json';
+    init.body = JSON.stringify(body);
+  }
+  let res;
+  try {
+    res = await fetch(path, init);
+  } catch (err) {
+    throw new ApiError(0, null, `The server did not answer (${err.message}).`);
+  }
+  const text = await res.text();
+  let data = null;
+  if (text) {
+    try { data = JSON.parse(text); } catch { data = null; }
+  }
+  if (!res.ok) {
+    const fallback = text && !data ? text.slice(0, 200) : `${res.status} ${res.statusText}`;
+    throw new ApiError(res.status, data, fallback);
+  }
+  return data;
+}
+
+export const api = {
+  get: (path) => request('GET', path),
+  post: (path, body) => request('POST', path, body),
+
+  patients: () => request('GET', '/api/patients').then((r) => r.patients || []),
+  patient: (id) => request('GET', `/api/patients/${id}`),
+  createPatient: (body) => request('POST', '/api/patients', body),
+  patientSessions: (id) => request('GET', `/api/patients/${id}/sessions`).then((r) => r.sessions || []),
+  demoPlan: () => request('GET', '/api/demo-plan'),
+  createSession: (body) => request('POST', '/api/sessions', body),
+  session: (id) => request('GET', `/api/sessions/${id}`),
+  trials: (id) => request('GET', `/api/sessions/${id}/trials`).then((r) => r.trials || []),
+  /** command: start | pause | resume | stop | estop (empty body) → the session. */
+  command: (id, command) => request('POST', `/api/sessions/${id}/${command}`),
+  telemetryCsvUrl: (id) => `/api/sessions/${id}/telemetry?format=csv`,
+  socketUrl: (id) => `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws/sessions/${id}`,
+};

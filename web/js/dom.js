@@ -1,0 +1,88 @@
+// Small DOM and formatting helpers. User data only ever goes in through textContent.
+
+/** el('td', {class: 'num', dataset: {x: 1}}, 'text', childNode, ...) */
+export function el(tag, attrs = {}, ...children) {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs || {})) {
+    if (v === undefined || v === null || v === false) continue;
+    if (k === 'class') node.className = v;
+    else if (k === 'dataset') Object.assign(node.dataset, v);
+    else if (k.startsWith('on') && typeof v === 'function') node.addEventListener(k.slice(2), v);
+    else if (v === true) node.setAttribute(k, '');
+    else node.setAttribute(k, String(v));
+  }
+  for (const c of children.flat()) {
+    if (c === undefined || c === null || c === false) continue;
+    node.append(c instanceof Node ? c : document.createTextNode(String(c)));
+  }
+  return node;
+}
+
+export const $ = (sel, root = document) => root.querySelector(sel);
+export const $$ = (sel, root = document) => [...root.querySelectorAll(sel)];
+
+export const TERMINAL_STATES = new Set(['completed', 'stopped', 'aborted', 'interrupted']);
+export const ACTIVE_STATES = new Set(['running', 'paused']);
+
+export const STATE_LABELS = {
+  created: 'Ready',
+  running: 'Running',
+  paused: 'Paused',
+  completed: 'Completed',
+  stopped: 'Stopped',
+  aborted: 'Aborted (E-STOP)',
+  interrupted: 'Interrupted',
+};
+
+/** A state badge; data-state carries the raw state for CSS and tests. */
+export function stateBadge(state) {
+  return el('span', { class: 'badge', dataset: { state: state || 'unknown' } }, state || '—');
+}
+
+export function fmtDateTime(iso) {
+  if (!iso) return '—';
+  const d = new Date(iso);
+  if (Number.isNaN(d.getTime())) return iso;
+  return d.toLocaleString(undefined, { dateStyle: 'medium', timeStyle: 'short' });
+}
+
+/** Session time in seconds as m:ss.s */
+export function fmtClock(s) {
+  if (typeof s !== 'number' || !Number.isFinite(s)) return '—';
+  const m = Math.floor(s / 60);
+  const rest = s - m * 60;
+  return `${m}:${rest.toFixed(1).padStart(4, '0')}`;
+}
+
+export function fmtNum(v, digits = 2, scale = 1) {
+  return typeof v === 'number' && Number.isFinite(v) ? (v * scale).toFixed(digits) : '—';
+}
+
+/** A point [x, y, z] in metres, shown in centimetres. */
+export function fmtPointCm(p) {
+  if (!Array.isArray(p)) return '—';
+  return `(${p.map((v) => (v * 100).toFixed(1)).join(', ')}) cm`;
+}
+
+export const SIDE_LABELS = { left: 'Left side affected', right: 'Right side affected', both: 'Both sides affected', unknown: 'Affected side unknown' };
+
+/** JSON with arrays of numbers kept on one line, so plans read like the API docs. */
+export function prettyJson(value) {
+  return JSON.stringify(value, null, 2).replace(/\[\s+([-\d.eE+,\s]+?)\s+\]/g, (_, inner) =>
+    `[${inner.split(/,\s*/).map((s) => s.trim()).join(', ')}]`);
+}
+
+/** JSON.parse with a message that names the line and column. */
+export function parseJsonField(text, what) {
+  try {
+    return { value: JSON.parse(text) };
+  } catch (err) {
+    const m = /position (\d+)/.exec(err.message);
+    if (m) {
+      const pos = Number(m[1]);
+      const before = text.slice(0, pos).split('\n');
+      return { error: `${what} is not valid JSON (line ${before.length}, column ${before.at(-1).length + 1}): ${err.message}` };
+    }
+    return { error: `${what} is not valid JSON: ${err.message}` };
+  }
+}
