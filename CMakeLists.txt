@@ -16,6 +16,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS system)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
@@ -44,7 +45,7 @@ list(FILTER BEAD_SERVER_SOURCES EXCLUDE REGEX ".*/server/main\\.cpp$")
 add_library(bead_server STATIC ${BEAD_SERVER_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohmann_json::nlohmann_json
-                                         PkgConfig::SODIUM Threads::Threads)
+                                         PkgConfig::SODIUM CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bead_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW
                                               BEAD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
 

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <boost/beast/http.hpp>
+#include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -14,6 +17,30 @@ namespace http = boost::beast::http;
 
 using Request = http::request<http::string_body>;
 using Response = http::response<http::string_body>;
+
+// Parameters of a matched route.
+struct RouteParams {
+  // The `{name}` segments of the route pattern, percent-decoded ("/api/patients/{id}" on
+  // "/api/patients/12" gives path["id"] == "12").
+  std::map<std::string, std::string, std::less<>> path;
+  // The query string, percent-decoded with '+' as space. A key given twice keeps its last
+  // value; a key without '=' maps to "".
+  std::map<std::string, std::string, std::less<>> query;
+
+  // The path parameter, "" when the pattern has no such name.
+  std::string_view path_param(std::string_view name) const;
+  // The query parameter, nullopt when absent.
+  std::optional<std::string_view> query_param(std::string_view name) const;
+};
+
+// "%41+b" -> "A+b" ("A b" with plus_is_space); nullopt on a malformed escape ("%4", "%zz").
+std::optional<std::string> percent_decode(std::string_view text, bool plus_is_space = false);
+
+// Splits a request target at the first '?': {"/a/b", "x=1"}; the query is "" when absent.
+std::pair<std::string_view, std::string_view> split_target(std::string_view target);
+
+// Parses "a=1&b=x%20y&c" (see RouteParams::query). Malformed escapes are kept verbatim.
+std::map<std::string, std::string, std::less<>> parse_query(std::string_view query);
 
 // JSON serialisation used for every response: compact, invalid UTF-8 replaced (never throws).
 std::string dump_json(const nlohmann::json& value);

@@ -1,22 +1,32 @@
 #pragma once
 
+#include "engine/sim/workspace.hpp"
+
 namespace bead::engine {
 
 // HapticMaster-class cylindrical 3-DOF robot (DESIGN.md "Device"). The base frame's origin is
-// the workspace centre; the column axis stands at radial_centre_m() behind it along -x... see
-// simulated_haptic_master.cpp for the exact geometry.
+// the workspace centre. The vertical column axis stands radial_centre_m() (0.46 m) in front of
+// it, at x = +radial_centre_m(), and the arm extends from the column toward -x, the patient; see
+// engine/sim/workspace.hpp for the exact mapping from (radius, base angle, height) to x, y, z.
 struct RobotConfig {
-  double base_rotation_limit_rad = 0.5;   // +- about the vertical axis
-  double vertical_travel_m = 0.2;         // +- from the centre
+  double base_rotation_limit_rad = 0.5;  // +- about the vertical axis
+  double vertical_travel_m = 0.2;        // +- from the centre
   double radial_min_m = 0.28;
   double radial_max_m = 0.64;
-  double virtual_mass_kg = 2.0;           // admittance mass carried by the end-effector body
-  double virtual_damping_ns_per_m = 2.0;  // admittance damping applied to the end effector
+  double virtual_mass_kg = 2.0;  // admittance mass carried by the end-effector body
+  // Admittance damping applied to the end effector. The real device feels light: a few N s/m
+  // resists a 0.5 m/s reach by only ~2.5 N (below the limp-arm coupling forces), yet a released
+  // end effector still comes to rest (time constant m/b = 0.4 s) instead of coasting into a stop.
+  double virtual_damping_ns_per_m = 5.0;
   double hardware_force_cap_n = 250.0;
-  double force_cap_n = 100.0;             // default device cap; a session may set it lower
+  double force_cap_n = 100.0;  // default device cap; a session may set it lower
   double speed_cap_m_per_s = 1.0;
 
   double radial_centre_m() const { return 0.5 * (radial_min_m + radial_max_m); }
+  Workspace workspace() const {
+    return {radial_centre_m(), radial_min_m, radial_max_m, base_rotation_limit_rad,
+            vertical_travel_m};
+  }
 };
 
 }  // namespace bead::engine

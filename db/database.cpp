@@ -1,0 +1,107 @@
+#include "db/database.hpp"
+
+#include "db/migrations.hpp"
+
+namespace bead::db {
+
+using engine::Error;
+using engine::Result;
+using engine::Status;
+
+namespace {
+
+Error with_context(Error error, const std::string& what) {
+  error.message = what + ": " + error.message;
+  return error;
+}
+
+// The steps of open() that only read the file. Nothing may write before these pass.
+Status check_before_writing(Connection& connection, const std::string& path) {
+  if (sqlite3_db_readonly(connection.handle(), "main") == 1) {
+    return Error{"db_read_only",
+                 "database '" + path +
+                     "' is read-only; bead needs to write to the file and to its directory "
+                     "(check the permissions, or copy the file somewhere writable)",
+                 ""};
+  }
+  // The first read of the file: fails with SQLITE_NOTADB when it is not a database.
+  auto tables = connection.query_int64("SELECT count(*) FROM sqlite_schema");
+  if (!tables) {
+    if (tables.error().code == "db_not_a_database") {
+      return Error{"db_not_a_database",
+                   "'" + path +
+                       "' is not an SQLite database (it was left unchanged); pass the path of a "
+                       "Bead database, or of a file that does not exist yet",
+                   ""};
+    }
+    return with_context(tables.error(), "reading database '" + path + "'");
+  }
+  auto application_id = connection.query_int64("PRAGMA application_id");
+  if (!application_id) return with_context(application_id.error(), "reading '" + path + "'");
+  auto version = schema_version(connection);
+  if (!version) return with_context(version.error(), "reading '" + path + "'");
+
+  const bool is_bead = *application_id == kBeadApplicationId;
+  const bool is_empty = *application_id == 0 && *version == 0 && *tables == 0;
+  if (!is_bead && !is_empty) {
+    return Error{"db_not_bead",
+                 "'" + path +
+                     "' is an SQLite database of another application (application_id " +
+                     std::to_string(*application_id) +
+                     "); it was left unchanged. Pass the path of a Bead database, or of a file "
+                     "that does not exist yet",
+                 ""};
+  }
+  if (*version > latest_schema_version()) {
+    return newer_version_error(path, *version, latest_schema_version());
+  }
+  return engine::Ok{};
+}
+
+}  // namespace
+
+Result<Database> Database::open(const std::string& path, const OpenOptions& options) {
+  int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;
+  if (options.create_if_missing) flags |= SQLITE_OPEN_CREATE;
+  auto opened = Connection::open(path, flags);
+  if (!opened) return opened.error();
+  Connection connection = std::move(opened.value());
+
+  // Connection settings first (they do not touch the file).
+  if (sqlite3_busy_timeout(connection.handle(), options.busy_timeout_ms) != SQLITE_OK) {
+    return Error{"db_error", "cannot set the busy timeout on '" + path + "'", ""};
+  }
+  auto status = connection.exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
+  if (!status) return status.error();
+  auto fk = connection.query_int64("PRAGMA foreign_keys");
+  if (!fk || *fk != 1) {
+    return Error{"db_error", "this SQLite library does not enforce foreign keys", ""};
+  }
+
+  status = check_before_writing(connection, path);
+  if (!status) return status.error();
+
+  // WAL: readers do not block the writer and the writer does not block readers.
+  auto mode = connection.prepare("PRAGMA journal_mode = WAL");
+  if (!mode) return mode.error();
+  auto row = mode->step();
+  if (!row) return with_context(row.error(), "switching '" + path + "' to WAL mode");
+  if (!*row || mode->column_text(0) != "wal") {
+    return Error{"db_error",
+                 "cannot switch '" + path + "' to WAL mode (journal_mode is '" +
+                     (*row ? mode->column_text(0) : std::string()) +
+                     "'); is it on a file system without shared memory support?",
+                 ""};
+  }
+  mode = Statement();  // finalize before the next statements
+
+  status = connection.exec("PRAGMA synchronous = NORMAL", "setting synchronous=NORMAL");
+  if (!status) return status.error();
+
+  status = apply_migrations(connection);
+  if (!status) return with_context(status.error(), "migrating '" + path + "'");
+
+  return Database(std::move(connection), path);
+}
+
+}  // namespace bead::db

@@ -1,0 +1,46 @@
+#pragma once
+
+// An open, configured and migrated connection to a Bead database file.
+//
+// Database::open(path):
+//   - opens (creating the file when allowed; the caller creates missing directories),
+//   - checks, before writing anything, that the file is an SQLite database ("db_not_a_database"),
+//     that it is not read-only ("db_read_only"), that it is a Bead database or empty
+//     ("db_not_bead"), and that its schema version is not newer than this build's
+//     ("db_newer_version", naming both versions) — a refused file is left byte-for-byte as it
+//     was,
+//   - sets journal_mode=WAL, synchronous=NORMAL, foreign_keys=ON and the busy timeout,
+//   - applies pending migrations (db/migrations.hpp).
+// Other errors carry the codes listed in db/connection.hpp.
+
+#include <string>
+
+#include "db/connection.hpp"
+#include "engine/core/result.hpp"
+
+namespace bead::db {
+
+struct OpenOptions {
+  int busy_timeout_ms = 5000;     // how long a statement waits for another connection's lock
+  bool create_if_missing = true;  // false: a missing file is "db_cannot_open"
+};
+
+class Database {
+ public:
+  static engine::Result<Database> open(const std::string& path, const OpenOptions& options = {});
+
+  Database(Database&&) noexcept = default;
+  Database& operator=(Database&&) noexcept = default;
+
+  Connection& connection() { return connection_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  Database(Connection connection, std::string path)
+      : connection_(std::move(connection)), path_(std::move(path)) {}
+
+  Connection connection_;
+  std::string path_;
+};
+
+}  // namespace bead::db

@@ -1,0 +1,182 @@
+#include "db/migrations.hpp"
+
+#include <string>
+
+#include "db/transaction.hpp"
+
+namespace bead::db {
+
+using engine::Error;
+using engine::Result;
+using engine::Status;
+
+namespace {
+
+// Timestamps: TEXT, UTC ISO-8601 with 'Z' (db/clock.hpp). Times within a session (t_s, start_s,
+// t0_s, ...) are REAL seconds of session time. Booleans are INTEGER 0/1.
+constexpr std::string_view kMigration1 = R"sql(
+CREATE TABLE patients (
+  id            INTEGER PRIMARY KEY,
+  display_name  TEXT NOT NULL,
+  birth_year    INTEGER,
+  affected_side TEXT NOT NULL DEFAULT 'unknown'
+                CHECK (affected_side IN ('left', 'right', 'both', 'unknown')),
+  notes         TEXT NOT NULL DEFAULT '',
+  created_at    TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+
+CREATE TABLE plans (
+  id          INTEGER PRIMARY KEY,
+  patient_id  INTEGER NOT NULL REFERENCES patients (id),
+  spec_json   TEXT NOT NULL,
+  created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+CREATE INDEX plans_by_patient ON plans (patient_id);
+
+CREATE TABLE sessions (
+  id                 INTEGER PRIMARY KEY,
+  patient_id         INTEGER NOT NULL REFERENCES patients (id),
+  plan_id            INTEGER NOT NULL REFERENCES plans (id),
+  patient_model_json TEXT NOT NULL DEFAULT '{}',
+  pacing             TEXT NOT NULL CHECK (pacing IN ('realtime', 'fast')),
+  state              TEXT NOT NULL DEFAULT 'created'
+                     CHECK (state IN ('created', 'running', 'paused', 'completed', 'stopped',
+                                      'aborted', 'interrupted')),
+  created_at         TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+  started_at         TEXT,
+  ended_at           TEXT,
+  end_t_s            REAL,
+  trials_total       INTEGER NOT NULL DEFAULT 0 CHECK (trials_total >= 0),
+  deadline_misses    INTEGER NOT NULL DEFAULT 0 CHECK (deadline_misses >= 0)
+) STRICT;
+-- list_sessions_for_patient (newest first); the rowid is implicitly the last index column.
+CREATE INDEX sessions_by_patient ON sessions (patient_id, created_at);
+CREATE INDEX sessions_by_plan ON sessions (plan_id);
+-- mark_running_sessions_interrupted at start-up.
+CREATE INDEX sessions_by_state ON sessions (state);
+
+CREATE TABLE trials (
+  session_id          INTEGER NOT NULL REFERENCES sessions (id) ON DELETE CASCADE,
+  idx                 INTEGER NOT NULL,
+  exercise_index      INTEGER NOT NULL,
+  repetition          INTEGER NOT NULL,
+  is_return           INTEGER NOT NULL CHECK (is_return IN (0, 1)),
+  from_x              REAL NOT NULL,
+  from_y              REAL NOT NULL,
+  from_z              REAL NOT NULL,
+  target_x            REAL NOT NULL,
+  target_y            REAL NOT NULL,
+  target_z            REAL NOT NULL,
+  start_s             REAL NOT NULL,
+  end_s               REAL NOT NULL,
+  planned_duration_s  REAL NOT NULL,
+  movement_time_s     REAL NOT NULL,
+  rms_hand_bead_m     REAL NOT NULL,
+  max_hand_bead_m     REAL NOT NULL,
+  endpoint_error_m    REAL NOT NULL,
+  peak_speed_m_per_s  REAL NOT NULL,
+  completed           INTEGER NOT NULL CHECK (completed IN (0, 1)),
+  metrics_json        TEXT NOT NULL DEFAULT '{}',
+  analysis_version    INTEGER NOT NULL DEFAULT 0,  -- 0: no analysis stored yet
+  PRIMARY KEY (session_id, idx)
+) STRICT;
+
+-- One row per block (~100 ms) of samples packed by db/telemetry_codec; seq counts blocks
+-- from 0 per session, in time order.
+CREATE TABLE telemetry (
+  session_id    INTEGER NOT NULL REFERENCES sessions (id) ON DELETE CASCADE,
+  seq           INTEGER NOT NULL,
+  t0_s          REAL NOT NULL,     -- t_s of the block's first sample
+  sample_count  INTEGER NOT NULL CHECK (sample_count > 0),
+  data          BLOB NOT NULL,
+  PRIMARY KEY (session_id, seq)
+) STRICT;
+
+CREATE TABLE events (
+  id          INTEGER PRIMARY KEY,
+  session_id  INTEGER NOT NULL REFERENCES sessions (id) ON DELETE CASCADE,
+  t_s         REAL NOT NULL,
+  kind        TEXT NOT NULL,       -- engine::to_string(SessionEventKind)
+  state       TEXT                 -- the new state, for state_changed; NULL otherwise
+              CHECK (state IS NULL OR state IN ('created', 'running', 'paused', 'completed',
+                                                'stopped', 'aborted', 'interrupted')),
+  value       REAL NOT NULL DEFAULT 0,
+  created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+-- list_events: by session, in id order (the rowid is implicitly the last index column).
+CREATE INDEX events_by_session ON events (session_id);
+
+PRAGMA application_id = 1113940324;  -- kBeadApplicationId, "Bead"
+)sql";
+
+static_assert(kBeadApplicationId == 1113940324);
+
+}  // namespace
+
+const std::vector<Migration>& migrations() {
+  static const std::vector<Migration> kMigrations = {
+      {1, "patients, plans, sessions, trials, telemetry, events", kMigration1},
+  };
+  return kMigrations;
+}
+
+int latest_schema_version() { return migrations().back().version; }
+
+Result<int> schema_version(Connection& connection) {
+  auto version = connection.query_int64("PRAGMA user_version");
+  if (!version) return version.error();
+  return static_cast<int>(*version);
+}
+
+Error newer_version_error(const std::string& path, int file_version, int known_version) {
+  return Error{"db_newer_version",
+               "database '" + path + "' has schema version " + std::to_string(file_version) +
+                   ", but this build of bead knows schema versions up to " +
+                   std::to_string(known_version) +
+                   "; run a newer bead, or restore a backup made by this version. The file was "
+                   "not changed.",
+               ""};
+}
+
+Status apply_migrations(Connection& connection, const std::vector<Migration>& list) {
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list[i].version != static_cast<int>(i) + 1) {
+      return Error{"db_error",
+                   "migration list is not numbered 1, 2, 3, ...: entry " + std::to_string(i) +
+                       " has version " + std::to_string(list[i].version),
+                   ""};
+    }
+  }
+  const int known = list.empty() ? 0 : list.back().version;
+  const char* db_path = sqlite3_db_filename(connection.handle(), "main");
+  const std::string path = db_path != nullptr ? db_path : "";
+
+  auto current = schema_version(connection);
+  if (!current) return current.error();
+  if (*current > known) return newer_version_error(path, *current, known);
+  if (*current == known) return engine::Ok{};
+
+  for (const Migration& migration : list) {
+    if (migration.version <= *current) continue;
+    auto tx = Transaction::begin(connection, Transaction::Mode::immediate);
+    if (!tx) return tx.error();
+    // Another connection may have migrated while we waited for the write lock.
+    auto now = schema_version(connection);
+    if (!now) return now.error();
+    if (*now > known) return newer_version_error(path, *now, known);
+    if (*now >= migration.version) continue;  // the transaction rolls back (nothing written)
+
+    const std::string context = "applying migration " + std::to_string(migration.version) +
+                                " (" + std::string(migration.description) + ")";
+    auto applied = connection.exec(std::string(migration.sql), context);
+    if (!applied) return applied.error();
+    auto stamped = connection.exec("PRAGMA user_version = " + std::to_string(migration.version),
+                                   context);
+    if (!stamped) return stamped.error();
+    auto committed = tx->commit();
+    if (!committed) return committed.error();
+  }
+  return engine::Ok{};
+}
+
+}  // namespace bead::db

@@ -1,0 +1,495 @@
+#include "db/store.hpp"
+
+#include <algorithm>
+#include <array>
+#include <string_view>
+
+#include "db/clock.hpp"
+#include "db/statement.hpp"
+#include "db/telemetry_codec.hpp"
+#include "db/transaction.hpp"
+
+namespace bead::db {
+
+using engine::Error;
+using engine::Result;
+using engine::SessionEventKind;
+using engine::SessionState;
+using engine::Status;
+
+namespace {
+
+constexpr std::array<std::string_view, 4> kAffectedSides = {"left", "right", "both", "unknown"};
+constexpr std::array<std::string_view, 2> kPacings = {"realtime", "fast"};
+
+template <std::size_t N>
+bool one_of(const std::array<std::string_view, N>& names, std::string_view value) {
+  return std::find(names.begin(), names.end(), value) != names.end();
+}
+
+Error not_found(std::string what, std::int64_t id, std::string field) {
+  return Error{"not_found", what + " " + std::to_string(id) + " does not exist", std::move(field)};
+}
+
+Error corrupt_row(std::string message) { return Error{"db_corrupt", std::move(message), ""}; }
+
+std::optional<SessionEventKind> event_kind_from_string(std::string_view name) {
+  // Every SessionEventKind, in declaration order; extend together with engine/therapy/sample.hpp.
+  constexpr auto kLast = static_cast<std::uint8_t>(SessionEventKind::telemetry_overflow);
+  for (std::uint8_t i = 0; i <= kLast; ++i) {
+    const auto kind = static_cast<SessionEventKind>(i);
+    if (engine::to_string(kind) == name) return kind;
+  }
+  return std::nullopt;
+}
+
+// Binds the one parameter (an id) and returns whether the query yields a row.
+Result<bool> exists(Connection& connection, std::string_view sql, std::int64_t id) {
+  auto stmt = connection.prepare(sql);
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, id);
+  return stmt->step();
+}
+
+constexpr std::string_view kPatientColumns =
+    "SELECT id, display_name, birth_year, affected_side, notes, created_at FROM patients";
+
+PatientRecord read_patient(const Statement& stmt) {
+  PatientRecord p;
+  p.id = stmt.column_int64(0);
+  p.display_name = stmt.column_text(1);
+  if (auto year = stmt.column_optional_int64(2)) p.birth_year = static_cast<int>(*year);
+  p.affected_side = stmt.column_text(3);
+  p.notes = stmt.column_text(4);
+  p.created_at = stmt.column_text(5);
+  return p;
+}
+
+constexpr std::string_view kSessionColumns =
+    "SELECT s.id, s.patient_id, s.plan_id, p.spec_json, s.patient_model_json, s.pacing, s.state, "
+    "s.created_at, s.started_at, s.ended_at, s.end_t_s, s.trials_total, s.deadline_misses, "
+    "(SELECT count(*) FROM trials t WHERE t.session_id = s.id AND t.completed = 1) "
+    "FROM sessions s JOIN plans p ON p.id = s.plan_id";
+
+Result<SessionRecord> read_session(const Statement& stmt) {
+  SessionRecord s;
+  s.id = stmt.column_int64(0);
+  s.patient_id = stmt.column_int64(1);
+  s.plan_id = stmt.column_int64(2);
+  s.plan_json = stmt.column_text(3);
+  s.patient_model_json = stmt.column_text(4);
+  s.pacing = stmt.column_text(5);
+  const std::string state = stmt.column_text(6);
+  const auto parsed = engine::session_state_from_string(state);
+  if (!parsed) {
+    return corrupt_row("session " + std::to_string(s.id) + " has an unknown state '" + state +
+                       "'");
+  }
+  s.state = *parsed;
+  s.created_at = stmt.column_text(7);
+  s.started_at = stmt.column_optional_text(8);
+  s.ended_at = stmt.column_optional_text(9);
+  s.end_t_s = stmt.column_optional_double(10);
+  s.trials_total = static_cast<int>(stmt.column_int64(11));
+  s.deadline_misses = static_cast<int>(stmt.column_int64(12));
+  s.trials_completed = static_cast<int>(stmt.column_int64(13));
+  return s;
+}
+
+template <class T, class Read>
+Result<std::vector<T>> collect(Statement& stmt, Read read) {
+  std::vector<T> rows;
+  for (;;) {
+    auto row = stmt.step();
+    if (!row) return row.error();
+    if (!*row) break;
+    Result<T> item = read(stmt);
+    if (!item) return item.error();
+    rows.push_back(std::move(item.value()));
+  }
+  return rows;
+}
+
+// The time of the last stored sample of a session, or of its last event, whichever is later.
+Result<double> last_session_time(Connection& connection, std::int64_t session_id) {
+  double last = 0.0;
+  auto block = connection.prepare(
+      "SELECT t0_s, data FROM telemetry WHERE session_id = ?1 ORDER BY seq DESC LIMIT 1");
+  if (!block) return block.error();
+  block->bind_int64(1, session_id);
+  auto row = block->step();
+  if (!row) return row.error();
+  if (*row) {
+    last = block->column_double(0);
+    auto samples = unpack_samples(block->column_blob(1));
+    if (samples && !samples->empty()) last = std::max(last, samples->back().t_s);
+  }
+  auto event = connection.prepare("SELECT max(t_s) FROM events WHERE session_id = ?1");
+  if (!event) return event.error();
+  event->bind_int64(1, session_id);
+  row = event->step();
+  if (!row) return row.error();
+  if (*row && !event->column_is_null(0)) last = std::max(last, event->column_double(0));
+  return last;
+}
+
+}  // namespace
+
+Result<Store> Store::open(const std::string& path, const OpenOptions& options) {
+  auto database = Database::open(path, options);
+  if (!database) return database.error();
+  return Store(std::move(database.value()));
+}
+
+// ---- patients ---------------------------------------------------------------------------
+
+Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
+  if (!one_of(kAffectedSides, patient.affected_side)) {
+    return engine::invalid("affected_side",
+                           "affected_side must be \"left\", \"right\", \"both\" or \"unknown\"");
+  }
+  auto& db = database_.connection();
+  auto stmt = db.prepare(
+      "INSERT INTO patients (display_name, birth_year, affected_side, notes, created_at) "
+      "VALUES (?1, ?2, ?3, ?4, ?5)");
+  if (!stmt) return stmt.error();
+  PatientRecord record;
+  record.display_name = patient.display_name;
+  record.birth_year = patient.birth_year;
+  record.affected_side = patient.affected_side;
+  record.notes = patient.notes;
+  record.created_at = utc_now_iso8601();
+  stmt->bind_text(1, record.display_name);
+  if (record.birth_year) {
+    stmt->bind_int64(2, *record.birth_year);
+  } else {
+    stmt->bind_null(2);
+  }
+  stmt->bind_text(3, record.affected_side);
+  stmt->bind_text(4, record.notes);
+  stmt->bind_text(5, record.created_at);
+  auto status = stmt->run();
+  if (!status) return status.error();
+  record.id = db.last_insert_rowid();
+  return record;
+}
+
+Result<PatientRecord> Store::get_patient(std::int64_t id) {
+  auto stmt = database_.connection().prepare(std::string(kPatientColumns) + " WHERE id = ?1");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, id);
+  auto row = stmt->step();
+  if (!row) return row.error();
+  if (!*row) return not_found("patient", id, "id");
+  return read_patient(*stmt);
+}
+
+Result<std::vector<PatientRecord>> Store::list_patients() {
+  auto stmt = database_.connection().prepare(std::string(kPatientColumns) +
+                                             " ORDER BY created_at DESC, id DESC");
+  if (!stmt) return stmt.error();
+  return collect<PatientRecord>(*stmt,
+                                [](const Statement& s) -> Result<PatientRecord> {
+                                  return read_patient(s);
+                                });
+}
+
+// ---- sessions ---------------------------------------------------------------------------
+
+Result<SessionRecord> Store::create_session(const NewSession& session) {
+  if (!one_of(kPacings, session.pacing)) {
+    return engine::invalid("pacing", "pacing must be \"realtime\" or \"fast\"");
+  }
+  if (session.trials_total < 0) return engine::invalid("trials_total", "trials_total must be >= 0");
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db);
+  if (!tx) return tx.error();
+  const std::string now = utc_now_iso8601();
+
+  auto plan = db.prepare("INSERT INTO plans (patient_id, spec_json, created_at) VALUES (?1, ?2, ?3)");
+  if (!plan) return plan.error();
+  plan->bind_int64(1, session.patient_id);
+  plan->bind_text(2, session.plan_json);
+  plan->bind_text(3, now);
+  auto status = plan->run();
+  if (!status) {
+    if (status.error().code == "db_foreign_key") {
+      return not_found("patient", session.patient_id, "patient_id");
+    }
+    return status.error();
+  }
+  const std::int64_t plan_id = db.last_insert_rowid();
+
+  auto insert = db.prepare(
+      "INSERT INTO sessions (patient_id, plan_id, patient_model_json, pacing, state, created_at, "
+      "trials_total) VALUES (?1, ?2, ?3, ?4, 'created', ?5, ?6)");
+  if (!insert) return insert.error();
+  insert->bind_int64(1, session.patient_id);
+  insert->bind_int64(2, plan_id);
+  insert->bind_text(3, session.patient_model_json);
+  insert->bind_text(4, session.pacing);
+  insert->bind_text(5, now);
+  insert->bind_int64(6, session.trials_total);
+  status = insert->run();
+  if (!status) {
+    if (status.error().code == "db_foreign_key") {
+      return not_found("patient", session.patient_id, "patient_id");
+    }
+    return status.error();
+  }
+  const std::int64_t session_id = db.last_insert_rowid();
+  status = tx->commit();
+  if (!status) return status.error();
+  return get_session(session_id);
+}
+
+Result<SessionRecord> Store::get_session(std::int64_t id) {
+  auto stmt = database_.connection().prepare(std::string(kSessionColumns) + " WHERE s.id = ?1");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, id);
+  auto row = stmt->step();
+  if (!row) return row.error();
+  if (!*row) return not_found("session", id, "id");
+  return read_session(*stmt);
+}
+
+Result<std::vector<SessionRecord>> Store::list_sessions_for_patient(std::int64_t patient_id) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);  // one snapshot for both reads
+  if (!tx) return tx.error();
+  auto found = exists(db, "SELECT 1 FROM patients WHERE id = ?1", patient_id);
+  if (!found) return found.error();
+  if (!*found) return not_found("patient", patient_id, "patient_id");
+  auto stmt = db.prepare(std::string(kSessionColumns) +
+                         " WHERE s.patient_id = ?1 ORDER BY s.created_at DESC, s.id DESC");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, patient_id);
+  return collect<SessionRecord>(*stmt, read_session);
+}
+
+Status Store::set_session_state(std::int64_t id, SessionState state,
+                                const SessionStateUpdate& update) {
+  auto& db = database_.connection();
+  auto stmt = db.prepare(
+      "UPDATE sessions SET state = ?2, started_at = coalesce(?3, started_at), "
+      "ended_at = coalesce(?4, ended_at), end_t_s = coalesce(?5, end_t_s), "
+      "deadline_misses = coalesce(?6, deadline_misses) WHERE id = ?1");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, id);
+  stmt->bind_text(2, engine::to_string(state));
+  stmt->bind_optional_text(3, update.started_at);
+  stmt->bind_optional_text(4, update.ended_at);
+  stmt->bind_optional_double(5, update.end_t_s);
+  if (update.deadline_misses) {
+    stmt->bind_int64(6, *update.deadline_misses);
+  } else {
+    stmt->bind_null(6);
+  }
+  auto status = stmt->run();
+  if (!status) return status;
+  if (db.changes() == 0) return not_found("session", id, "id");
+  return engine::Ok{};
+}
+
+// ---- trials and events ------------------------------------------------------------------
+
+Status Store::set_trial_metrics(std::int64_t session_id, std::int32_t index,
+                                const std::string& metrics_json, int analysis_version) {
+  auto& db = database_.connection();
+  auto stmt = db.prepare(
+      "UPDATE trials SET metrics_json = ?3, analysis_version = ?4 "
+      "WHERE session_id = ?1 AND idx = ?2");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, session_id);
+  stmt->bind_int64(2, index);
+  stmt->bind_text(3, metrics_json);
+  stmt->bind_int64(4, analysis_version);
+  auto status = stmt->run();
+  if (!status) return status;
+  if (db.changes() == 0) {
+    return Error{"not_found",
+                 "trial " + std::to_string(index) + " of session " + std::to_string(session_id) +
+                     " does not exist",
+                 "index"};
+  }
+  return engine::Ok{};
+}
+
+Result<std::vector<TrialRow>> Store::list_trials(std::int64_t session_id) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
+  if (!tx) return tx.error();
+  auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
+  if (!found) return found.error();
+  if (!*found) return not_found("session", session_id, "session_id");
+  auto stmt = db.prepare(
+      "SELECT session_id, idx, exercise_index, repetition, is_return, from_x, from_y, from_z, "
+      "target_x, target_y, target_z, start_s, end_s, planned_duration_s, movement_time_s, "
+      "rms_hand_bead_m, max_hand_bead_m, endpoint_error_m, peak_speed_m_per_s, completed, "
+      "metrics_json, analysis_version FROM trials WHERE session_id = ?1 ORDER BY idx");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, session_id);
+  return collect<TrialRow>(*stmt, [](const Statement& s) -> Result<TrialRow> {
+    TrialRow row;
+    row.session_id = s.column_int64(0);
+    engine::TrialRecord& t = row.trial;
+    t.index = static_cast<std::int32_t>(s.column_int64(1));
+    t.exercise_index = static_cast<std::int32_t>(s.column_int64(2));
+    t.repetition = static_cast<std::int32_t>(s.column_int64(3));
+    t.is_return = s.column_int64(4) != 0;
+    t.from = {s.column_double(5), s.column_double(6), s.column_double(7)};
+    t.target = {s.column_double(8), s.column_double(9), s.column_double(10)};
+    t.start_s = s.column_double(11);
+    t.end_s = s.column_double(12);
+    t.planned_duration_s = s.column_double(13);
+    t.movement_time_s = s.column_double(14);
+    t.rms_hand_bead_m = s.column_double(15);
+    t.max_hand_bead_m = s.column_double(16);
+    t.endpoint_error_m = s.column_double(17);
+    t.peak_speed_m_per_s = s.column_double(18);
+    t.completed = s.column_int64(19) != 0;
+    row.metrics_json = s.column_text(20);
+    row.analysis_version = static_cast<int>(s.column_int64(21));
+    return row;
+  });
+}
+
+Result<std::vector<EventRow>> Store::list_events(std::int64_t session_id) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
+  if (!tx) return tx.error();
+  auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
+  if (!found) return found.error();
+  if (!*found) return not_found("session", session_id, "session_id");
+  auto stmt = db.prepare(
+      "SELECT id, session_id, t_s, kind, state, value, created_at FROM events "
+      "WHERE session_id = ?1 ORDER BY id");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, session_id);
+  return collect<EventRow>(*stmt, [](const Statement& s) -> Result<EventRow> {
+    EventRow row;
+    row.id = s.column_int64(0);
+    row.session_id = s.column_int64(1);
+    row.t_s = s.column_double(2);
+    const std::string kind = s.column_text(3);
+    const auto parsed_kind = event_kind_from_string(kind);
+    if (!parsed_kind) {
+      return corrupt_row("event " + std::to_string(row.id) + " has an unknown kind '" + kind + "'");
+    }
+    row.kind = *parsed_kind;
+    if (auto state = s.column_optional_text(4)) {
+      const auto parsed_state = engine::session_state_from_string(*state);
+      if (!parsed_state) {
+        return corrupt_row("event " + std::to_string(row.id) + " has an unknown state '" +
+                           *state + "'");
+      }
+      row.state = *parsed_state;
+    }
+    row.value = s.column_double(5);
+    row.created_at = s.column_text(6);
+    return row;
+  });
+}
+
+// ---- telemetry --------------------------------------------------------------------------
+
+Status Store::for_each_sample(std::int64_t session_id,
+                              const std::function<void(const engine::Sample&)>& visit) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
+  if (!tx) return tx.error();
+  auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
+  if (!found) return found.error();
+  if (!*found) return not_found("session", session_id, "session_id");
+  auto stmt = db.prepare(
+      "SELECT seq, sample_count, data FROM telemetry WHERE session_id = ?1 ORDER BY seq");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, session_id);
+  for (;;) {
+    auto row = stmt->step();
+    if (!row) return row.error();
+    if (!*row) break;
+    const std::int64_t seq = stmt->column_int64(0);
+    const auto blob = stmt->column_blob(2);
+    auto count = packed_sample_count(blob);
+    if (count && static_cast<std::int64_t>(*count) != stmt->column_int64(1)) {
+      count = Error{"telemetry_corrupt",
+                    "holds " + std::to_string(*count) + " samples, the row says " +
+                        std::to_string(stmt->column_int64(1)),
+                    ""};
+    }
+    Status delivered = count ? for_each_packed_sample(blob, visit) : Status(count.error());
+    if (!delivered) {
+      Error error = delivered.error();
+      error.message = "session " + std::to_string(session_id) + ", telemetry block " +
+                      std::to_string(seq) + ": " + error.message;
+      return error;
+    }
+  }
+  return engine::Ok{};
+}
+
+Result<std::int64_t> Store::count_samples(std::int64_t session_id) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
+  if (!tx) return tx.error();
+  auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
+  if (!found) return found.error();
+  if (!*found) return not_found("session", session_id, "session_id");
+  auto stmt = db.prepare("SELECT coalesce(sum(sample_count), 0) FROM telemetry WHERE session_id = ?1");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, session_id);
+  auto row = stmt->step();
+  if (!row) return row.error();
+  return stmt->column_int64(0);
+}
+
+// ---- start-up recovery ------------------------------------------------------------------
+
+Result<int> Store::mark_running_sessions_interrupted() {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db);
+  if (!tx) return tx.error();
+
+  std::vector<std::int64_t> ids;
+  {
+    auto stmt = db.prepare("SELECT id FROM sessions WHERE state IN ('running', 'paused') ORDER BY id");
+    if (!stmt) return stmt.error();
+    for (;;) {
+      auto row = stmt->step();
+      if (!row) return row.error();
+      if (!*row) break;
+      ids.push_back(stmt->column_int64(0));
+    }
+  }
+  if (ids.empty()) return 0;
+
+  const std::string now = utc_now_iso8601();
+  auto update = db.prepare(
+      "UPDATE sessions SET state = 'interrupted', ended_at = ?2, end_t_s = ?3 WHERE id = ?1");
+  if (!update) return update.error();
+  auto event = db.prepare(
+      "INSERT INTO events (session_id, t_s, kind, state, value, created_at) "
+      "VALUES (?1, ?2, ?3, 'interrupted', 0, ?4)");
+  if (!event) return event.error();
+  for (const std::int64_t id : ids) {
+    auto end = last_session_time(db, id);
+    if (!end) return end.error();
+    update->bind_int64(1, id);
+    update->bind_text(2, now);
+    update->bind_double(3, *end);
+    auto status = update->run();
+    if (!status) return status.error();
+    event->bind_int64(1, id);
+    event->bind_double(2, *end);
+    event->bind_text(3, engine::to_string(SessionEventKind::state_changed));
+    event->bind_text(4, now);
+    status = event->run();
+    if (!status) return status.error();
+  }
+  auto status = tx->commit();
+  if (!status) return status.error();
+  return static_cast<int>(ids.size());
+}
+
+}  // namespace bead::db

@@ -1,0 +1,145 @@
+#pragma once
+
+// Reads and non-recording writes of the Bead database. A Store owns its own connection: give
+// each thread (HTTP handler thread, exporter, CLI) its own Store; one Store must not be used by
+// two threads at once. The recording path (samples, trials, events of a running session)
+// goes through db/recording_writer.hpp instead.
+//
+// Every method returns a value or an Error (codes: "not_found" with `field` naming the id, plus
+// the db_* codes of db/connection.hpp). Ids are SQLite rowids (> 0). Timestamps are UTC
+// ISO-8601 strings (db/clock.hpp).
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db/database.hpp"
+#include "engine/core/result.hpp"
+#include "engine/therapy/sample.hpp"
+#include "engine/therapy/session_state.hpp"
+
+namespace bead::db {
+
+struct NewPatient {
+  std::string display_name;
+  std::optional<int> birth_year;
+  std::string affected_side = "unknown";  // "left" | "right" | "both" | "unknown"
+  std::string notes;
+};
+
+struct PatientRecord {
+  std::int64_t id = 0;
+  std::string display_name;
+  std::optional<int> birth_year;
+  std::string affected_side;
+  std::string notes;
+  std::string created_at;
+};
+
+struct NewSession {
+  std::int64_t patient_id = 0;
+  std::string plan_json;                  // the normalised plan, stored as plans.spec_json
+  std::string patient_model_json = "{}";
+  std::string pacing = "realtime";        // "realtime" | "fast"
+  int trials_total = 0;
+};
+
+struct SessionRecord {
+  std::int64_t id = 0;
+  std::int64_t patient_id = 0;
+  std::int64_t plan_id = 0;
+  std::string plan_json;
+  std::string patient_model_json;
+  std::string pacing;
+  engine::SessionState state = engine::SessionState::created;
+  std::string created_at;
+  std::optional<std::string> started_at;
+  std::optional<std::string> ended_at;
+  std::optional<double> end_t_s;   // session time at the end, once ended
+  int trials_total = 0;
+  int trials_completed = 0;        // stored trials with completed = true
+  int deadline_misses = 0;
+};
+
+// Optional columns set together with a state by Store::set_session_state; unset ones are kept.
+struct SessionStateUpdate {
+  std::optional<std::string> started_at;
+  std::optional<std::string> ended_at;
+  std::optional<double> end_t_s;
+  std::optional<int> deadline_misses;
+};
+
+struct TrialRow {
+  std::int64_t session_id = 0;
+  engine::TrialRecord trial;
+  std::string metrics_json = "{}";
+  int analysis_version = 0;  // 0: no analysis stored yet
+};
+
+struct EventRow {
+  std::int64_t id = 0;
+  std::int64_t session_id = 0;
+  double t_s = 0.0;
+  engine::SessionEventKind kind = engine::SessionEventKind::state_changed;
+  std::optional<engine::SessionState> state;  // set for state_changed only
+  double value = 0.0;
+  std::string created_at;
+};
+
+class Store {
+ public:
+  // Opens (and migrates) the database at `path` with a connection of its own.
+  static engine::Result<Store> open(const std::string& path, const OpenOptions& options = {});
+  explicit Store(Database database) : database_(std::move(database)) {}
+
+  Store(Store&&) noexcept = default;
+  Store& operator=(Store&&) noexcept = default;
+
+  // Patients. list_patients: newest first.
+  engine::Result<PatientRecord> create_patient(const NewPatient& patient);
+  engine::Result<PatientRecord> get_patient(std::int64_t id);
+  engine::Result<std::vector<PatientRecord>> list_patients();
+
+  // Sessions. create_session inserts the plan row and the session row (state "created") in one
+  // transaction; an unknown patient is "not_found" (field "patient_id") and inserts nothing.
+  engine::Result<SessionRecord> create_session(const NewSession& session);
+  engine::Result<SessionRecord> get_session(std::int64_t id);
+  // Newest first; "not_found" when the patient does not exist.
+  engine::Result<std::vector<SessionRecord>> list_sessions_for_patient(std::int64_t patient_id);
+
+  // Sets the state (and the given optional columns) of a session, for state changes made
+  // outside the recording path. Records no event and does not check the transition.
+  engine::Status set_session_state(std::int64_t id, engine::SessionState state,
+                                   const SessionStateUpdate& update = {});
+
+  // Stores analysis results for one trial ("not_found" when the trial does not exist).
+  engine::Status set_trial_metrics(std::int64_t session_id, std::int32_t index,
+                                   const std::string& metrics_json, int analysis_version);
+
+  // Trials in index order, events in insertion order; "not_found" for an unknown session.
+  engine::Result<std::vector<TrialRow>> list_trials(std::int64_t session_id);
+  engine::Result<std::vector<EventRow>> list_events(std::int64_t session_id);
+
+  // Calls `visit` for every stored sample of the session in time (seq) order, one telemetry
+  // block in memory at a time, inside one read transaction (a consistent snapshot while the
+  // writer keeps appending). "not_found" for an unknown session; "telemetry_corrupt" when a
+  // block cannot be decoded (the samples before it have been delivered).
+  engine::Status for_each_sample(std::int64_t session_id,
+                                 const std::function<void(const engine::Sample&)>& visit);
+  // The number of stored samples of a session (sum of the blocks' sample_count).
+  engine::Result<std::int64_t> count_samples(std::int64_t session_id);
+
+  // At start-up: every session in running or paused becomes interrupted, with ended_at = now,
+  // end_t_s = the time of its last stored sample (0 when none) and a state_changed event at
+  // that time. Returns how many sessions were marked. One transaction.
+  engine::Result<int> mark_running_sessions_interrupted();
+
+  Database& database() { return database_; }
+
+ private:
+  Database database_;
+};
+
+}  // namespace bead::db

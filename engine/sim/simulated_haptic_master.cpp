@@ -1,0 +1,331 @@
+#include "engine/sim/simulated_haptic_master.hpp"
+
+#include <ode/ode.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "engine/sim/arm_placement.hpp"
+#include "engine/sim/workspace.hpp"
+
+namespace bead::engine {
+
+namespace {
+
+constexpr double kGravity = 9.81;
+// The base and the column carriage only have to be light next to the virtual mass: they add
+// 1% to the vertical and (through their small inertia) the tangential apparent mass.
+constexpr double kLightBodyMassKg = 0.02;
+constexpr double kLightBodySizeM = 0.05;
+constexpr double kEffectorRadiusM = 0.03;  // inertia of the end-effector body: a small sphere
+constexpr double kMinVirtualMassKg = 0.05;
+constexpr double kUpperArmRadiusM = 0.045;
+constexpr double kForearmRadiusM = 0.035;
+constexpr double kMaxElbowFlexionRad = 2.6;  // ~150 degrees
+// Relaxed arm: the elbow hangs down and a little out to the right (a right arm).
+const Eigen::Vector3d kElbowHint(0.0, 0.5, -1.0);
+
+Eigen::Vector3d to_eigen(const dReal* v) {
+  return {v[0], v[1], v[2]};
+}
+
+void set_rotation_z(dBodyID body, double angle_rad) {
+  dMatrix3 r;
+  dRFromAxisAndAngle(r, 0.0, 0.0, 1.0, angle_rad);
+  dBodySetRotation(body, r);
+}
+
+// A body whose local z axis runs from `from` to `to`, centred between them.
+dBodyID create_segment(dWorldID world, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                       double mass_kg, double radius_m) {
+  dBodyID body = dBodyCreate(world);
+  const Eigen::Vector3d axis = to - from;
+  const Eigen::Vector3d centre = 0.5 * (from + to);
+  dMass m;
+  dMassSetCylinderTotal(&m, mass_kg, 3, radius_m, std::max(axis.norm(), 1e-3));
+  dBodySetMass(body, &m);
+  dBodySetPosition(body, centre.x(), centre.y(), centre.z());
+  dMatrix3 r;
+  dRFromZAxis(r, axis.x(), axis.y(), axis.z());
+  dBodySetRotation(body, r);
+  return body;
+}
+
+// A velocity motor with target speed zero, unlimited force and CFM = 1/c is a viscous damper c
+// on the post-step velocity (ODE manual: CFM = 1 / (h kp + kd) with kp = 0), i.e. an implicit
+// damper that stays stable for any c and step. c <= 0 leaves the motor off.
+void set_motor_damping(dJointID motor, void (*set_param)(dJointID, int, dReal), int axes,
+                       double damping) {
+  for (int i = 0; i < axes; ++i) {
+    const int group = i * dParamGroup;
+    set_param(motor, group + dParamVel, 0.0);
+    if (damping > 0.0 && std::isfinite(damping)) {
+      set_param(motor, group + dParamFMax, dInfinity);
+      set_param(motor, group + dParamCFM, 1.0 / damping);
+    } else {
+      set_param(motor, group + dParamFMax, 0.0);
+    }
+  }
+}
+
+}  // namespace
+
+struct SimulatedHapticMaster::World {
+  RobotConfig robot;
+  PatientArmConfig arm;
+
+  dWorldID world = nullptr;
+  dBodyID base = nullptr;
+  dBodyID carriage = nullptr;
+  dBodyID effector = nullptr;
+  dJointID damper = nullptr;
+
+  dBodyID upper_arm = nullptr;
+  dBodyID forearm = nullptr;
+  dJointID coupling = nullptr;
+  dJointFeedback coupling_feedback{};
+  Eigen::Vector3d wrist_in_forearm = Eigen::Vector3d::Zero();  // coupling point, forearm frame
+
+  Eigen::Vector3d command_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d patient_force_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d interaction_n = Eigen::Vector3d::Zero();
+  bool enabled = false;
+  bool coupled = false;
+  bool broke_away = false;
+
+  World(const RobotConfig& robot_config, const PatientArmConfig& arm_config)
+      : robot(robot_config), arm(arm_config) {}
+  ~World() {
+    if (world != nullptr) dWorldDestroy(world);
+  }
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  void build_robot(const Eigen::Vector3d& start);
+  void build_arm(const Eigen::Vector3d& wrist_target);
+};
+
+// Three bodies: the base turns about the column (hinge to the static world), the carriage slides
+// vertically on the base, the end effector slides radially on the carriage and carries the
+// virtual mass. The joints are built with the arm at the workspace centre (theta = 0, z = 0,
+// r = radial_centre_m) so that the joint coordinates are measured from there and the stops are
+// the workspace limits; the bodies are then moved to the start configuration.
+void SimulatedHapticMaster::World::build_robot(const Eigen::Vector3d& start) {
+  const Workspace ws = robot.workspace();
+  const double column_x = ws.column_x_m;
+  const double r_centre = robot.radial_centre_m();
+
+  dMass m;
+  base = dBodyCreate(world);
+  dMassSetBoxTotal(&m, kLightBodyMassKg, kLightBodySizeM, kLightBodySizeM, kLightBodySizeM);
+  dBodySetMass(base, &m);
+  dBodySetPosition(base, column_x, 0.0, 0.0);
+
+  carriage = dBodyCreate(world);
+  dBodySetMass(carriage, &m);
+  dBodySetPosition(carriage, column_x, 0.0, 0.0);
+
+  effector = dBodyCreate(world);
+  dMassSetSphereTotal(&m, std::max(robot.virtual_mass_kg, kMinVirtualMassKg), kEffectorRadiusM);
+  dBodySetMass(effector, &m);
+  dBodySetPosition(effector, column_x - r_centre, 0.0, 0.0);
+
+  for (dBodyID b : {base, carriage, effector}) dBodySetGravityMode(b, 0);
+
+  dJointID hinge = dJointCreateHinge(world, nullptr);
+  dJointAttach(hinge, base, nullptr);
+  dJointSetHingeAnchor(hinge, column_x, 0.0, 0.0);
+  dJointSetHingeAxis(hinge, 0.0, 0.0, 1.0);
+  dJointSetHingeParam(hinge, dParamLoStop, -ws.base_rotation_limit_rad);
+  dJointSetHingeParam(hinge, dParamHiStop, ws.base_rotation_limit_rad);
+
+  dJointID vertical = dJointCreateSlider(world, nullptr);
+  dJointAttach(vertical, carriage, base);
+  dJointSetSliderAxis(vertical, 0.0, 0.0, 1.0);
+  dJointSetSliderParam(vertical, dParamLoStop, -ws.vertical_travel_m);
+  dJointSetSliderParam(vertical, dParamHiStop, ws.vertical_travel_m);
+
+  // Axis -x: the slider position is r - r_centre.
+  dJointID radial = dJointCreateSlider(world, nullptr);
+  dJointAttach(radial, effector, carriage);
+  dJointSetSliderAxis(radial, -1.0, 0.0, 0.0);
+  dJointSetSliderParam(radial, dParamLoStop, ws.radial_min_m - r_centre);
+  dJointSetSliderParam(radial, dParamHiStop, ws.radial_max_m - r_centre);
+
+  // Admittance damping on the end effector, isotropic in the base frame.
+  damper = dJointCreateLMotor(world, nullptr);
+  dJointAttach(damper, effector, nullptr);
+  dJointSetLMotorNumAxes(damper, 3);
+  dJointSetLMotorAxis(damper, 0, 0, 1.0, 0.0, 0.0);
+  dJointSetLMotorAxis(damper, 1, 0, 0.0, 1.0, 0.0);
+  dJointSetLMotorAxis(damper, 2, 0, 0.0, 0.0, 1.0);
+  set_motor_damping(damper, dJointSetLMotorParam, 3, robot.virtual_damping_ns_per_m);
+
+  const CylindricalPosition c = to_cylindrical(ws, start);
+  for (dBodyID b : {base, carriage, effector}) set_rotation_z(b, c.angle_rad);
+  dBodySetPosition(carriage, column_x, 0.0, c.height_m);
+  dBodySetPosition(effector, start.x(), start.y(), start.z());
+}
+
+// Upper arm and forearm+hand as uniform rods, shoulder ball joint to the static world (the
+// torso), elbow hinge with anatomical stops, and the orthosis as a ball joint between the end
+// effector and the wrist whose joint feedback is the force sensor.
+void SimulatedHapticMaster::World::build_arm(const Eigen::Vector3d& wrist_target) {
+  const ArmPlacement p =
+      place_two_link_arm(arm.shoulder_position_m, wrist_target, arm.upper_arm_length_m,
+                         arm.forearm_length_m, kElbowHint);
+  upper_arm = create_segment(world, p.shoulder, p.elbow, arm.upper_arm_mass_kg, kUpperArmRadiusM);
+  forearm = create_segment(world, p.elbow, p.wrist, arm.forearm_mass_kg, kForearmRadiusM);
+
+  dJointID shoulder = dJointCreateBall(world, nullptr);
+  dJointAttach(shoulder, upper_arm, nullptr);
+  dJointSetBallAnchor(shoulder, p.shoulder.x(), p.shoulder.y(), p.shoulder.z());
+
+  dJointID elbow = dJointCreateHinge(world, nullptr);
+  dJointAttach(elbow, upper_arm, forearm);
+  dJointSetHingeAnchor(elbow, p.elbow.x(), p.elbow.y(), p.elbow.z());
+  dJointSetHingeAxis(elbow, p.elbow_axis.x(), p.elbow_axis.y(), p.elbow_axis.z());
+  // About elbow_axis the hinge angle grows with flexion and is zero as placed.
+  const Eigen::Vector3d u1 = p.elbow - p.shoulder;
+  const Eigen::Vector3d u2 = p.wrist - p.elbow;
+  const double flexion = std::atan2(u1.cross(u2).norm(), u1.dot(u2));
+  dJointSetHingeParam(elbow, dParamLoStop, -flexion);
+  dJointSetHingeParam(elbow, dParamHiStop, kMaxElbowFlexionRad - flexion);
+
+  if (arm.joint_damping_nms_per_rad > 0.0) {
+    dJointID shoulder_damper = dJointCreateAMotor(world, nullptr);
+    dJointAttach(shoulder_damper, upper_arm, nullptr);
+    dJointSetAMotorMode(shoulder_damper, dAMotorUser);
+    dJointSetAMotorNumAxes(shoulder_damper, 3);
+    dJointSetAMotorAxis(shoulder_damper, 0, 0, 1.0, 0.0, 0.0);
+    dJointSetAMotorAxis(shoulder_damper, 1, 0, 0.0, 1.0, 0.0);
+    dJointSetAMotorAxis(shoulder_damper, 2, 0, 0.0, 0.0, 1.0);
+    set_motor_damping(shoulder_damper, dJointSetAMotorParam, 3, arm.joint_damping_nms_per_rad);
+
+    // Not the hinge's own motor: at a stop ODE applies a powered hinge's full fmax as a torque.
+    dJointID elbow_damper = dJointCreateAMotor(world, nullptr);
+    dJointAttach(elbow_damper, upper_arm, forearm);
+    dJointSetAMotorMode(elbow_damper, dAMotorUser);
+    dJointSetAMotorNumAxes(elbow_damper, 1);
+    dJointSetAMotorAxis(elbow_damper, 0, 1, p.elbow_axis.x(), p.elbow_axis.y(), p.elbow_axis.z());
+    set_motor_damping(elbow_damper, dJointSetAMotorParam, 1, arm.joint_damping_nms_per_rad);
+  }
+
+  // The coupling is anchored at the end effector; when the start is out of the arm's reach
+  // that point lies beyond the (straight) forearm's end rather than at its tip.
+  const dReal* e = dBodyGetPosition(effector);
+  coupling = dJointCreateBall(world, nullptr);
+  dJointAttach(coupling, effector, forearm);
+  dJointSetBallAnchor(coupling, e[0], e[1], e[2]);
+  dJointSetFeedback(coupling, &coupling_feedback);
+  dVector3 local;
+  dBodyGetPosRelPoint(forearm, e[0], e[1], e[2], local);
+  wrist_in_forearm = to_eigen(local);
+  coupled = true;
+}
+
+SimulatedHapticMaster::SimulatedHapticMaster(const RobotConfig& robot, const PatientArmConfig& arm,
+                                             const Eigen::Vector3d& start_position_m)
+    : world_(std::make_unique<World>(robot, arm)) {
+  ode_thread_init();
+  World& w = *world_;
+  w.world = dWorldCreate();
+  dWorldSetGravity(w.world, 0.0, 0.0, -kGravity);
+  // One thread, no island parallelism: bit-for-bit reproducible stepping.
+  dWorldSetStepIslandsProcessingMaxThreadCount(w.world, 1);
+  // The working memory for this small world is reserved by the first step and then reused;
+  // later steps allocate nothing.
+  dWorldStepReserveInfo reserve{};
+  reserve.struct_size = sizeof(reserve);
+  reserve.reserve_factor = 1.5f;
+  reserve.reserve_minimum = 256u * 1024u;
+  dWorldSetStepMemoryReservationPolicy(w.world, &reserve);
+
+  const Workspace ws = robot.workspace();
+  const Eigen::Vector3d start = start_position_m.allFinite()
+                                    ? clamp_to_workspace(ws, start_position_m)
+                                    : clamp_to_workspace(ws, Eigen::Vector3d::Zero());
+  w.build_robot(start);
+  if (arm.attached) w.build_arm(start);
+}
+
+SimulatedHapticMaster::~SimulatedHapticMaster() = default;
+
+DeviceState SimulatedHapticMaster::read() const {
+  const World& w = *world_;
+  DeviceState s;
+  s.position = to_eigen(dBodyGetPosition(w.effector));
+  s.velocity = to_eigen(dBodyGetLinearVel(w.effector));
+  s.interaction_force = w.interaction_n;
+  s.enabled = w.enabled;
+  s.coupled = w.coupled;
+  return s;
+}
+
+void SimulatedHapticMaster::command_force(const Eigen::Vector3d& force_n) {
+  // Defence in depth behind apply_safety_limits: the device never exceeds its own cap and
+  // treats a non-finite command as zero.
+  const double cap = std::min(world_->robot.force_cap_n, world_->robot.hardware_force_cap_n);
+  const double magnitude = force_n.norm();
+  if (!std::isfinite(magnitude) || !(cap > 0.0)) {
+    world_->command_n.setZero();
+  } else if (magnitude > cap) {
+    world_->command_n = force_n * (cap / magnitude);
+  } else {
+    world_->command_n = force_n;
+  }
+}
+
+void SimulatedHapticMaster::set_patient_force(const Eigen::Vector3d& force_n) {
+  world_->patient_force_n = force_n.allFinite() ? force_n : Eigen::Vector3d::Zero();
+}
+
+void SimulatedHapticMaster::step(double dt_s) {
+  World& w = *world_;
+  w.broke_away = false;
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
+
+  if (w.enabled) dBodyAddForce(w.effector, w.command_n.x(), w.command_n.y(), w.command_n.z());
+  if (w.forearm != nullptr) {
+    const double support = std::clamp(w.arm.weight_support, 0.0, 1.0) * kGravity;
+    dBodyAddForce(w.upper_arm, 0.0, 0.0, support * w.arm.upper_arm_mass_kg);
+    dBodyAddForce(w.forearm, 0.0, 0.0, support * w.arm.forearm_mass_kg);
+    const Eigen::Vector3d& f = w.patient_force_n;
+    const Eigen::Vector3d& q = w.wrist_in_forearm;
+    dBodyAddForceAtRelPos(w.forearm, f.x(), f.y(), f.z(), q.x(), q.y(), q.z());
+  }
+
+  dWorldStep(w.world, dt_s);
+
+  if (!w.coupled) {
+    w.interaction_n.setZero();
+    return;
+  }
+  // f1 is what the coupling joint applies to its first body, the end effector.
+  w.interaction_n = to_eigen(w.coupling_feedback.f1);
+  if (!(w.interaction_n.norm() <= w.arm.breakaway_force_n)) {
+    dJointDisable(w.coupling);
+    w.coupled = false;
+    w.broke_away = true;
+  }
+}
+
+void SimulatedHapticMaster::set_enabled(bool enabled) {
+  world_->enabled = enabled;
+}
+
+Eigen::Vector3d SimulatedHapticMaster::hand_position() const {
+  const World& w = *world_;
+  if (w.forearm == nullptr) return to_eigen(dBodyGetPosition(w.effector));
+  const Eigen::Vector3d& q = w.wrist_in_forearm;
+  dVector3 p;
+  dBodyGetRelPointPos(w.forearm, q.x(), q.y(), q.z(), p);
+  return to_eigen(p);
+}
+
+bool SimulatedHapticMaster::broke_away() const {
+  return world_->broke_away;
+}
+
+}  // namespace bead::engine

@@ -1,0 +1,133 @@
+#include "server/cli.hpp"
+
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "server/api_routes.hpp"
+#include "server/authenticator.hpp"
+#include "server/http_server.hpp"
+#include "server/session_service.hpp"
+#include "server/simulate_command.hpp"
+
+namespace bead::server {
+namespace {
+
+struct ServeOptions {
+  std::string bind = "127.0.0.1";
+  std::uint16_t port = 8080;
+  std::string db_path = "data/bead.db";
+  std::string web_root = BEAD_WEB_ROOT;
+  int io_threads = 2;
+  unsigned control_workers = 0;
+  double control_rate_hz = 1000.0;
+};
+
+int run_serve(const ServeOptions& options) {
+  // SIGINT/SIGTERM are taken by this thread with sigwait; every thread started below inherits
+  // the blocked mask, so none of them is interrupted.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  const std::filesystem::path db_path(options.db_path);
+  if (db_path.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(db_path.parent_path(), ec);
+    if (ec) {
+      std::cerr << "bead serve: cannot create the directory " << db_path.parent_path() << ": "
+                << ec.message() << "\n";
+      return 1;
+    }
+  }
+  ServiceConfig config;
+  config.db_path = options.db_path;
+  config.session.control_rate_hz = options.control_rate_hz;
+  config.runner.realtime_workers = options.control_workers;
+  auto service = SessionService::open(config);
+  if (!service) {
+    std::cerr << "bead serve: cannot open the database " << options.db_path << ": "
+              << service.error().message << "\n";
+    return 1;
+  }
+  if (int n = (*service)->interrupted_at_start(); n > 0)
+    std::cerr << "bead serve: marked " << n << " session(s) interrupted (running at the last stop)\n";
+
+  Router router;
+  add_api_routes(router, **service);
+  OpenAuthenticator authenticator;
+  ServerConfig server_config;
+  server_config.bind = options.bind;
+  server_config.port = options.port;
+  server_config.web_root = options.web_root;
+  server_config.threads = options.io_threads;
+  HttpServer server(server_config, router, authenticator);
+  if (auto started = server.start(); !started) {
+    std::cerr << "bead serve: " << started.error().message << "\n";
+    return 1;
+  }
+  std::cout << "listening on http://" << options.bind << ":" << server.port() << std::endl;
+  std::cout << "database " << options.db_path << ", dashboard from " << options.web_root
+            << std::endl;
+
+  int received = 0;
+  sigwait(&signals, &received);
+  std::cerr << "bead serve: " << (received == SIGINT ? "SIGINT" : "SIGTERM")
+            << ", stopping sessions and flushing telemetry\n";
+  (*service)->shutdown();
+  server.stop();
+  return 0;
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  CLI::App app{"Bead: robot-mediated arm therapy server and simulator"};
+  app.require_subcommand(1);
+
+  ServeOptions serve;
+  CLI::App* serve_cmd =
+      app.add_subcommand("serve", "Run the HTTP/WebSocket server and the dashboard");
+  serve_cmd->add_option("--bind", serve.bind, "Address to listen on")->capture_default_str();
+  serve_cmd->add_option("--port", serve.port, "TCP port (0: any free port)")->capture_default_str();
+  serve_cmd->add_option("--db", serve.db_path, "SQLite database file")->capture_default_str();
+  serve_cmd->add_option("--web-root", serve.web_root, "Directory of the dashboard")
+      ->capture_default_str();
+  serve_cmd->add_option("--io-threads", serve.io_threads, "HTTP/WebSocket threads")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  serve_cmd->add_option("--control-workers", serve.control_workers,
+                        "Realtime control threads (0: one per core)")
+      ->capture_default_str();
+  serve_cmd->add_option("--rate", serve.control_rate_hz, "Control rate in Hz")
+      ->check(CLI::Range(100.0, 2500.0))
+      ->capture_default_str();
+
+  SimulateOptions simulate;
+  CLI::App* simulate_cmd = app.add_subcommand(
+      "simulate", "Run a session plan headless in fast pacing and write the result as JSON");
+  simulate_cmd->add_option("--plan", simulate.plan_path, "Plan JSON file ({\"exercises\": [...]})")
+      ->required();
+  simulate_cmd->add_option("--patient", simulate.patient_path,
+                           "Patient model JSON file (default: limp arm, seed 0)");
+  simulate_cmd->add_option("--out", simulate.out_path, "Result JSON file ('-' for stdout)")
+      ->capture_default_str();
+  simulate_cmd->add_option("--rate", simulate.control_rate_hz, "Control rate in Hz")
+      ->check(CLI::Range(100.0, 2500.0))
+      ->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (serve_cmd->parsed()) return run_serve(serve);
+  if (simulate_cmd->parsed()) return run_simulate(simulate);
+  return 2;
+}
+
+}  // namespace bead::server

@@ -1,0 +1,175 @@
+#include "server/http_session.hpp"
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/write.hpp>
+#include <boost/beast/websocket.hpp>
+#include <utility>
+
+namespace bead::server {
+
+namespace beast = boost::beast;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+namespace {
+
+constexpr std::chrono::seconds kDrainTime{2};
+constexpr std::string_view kContinue = "HTTP/1.1 100 Continue\r\n\r\n";
+
+bool is_http_error(const beast::error_code& ec) {
+  return ec.category() == beast::error_code{http::error::bad_target}.category();
+}
+
+bool expects_continue(const Request& request) {
+  const auto it = request.find(http::field::expect);
+  return it != request.end() && beast::iequals(it->value(), "100-continue");
+}
+
+}  // namespace
+
+void finalize_response(Response& response, unsigned version, bool keep_alive, bool head) {
+  response.version(version);
+  response.keep_alive(keep_alive);
+  if (response.find(http::field::server) == response.end()) {
+    response.set(http::field::server, "bead");
+  }
+  response.prepare_payload();
+  if (head) response.body().clear();  // Content-Length still tells the size of the GET
+}
+
+HttpSession::HttpSession(tcp::socket&& socket, RequestDispatcher& dispatcher,
+                         const HttpSessionConfig& config)
+    : stream_(std::move(socket)), dispatcher_(dispatcher), config_(config) {
+  beast::error_code ec;
+  const auto endpoint = stream_.socket().remote_endpoint(ec);
+  if (!ec) remote_address_ = endpoint.address().to_string();
+}
+
+void HttpSession::run() {
+  // Start on the connection's strand.
+  net::dispatch(stream_.get_executor(),
+                beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+}
+
+void HttpSession::do_read() {
+  parser_.emplace();
+  parser_->body_limit(config_.body_limit);
+  parser_->header_limit(config_.header_limit);
+  stream_.expires_after(config_.read_timeout);
+  http::async_read_header(
+      stream_, buffer_, *parser_,
+      beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
+}
+
+void HttpSession::on_header(beast::error_code ec, std::size_t) {
+  if (ec) return fail_read(ec);
+  if (parser_->is_done()) return handle_request();
+  if (expects_continue(parser_->get())) {
+    stream_.expires_after(config_.read_timeout);
+    net::async_write(
+        stream_, net::buffer(kContinue.data(), kContinue.size()),
+        beast::bind_front_handler(&HttpSession::on_continue_sent, shared_from_this()));
+    return;
+  }
+  read_body();
+}
+
+void HttpSession::on_continue_sent(beast::error_code ec, std::size_t) {
+  if (ec) return;
+  read_body();
+}
+
+void HttpSession::read_body() {
+  stream_.expires_after(config_.read_timeout);
+  http::async_read(stream_, buffer_, *parser_,
+                   beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+}
+
+void HttpSession::on_read(beast::error_code ec, std::size_t) {
+  if (ec) return fail_read(ec);
+  handle_request();
+}
+
+void HttpSession::fail_read(beast::error_code ec) {
+  if (ec == http::error::end_of_stream) return do_close();
+  if (!is_http_error(ec)) return;  // timeout, reset, aborted: nobody to answer
+  Response res;
+  if (ec == http::error::body_limit) {
+    res = error_response(http::status::payload_too_large, "body_too_large",
+                         "the request body is larger than " +
+                             std::to_string(config_.body_limit) + " bytes");
+  } else if (ec == http::error::header_limit) {
+    res = error_response(http::status::request_header_fields_too_large, "header_too_large",
+                         "the request header is larger than " +
+                             std::to_string(config_.header_limit) + " bytes");
+  } else if (ec == http::error::partial_message) {
+    return;  // the client went away mid-request
+  } else {
+    res = error_response(http::status::bad_request, "bad_request",
+                         "malformed HTTP request: " + ec.message());
+  }
+  finalize_response(res, 11, false, false);
+  write(std::move(res), true);
+}
+
+void HttpSession::handle_request() {
+  Request request = parser_->release();
+  if (beast::websocket::is_upgrade(request)) {
+    auto upgrade = dispatcher_.upgrade(request, remote_address_);
+    if (upgrade.refusal || upgrade.handlers == nullptr) {
+      Response res = upgrade.refusal ? std::move(*upgrade.refusal)
+                                     : error_response(http::status::not_found, "not_found",
+                                                      "no WebSocket endpoint here");
+      finalize_response(res, request.version(), false, false);
+      write(std::move(res), true);
+      return;
+    }
+    // The WebSocket session takes over the socket (and the strand it runs on).
+    std::make_shared<WebSocketSession>(stream_.release_socket(), *upgrade.handlers,
+                                       std::move(upgrade.params), std::move(upgrade.principal),
+                                       remote_address_, config_.websocket)
+        ->run(request);
+    return;
+  }
+  Response res = dispatcher_.handle(request, remote_address_);
+  const bool keep_alive = request.keep_alive();
+  finalize_response(res, request.version(), keep_alive, request.method() == http::verb::head);
+  write(std::move(res), !keep_alive);
+}
+
+void HttpSession::write(Response&& response, bool close) {
+  response_ = std::move(response);
+  stream_.expires_after(config_.read_timeout);
+  http::async_write(stream_, response_,
+                    beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
+}
+
+void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
+  if (ec) return;
+  response_ = {};
+  if (close) return do_close();
+  do_read();
+}
+
+void HttpSession::do_close() {
+  beast::error_code ec;
+  stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  if (ec) return;
+  // Read and discard what the client still sends (the rest of a refused body) until it
+  // closes, so that closing our end does not reset the connection before it has read the
+  // answer.
+  stream_.expires_after(kDrainTime);
+  do_drain();
+}
+
+void HttpSession::do_drain() {
+  stream_.async_read_some(net::buffer(drain_buffer_),
+                          beast::bind_front_handler(&HttpSession::on_drain, shared_from_this()));
+}
+
+void HttpSession::on_drain(beast::error_code ec, std::size_t) {
+  if (ec) return;
+  do_drain();
+}
+
+}  // namespace bead::server

@@ -1,0 +1,92 @@
+// One HTTP connection (modelled on Beast 1.74's example/advanced/server): reads one request
+// at a time through an http::request_parser with the body and header limits, answers it,
+// keeps the connection alive when the client wants it, and hands the socket to a
+// WebSocketSession on an upgrade. No pipelining: the next request is read after the answer
+// has been written.
+//
+// Limits: an over-limit body is answered 413 body_too_large and an over-limit header 431
+// header_too_large, a malformed request 400 bad_request (all JSON errors, then the
+// connection is closed after a short drain so the client sees the answer). Every read and
+// write has the read_timeout (an idle keep-alive connection is closed after it).
+// "Expect: 100-continue" is honoured.
+#pragma once
+
+#include <array>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "server/http_types.hpp"
+#include "server/router.hpp"
+#include "server/websocket_session.hpp"
+
+namespace bead::server {
+
+struct HttpSessionConfig {
+  std::uint64_t body_limit = 1024 * 1024;
+  std::uint32_t header_limit = 16 * 1024;
+  std::chrono::seconds read_timeout{30};
+  WsSessionConfig websocket;
+};
+
+// What a session asks the server about each request (implemented by HttpServer).
+class RequestDispatcher {
+ public:
+  virtual ~RequestDispatcher() = default;
+
+  // Answers a plain HTTP request. Must not throw.
+  virtual Response handle(const Request& request, const std::string& remote_address) = 0;
+
+  struct Upgrade {
+    std::optional<Response> refusal;       // set: answer this instead of upgrading
+    const WsHandlers* handlers = nullptr;  // set when accepted
+    RouteParams params;
+    std::optional<Principal> principal;
+  };
+  // Decides a WebSocket upgrade request. Must not throw.
+  virtual Upgrade upgrade(const Request& request, const std::string& remote_address) = 0;
+};
+
+// Fills in what every response carries: the request's HTTP version, keep-alive, the Server
+// header and Content-Length; for HEAD the body is removed after Content-Length was set.
+void finalize_response(Response& response, unsigned version, bool keep_alive, bool head);
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  // `dispatcher` must outlive every session (HttpServer destroys its io_context first).
+  HttpSession(boost::asio::ip::tcp::socket&& socket, RequestDispatcher& dispatcher,
+              const HttpSessionConfig& config);
+
+  void run();
+
+ private:
+  void do_read();
+  void on_header(boost::beast::error_code ec, std::size_t bytes);
+  void on_continue_sent(boost::beast::error_code ec, std::size_t bytes);
+  void read_body();
+  void on_read(boost::beast::error_code ec, std::size_t bytes);
+  // Answers a read error with a JSON error, or just ends the connection.
+  void fail_read(boost::beast::error_code ec);
+  void handle_request();
+  void write(Response&& response, bool close);
+  void on_write(bool close, boost::beast::error_code ec, std::size_t bytes);
+  void do_close();
+  void do_drain();
+  void on_drain(boost::beast::error_code ec, std::size_t bytes);
+
+  boost::beast::tcp_stream stream_;
+  boost::beast::flat_buffer buffer_;
+  std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
+  Response response_;
+  RequestDispatcher& dispatcher_;
+  const HttpSessionConfig config_;
+  std::string remote_address_;
+  std::array<char, 4096> drain_buffer_{};
+};
+
+}  // namespace bead::server

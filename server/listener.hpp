@@ -1,0 +1,39 @@
+// Accepts TCP connections (modelled on Beast 1.74's example/advanced/server listener): each
+// accepted socket gets its own strand, TCP_NODELAY and an HttpSession.
+#pragma once
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/beast/core.hpp>
+#include <cstdint>
+#include <memory>
+
+#include "server/http_session.hpp"
+
+namespace bead::server {
+
+class Listener : public std::enable_shared_from_this<Listener> {
+ public:
+  // Opens, binds and listens. Throws std::runtime_error naming the address when it cannot
+  // (e.g. "cannot listen on 127.0.0.1:8080: Address already in use").
+  Listener(boost::asio::io_context& ioc, const boost::asio::ip::tcp::endpoint& endpoint,
+           RequestDispatcher& dispatcher, HttpSessionConfig config);
+
+  void run();   // starts accepting
+  void stop();  // closes the acceptor (thread-safe)
+  std::uint16_t port() const { return port_; }
+
+ private:
+  void do_accept();
+  void on_accept(boost::beast::error_code ec, boost::asio::ip::tcp::socket socket);
+
+  boost::asio::io_context& ioc_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  boost::asio::steady_timer retry_timer_;  // back-off after an accept error (e.g. EMFILE)
+  RequestDispatcher& dispatcher_;
+  const HttpSessionConfig config_;
+  std::uint16_t port_ = 0;
+};
+
+}  // namespace bead::server

@@ -1,0 +1,264 @@
+#include "server/router.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <exception>
+#include <set>
+#include <stdexcept>
+#include <utility>
+
+namespace bead::server {
+
+namespace {
+
+bool valid_param_name(std::string_view name) {
+  if (name.empty()) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+  });
+}
+
+std::string describe(const Request& request) {
+  std::string text{request.method_string()};
+  text += ' ';
+  text += request.target();
+  return text;
+}
+
+}  // namespace
+
+void log_error(std::string_view what) noexcept {
+  try {
+    std::string line = "bead: ";
+    line += what;
+    std::replace(line.begin(), line.end(), '\n', ' ');
+    std::replace(line.begin(), line.end(), '\r', ' ');
+    line += '\n';
+    std::fwrite(line.data(), 1, line.size(), stderr);
+    std::fflush(stderr);
+  } catch (...) {
+    // Nothing sensible left to do.
+  }
+}
+
+std::optional<std::vector<std::string>> split_path(std::string_view path) {
+  std::vector<std::string> segments;
+  if (path.empty() || path.front() != '/') return std::nullopt;
+  if (path == "/") return segments;
+  std::string_view rest = path.substr(1);
+  while (true) {
+    const auto slash = rest.find('/');
+    auto decoded = percent_decode(rest.substr(0, slash));
+    if (!decoded) return std::nullopt;
+    segments.push_back(*std::move(decoded));
+    if (slash == std::string_view::npos) break;
+    rest = rest.substr(slash + 1);
+  }
+  return segments;
+}
+
+std::vector<Router::Segment> Router::parse_pattern(std::string_view pattern) {
+  if (pattern.empty() || pattern.front() != '/') {
+    throw std::invalid_argument("route pattern must start with '/': " + std::string{pattern});
+  }
+  std::vector<Segment> segments;
+  std::set<std::string, std::less<>> names;
+  if (pattern == "/") return segments;
+  std::string_view rest = pattern.substr(1);
+  while (true) {
+    const auto slash = rest.find('/');
+    const std::string_view text = rest.substr(0, slash);
+    Segment segment;
+    if (!text.empty() && text.front() == '{') {
+      if (text.size() < 3 || text.back() != '}' || !valid_param_name(text.substr(1, text.size() - 2))) {
+        throw std::invalid_argument("malformed parameter '" + std::string{text} +
+                                    "' in route pattern " + std::string{pattern});
+      }
+      segment.is_param = true;
+      segment.text = std::string{text.substr(1, text.size() - 2)};
+      if (!names.insert(segment.text).second) {
+        throw std::invalid_argument("duplicate parameter '" + segment.text +
+                                    "' in route pattern " + std::string{pattern});
+      }
+    } else {
+      if (text.find_first_of("{}") != std::string_view::npos) {
+        throw std::invalid_argument("a parameter must be a whole segment in route pattern " +
+                                    std::string{pattern});
+      }
+      segment.text = std::string{text};
+    }
+    segments.push_back(std::move(segment));
+    if (slash == std::string_view::npos) break;
+    rest = rest.substr(slash + 1);
+  }
+  return segments;
+}
+
+bool Router::same_shape(const std::vector<Segment>& a, const std::vector<Segment>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].is_param != b[i].is_param) return false;
+    if (!a[i].is_param && a[i].text != b[i].text) return false;
+  }
+  return true;
+}
+
+std::optional<RouteParams> Router::match_segments(const std::vector<Segment>& segments,
+                                                  const std::vector<std::string>& path) {
+  if (segments.size() != path.size()) return std::nullopt;
+  RouteParams params;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    if (segments[i].is_param) {
+      if (path[i].empty()) return std::nullopt;
+      params.path.emplace(segments[i].text, path[i]);
+    } else if (segments[i].text != path[i]) {
+      return std::nullopt;
+    }
+  }
+  return params;
+}
+
+bool Router::more_specific(const std::vector<Segment>& a, const std::vector<Segment>& b) {
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    if (a[i].is_param != b[i].is_param) return !a[i].is_param;
+  }
+  return false;
+}
+
+void Router::add(http::verb verb, std::string_view pattern, Handler handler) {
+  if (pattern == "/ws" || pattern.substr(0, 4) == "/ws/") {
+    throw std::invalid_argument("HTTP routes may not live under /ws: " + std::string{pattern});
+  }
+  if (!handler) throw std::invalid_argument("empty handler for " + std::string{pattern});
+  auto segments = parse_pattern(pattern);
+  for (const auto& route : routes_) {
+    if (route.verb == verb && same_shape(route.segments, segments)) {
+      throw std::invalid_argument("route " + std::string{http::to_string(verb)} + " " +
+                                  std::string{pattern} + " clashes with " + route.pattern);
+    }
+  }
+  routes_.push_back(Route{std::string{pattern}, std::move(segments), verb, std::move(handler)});
+}
+
+void Router::add_websocket(std::string_view pattern, WsHandlers handlers) {
+  if (pattern.substr(0, 4) != "/ws/") {
+    throw std::invalid_argument("WebSocket routes must start with /ws/: " + std::string{pattern});
+  }
+  auto segments = parse_pattern(pattern);
+  for (const auto& route : ws_routes_) {
+    if (same_shape(route.segments, segments)) {
+      throw std::invalid_argument("WebSocket route " + std::string{pattern} + " clashes with " +
+                                  route.pattern);
+    }
+  }
+  ws_routes_.push_back(WsRoute{std::string{pattern}, std::move(segments), std::move(handlers)});
+}
+
+Router::Match Router::match(http::verb verb, std::string_view target) const {
+  Match result;
+  const auto [raw_path, raw_query] = split_target(target);
+  const auto path = split_path(raw_path);
+  if (!path) return result;
+
+  const Route* best = nullptr;
+  std::vector<http::verb> allowed;
+  for (const auto& route : routes_) {
+    auto params = match_segments(route.segments, *path);
+    if (!params) continue;
+    if (std::find(allowed.begin(), allowed.end(), route.verb) == allowed.end()) {
+      allowed.push_back(route.verb);
+    }
+    if (route.verb != verb) continue;
+    if (best == nullptr || more_specific(route.segments, best->segments)) {
+      best = &route;
+      result.params = *std::move(params);
+    }
+  }
+  if (best != nullptr) {
+    result.status = MatchStatus::found;
+    result.handler = &best->handler;
+    result.params.query = parse_query(raw_query);
+    return result;
+  }
+  if (!allowed.empty()) {
+    result.status = MatchStatus::method_not_allowed;
+    std::sort(allowed.begin(), allowed.end());
+    for (const auto v : allowed) {
+      if (!result.allow.empty()) result.allow += ", ";
+      result.allow += http::to_string(v);
+    }
+  }
+  return result;
+}
+
+Router::WsMatch Router::match_websocket(std::string_view target) const {
+  WsMatch result;
+  const auto [raw_path, raw_query] = split_target(target);
+  const auto path = split_path(raw_path);
+  if (!path) return result;
+  const WsRoute* best = nullptr;
+  for (const auto& route : ws_routes_) {
+    auto params = match_segments(route.segments, *path);
+    if (!params) continue;
+    if (best == nullptr || more_specific(route.segments, best->segments)) {
+      best = &route;
+      result.params = *std::move(params);
+    }
+  }
+  if (best != nullptr) {
+    result.handlers = &best->handlers;
+    result.params.query = parse_query(raw_query);
+  }
+  return result;
+}
+
+Response Router::dispatch(const Request& request, std::optional<Principal> principal,
+                          std::string remote_address) const {
+  try {
+    auto found = match(request.method(), request.target());
+    switch (found.status) {
+      case MatchStatus::not_found:
+        return error_response(http::status::not_found, "not_found",
+                              "no route for " + std::string{split_target(request.target()).first});
+      case MatchStatus::method_not_allowed: {
+        auto res = error_response(http::status::method_not_allowed, "method_not_allowed",
+                                  std::string{request.method_string()} + " is not allowed here; allowed: " +
+                                      found.allow);
+        res.set(http::field::allow, found.allow);
+        return res;
+      }
+      case MatchStatus::found:
+        break;
+    }
+    const RequestContext context{request, std::move(found.params), std::move(principal),
+                                 std::move(remote_address)};
+    return run_handler(*found.handler, context);
+  } catch (const std::exception& e) {
+    log_error("routing " + describe(request) + " failed: " + e.what());
+  } catch (...) {
+    log_error("routing " + describe(request) + " failed");
+  }
+  return error_response(http::status::internal_server_error, "internal_error",
+                        "internal server error");
+}
+
+Response run_handler(const Handler& handler, const RequestContext& context) noexcept {
+  try {
+    try {
+      return handler(context);
+    } catch (const std::exception& e) {
+      log_error("handler for " + describe(context.request) + " threw: " + e.what());
+    } catch (...) {
+      log_error("handler for " + describe(context.request) + " threw a non-exception");
+    }
+    return error_response(http::status::internal_server_error, "internal_error",
+                          "internal server error");
+  } catch (...) {
+    // Building the 500 itself failed (out of memory): answer without a body.
+    Response res{http::status::internal_server_error, 11};
+    return res;
+  }
+}
+
+}  // namespace bead::server

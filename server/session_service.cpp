@@ -1,0 +1,333 @@
+#include "server/session_service.hpp"
+
+#include <charconv>
+#include <chrono>
+#include <thread>
+
+#include "db/clock.hpp"
+#include "server/json_reader.hpp"
+#include "server/plan_json.hpp"
+#include "server/telemetry_frames.hpp"
+
+namespace bead::server {
+namespace {
+
+using engine::Error;
+using engine::Result;
+using nlohmann::json;
+
+Error not_found(const std::string& what, std::int64_t id, const std::string& field = "") {
+  return Error{"not_found", "no " + what + " with id " + std::to_string(id), field};
+}
+
+long long current_utc_year() {
+  const auto days = std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now());
+  return static_cast<int>(std::chrono::year_month_day(days).year());
+}
+
+json optional_json(const std::optional<std::string>& v) { return v ? json(*v) : json(nullptr); }
+
+void append_number(std::string& out, double v) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out.append(buffer, ec == std::errc() ? end : buffer);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig config) {
+  auto store = db::Store::open(config.db_path);
+  if (!store) return store.error();
+  auto interrupted = store->mark_running_sessions_interrupted();
+  if (!interrupted) return interrupted.error();
+  auto pump_store = db::Store::open(config.db_path);
+  if (!pump_store) return pump_store.error();
+  auto writer = db::RecordingWriter::open(config.db_path, config.recorder);
+  if (!writer) return writer.error();
+  std::unique_ptr<SessionService> service(
+      new SessionService(std::move(config), std::move(*store), *interrupted));
+  service->pump_store_ = std::make_unique<db::Store>(std::move(*pump_store));
+  service->writer_ = std::move(*writer);
+  service->runner_ = std::make_unique<engine::SessionRunner>(service->config_.runner);
+  service->pump_ = std::make_unique<TelemetryPump>(*service->writer_, service->hub_,
+                                                   service->config_.pump);
+  service->pump_->on_finished([s = service.get()](std::int64_t id, const engine::Session& session) {
+    s->pump_store_->set_session_state(
+        id, session.state(),
+        db::SessionStateUpdate{std::nullopt, std::nullopt, std::nullopt,
+                               static_cast<int>(session.deadline_misses())});
+  });
+  return service;
+}
+
+SessionService::SessionService(ServiceConfig config, db::Store store, int interrupted)
+    : config_(std::move(config)), store_(std::move(store)), interrupted_at_start_(interrupted) {
+  config_.runner.rate_hz = config_.session.control_rate_hz;
+}
+
+SessionService::~SessionService() { shutdown(); }
+
+void SessionService::shutdown() {
+  if (!pump_) return;
+  {
+    std::lock_guard lock(live_mutex_);
+    for (auto& [id, session] : live_) (void)session->request(engine::SessionCommand::stop);
+  }
+  pump_->wait_idle(std::chrono::seconds(10));
+  pump_.reset();    // drains what is left, then joins
+  runner_.reset();  // joins the control workers
+  if (writer_) writer_->flush();
+  writer_.reset();
+}
+
+std::shared_ptr<engine::Session> SessionService::live(std::int64_t id) {
+  std::lock_guard lock(live_mutex_);
+  auto it = live_.find(id);
+  return it == live_.end() ? nullptr : it->second;
+}
+
+json patient_json(const db::PatientRecord& p) {
+  return {{"id", p.id},
+          {"display_name", p.display_name},
+          {"birth_year", p.birth_year ? json(*p.birth_year) : json(nullptr)},
+          {"affected_side", p.affected_side},
+          {"notes", p.notes},
+          {"created_at", p.created_at}};
+}
+
+Result<json> SessionService::create_patient(const json& body) {
+  JsonReader r(body, "");
+  r.only({"display_name", "birth_year", "affected_side", "notes"});
+  db::NewPatient p;
+  p.display_name = r.string("display_name", std::nullopt, 100, true);
+  if (r.has("birth_year")) {
+    p.birth_year = static_cast<int>(r.integer("birth_year", std::nullopt, 1900, current_utc_year()));
+  }
+  p.affected_side = r.one_of("affected_side", "unknown", {"left", "right", "both", "unknown"});
+  p.notes = r.string("notes", "", 2000);
+  if (!r.ok()) return *r.error();
+  std::lock_guard lock(store_mutex_);
+  auto created = store_.create_patient(p);
+  if (!created) return created.error();
+  return patient_json(*created);
+}
+
+Result<json> SessionService::list_patients() {
+  std::lock_guard lock(store_mutex_);
+  auto patients = store_.list_patients();
+  if (!patients) return patients.error();
+  json list = json::array();
+  for (const auto& p : *patients) list.push_back(patient_json(p));
+  return json{{"patients", list}};
+}
+
+Result<json> SessionService::get_patient(std::int64_t id) {
+  std::lock_guard lock(store_mutex_);
+  auto p = store_.get_patient(id);
+  if (!p) return p.error();
+  return patient_json(*p);
+}
+
+Result<json> SessionService::list_patient_sessions(std::int64_t patient_id) {
+  std::vector<db::SessionRecord> records;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto sessions = store_.list_sessions_for_patient(patient_id);
+    if (!sessions) return sessions.error();
+    records = std::move(*sessions);
+  }
+  json list = json::array();
+  for (const auto& s : records) list.push_back(session_json(s));
+  return json{{"sessions", list}};
+}
+
+json SessionService::session_json(const db::SessionRecord& s) {
+  json plan = json::parse(s.plan_json, nullptr, false);
+  json model = json::parse(s.patient_model_json, nullptr, false);
+  json movements = json::array();
+  double duration = 0.0;
+  if (auto parsed = plan_from_json(plan, "plan", config_.session.robot)) {
+    const auto schedule = engine::MovementSchedule::from_plan(*parsed);
+    duration = schedule.duration_s;
+    for (const auto& m : schedule.movements) {
+      movements.push_back({{"index", m.index},
+                           {"from", point_to_json(m.path.from)},
+                           {"to", point_to_json(m.path.to)},
+                           {"start_s", m.start_s},
+                           {"duration_s", m.path.duration_s},
+                           {"is_return", m.is_return}});
+    }
+  }
+  json j = {{"id", s.id},
+            {"patient_id", s.patient_id},
+            {"state", std::string(to_string(s.state))},
+            {"pacing", s.pacing},
+            {"plan", plan},
+            {"patient_model", model},
+            {"created_at", s.created_at},
+            {"started_at", optional_json(s.started_at)},
+            {"ended_at", optional_json(s.ended_at)},
+            {"t_s", s.end_t_s.value_or(0.0)},
+            {"trials_completed", s.trials_completed},
+            {"trials_total", s.trials_total},
+            {"duration_s", duration},
+            {"movements", movements}};
+  if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
+  if (auto session = live(s.id)) {
+    j["state"] = std::string(to_string(session->state()));
+    j["t_s"] = session->t_s();
+    j["trials_completed"] = session->trials_completed();
+    if (s.pacing == "realtime") j["deadline_misses"] = session->deadline_misses();
+  }
+  return j;
+}
+
+Result<json> SessionService::create_session(const json& body) {
+  JsonReader r(body, "");
+  r.only({"patient_id", "plan", "patient_model", "pacing"});
+  const auto patient_id = r.integer("patient_id", std::nullopt, 1, (1LL << 62));
+  const std::string pacing = r.one_of("pacing", "realtime", {"realtime", "fast"});
+  if (!r.ok()) return *r.error();
+  if (!body.contains("plan")) return Error{"missing_field", "plan is required", "plan"};
+  auto plan = plan_from_json(body["plan"], "plan", config_.session.robot);
+  if (!plan) return plan.error();
+  auto model = patient_model_from_json(body.value("patient_model", json::object()), "patient_model");
+  if (!model) return model.error();
+  const auto schedule = engine::MovementSchedule::from_plan(*plan);
+  db::NewSession n;
+  n.patient_id = patient_id;
+  n.plan_json = dump_json(plan_to_json(*plan));
+  n.patient_model_json = dump_json(patient_model_to_json(*model));
+  n.pacing = pacing;
+  n.trials_total = static_cast<int>(schedule.movements.size());
+  db::SessionRecord record;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto created = store_.create_session(n);
+    if (!created) return created.error();
+    record = std::move(*created);
+  }
+  return session_json(record);
+}
+
+Result<json> SessionService::get_session(std::int64_t id) {
+  db::SessionRecord record;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto s = store_.get_session(id);
+    if (!s) return s.error();
+    record = std::move(*s);
+  }
+  return session_json(record);
+}
+
+Result<std::shared_ptr<engine::Session>> SessionService::build_session(
+    const db::SessionRecord& record) {
+  auto plan = plan_from_json(json::parse(record.plan_json, nullptr, false), "plan",
+                             config_.session.robot);
+  if (!plan) return plan.error();
+  auto model = patient_model_from_json(json::parse(record.patient_model_json, nullptr, false),
+                                       "patient_model");
+  if (!model) return model.error();
+  engine::SessionConfig config = config_.session;
+  config.pacing = record.pacing == "fast" ? engine::Pacing::fast : engine::Pacing::realtime;
+  return std::make_shared<engine::Session>(config, engine::MovementSchedule::from_plan(*plan),
+                                           *model);
+}
+
+Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command) {
+  db::SessionRecord record;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto s = store_.get_session(id);
+    if (!s) return s.error();
+    record = std::move(*s);
+  }
+  std::shared_ptr<engine::Session> session = live(id);
+  if (!session) {
+    if (command != engine::SessionCommand::start || record.state != engine::SessionState::created) {
+      const auto state = record.state;
+      return Error{"invalid_transition",
+                   "cannot " + std::string(to_string(command)) + " a session that is " +
+                       std::string(to_string(state)),
+                   ""};
+    }
+    std::lock_guard lock(live_mutex_);
+    if (live_.count(id) == 0) {
+      auto built = build_session(record);
+      if (!built) return built.error();
+      auto requested = (*built)->request(engine::SessionCommand::start);
+      if (!requested) return requested.error();
+      live_[id] = *built;
+      pump_->add(id, *built);
+      runner_->run(*built);
+      session = *built;
+    } else {
+      session = live_[id];
+      auto requested = session->request(command);
+      if (!requested) return requested.error();
+    }
+  } else {
+    auto requested = session->request(command);
+    if (!requested) return requested.error();
+  }
+  // The command is honoured at the next tick; wait for it briefly so the reply shows it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+  const auto expected = engine::transition(session->state(), command);
+  while (expected && session->state() != *expected &&
+         !engine::is_terminal(session->state()) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  return session_json(record);
+}
+
+Result<json> SessionService::trials(std::int64_t id) {
+  std::lock_guard lock(store_mutex_);
+  auto rows = store_.list_trials(id);
+  if (!rows) return rows.error();
+  json list = json::array();
+  for (const auto& row : *rows) {
+    json t = trial_to_json(row.trial);
+    t["metrics"] = json::parse(row.metrics_json, nullptr, false);
+    t["analysis_version"] = row.analysis_version;
+    list.push_back(std::move(t));
+  }
+  return json{{"trials", list}};
+}
+
+Result<json> SessionService::events(std::int64_t id) {
+  std::lock_guard lock(store_mutex_);
+  auto rows = store_.list_events(id);
+  if (!rows) return rows.error();
+  json list = json::array();
+  for (const auto& e : *rows) {
+    list.push_back({{"t_s", e.t_s},
+                    {"kind", std::string(to_string(e.kind))},
+                    {"state", e.state ? json(std::string(to_string(*e.state))) : json(nullptr)},
+                    {"value", e.value},
+                    {"created_at", e.created_at}});
+  }
+  return json{{"events", list}};
+}
+
+engine::Status SessionService::telemetry_csv(std::int64_t id, std::string& out) {
+  // Its own connection: a long export must not hold up the other requests.
+  auto store = db::Store::open(config_.db_path);
+  if (!store) return store.error();
+  out =
+      "t_s,x_m,y_m,z_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,fx_n,fy_n,fz_n,bead_x_m,bead_y_m,"
+      "bead_z_m,cmd_fx_n,cmd_fy_n,cmd_fz_n,trial_index,state,safety_flags\n";
+  return store->for_each_sample(id, [&out](const engine::Sample& s) {
+    append_number(out, s.t_s);
+    for (const Eigen::Vector3d* v : {&s.hand_position, &s.hand_velocity, &s.interaction_force,
+                                     &s.bead_position, &s.command_force}) {
+      for (int i = 0; i < 3; ++i) {
+        out.push_back(',');
+        append_number(out, (*v)[i]);
+      }
+    }
+    out += ',' + std::to_string(s.trial_index) + ',' + std::string(to_string(s.state)) + ',' +
+           std::to_string(s.safety_flags) + '\n';
+  });
+}
+
+}  // namespace bead::server

@@ -1,0 +1,76 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "db/recording_writer.hpp"
+#include "db/store.hpp"
+#include "engine/core/result.hpp"
+#include "engine/therapy/session.hpp"
+#include "engine/therapy/session_runner.hpp"
+#include "server/telemetry_pump.hpp"
+#include "server/ws_hub.hpp"
+
+namespace bead::server {
+
+struct ServiceConfig {
+  std::string db_path = "data/bead.db";
+  engine::SessionConfig session;  // control rate, robot, arm and safety defaults
+  engine::SessionRunnerConfig runner;
+  db::RecorderConfig recorder;
+  TelemetryPumpConfig pump;
+};
+
+// Bead's application layer behind the HTTP routes and the WebSocket: patients and sessions in
+// the store, live sessions on the control workers, their telemetry through the pump. Every
+// method is safe to call from any io thread and returns JSON as docs/api.md shows it, or an
+// Error whose code the routes map to a status.
+class SessionService {
+ public:
+  static engine::Result<std::unique_ptr<SessionService>> open(ServiceConfig config);
+  ~SessionService();
+
+  engine::Result<nlohmann::json> create_patient(const nlohmann::json& body);
+  engine::Result<nlohmann::json> list_patients();
+  engine::Result<nlohmann::json> get_patient(std::int64_t id);
+  engine::Result<nlohmann::json> list_patient_sessions(std::int64_t patient_id);
+
+  engine::Result<nlohmann::json> create_session(const nlohmann::json& body);
+  engine::Result<nlohmann::json> get_session(std::int64_t id);
+  engine::Result<nlohmann::json> command(std::int64_t id, engine::SessionCommand command);
+  engine::Result<nlohmann::json> trials(std::int64_t id);
+  engine::Result<nlohmann::json> events(std::int64_t id);
+  // Streams the session's telemetry as CSV (docs/api.md) into `out`.
+  engine::Status telemetry_csv(std::int64_t id, std::string& out);
+
+  WsHub& hub() { return hub_; }
+  int interrupted_at_start() const { return interrupted_at_start_; }
+  // Stops every running session safely and waits until its telemetry is committed.
+  void shutdown();
+
+ private:
+  explicit SessionService(ServiceConfig config, db::Store store, int interrupted);
+  std::shared_ptr<engine::Session> live(std::int64_t id);
+  nlohmann::json session_json(const db::SessionRecord& record);
+  engine::Result<std::shared_ptr<engine::Session>> build_session(const db::SessionRecord& record);
+
+  ServiceConfig config_;
+  std::mutex store_mutex_;  // the HTTP threads share one read/write connection
+  db::Store store_;
+  int interrupted_at_start_ = 0;
+  WsHub hub_;
+  std::unique_ptr<db::RecordingWriter> writer_;
+  std::unique_ptr<engine::SessionRunner> runner_;
+  std::unique_ptr<TelemetryPump> pump_;
+  std::mutex live_mutex_;
+  std::map<std::int64_t, std::shared_ptr<engine::Session>> live_;
+  std::unique_ptr<db::Store> pump_store_;  // pump thread only: deadline-miss counts
+};
+
+}  // namespace bead::server

@@ -1,0 +1,109 @@
+#include "server/simulate_command.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "server/http_types.hpp"
+#include "server/plan_json.hpp"
+#include "server/telemetry_frames.hpp"
+
+namespace bead::server {
+namespace {
+
+using nlohmann::json;
+
+engine::Result<json> read_json_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) return engine::Error{"cannot_read", "cannot read the " + what + " file " + path, what};
+  std::stringstream text;
+  text << in.rdbuf();
+  json j = json::parse(text.str(), nullptr, false);
+  if (j.is_discarded())
+    return engine::Error{"malformed_json", "the " + what + " file " + path + " is not valid JSON",
+                         what};
+  return j;
+}
+
+}  // namespace
+
+engine::Result<json> simulate_session(const json& plan_json, const json& patient_json,
+                                      engine::SessionConfig config) {
+  auto plan = plan_from_json(plan_json, "plan", config.robot);
+  if (!plan) return plan.error();
+  auto model = patient_model_from_json(patient_json, "patient_model");
+  if (!model) return model.error();
+  config.pacing = engine::Pacing::fast;
+  engine::Session session(config, engine::MovementSchedule::from_plan(*plan), *model);
+  session.attach();
+  if (auto started = session.request(engine::SessionCommand::start); !started)
+    return started.error();
+
+  json trials = json::array();
+  engine::Sample sample;
+  engine::TrialRecord trial;
+  engine::SessionEvent event;
+  std::uint64_t samples = 0;
+  const auto wall_start = std::chrono::steady_clock::now();
+  while (!session.finished()) {
+    session.tick();
+    while (session.samples().pop(sample)) ++samples;
+    while (session.trials().pop(trial)) trials.push_back(trial_to_json(trial));
+    while (session.events().pop(event)) {
+    }
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return json{{"state", std::string(to_string(session.state()))},
+              {"session_time_s", session.t_s()},
+              {"ticks", session.ticks()},
+              {"samples", samples},
+              {"wall_time_s", wall_s},
+              {"mean_tick_us", 1e6 * wall_s / static_cast<double>(std::max<std::uint64_t>(1, session.ticks()))},
+              {"plan", plan_to_json(*plan)},
+              {"patient_model", patient_model_to_json(*model)},
+              {"trials", trials}};
+}
+
+int run_simulate(const SimulateOptions& options) {
+  auto plan = read_json_file(options.plan_path, "plan");
+  if (!plan) {
+    std::cerr << "bead simulate: " << plan.error().message << "\n";
+    return 2;
+  }
+  json patient = json::object();
+  if (!options.patient_path.empty()) {
+    auto p = read_json_file(options.patient_path, "patient");
+    if (!p) {
+      std::cerr << "bead simulate: " << p.error().message << "\n";
+      return 2;
+    }
+    patient = *p;
+  }
+  // A plan file may hold the plan itself or a whole session request {"plan": ...}.
+  const json& plan_body = plan->contains("plan") ? (*plan)["plan"] : *plan;
+  engine::SessionConfig config;
+  config.control_rate_hz = options.control_rate_hz;
+  auto result = simulate_session(plan_body, patient, config);
+  if (!result) {
+    const auto& e = result.error();
+    std::cerr << "bead simulate: " << e.message << (e.field.empty() ? "" : " (field " + e.field + ")")
+              << "\n";
+    return 2;
+  }
+  const std::string text = result->dump(2) + "\n";
+  if (options.out_path.empty() || options.out_path == "-") {
+    std::cout << text;
+  } else {
+    std::ofstream out(options.out_path);
+    out << text;
+    if (!out) {
+      std::cerr << "bead simulate: cannot write " << options.out_path << "\n";
+      return 2;
+    }
+  }
+  return 0;
+}
+
+}  // namespace bead::server

@@ -1,0 +1,431 @@
+// The open session: the control bar (state, time, trial, target, force, commands, E-STOP),
+// the live views over the WebSocket, the per-trial results and, once it ended, the CSV link.
+// Messages only update state; drawing happens once per animation frame.
+import { api } from './api.js';
+import { $, el, ACTIVE_STATES, TERMINAL_STATES, STATE_LABELS, fmtClock, fmtNum, fmtPointCm } from './dom.js';
+import { LiveSocket } from './live_socket.js';
+import { SpeedPlot } from './speed_plot.js';
+import { WorkspaceViews } from './workspace_views.js';
+
+const TRAIL_S = 2.0;         // seconds of hand and bead trail
+const POLL_MS = 1000;        // REST polling of the session while the socket is down
+const COMMANDS = ['start', 'pause', 'resume', 'stop'];
+const ENABLED_IN = {
+  start: ['created'],
+  pause: ['running'],
+  resume: ['paused'],
+  stop: ['running', 'paused'],
+};
+
+export class SessionController {
+  /** hooks: the window.__bead test hook object (see web/README.md). */
+  constructor(hooks) {
+    this.hooks = hooks;
+    this.bar = $('#session-bar');
+    this.views = new WorkspaceViews($('#top-view'), $('#side-view'));
+    this.plot = new SpeedPlot($('#speed-plot'));
+    this.viewVisible = false;
+    this.reset(null);
+
+    for (const c of COMMANDS) $(`#${c}`).addEventListener('click', () => this.command(c));
+    const estop = $('#estop');
+    // pointerdown reacts before the button is released; click covers keyboard activation.
+    estop.addEventListener('pointerdown', (e) => { if (e.button === 0) this.estop('button'); });
+    estop.addEventListener('click', () => this.estop('button'));
+
+    const frame = () => { this.render(); requestAnimationFrame(frame); };
+    requestAnimationFrame(frame);
+  }
+
+  reset(id) {
+    if (this.socket) this.socket.close();
+    clearInterval(this.pollTimer);
+    clearTimeout(this.closeTimer);
+    this.id = id;
+    this.session = null;
+    this.patient = null;
+    this.state = null;
+    this.tS = null;
+    this.hand = null; this.bead = null; this.force = null; this.trialIndex = null;
+    this.handTrail = []; this.beadTrail = []; this.trailT = [];
+    this.trials = new Map();
+    this.events = [];
+    this.busy = false;
+    this.estopInFlight = false;
+    this.finished = false;
+    this.socket = null;
+    this.dirty = true; this.textDirty = true; this.trialsDirty = true;
+    this.plot.reset();
+    Object.assign(this.hooks, {
+      sessionId: id, state: null, t_s: null, framesReceived: 0, speedSamples: 0, plotUpdates: 0,
+      plotPoints: 0, hand: null, handDraws: 0, trials: 0, socket: 'closed', estopRequests: 0,
+    });
+    this.showError(null);
+    $('#telemetry-csv').hidden = true;
+    $('#events-box').hidden = true;
+    $('#events-list').replaceChildren();
+    this.updateBar();
+  }
+
+  isActive() { return ACTIVE_STATES.has(this.state); }
+
+  /** Opens session `id` (keeps the live state when it is already open). */
+  async open(id) {
+    id = Number(id);
+    if (this.id !== id) {
+      this.reset(id);
+      try {
+        const s = await api.session(id);
+        if (this.id !== id) return;
+        this.applySession(s);
+        this.loadPatient(s.patient_id);
+        this.loadTrials();
+        if (!TERMINAL_STATES.has(s.state)) this.connect();
+      } catch (err) {
+        if (this.id !== id) return;
+        this.showError(err.status === 404 ? `Session ${id} does not exist.` : `Could not load session ${id}: ${err.message}`);
+      }
+    }
+    this.updateBar();
+  }
+
+  setViewVisible(visible) {
+    this.viewVisible = visible;
+    this.dirty = true;
+    this.updateBar();
+  }
+
+  async loadPatient(patientId) {
+    try {
+      const p = await api.patient(patientId);
+      if (this.session && this.session.patient_id === patientId) { this.patient = p; this.updateBar(); }
+    } catch { /* the bar just shows no name */ }
+  }
+
+  async loadTrials() {
+    const id = this.id;
+    try {
+      const trials = await api.trials(id);
+      if (this.id !== id) return;
+      for (const t of trials) this.trials.set(t.index, t);
+      this.trialsDirty = true;
+    } catch (err) {
+      if (this.id === id) this.showError(`Could not load the trials: ${err.message}`);
+    }
+  }
+
+  connect() {
+    const id = this.id;
+    this.socket = new LiveSocket(api.socketUrl(id), {
+      onMessage: (m) => { if (this.id === id) this.onMessage(m); },
+      onStatus: (st) => {
+        if (this.id !== id) return;
+        this.hooks.socket = st;
+        const node = $('#ws-status');
+        node.dataset.status = st;
+        node.textContent = { live: 'Live', connecting: 'Connecting…', reconnecting: 'Reconnecting…', closed: 'Closed' }[st] || st;
+      },
+    });
+    // While the socket is down, keep the state and time current over REST.
+    this.pollTimer = setInterval(async () => {
+      if (this.id !== id || this.finished || (this.socket && this.socket.open)) return;
+      try { const s = await api.session(id); if (this.id === id) this.applySession(s); } catch { /* next time */ }
+    }, POLL_MS);
+  }
+
+  onMessage(m) {
+    switch (m.type) {
+      case 'hello':
+        this.applySession(m.session);
+        this.loadTrials(); // fills trials that ended while disconnected
+        break;
+      case 'telemetry':
+        this.onTelemetry(m);
+        break;
+      case 'state':
+        if (typeof m.t_s === 'number') this.tS = m.t_s;
+        this.setState(m.state);
+        break;
+      case 'trial':
+        if (m.trial) {
+          this.trials.set(m.trial.index, m.trial);
+          this.trialsDirty = true; this.textDirty = true;
+        }
+        break;
+      case 'event':
+        if (m.event) this.addEvent(m.event);
+        break;
+      case 'command_result':
+        if (!m.ok && m.error) this.showError(`${m.command}: ${m.error.message} (${m.error.code})`);
+        break;
+      default:
+        break;
+    }
+  }
+
+  onTelemetry(m) {
+    const ts = m.t_s || [];
+    const n = ts.length;
+    if (!n) return;
+    this.hooks.framesReceived++;
+    const last = this.trailT.length ? this.trailT[this.trailT.length - 1] : -Infinity;
+    for (let i = 0; i < n; i++) {
+      if (ts[i] <= last) continue; // a replayed sample after a reconnect
+      if (m.hand?.[i]) { this.handTrail.push(m.hand[i]); this.hand = m.hand[i]; }
+      if (m.bead?.[i]) { this.beadTrail.push(m.bead[i]); this.bead = m.bead[i]; }
+      this.trailT.push(ts[i]);
+    }
+    const tEnd = ts[n - 1];
+    let k = 0;
+    while (k < this.trailT.length && this.trailT[k] < tEnd - TRAIL_S) k++;
+    if (k) {
+      this.trailT.splice(0, k);
+      // hand and bead arrays are pushed together in practice; trim each to the time window.
+      this.handTrail.splice(0, Math.max(0, this.handTrail.length - this.trailT.length));
+      this.beadTrail.splice(0, Math.max(0, this.beadTrail.length - this.trailT.length));
+    }
+    if (m.force_n?.[n - 1]) this.force = m.force_n[n - 1];
+    if (m.trial_index) this.trialIndex = m.trial_index[n - 1];
+    if (tEnd > (this.tS ?? -Infinity)) this.tS = tEnd;
+    this.plot.push(ts, m.speed_m_per_s, m.bead);
+    this.dirty = true; this.textDirty = true;
+  }
+
+  applySession(s) {
+    if (!s || s.id !== this.id) return;
+    this.session = { ...(this.session || {}), ...s };
+    if (typeof s.t_s === 'number' && (this.tS === null || s.t_s >= this.tS || TERMINAL_STATES.has(s.state))) this.tS = s.t_s;
+    this.setState(s.state);
+    this.dirty = true; this.textDirty = true;
+  }
+
+  setState(state) {
+    if (!state) return;
+    const was = this.state;
+    this.state = state;
+    if (this.session) this.session.state = state;
+    this.hooks.state = state;
+    this.textDirty = true;
+    this.updateBar();
+    if (TERMINAL_STATES.has(state) && !this.finished) this.finish();
+    if (was !== state) this.onStateChange?.(this.id, state);
+  }
+
+  async finish() {
+    this.finished = true;
+    clearInterval(this.pollTimer);
+    const id = this.id;
+    // Let the last trial frames arrive, then close the socket; the REST answers are authoritative.
+    this.closeTimer = setTimeout(() => { if (this.id === id && this.socket) { this.socket.close(); } }, 1500);
+    const csv = $('#telemetry-csv');
+    csv.href = api.telemetryCsvUrl(id);
+    csv.setAttribute('download', `bead-session-${id}-telemetry.csv`);
+    csv.hidden = false;
+    await this.refreshAfterEnd(id);
+    setTimeout(() => this.refreshAfterEnd(id), 1500); // trials written just after the end
+  }
+
+  async refreshAfterEnd(id) {
+    if (this.id !== id) return;
+    try {
+      const [s, trials] = await Promise.all([api.session(id), api.trials(id)]);
+      if (this.id !== id) return;
+      this.session = { ...(this.session || {}), ...s };
+      if (typeof s.t_s === 'number') this.tS = s.t_s;
+      this.trials = new Map(trials.map((t) => [t.index, t]));
+      this.trialsDirty = true; this.textDirty = true; this.dirty = true;
+    } catch (err) {
+      if (this.id === id) this.showError(`Could not load the results: ${err.message}`);
+    }
+  }
+
+  addEvent(ev) {
+    this.events.push(ev);
+    $('#events-box').hidden = false;
+    const value = typeof ev.value === 'number' && ev.value !== 0 ? ` (${ev.value})` : '';
+    $('#events-list').append(el('li', {}, el('span', { class: 'num' }, fmtClock(ev.t_s)), ' ', ev.kind || 'event',
+      ev.state ? ` → ${ev.state}` : '', value));
+  }
+
+  async command(name) {
+    if (!this.id || this.busy) return;
+    const id = this.id;
+    this.busy = true; this.updateBar(); this.showError(null);
+    try {
+      const s = await api.command(id, name);
+      if (this.id === id) this.applySession(s);
+    } catch (err) {
+      if (this.id === id) {
+        this.showError(err.status === 409
+          ? `${capital(name)} refused: ${err.message}`
+          : `${capital(name)} failed: ${err.message}${err.code ? ` (${err.code})` : ''}`);
+        try { this.applySession(await api.session(id)); } catch { /* keep what we have */ }
+      }
+    } finally {
+      this.busy = false; this.updateBar();
+    }
+  }
+
+  /** E-STOP over REST (works with the socket down); retried on network errors. */
+  async estop(source = 'button') {
+    if (!this.id || this.estopInFlight) return;
+    if (!this.isActive() && source !== 'button') return;
+    const id = this.id;
+    this.estopInFlight = true;
+    this.hooks.estopRequests++;
+    this.showError(null);
+    try {
+      for (let attempt = 0; attempt < 20; attempt++) {
+        try {
+          const s = await api.command(id, 'estop');
+          this.applySession(s);
+          return;
+        } catch (err) {
+          if (err.status === 409) {
+            this.showError(`E-STOP refused: ${err.message}`);
+            try { this.applySession(await api.session(id)); } catch { /* keep */ }
+            return;
+          }
+          if (err.status) { this.showError(`E-STOP failed: ${err.message} (${err.code})`); return; }
+          // no answer: also send it over the live link if there is one, and keep trying
+          const sent = this.socket && this.socket.send({ command: 'estop' });
+          this.showError(`E-STOP: the server did not answer${sent ? '; sent over the live link as well' : ''}. Retrying…`);
+          await new Promise((r) => setTimeout(r, 250));
+        }
+      }
+      this.showError('E-STOP could not reach the server. Use the robot\u2019s hardware stop.');
+    } finally {
+      this.estopInFlight = false;
+      this.updateBar();
+    }
+  }
+
+  showError(msg) {
+    const node = $('#command-error');
+    node.textContent = msg || '';
+    node.hidden = !msg;
+  }
+
+  // ---- rendering -------------------------------------------------------------------------
+
+  currentMovement() {
+    const mv = this.session?.movements || [];
+    if (!mv.length) return null;
+    const t = this.tS ?? 0;
+    if (TERMINAL_STATES.has(this.state)) return null;
+    for (const m of mv) if (t < m.start_s + m.duration_s) return m;
+    return null;
+  }
+
+  targetNumber(point) {
+    let n = 0;
+    for (const ex of this.session?.plan?.exercises || []) {
+      for (const t of ex.targets || []) {
+        n++;
+        if (Array.isArray(t) && t.every((v, i) => Math.abs(v - point[i]) < 1e-9)) return n;
+      }
+    }
+    return null;
+  }
+
+  updateBar() {
+    const showBar = !!this.id && (this.viewVisible || this.isActive());
+    this.bar.hidden = !showBar;
+    document.body.classList.toggle('has-session-bar', showBar);
+    const state = this.state;
+    for (const c of COMMANDS) {
+      $(`#${c}`).disabled = this.busy || !ENABLED_IN[c].includes(state);
+    }
+    const estop = $('#estop');
+    estop.disabled = !this.isActive();
+    estop.classList.toggle('armed', this.isActive());
+    const badge = $('#state');
+    badge.dataset.state = state || 'unknown';
+    badge.textContent = state ? (STATE_LABELS[state] || state) : '—';
+    badge.title = state || '';
+    const title = $('#sb-title');
+    title.textContent = this.id ? `Session #${this.id}` : 'Session';
+    title.href = this.id ? `#/sessions/${this.id}` : '#/';
+    title.classList.toggle('is-link', !this.viewVisible);
+    $('#sb-patient').textContent = this.patient ? this.patient.display_name : '';
+    this.textDirty = true;
+  }
+
+  renderText() {
+    const s = this.session;
+    $('#t-s').textContent = this.tS === null ? '—' : `${fmtClock(this.tS)}${s?.duration_s ? ` / ${fmtClock(s.duration_s)}` : ''}`;
+    const total = s?.trials_total ?? s?.movements?.length ?? 0;
+    const cur = this.currentMovement();
+    const done = Math.max(this.trials.size, s?.trials_completed ?? 0);
+    let n;
+    if (TERMINAL_STATES.has(this.state)) n = `${done} of ${total} done`;
+    else if (this.state === 'created') n = `— of ${total}`;
+    else n = `${cur ? cur.index + 1 : done} of ${total}`;
+    $('#trial-counter').textContent = s ? n : '—';
+    let target = '—';
+    if (cur) {
+      const num = cur.is_return ? null : this.targetNumber(cur.to);
+      target = cur.is_return ? `Start ${fmtPointCm(cur.to)}` : `${num ? `Target ${num} ` : ''}${fmtPointCm(cur.to)}`;
+      if ((this.tS ?? 0) < cur.start_s) target = `next: ${target}`;
+    }
+    $('#current-target').textContent = target;
+    $('#force').textContent = this.force ? `${Math.hypot(...this.force).toFixed(1)} N` : '—';
+    const summary = $('#session-summary');
+    if (s) {
+      const ex = s.plan?.exercises || [];
+      summary.textContent = `${ex.length} exercise${ex.length === 1 ? '' : 's'} (${[...new Set(ex.map((e) => `${e.kind} · ${e.mode}`))].join(', ')}) · `
+        + `${total} movements · ${fmtNum(s.duration_s, 1)} s planned · ${s.pacing} pacing`
+        + (typeof s.deadline_misses === 'number' ? ` · ${s.deadline_misses} deadline misses` : '');
+    } else summary.textContent = '';
+    this.hooks.t_s = this.tS;
+  }
+
+  renderTrials() {
+    const body = $('#trials-body');
+    const rows = [...this.trials.values()].sort((a, b) => a.index - b.index).map((t) => {
+      const num = t.is_return ? null : this.targetNumber(t.target || []);
+      const what = t.is_return ? `Back to start ${fmtPointCm(t.target)}` : `To target ${num ?? ''} ${fmtPointCm(t.target)}`;
+      return el('tr', { dataset: { trialIndex: t.index, testid: 'trial-row' } },
+        el('td', { class: 'num' }, t.index + 1),
+        el('td', {}, what),
+        el('td', { class: 'num' }, fmtNum(t.movement_time_s, 2)),
+        el('td', { class: 'num' }, fmtNum(t.rms_hand_bead_m, 1, 1000)),
+        el('td', { class: 'num' }, fmtNum(t.max_hand_bead_m, 1, 1000)),
+        el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 1, 1000)),
+        el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 3)),
+        el('td', {}, t.completed === false ? el('span', { class: 'tag tag-warn' }, 'incomplete') : el('span', { class: 'tag tag-ok' }, 'completed')));
+    });
+    body.replaceChildren(...rows);
+    $('#trials-empty').hidden = rows.length > 0;
+    this.hooks.trials = rows.length;
+  }
+
+  render() {
+    if (this.textDirty) { this.textDirty = false; this.renderText(); }
+    if (this.trialsDirty) { this.trialsDirty = false; this.renderTrials(); }
+    if (!this.viewVisible) return;
+    if (this.plot.render()) {
+      this.hooks.plotUpdates = this.plot.updates;
+      this.hooks.plotPoints = this.plot.points;
+    }
+    this.hooks.speedSamples = this.plot.samplesPushed;
+    if (!this.dirty) return;
+    this.dirty = false;
+    const pos = this.views.draw({
+      plan: this.session?.plan,
+      movements: this.session?.movements,
+      currentMovement: this.currentMovement(),
+      hand: this.hand, bead: this.bead,
+      handTrail: this.handTrail, beadTrail: this.beadTrail,
+    });
+    if (this.hand) {
+      this.hooks.handDraws++;
+      this.hooks.hand = { x: this.hand[0], y: this.hand[1], z: this.hand[2], t_s: this.tS, top: pos.top, side: pos.side };
+    }
+  }
+
+  /** Redraw on resize. */
+  invalidate() { this.dirty = true; }
+}
+
+function capital(s) { return s.charAt(0).toUpperCase() + s.slice(1); }
