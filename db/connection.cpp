@@ -41,8 +41,8 @@ Error sqlite_error(sqlite3* db, int rc, std::string_view context) {
   }
   // sqlite3_errmsg describes the most recent failure on `db`, which is `rc` when called right
   // after it; fall back to the generic text for the code otherwise.
-  std::string detail = db != nullptr && sqlite3_errcode(db) != SQLITE_OK ? sqlite3_errmsg(db)
-                                                                         : sqlite3_errstr(rc);
+  std::string detail =
+      db != nullptr && sqlite3_errcode(db) != SQLITE_OK ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
   std::string message;
   if (!context.empty()) {
     message.append(context);
@@ -64,7 +64,9 @@ Result<Connection> Connection::open(const std::string& path, int flags) {
   return Connection(db);
 }
 
-Connection::~Connection() { close(); }
+Connection::~Connection() {
+  close();
+}
 
 Connection::Connection(Connection&& other) noexcept : db_(std::exchange(other.db_, nullptr)) {}
 
@@ -88,15 +90,16 @@ Status Connection::exec(const std::string& sql, std::string_view context) {
   char* errmsg = nullptr;
   const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &errmsg);
   sqlite3_free(errmsg);  // the same text is available through sqlite3_errmsg
-  if (rc != SQLITE_OK) return sqlite_error(db_, rc, context.empty() ? std::string_view(sql) : context);
+  if (rc != SQLITE_OK)
+    return sqlite_error(db_, rc, context.empty() ? std::string_view(sql) : context);
   return engine::Ok{};
 }
 
 Result<Statement> Connection::prepare(std::string_view sql, bool persistent) {
   sqlite3_stmt* stmt = nullptr;
   const unsigned flags = persistent ? SQLITE_PREPARE_PERSISTENT : 0u;
-  const int rc = sqlite3_prepare_v3(db_, sql.data(), static_cast<int>(sql.size()), flags, &stmt,
-                                    nullptr);
+  const int rc =
+      sqlite3_prepare_v3(db_, sql.data(), static_cast<int>(sql.size()), flags, &stmt, nullptr);
   if (rc != SQLITE_OK) {
     sqlite3_finalize(stmt);
     return sqlite_error(db_, rc, "preparing \"" + std::string(sql) + "\"");
@@ -113,8 +116,12 @@ Result<std::int64_t> Connection::query_int64(std::string_view sql) {
   return stmt->column_int64(0);
 }
 
-std::int64_t Connection::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
+std::int64_t Connection::last_insert_rowid() const {
+  return sqlite3_last_insert_rowid(db_);
+}
 
-int Connection::changes() const { return sqlite3_changes(db_); }
+int Connection::changes() const {
+  return sqlite3_changes(db_);
+}
 
 }  // namespace bead::db

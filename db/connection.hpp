@@ -21,11 +21,10 @@
 #include <string>
 #include <string_view>
 
+#include "db/statement.hpp"
 #include "engine/core/result.hpp"
 
 namespace bead::db {
-
-class Statement;
 
 // An Error for the SQLite result code `rc` on `db` (db may be null), with the message
 // "<context>: <sqlite message>".

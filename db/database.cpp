@@ -45,8 +45,7 @@ Status check_before_writing(Connection& connection, const std::string& path) {
   const bool is_empty = *application_id == 0 && *version == 0 && *tables == 0;
   if (!is_bead && !is_empty) {
     return Error{"db_not_bead",
-                 "'" + path +
-                     "' is an SQLite database of another application (application_id " +
+                 "'" + path + "' is an SQLite database of another application (application_id " +
                      std::to_string(*application_id) +
                      "); it was left unchanged. Pass the path of a Bead database, or of a file "
                      "that does not exist yet",

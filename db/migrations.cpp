@@ -120,7 +120,9 @@ const std::vector<Migration>& migrations() {
   return kMigrations;
 }
 
-int latest_schema_version() { return migrations().back().version; }
+int latest_schema_version() {
+  return migrations().back().version;
+}
 
 Result<int> schema_version(Connection& connection) {
   auto version = connection.query_int64("PRAGMA user_version");
@@ -166,12 +168,12 @@ Status apply_migrations(Connection& connection, const std::vector<Migration>& li
     if (*now > known) return newer_version_error(path, *now, known);
     if (*now >= migration.version) continue;  // the transaction rolls back (nothing written)
 
-    const std::string context = "applying migration " + std::to_string(migration.version) +
-                                " (" + std::string(migration.description) + ")";
+    const std::string context = "applying migration " + std::to_string(migration.version) + " (" +
+                                std::string(migration.description) + ")";
     auto applied = connection.exec(std::string(migration.sql), context);
     if (!applied) return applied.error();
-    auto stamped = connection.exec("PRAGMA user_version = " + std::to_string(migration.version),
-                                   context);
+    auto stamped =
+        connection.exec("PRAGMA user_version = " + std::to_string(migration.version), context);
     if (!stamped) return stamped.error();
     auto committed = tx->commit();
     if (!committed) return committed.error();

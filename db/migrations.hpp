@@ -20,9 +20,9 @@
 namespace bead::db {
 
 struct Migration {
-  int version = 0;              // 1, 2, 3, ... without gaps
+  int version = 0;  // 1, 2, 3, ... without gaps
   std::string_view description;
-  std::string_view sql;         // one or more statements; no BEGIN/COMMIT
+  std::string_view sql;  // one or more statements; no BEGIN/COMMIT
 };
 
 // PRAGMA application_id of a Bead database: the ASCII bytes "Bead" (0x42656164).

@@ -56,7 +56,7 @@ struct RecorderConfig {
 
 struct RecorderStats {
   std::uint64_t committed_samples = 0;
-  std::uint64_t committed_blocks = 0;   // telemetry rows
+  std::uint64_t committed_blocks = 0;  // telemetry rows
   std::uint64_t committed_trials = 0;
   std::uint64_t committed_events = 0;
   std::uint64_t committed_batches = 0;  // transactions

@@ -9,7 +9,9 @@ namespace bead::db {
 using engine::Result;
 using engine::Status;
 
-Statement::~Statement() { sqlite3_finalize(stmt_); }
+Statement::~Statement() {
+  sqlite3_finalize(stmt_);
+}
 
 Statement::Statement(Statement&& other) noexcept
     : db_(std::exchange(other.db_, nullptr)),
@@ -44,9 +46,9 @@ void Statement::bind_double(int index, double value) {
 }
 
 void Statement::bind_text(int index, std::string_view value) {
-  note_bind(sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT,
-                                SQLITE_UTF8),
-            index);
+  note_bind(
+      sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT, SQLITE_UTF8),
+      index);
 }
 
 void Statement::bind_blob(int index, std::span<const std::uint8_t> value) {
@@ -58,7 +60,9 @@ void Statement::bind_blob(int index, std::span<const std::uint8_t> value) {
   note_bind(sqlite3_bind_blob64(stmt_, index, value.data(), value.size(), SQLITE_STATIC), index);
 }
 
-void Statement::bind_null(int index) { note_bind(sqlite3_bind_null(stmt_, index), index); }
+void Statement::bind_null(int index) {
+  note_bind(sqlite3_bind_null(stmt_, index), index);
+}
 
 void Statement::bind_optional_int64(int index, const std::optional<std::int64_t>& value) {
   if (value) {
@@ -86,9 +90,9 @@ void Statement::bind_optional_text(int index, const std::optional<std::string>& 
 
 Result<bool> Statement::step() {
   if (bind_rc_ != SQLITE_OK) {
-    return sqlite_error(nullptr, bind_rc_,
-                        "binding parameter " + std::to_string(bind_index_) + " of \"" +
-                            std::string(sql()) + "\"");
+    return sqlite_error(
+        nullptr, bind_rc_,
+        "binding parameter " + std::to_string(bind_index_) + " of \"" + std::string(sql()) + "\"");
   }
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
@@ -123,7 +127,9 @@ std::int64_t Statement::column_int64(int column) const {
   return sqlite3_column_int64(stmt_, column);
 }
 
-double Statement::column_double(int column) const { return sqlite3_column_double(stmt_, column); }
+double Statement::column_double(int column) const {
+  return sqlite3_column_double(stmt_, column);
+}
 
 std::string Statement::column_text(int column) const {
   const auto* text = sqlite3_column_text(stmt_, column);

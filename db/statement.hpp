@@ -30,7 +30,7 @@ class Statement {
 
   void bind_int64(int index, std::int64_t value);
   void bind_double(int index, double value);
-  void bind_text(int index, std::string_view value);  // copied by SQLite
+  void bind_text(int index, std::string_view value);               // copied by SQLite
   void bind_blob(int index, std::span<const std::uint8_t> value);  // not copied: keep it alive
   void bind_null(int index);
   void bind_bool(int index, bool value) { bind_int64(index, value ? 1 : 0); }

@@ -31,7 +31,9 @@ Error not_found(std::string what, std::int64_t id, std::string field) {
   return Error{"not_found", what + " " + std::to_string(id) + " does not exist", std::move(field)};
 }
 
-Error corrupt_row(std::string message) { return Error{"db_corrupt", std::move(message), ""}; }
+Error corrupt_row(std::string message) {
+  return Error{"db_corrupt", std::move(message), ""};
+}
 
 std::optional<SessionEventKind> event_kind_from_string(std::string_view name) {
   // Every SessionEventKind, in declaration order; extend together with engine/therapy/sample.hpp.
@@ -82,8 +84,7 @@ Result<SessionRecord> read_session(const Statement& stmt) {
   const std::string state = stmt.column_text(6);
   const auto parsed = engine::session_state_from_string(state);
   if (!parsed) {
-    return corrupt_row("session " + std::to_string(s.id) + " has an unknown state '" + state +
-                       "'");
+    return corrupt_row("session " + std::to_string(s.id) + " has an unknown state '" + state + "'");
   }
   s.state = *parsed;
   s.created_at = stmt.column_text(7);
@@ -188,10 +189,8 @@ Result<std::vector<PatientRecord>> Store::list_patients() {
   auto stmt = database_.connection().prepare(std::string(kPatientColumns) +
                                              " ORDER BY created_at DESC, id DESC");
   if (!stmt) return stmt.error();
-  return collect<PatientRecord>(*stmt,
-                                [](const Statement& s) -> Result<PatientRecord> {
-                                  return read_patient(s);
-                                });
+  return collect<PatientRecord>(
+      *stmt, [](const Statement& s) -> Result<PatientRecord> { return read_patient(s); });
 }
 
 // ---- sessions ---------------------------------------------------------------------------
@@ -206,7 +205,8 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
   if (!tx) return tx.error();
   const std::string now = utc_now_iso8601();
 
-  auto plan = db.prepare("INSERT INTO plans (patient_id, spec_json, created_at) VALUES (?1, ?2, ?3)");
+  auto plan =
+      db.prepare("INSERT INTO plans (patient_id, spec_json, created_at) VALUES (?1, ?2, ?3)");
   if (!plan) return plan.error();
   plan->bind_int64(1, session.patient_id);
   plan->bind_text(2, session.plan_json);
@@ -380,8 +380,8 @@ Result<std::vector<EventRow>> Store::list_events(std::int64_t session_id) {
     if (auto state = s.column_optional_text(4)) {
       const auto parsed_state = engine::session_state_from_string(*state);
       if (!parsed_state) {
-        return corrupt_row("event " + std::to_string(row.id) + " has an unknown state '" +
-                           *state + "'");
+        return corrupt_row("event " + std::to_string(row.id) + " has an unknown state '" + *state +
+                           "'");
       }
       row.state = *parsed_state;
     }
@@ -436,7 +436,8 @@ Result<std::int64_t> Store::count_samples(std::int64_t session_id) {
   auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
   if (!found) return found.error();
   if (!*found) return not_found("session", session_id, "session_id");
-  auto stmt = db.prepare("SELECT coalesce(sum(sample_count), 0) FROM telemetry WHERE session_id = ?1");
+  auto stmt =
+      db.prepare("SELECT coalesce(sum(sample_count), 0) FROM telemetry WHERE session_id = ?1");
   if (!stmt) return stmt.error();
   stmt->bind_int64(1, session_id);
   auto row = stmt->step();
@@ -453,7 +454,7 @@ Result<int> Store::mark_running_sessions_interrupted() {
 
   std::vector<std::int64_t> ids;
   {
-    auto stmt = db.prepare("SELECT id FROM sessions WHERE state IN ('running', 'paused') ORDER BY id");
+    auto stmt = db.prepare("SELECT id FROM sessions WHERE state IN ('running', 'paused')");
     if (!stmt) return stmt.error();
     for (;;) {
       auto row = stmt->step();

@@ -40,9 +40,9 @@ struct PatientRecord {
 
 struct NewSession {
   std::int64_t patient_id = 0;
-  std::string plan_json;                  // the normalised plan, stored as plans.spec_json
+  std::string plan_json;  // the normalised plan, stored as plans.spec_json
   std::string patient_model_json = "{}";
-  std::string pacing = "realtime";        // "realtime" | "fast"
+  std::string pacing = "realtime";  // "realtime" | "fast"
   int trials_total = 0;
 };
 
@@ -57,9 +57,9 @@ struct SessionRecord {
   std::string created_at;
   std::optional<std::string> started_at;
   std::optional<std::string> ended_at;
-  std::optional<double> end_t_s;   // session time at the end, once ended
+  std::optional<double> end_t_s;  // session time at the end, once ended
   int trials_total = 0;
-  int trials_completed = 0;        // stored trials with completed = true
+  int trials_completed = 0;  // stored trials with completed = true
   int deadline_misses = 0;
 };
 

@@ -25,7 +25,9 @@ inline void put_u64(std::uint8_t* p, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
-inline void put_f64(std::uint8_t* p, double v) { put_u64(p, std::bit_cast<std::uint64_t>(v)); }
+inline void put_f64(std::uint8_t* p, double v) {
+  put_u64(p, std::bit_cast<std::uint64_t>(v));
+}
 
 inline void put_vec3(std::uint8_t* p, const Eigen::Vector3d& v) {
   put_f64(p, v.x());
@@ -45,7 +47,9 @@ inline std::uint64_t get_u64(const std::uint8_t* p) {
   return v;
 }
 
-inline double get_f64(const std::uint8_t* p) { return std::bit_cast<double>(get_u64(p)); }
+inline double get_f64(const std::uint8_t* p) {
+  return std::bit_cast<double>(get_u64(p));
+}
 
 inline Eigen::Vector3d get_vec3(const std::uint8_t* p) {
   return {get_f64(p), get_f64(p + 8), get_f64(p + 16)};

@@ -62,8 +62,7 @@ engine::Result<std::uint32_t> packed_sample_count(std::span<const std::uint8_t> 
 // Unpacks every sample (appended to `out`) / calls `visit` for each sample in order. The whole
 // BLOB is validated before the first sample is delivered. Errors: "telemetry_corrupt" (bad
 // magic, unknown version, wrong size, a state byte that names no SessionState).
-engine::Status unpack_samples(std::span<const std::uint8_t> blob,
-                              std::vector<engine::Sample>& out);
+engine::Status unpack_samples(std::span<const std::uint8_t> blob, std::vector<engine::Sample>& out);
 engine::Result<std::vector<engine::Sample>> unpack_samples(std::span<const std::uint8_t> blob);
 engine::Status for_each_packed_sample(std::span<const std::uint8_t> blob,
                                       const std::function<void(const engine::Sample&)>& visit);

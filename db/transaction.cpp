@@ -17,7 +17,9 @@ Result<Transaction> Transaction::begin(Connection& connection, Mode mode) {
 Transaction::Transaction(Transaction&& other) noexcept
     : connection_(std::exchange(other.connection_, nullptr)) {}
 
-Transaction::~Transaction() { rollback(); }
+Transaction::~Transaction() {
+  rollback();
+}
 
 Status Transaction::commit() {
   if (connection_ == nullptr) return engine::Error{"db_error", "no transaction to commit", ""};

@@ -2,6 +2,8 @@
 
 #include <charconv>
 
+#include "server/plan_json.hpp"
+
 namespace bead::server {
 namespace {
 

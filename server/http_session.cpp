@@ -56,9 +56,8 @@ void HttpSession::do_read() {
   parser_->body_limit(config_.body_limit);
   parser_->header_limit(config_.header_limit);
   stream_.expires_after(config_.read_timeout);
-  http::async_read_header(
-      stream_, buffer_, *parser_,
-      beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
+  http::async_read_header(stream_, buffer_, *parser_,
+                          beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
 }
 
 void HttpSession::on_header(beast::error_code ec, std::size_t) {
@@ -66,9 +65,8 @@ void HttpSession::on_header(beast::error_code ec, std::size_t) {
   if (parser_->is_done()) return handle_request();
   if (expects_continue(parser_->get())) {
     stream_.expires_after(config_.read_timeout);
-    net::async_write(
-        stream_, net::buffer(kContinue.data(), kContinue.size()),
-        beast::bind_front_handler(&HttpSession::on_continue_sent, shared_from_this()));
+    net::async_write(stream_, net::buffer(kContinue.data(), kContinue.size()),
+                     beast::bind_front_handler(&HttpSession::on_continue_sent, shared_from_this()));
     return;
   }
   read_body();
@@ -95,13 +93,13 @@ void HttpSession::fail_read(beast::error_code ec) {
   if (!is_http_error(ec)) return;  // timeout, reset, aborted: nobody to answer
   Response res;
   if (ec == http::error::body_limit) {
-    res = error_response(http::status::payload_too_large, "body_too_large",
-                         "the request body is larger than " +
-                             std::to_string(config_.body_limit) + " bytes");
+    res = error_response(
+        http::status::payload_too_large, "body_too_large",
+        "the request body is larger than " + std::to_string(config_.body_limit) + " bytes");
   } else if (ec == http::error::header_limit) {
-    res = error_response(http::status::request_header_fields_too_large, "header_too_large",
-                         "the request header is larger than " +
-                             std::to_string(config_.header_limit) + " bytes");
+    res = error_response(
+        http::status::request_header_fields_too_large, "header_too_large",
+        "the request header is larger than " + std::to_string(config_.header_limit) + " bytes");
   } else if (ec == http::error::partial_message) {
     return;  // the client went away mid-request
   } else {

@@ -61,6 +61,12 @@ void Listener::stop() {
   });
 }
 
+void Listener::close() {
+  beast::error_code ec;
+  acceptor_.close(ec);
+  retry_timer_.cancel();
+}
+
 void Listener::do_accept() {
   if (!acceptor_.is_open()) return;
   // Each connection gets its own strand, so its handlers never run concurrently.

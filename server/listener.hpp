@@ -20,8 +20,9 @@ class Listener : public std::enable_shared_from_this<Listener> {
   Listener(boost::asio::io_context& ioc, const boost::asio::ip::tcp::endpoint& endpoint,
            RequestDispatcher& dispatcher, HttpSessionConfig config);
 
-  void run();   // starts accepting
-  void stop();  // closes the acceptor (thread-safe)
+  void run();    // starts accepting
+  void stop();   // closes the acceptor on its strand (thread-safe, while io threads run)
+  void close();  // closes the acceptor at once: only when no io thread runs
   std::uint16_t port() const { return port_; }
 
  private:

@@ -71,15 +71,16 @@ std::vector<Router::Segment> Router::parse_pattern(std::string_view pattern) {
     const std::string_view text = rest.substr(0, slash);
     Segment segment;
     if (!text.empty() && text.front() == '{') {
-      if (text.size() < 3 || text.back() != '}' || !valid_param_name(text.substr(1, text.size() - 2))) {
+      if (text.size() < 3 || text.back() != '}' ||
+          !valid_param_name(text.substr(1, text.size() - 2))) {
         throw std::invalid_argument("malformed parameter '" + std::string{text} +
                                     "' in route pattern " + std::string{pattern});
       }
       segment.is_param = true;
       segment.text = std::string{text.substr(1, text.size() - 2)};
       if (!names.insert(segment.text).second) {
-        throw std::invalid_argument("duplicate parameter '" + segment.text +
-                                    "' in route pattern " + std::string{pattern});
+        throw std::invalid_argument("duplicate parameter '" + segment.text + "' in route pattern " +
+                                    std::string{pattern});
       }
     } else {
       if (text.find_first_of("{}") != std::string_view::npos) {
@@ -222,9 +223,9 @@ Response Router::dispatch(const Request& request, std::optional<Principal> princ
         return error_response(http::status::not_found, "not_found",
                               "no route for " + std::string{split_target(request.target()).first});
       case MatchStatus::method_not_allowed: {
-        auto res = error_response(http::status::method_not_allowed, "method_not_allowed",
-                                  std::string{request.method_string()} + " is not allowed here; allowed: " +
-                                      found.allow);
+        auto res = error_response(
+            http::status::method_not_allowed, "method_not_allowed",
+            std::string{request.method_string()} + " is not allowed here; allowed: " + found.allow);
         res.set(http::field::allow, found.allow);
         return res;
       }

@@ -16,10 +16,6 @@ using engine::Error;
 using engine::Result;
 using nlohmann::json;
 
-Error not_found(const std::string& what, std::int64_t id, const std::string& field = "") {
-  return Error{"not_found", "no " + what + " with id " + std::to_string(id), field};
-}
-
 long long current_utc_year() {
   const auto days = std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now());
   return static_cast<int>(std::chrono::year_month_day(days).year());
@@ -86,6 +82,8 @@ std::shared_ptr<engine::Session> SessionService::live(std::int64_t id) {
   return it == live_.end() ? nullptr : it->second;
 }
 
+namespace {
+
 json patient_json(const db::PatientRecord& p) {
   return {{"id", p.id},
           {"display_name", p.display_name},
@@ -94,6 +92,8 @@ json patient_json(const db::PatientRecord& p) {
           {"notes", p.notes},
           {"created_at", p.created_at}};
 }
+
+}  // namespace
 
 Result<json> SessionService::create_patient(const json& body) {
   JsonReader r(body, "");

@@ -43,7 +43,9 @@ WebSocketSession::WebSocketSession(net::ip::tcp::socket&& socket, const WsHandle
       queue_limit_(std::max<std::size_t>(1, config.send_queue_limit)),
       counters_(std::make_shared<WsFrameCounters>()) {}
 
-WebSocketSession::~WebSocketSession() { counters_->finished.store(true); }
+WebSocketSession::~WebSocketSession() {
+  counters_->finished.store(true);
+}
 
 void WebSocketSession::run(const Request& upgrade_request) {
   // The HTTP layer's timer is off for good; the websocket stream times out by itself.
@@ -121,8 +123,8 @@ void WebSocketSession::send(std::shared_ptr<const std::string> text, bool droppa
     std::lock_guard lock{mutex_};
     if (state_ == State::ended || state_ == State::closing || close_requested_) return;
     if (queue_.size() >= queue_limit_) {
-      const auto oldest = std::find_if(queue_.begin(), queue_.end(),
-                                       [](const Frame& f) { return f.droppable; });
+      const auto oldest =
+          std::find_if(queue_.begin(), queue_.end(), [](const Frame& f) { return f.droppable; });
       if (oldest != queue_.end()) {
         queue_.erase(oldest);
         counters_->dropped.fetch_add(1);
@@ -156,9 +158,7 @@ void WebSocketSession::kick() {
 }
 
 void WebSocketSession::abort() {
-  net::post(executor_, [self = shared_from_this()] {
-    beast::get_lowest_layer(self->ws_).close();
-  });
+  net::post(executor_, [self = shared_from_this()] { beast::get_lowest_layer(self->ws_).close(); });
 }
 
 void WebSocketSession::close() {
@@ -192,9 +192,9 @@ void WebSocketSession::do_write() {
   if (close_requested_) {
     state_ = State::closing;  // write_active_ stays set: nothing more is written
     lock.unlock();
-    ws_.async_close(websocket::close_code::normal,
-                    beast::bind_front_handler(&WebSocketSession::on_close_sent,
-                                              shared_from_this()));
+    ws_.async_close(
+        websocket::close_code::normal,
+        beast::bind_front_handler(&WebSocketSession::on_close_sent, shared_from_this()));
     return;
   }
   write_active_ = false;
@@ -222,10 +222,16 @@ void WebSocketSession::on_close_sent(beast::error_code ec) {
   if (ec) beast::get_lowest_layer(ws_).close();
 }
 
-std::uint64_t WebSocketSession::sent_frames() const { return counters_->sent.load(); }
+std::uint64_t WebSocketSession::sent_frames() const {
+  return counters_->sent.load();
+}
 
-std::uint64_t WebSocketSession::dropped_frames() const { return counters_->dropped.load(); }
+std::uint64_t WebSocketSession::dropped_frames() const {
+  return counters_->dropped.load();
+}
 
-std::shared_ptr<const WsFrameCounters> WebSocketSession::counters() const { return counters_; }
+std::shared_ptr<const WsFrameCounters> WebSocketSession::counters() const {
+  return counters_;
+}
 
 }  // namespace bead::server

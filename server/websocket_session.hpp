@@ -26,8 +26,8 @@
 namespace bead::server {
 
 struct WsSessionConfig {
-  std::size_t send_queue_limit = 64;        // frames waiting to be written
-  std::size_t message_limit = 64 * 1024;    // largest message accepted from the client
+  std::size_t send_queue_limit = 64;      // frames waiting to be written
+  std::size_t message_limit = 64 * 1024;  // largest message accepted from the client
 };
 
 class WebSocketSession final : public WsConnection,

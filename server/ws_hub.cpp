@@ -25,9 +25,8 @@ void WsHub::subscribe(std::int64_t topic, const std::shared_ptr<WsConnection>& c
   std::lock_guard lock{mutex_};
   auto& entries = topics_[topic];
   prune_locked(entries);
-  const bool present = std::any_of(entries.begin(), entries.end(), [&](const Entry& e) {
-    return e.key == connection.get();
-  });
+  const bool present = std::any_of(entries.begin(), entries.end(),
+                                   [&](const Entry& e) { return e.key == connection.get(); });
   if (!present) entries.push_back(Entry{connection, connection.get()});
   track_locked(connection);
 }
@@ -37,10 +36,9 @@ void WsHub::unsubscribe(std::int64_t topic, const WsConnection& connection) {
   const auto it = topics_.find(topic);
   if (it == topics_.end()) return;
   auto& entries = it->second;
-  entries.erase(std::remove_if(entries.begin(), entries.end(),
-                               [&](const Entry& e) {
-                                 return e.key == &connection || e.connection.expired();
-                               }),
+  entries.erase(std::remove_if(
+                    entries.begin(), entries.end(),
+                    [&](const Entry& e) { return e.key == &connection || e.connection.expired(); }),
                 entries.end());
   if (entries.empty()) topics_.erase(it);
 }

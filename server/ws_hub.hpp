@@ -27,8 +27,7 @@ class WsHub {
 
   // Hands the frame to every live subscriber of the topic (see WsConnection::send for
   // droppable); returns how many connections got it.
-  std::size_t publish(std::int64_t topic, std::shared_ptr<const std::string> frame,
-                      bool droppable);
+  std::size_t publish(std::int64_t topic, std::shared_ptr<const std::string> frame, bool droppable);
 
   // Live subscribers of the topic.
   std::size_t subscriber_count(std::int64_t topic);

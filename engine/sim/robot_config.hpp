@@ -1,13 +1,13 @@
 #pragma once
 
-#include "engine/sim/workspace.hpp"
-
 namespace bead::engine {
 
 // HapticMaster-class cylindrical 3-DOF robot (DESIGN.md "Device"). The base frame's origin is
-// the workspace centre. The vertical column axis stands radial_centre_m() (0.46 m) in front of
-// it, at x = +radial_centre_m(), and the arm extends from the column toward -x, the patient; see
-// engine/sim/workspace.hpp for the exact mapping from (radius, base angle, height) to x, y, z.
+// the workspace centre (x forward, away from the patient; y to the patient's right; z up). The
+// vertical column axis stands radial_centre_m() (0.46 m) in front of it, at x = +radial_centre_m(),
+// and the arm extends from the column toward -x, the patient. The end effector at radius r from
+// the column axis, base rotation theta and height z is at
+//   (radial_centre_m() - r cos(theta), r sin(theta), z)    (engine/control/workspace.hpp).
 struct RobotConfig {
   double base_rotation_limit_rad = 0.5;  // +- about the vertical axis
   double vertical_travel_m = 0.2;        // +- from the centre
@@ -23,10 +23,6 @@ struct RobotConfig {
   double speed_cap_m_per_s = 1.0;
 
   double radial_centre_m() const { return 0.5 * (radial_min_m + radial_max_m); }
-  Workspace workspace() const {
-    return {radial_centre_m(), radial_min_m, radial_max_m, base_rotation_limit_rad,
-            vertical_travel_m};
-  }
 };
 
 }  // namespace bead::engine

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/control/workspace.hpp"
 #include "engine/sim/arm_placement.hpp"
-#include "engine/sim/workspace.hpp"
 
 namespace bead::engine {
 
@@ -28,6 +28,22 @@ const Eigen::Vector3d kElbowHint(0.0, 0.5, -1.0);
 
 Eigen::Vector3d to_eigen(const dReal* v) {
   return {v[0], v[1], v[2]};
+}
+
+// The nearest workspace point in cylinder coordinates (each one clamped to its range), with the
+// mapping of engine/control/workspace.hpp. A non-finite point maps to the workspace centre.
+CylinderCoordinates clamp_to_workspace(const RobotConfig& robot, const Eigen::Vector3d& p) {
+  CylinderCoordinates c = to_cylinder(robot, p.allFinite() ? p : Eigen::Vector3d::Zero());
+  c.radius_m = std::clamp(c.radius_m, robot.radial_min_m, robot.radial_max_m);
+  c.rotation_rad =
+      std::clamp(c.rotation_rad, -robot.base_rotation_limit_rad, robot.base_rotation_limit_rad);
+  c.height_m = std::clamp(c.height_m, -robot.vertical_travel_m, robot.vertical_travel_m);
+  return c;
+}
+
+Eigen::Vector3d to_cartesian(const RobotConfig& robot, const CylinderCoordinates& c) {
+  return {robot.radial_centre_m() - c.radius_m * std::cos(c.rotation_rad),
+          c.radius_m * std::sin(c.rotation_rad), c.height_m};
 }
 
 void set_rotation_z(dBodyID body, double angle_rad) {
@@ -55,16 +71,15 @@ dBodyID create_segment(dWorldID world, const Eigen::Vector3d& from, const Eigen:
 // A velocity motor with target speed zero, unlimited force and CFM = 1/c is a viscous damper c
 // on the post-step velocity (ODE manual: CFM = 1 / (h kp + kd) with kp = 0), i.e. an implicit
 // damper that stays stable for any c and step. c <= 0 leaves the motor off.
-void set_motor_damping(dJointID motor, void (*set_param)(dJointID, int, dReal), int axes,
-                       double damping) {
-  for (int i = 0; i < axes; ++i) {
+void set_motor_damping(dJointID lmotor, double damping) {
+  for (int i = 0; i < 3; ++i) {
     const int group = i * dParamGroup;
-    set_param(motor, group + dParamVel, 0.0);
+    dJointSetLMotorParam(lmotor, group + dParamVel, 0.0);
     if (damping > 0.0 && std::isfinite(damping)) {
-      set_param(motor, group + dParamFMax, dInfinity);
-      set_param(motor, group + dParamCFM, 1.0 / damping);
+      dJointSetLMotorParam(lmotor, group + dParamFMax, dInfinity);
+      dJointSetLMotorParam(lmotor, group + dParamCFM, 1.0 / damping);
     } else {
-      set_param(motor, group + dParamFMax, 0.0);
+      dJointSetLMotorParam(lmotor, group + dParamFMax, 0.0);
     }
   }
 }
@@ -86,6 +101,10 @@ struct SimulatedHapticMaster::World {
   dJointID coupling = nullptr;
   dJointFeedback coupling_feedback{};
   Eigen::Vector3d wrist_in_forearm = Eigen::Vector3d::Zero();  // coupling point, forearm frame
+  Eigen::Vector3d elbow_in_upper_arm = Eigen::Vector3d::Zero();
+  dJointID elbow_hinge = nullptr;
+  double upper_arm_axial_inertia = 0.0;     // kg m^2, about the segment's centre
+  double forearm_transverse_inertia = 0.0;  // kg m^2, about the segment's centre
 
   Eigen::Vector3d command_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d patient_force_n = Eigen::Vector3d::Zero();
@@ -102,8 +121,9 @@ struct SimulatedHapticMaster::World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  void build_robot(const Eigen::Vector3d& start);
+  void build_robot(const CylinderCoordinates& start);
   void build_arm(const Eigen::Vector3d& wrist_target);
+  void apply_arm_joint_damping(double dt_s);
 };
 
 // Three bodies: the base turns about the column (hinge to the static world), the carriage slides
@@ -111,9 +131,8 @@ struct SimulatedHapticMaster::World {
 // virtual mass. The joints are built with the arm at the workspace centre (theta = 0, z = 0,
 // r = radial_centre_m) so that the joint coordinates are measured from there and the stops are
 // the workspace limits; the bodies are then moved to the start configuration.
-void SimulatedHapticMaster::World::build_robot(const Eigen::Vector3d& start) {
-  const Workspace ws = robot.workspace();
-  const double column_x = ws.column_x_m;
+void SimulatedHapticMaster::World::build_robot(const CylinderCoordinates& start) {
+  const double column_x = robot.radial_centre_m();
   const double r_centre = robot.radial_centre_m();
 
   dMass m;
@@ -137,21 +156,21 @@ void SimulatedHapticMaster::World::build_robot(const Eigen::Vector3d& start) {
   dJointAttach(hinge, base, nullptr);
   dJointSetHingeAnchor(hinge, column_x, 0.0, 0.0);
   dJointSetHingeAxis(hinge, 0.0, 0.0, 1.0);
-  dJointSetHingeParam(hinge, dParamLoStop, -ws.base_rotation_limit_rad);
-  dJointSetHingeParam(hinge, dParamHiStop, ws.base_rotation_limit_rad);
+  dJointSetHingeParam(hinge, dParamLoStop, -robot.base_rotation_limit_rad);
+  dJointSetHingeParam(hinge, dParamHiStop, robot.base_rotation_limit_rad);
 
   dJointID vertical = dJointCreateSlider(world, nullptr);
   dJointAttach(vertical, carriage, base);
   dJointSetSliderAxis(vertical, 0.0, 0.0, 1.0);
-  dJointSetSliderParam(vertical, dParamLoStop, -ws.vertical_travel_m);
-  dJointSetSliderParam(vertical, dParamHiStop, ws.vertical_travel_m);
+  dJointSetSliderParam(vertical, dParamLoStop, -robot.vertical_travel_m);
+  dJointSetSliderParam(vertical, dParamHiStop, robot.vertical_travel_m);
 
   // Axis -x: the slider position is r - r_centre.
   dJointID radial = dJointCreateSlider(world, nullptr);
   dJointAttach(radial, effector, carriage);
   dJointSetSliderAxis(radial, -1.0, 0.0, 0.0);
-  dJointSetSliderParam(radial, dParamLoStop, ws.radial_min_m - r_centre);
-  dJointSetSliderParam(radial, dParamHiStop, ws.radial_max_m - r_centre);
+  dJointSetSliderParam(radial, dParamLoStop, robot.radial_min_m - r_centre);
+  dJointSetSliderParam(radial, dParamHiStop, robot.radial_max_m - r_centre);
 
   // Admittance damping on the end effector, isotropic in the base frame.
   damper = dJointCreateLMotor(world, nullptr);
@@ -160,12 +179,13 @@ void SimulatedHapticMaster::World::build_robot(const Eigen::Vector3d& start) {
   dJointSetLMotorAxis(damper, 0, 0, 1.0, 0.0, 0.0);
   dJointSetLMotorAxis(damper, 1, 0, 0.0, 1.0, 0.0);
   dJointSetLMotorAxis(damper, 2, 0, 0.0, 0.0, 1.0);
-  set_motor_damping(damper, dJointSetLMotorParam, 3, robot.virtual_damping_ns_per_m);
+  set_motor_damping(damper, robot.virtual_damping_ns_per_m);
 
-  const CylindricalPosition c = to_cylindrical(ws, start);
-  for (dBodyID b : {base, carriage, effector}) set_rotation_z(b, c.angle_rad);
-  dBodySetPosition(carriage, column_x, 0.0, c.height_m);
-  dBodySetPosition(effector, start.x(), start.y(), start.z());
+  // A positive rotation (toward +y) turns the arm clockwise seen from above, about -z.
+  for (dBodyID b : {base, carriage, effector}) set_rotation_z(b, -start.rotation_rad);
+  dBodySetPosition(carriage, column_x, 0.0, start.height_m);
+  const Eigen::Vector3d p = to_cartesian(robot, start);
+  dBodySetPosition(effector, p.x(), p.y(), p.z());
 }
 
 // Upper arm and forearm+hand as uniform rods, shoulder ball joint to the static world (the
@@ -193,24 +213,12 @@ void SimulatedHapticMaster::World::build_arm(const Eigen::Vector3d& wrist_target
   dJointSetHingeParam(elbow, dParamLoStop, -flexion);
   dJointSetHingeParam(elbow, dParamHiStop, kMaxElbowFlexionRad - flexion);
 
-  if (arm.joint_damping_nms_per_rad > 0.0) {
-    dJointID shoulder_damper = dJointCreateAMotor(world, nullptr);
-    dJointAttach(shoulder_damper, upper_arm, nullptr);
-    dJointSetAMotorMode(shoulder_damper, dAMotorUser);
-    dJointSetAMotorNumAxes(shoulder_damper, 3);
-    dJointSetAMotorAxis(shoulder_damper, 0, 0, 1.0, 0.0, 0.0);
-    dJointSetAMotorAxis(shoulder_damper, 1, 0, 0.0, 1.0, 0.0);
-    dJointSetAMotorAxis(shoulder_damper, 2, 0, 0.0, 0.0, 1.0);
-    set_motor_damping(shoulder_damper, dJointSetAMotorParam, 3, arm.joint_damping_nms_per_rad);
-
-    // Not the hinge's own motor: at a stop ODE applies a powered hinge's full fmax as a torque.
-    dJointID elbow_damper = dJointCreateAMotor(world, nullptr);
-    dJointAttach(elbow_damper, upper_arm, forearm);
-    dJointSetAMotorMode(elbow_damper, dAMotorUser);
-    dJointSetAMotorNumAxes(elbow_damper, 1);
-    dJointSetAMotorAxis(elbow_damper, 0, 1, p.elbow_axis.x(), p.elbow_axis.y(), p.elbow_axis.z());
-    set_motor_damping(elbow_damper, dJointSetAMotorParam, 1, arm.joint_damping_nms_per_rad);
-  }
+  elbow_hinge = elbow;
+  dMass m;
+  dBodyGetMass(upper_arm, &m);
+  upper_arm_axial_inertia = m.I[2 * 4 + 2];  // local z is the segment's long axis
+  dBodyGetMass(forearm, &m);
+  forearm_transverse_inertia = m.I[0];
 
   // The coupling is anchored at the end effector; when the start is out of the arm's reach
   // that point lies beyond the (straight) forearm's end rather than at its tip.
@@ -222,7 +230,30 @@ void SimulatedHapticMaster::World::build_arm(const Eigen::Vector3d& wrist_target
   dVector3 local;
   dBodyGetPosRelPoint(forearm, e[0], e[1], e[2], local);
   wrist_in_forearm = to_eigen(local);
+  dBodyGetPosRelPoint(upper_arm, p.elbow.x(), p.elbow.y(), p.elbow.z(), local);
+  elbow_in_upper_arm = to_eigen(local);
   coupled = true;
+}
+
+// Passive joint viscosity as torques from the velocities of the last step. Unlike motor rows in
+// the ODE solve (which added ~45% to the step time) this is explicit, so the coefficient is
+// limited to a quarter of the bound c dt / I < 2 for the smallest inertia it acts on: the upper
+// arm spinning about its own axis for the shoulder, the forearm's transverse axis for the elbow.
+void SimulatedHapticMaster::World::apply_arm_joint_damping(double dt_s) {
+  const double c = arm.joint_damping_nms_per_rad;
+  if (!(c > 0.0)) return;
+  const double c_shoulder = std::min(c, 0.5 * upper_arm_axial_inertia / dt_s);
+  const double c_elbow = std::min(c, 0.5 * forearm_transverse_inertia / dt_s);
+  const Eigen::Vector3d w_upper = to_eigen(dBodyGetAngularVel(upper_arm));
+  const Eigen::Vector3d w_fore = to_eigen(dBodyGetAngularVel(forearm));
+  dVector3 a;
+  dJointGetHingeAxis(elbow_hinge, a);
+  const Eigen::Vector3d axis = to_eigen(a);
+  const Eigen::Vector3d shoulder_torque = -c_shoulder * w_upper;
+  const Eigen::Vector3d elbow_torque = -c_elbow * (w_fore - w_upper).dot(axis) * axis;
+  const Eigen::Vector3d on_upper = shoulder_torque - elbow_torque;
+  dBodyAddTorque(upper_arm, on_upper.x(), on_upper.y(), on_upper.z());
+  dBodyAddTorque(forearm, elbow_torque.x(), elbow_torque.y(), elbow_torque.z());
 }
 
 SimulatedHapticMaster::SimulatedHapticMaster(const RobotConfig& robot, const PatientArmConfig& arm,
@@ -242,12 +273,9 @@ SimulatedHapticMaster::SimulatedHapticMaster(const RobotConfig& robot, const Pat
   reserve.reserve_minimum = 256u * 1024u;
   dWorldSetStepMemoryReservationPolicy(w.world, &reserve);
 
-  const Workspace ws = robot.workspace();
-  const Eigen::Vector3d start = start_position_m.allFinite()
-                                    ? clamp_to_workspace(ws, start_position_m)
-                                    : clamp_to_workspace(ws, Eigen::Vector3d::Zero());
+  const CylinderCoordinates start = clamp_to_workspace(robot, start_position_m);
   w.build_robot(start);
-  if (arm.attached) w.build_arm(start);
+  if (arm.attached) w.build_arm(to_cartesian(robot, start));
 }
 
 SimulatedHapticMaster::~SimulatedHapticMaster() = default;
@@ -294,6 +322,7 @@ void SimulatedHapticMaster::step(double dt_s) {
     const Eigen::Vector3d& f = w.patient_force_n;
     const Eigen::Vector3d& q = w.wrist_in_forearm;
     dBodyAddForceAtRelPos(w.forearm, f.x(), f.y(), f.z(), q.x(), q.y(), q.z());
+    w.apply_arm_joint_damping(dt_s);
   }
 
   dWorldStep(w.world, dt_s);
@@ -326,6 +355,19 @@ Eigen::Vector3d SimulatedHapticMaster::hand_position() const {
 
 bool SimulatedHapticMaster::broke_away() const {
   return world_->broke_away;
+}
+
+ArmPose SimulatedHapticMaster::arm_pose() const {
+  const World& w = *world_;
+  ArmPose pose;
+  if (w.forearm == nullptr) return pose;
+  pose.shoulder = w.arm.shoulder_position_m;
+  const Eigen::Vector3d& e = w.elbow_in_upper_arm;
+  dVector3 p;
+  dBodyGetRelPointPos(w.upper_arm, e.x(), e.y(), e.z(), p);
+  pose.elbow = to_eigen(p);
+  pose.wrist = hand_position();
+  return pose;
 }
 
 }  // namespace bead::engine

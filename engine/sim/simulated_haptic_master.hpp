@@ -8,6 +8,13 @@
 
 namespace bead::engine {
 
+// Where the simulated patient's joints are, in the robot base frame (for display and tests).
+struct ArmPose {
+  Eigen::Vector3d shoulder = Eigen::Vector3d::Zero();
+  Eigen::Vector3d elbow = Eigen::Vector3d::Zero();
+  Eigen::Vector3d wrist = Eigen::Vector3d::Zero();
+};
+
 // HapticMaster-class admittance robot and a limp patient arm, simulated together in one ODE
 // world (see DESIGN.md "Simulation notes": implicit admittance, joint feedback as the sensor).
 // Construct on the thread that will step it (ODE per-thread data must be allocated there;
@@ -30,6 +37,8 @@ class SimulatedHapticMaster final : public HapticDevice {
   void set_patient_force(const Eigen::Vector3d& force_n);
   Eigen::Vector3d hand_position() const;  // patient's wrist, for tracking metrics
   bool broke_away() const;                // the orthosis released during the last step
+  // The arm's joint positions; all zero when no patient is attached.
+  ArmPose arm_pose() const;
 
  private:
   struct World;

@@ -5,7 +5,7 @@
 //   #/patients/{id}/new-session  plan a session (demo plan prefilled)
 //   #/sessions/{id}            session controls and live view
 import { api } from './api.js';
-import { $, $$, el, stateBadge, fmtDateTime, prettyJson, parseJsonField, SIDE_LABELS, ACTIVE_STATES } from './dom.js';
+import { $, $$, el, stateBadge, fmtDateTime, prettyJson, parseJsonField, locateJsonPath, SIDE_LABELS, ACTIVE_STATES } from './dom.js';
 import { SessionController } from './session_controller.js';
 import { WorkspaceViews, inWorkspace } from './workspace_views.js';
 
@@ -66,9 +66,24 @@ function showFieldError(form, err, fieldMap = {}) {
   } else {
     slot.textContent = text + codeNote;
     const input = fieldMap[key] ? $(fieldMap[key], form) : $(`[name="${key}"]`, form);
-    if (input) { input.classList.add('invalid'); input.setAttribute('aria-invalid', 'true'); input.focus(); }
+    if (input) {
+      input.classList.add('invalid');
+      input.setAttribute('aria-invalid', 'true');
+      input.focus();
+      if (input.tagName === 'TEXTAREA' && input.classList.contains('code')) selectJsonPath(input, field.slice(key.length));
+    }
   }
   slot.hidden = false;
+}
+
+/** Selects the value a field path names (e.g. ".exercises[0].targets[1]") in a JSON textarea. */
+function selectJsonPath(textarea, subPath) {
+  const span = locateJsonPath(textarea.value, subPath.replace(/^\./, ''));
+  if (!span) return;
+  textarea.setSelectionRange(span.start, span.end);
+  const line = textarea.value.slice(0, span.start).split('\n').length - 1;
+  const lh = parseFloat(getComputedStyle(textarea).lineHeight) || 18;
+  textarea.scrollTop = Math.max(0, (line - 2) * lh);
 }
 
 function setServerStatus(text, bad) {
@@ -148,6 +163,9 @@ async function showPatient(id) {
     $('#patient-name').textContent = err.status === 404 ? `Patient ${id} not found` : 'Could not load the patient';
     $('#patient-details').textContent = err.status === 404 ? '' : err.message;
     $('#sessions-body').replaceChildren();
+    $('#sessions-empty').hidden = true;
+    $('#patient-notes').hidden = true;
+    $('#new-session').hidden = true;
     renderPatientList();
     return;
   }
@@ -160,6 +178,7 @@ async function showPatient(id) {
   notes.textContent = p.notes || '';
   notes.hidden = !p.notes;
   $('#new-session').href = `#/patients/${p.id}/new-session`;
+  $('#new-session').hidden = false;
   await loadSessions(p.id);
 }
 
@@ -187,6 +206,7 @@ async function loadSessions(patientId) {
   }));
   $('#sessions-empty').textContent = 'No sessions yet. Use “New session” to plan one.';
   $('#sessions-empty').hidden = sessions.length > 0;
+  $('#sessions-table').hidden = sessions.length === 0;
 }
 
 // ---- new session -----------------------------------------------------------------------

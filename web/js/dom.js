@@ -86,3 +86,62 @@ export function parseJsonField(text, what) {
     return { error: `${what} is not valid JSON: ${err.message}` };
   }
 }
+
+/**
+ * Where the value at `path` (e.g. "exercises[0].targets[1]") sits in the JSON `text`:
+ * {start, end} character offsets, or the nearest enclosing value that exists, or null.
+ */
+export function locateJsonPath(text, path) {
+  const want = [];
+  String(path || '').replace(/\[(\d+)\]|([^.[\]]+)/g, (_, idx, key) => { want.push(idx !== undefined ? Number(idx) : key); return ''; });
+  const spans = new Map(); // "path key" → span, for every value on the way to `want`
+  const keyOf = (p) => JSON.stringify(p);
+  const onTheWay = (p) => p.length <= want.length && p.every((v, k) => v === want[k]);
+  let i = 0;
+  const n = text.length;
+  const ws = () => { while (i < n && /\s/.test(text[i])) i++; };
+  const need = (c) => { ws(); if (text[i] !== c) throw new Error('bad json'); i++; };
+  const str = () => {
+    ws();
+    const s = i;
+    if (text[i] !== '"') throw new Error('bad json');
+    i++;
+    while (i < n && text[i] !== '"') { if (text[i] === '\\') i++; i++; }
+    i++;
+    return JSON.parse(text.slice(s, i));
+  };
+  const value = (p) => {
+    ws();
+    const start = i;
+    const c = text[i];
+    if (c === '{') {
+      i++; ws();
+      if (text[i] === '}') i++;
+      else for (;;) {
+        const k = str(); need(':'); value([...p, k]); ws();
+        if (text[i] === ',') { i++; continue; }
+        need('}'); break;
+      }
+    } else if (c === '[') {
+      i++; ws();
+      if (text[i] === ']') i++;
+      else for (let k = 0; ; k++) {
+        value([...p, k]); ws();
+        if (text[i] === ',') { i++; continue; }
+        need(']'); break;
+      }
+    } else if (c === '"') {
+      str();
+    } else {
+      while (i < n && /[^,\]}\s]/.test(text[i])) i++;
+      if (i === start) throw new Error('bad json');
+    }
+    if (onTheWay(p)) spans.set(keyOf(p), { start, end: i });
+  };
+  try { value([]); } catch { return null; }
+  for (let len = want.length; len >= 0; len--) {
+    const span = spans.get(keyOf(want.slice(0, len)));
+    if (span) return span;
+  }
+  return null;
+}

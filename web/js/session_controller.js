@@ -377,6 +377,17 @@ export class SessionController {
         + `${total} movements · ${fmtNum(s.duration_s, 1)} s planned · ${s.pacing} pacing`
         + (typeof s.deadline_misses === 'number' ? ` · ${s.deadline_misses} deadline misses` : '');
     } else summary.textContent = '';
+    const outcome = $('#session-outcome');
+    const at = fmtClock(this.tS);
+    const text = {
+      completed: `Session completed: all ${total} movements run.`,
+      stopped: `Session stopped at ${at}; ${done} of ${total} trials done.`,
+      aborted: `Session aborted by E-STOP at ${at}: the robot was disabled. ${done} of ${total} trials done.`,
+      interrupted: `Session interrupted at ${at}: the server stopped while it ran. The telemetry up to then is kept.`,
+    }[this.state];
+    outcome.hidden = !text;
+    outcome.textContent = text || '';
+    outcome.dataset.state = this.state || '';
     this.hooks.t_s = this.tS;
   }
 

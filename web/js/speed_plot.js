@@ -88,6 +88,8 @@ export class SpeedPlot {
     if (!this.dirty) return false;
     this.dirty = false;
     this.plot.setData([this.t.slice(), this.hand.slice(), this.bead.slice()]);
+    // Without the pointer over the plot, the legend shows the latest values.
+    if (!(this.plot.cursor.left >= 0) && this.t.length) this.plot.setLegend({ idx: this.t.length - 1 });
     this.updates++;
     return true;
   }

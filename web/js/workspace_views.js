@@ -205,8 +205,8 @@ export class WorkspaceViews {
     ctx.fill(); ctx.stroke();
     // robot column
     const [cx, cy] = view.px([W.axisX, 0, 0]);
-    ctx.fillStyle = COLORS.column; ctx.beginPath(); ctx.arc(cx, cy, 0.05 * view.scale, 0, 2 * Math.PI); ctx.fill();
-    view.text('robot', cx + 0.065 * view.scale, cy, 'left');
+    ctx.fillStyle = COLORS.column; ctx.beginPath(); ctx.arc(cx, cy, 0.035 * view.scale, 0, 2 * Math.PI); ctx.fill();
+    view.text('robot column', cx + 0.05 * view.scale, cy, 'left');
     const [, yb] = view.uv(0, view.bounds.v0);
     view.text('patient', view.cssW / 2, yb - 2, 'center');
     view.text('+x', view.cssW / 2 + 8, 10, 'left');

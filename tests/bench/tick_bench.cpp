@@ -1,0 +1,57 @@
+// Cost of one control tick of a passive session with a limp patient (device read, bead,
+// spring-damper, safety limits, ODE step of robot + arm, sample into the ring), fast pacing.
+// Run: build/tests/bench/tick_bench
+#include <benchmark/benchmark.h>
+
+#include "engine/therapy/session.hpp"
+
+namespace {
+
+using namespace bead::engine;
+
+Plan demo_plan() {
+  Exercise e;
+  e.targets = {Eigen::Vector3d(0.12, 0, 0), Eigen::Vector3d(0, 0.1, 0.05)};
+  e.return_to_start = true;
+  e.duration_s = 1.5;
+  e.repetitions = 200;  // long enough never to complete inside the benchmark
+  return Plan{{e}};
+}
+
+void BM_SessionTick(benchmark::State& state) {
+  SessionConfig config;
+  config.pacing = Pacing::fast;
+  Session session(config, MovementSchedule::from_plan(demo_plan()), PatientModel{0.0, 7, 1.0});
+  session.attach();
+  (void)session.request(SessionCommand::start);
+  Sample sample;
+  TrialRecord trial;
+  SessionEvent event;
+  for (auto _ : state) {
+    session.tick();
+    // The pump's share is not part of the tick; keep the rings from filling.
+    while (session.samples().pop(sample)) {
+    }
+    while (session.trials().pop(trial)) {
+    }
+    while (session.events().pop(event)) {
+    }
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * session.dt_s(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SessionTick)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+void BM_MinJerkEvaluate(benchmark::State& state) {
+  const MinJerk path{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.12, 0.05, 0.02), 1.5};
+  double t = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(path.at(t));
+    t = t > 1.5 ? 0.0 : t + 0.001;
+  }
+}
+BENCHMARK(BM_MinJerkEvaluate);
+
+}  // namespace
+
+BENCHMARK_MAIN();

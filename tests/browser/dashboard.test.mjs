@@ -1,0 +1,269 @@
+// Browser test of the dashboard against the real server.
+//   BEAD_BIN=build/bead BEAD_WEB=web BEAD_ARTIFACTS=/tmp/bead-art node --test tests/browser/dashboard.test.mjs
+// Starts `bead serve` on a free loopback port with a fresh database, drives Debian's chromium
+// through playwright-core (from web/node_modules), and walks a therapist's path: create a
+// patient (with a server field error first), plan a session from the demo plan (with a 422 first),
+// start it, watch the live views, pause, resume, E-STOP; then a second session stopped with the
+// Escape key. Screenshots go to $BEAD_ARTIFACTS (dashboard.png, dashboard-running.png, and
+// dashboard-failure.png when a step fails).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import { createRequire } from 'node:module';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+
+const BIN = process.env.BEAD_BIN;
+const WEB = process.env.BEAD_WEB;
+const ARTIFACTS = process.env.BEAD_ARTIFACTS || path.join(os.tmpdir(), 'bead-artifacts');
+const CHROMIUM = process.env.BEAD_CHROMIUM || '/usr/bin/chromium';
+
+if (!BIN || !WEB) throw new Error('set BEAD_BIN (the bead binary) and BEAD_WEB (the web/ directory)');
+if (!fs.existsSync(BIN)) throw new Error(`BEAD_BIN=${BIN} does not exist; build it first (cmake --build build --target bead)`);
+if (!fs.existsSync(path.join(WEB, 'vendor', 'uPlot.esm.js'))) {
+  throw new Error(`${WEB}/vendor/uPlot.esm.js is missing; run scripts/setup (or node web/tools/vendor.mjs)`);
+}
+
+const require = createRequire(path.join(WEB, 'package.json'));
+let chromium;
+try {
+  ({ chromium } = require('playwright-core'));
+} catch (err) {
+  throw new Error(`playwright-core is not installed in ${WEB}/node_modules; run scripts/setup (${err.message})`);
+}
+
+let server;
+let serverLog = '';
+let baseUrl;
+let browser;
+let tmpDir;
+
+function logTail() {
+  return serverLog.length > 4000 ? `…${serverLog.slice(-4000)}` : serverLog;
+}
+
+function startServer() {
+  tmpDir = fs.mkdtempSync(path.join(os.tmpdir(), 'bead-browser-'));
+  const args = ['serve', '--bind', '127.0.0.1', '--port', '0', '--db', path.join(tmpDir, 'bead.db'), '--web-root', WEB];
+  server = spawn(BIN, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+  const append = (d) => { serverLog += d.toString(); if (serverLog.length > 100_000) serverLog = serverLog.slice(-50_000); };
+  server.stderr.on('data', append);
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`bead serve printed no "listening on" line within 15 s:\n${logTail()}`)), 15_000);
+    let buf = '';
+    server.stdout.on('data', (d) => {
+      append(d);
+      buf += d.toString();
+      const m = /listening on (http:\/\/[\d.]+:(\d+))/.exec(buf);
+      if (m) { clearTimeout(timer); resolve(m[1]); }
+    });
+    server.on('exit', (code, sig) => {
+      clearTimeout(timer);
+      reject(new Error(`bead serve exited (code ${code}, signal ${sig}) before listening:\n${logTail()}`));
+    });
+    server.on('error', (err) => { clearTimeout(timer); reject(new Error(`cannot start ${BIN}: ${err.message}`)); });
+  });
+}
+
+before(async () => {
+  baseUrl = await startServer();
+  browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync'],
+  });
+});
+
+after(async () => {
+  if (browser) await browser.close().catch(() => {});
+  if (server && server.exitCode === null && server.signalCode === null) {
+    const exited = new Promise((r) => server.once('exit', r));
+    server.kill('SIGTERM');
+    const t = setTimeout(() => server.kill('SIGKILL'), 5000);
+    await exited;
+    clearTimeout(t);
+  }
+  if (tmpDir) fs.rmSync(tmpDir, { recursive: true, force: true });
+});
+
+/** page.waitForFunction with a message that says what was awaited and what the page showed. */
+async function waitFor(page, what, fn, arg, timeout = 10_000) {
+  try {
+    await page.waitForFunction(fn, arg, { timeout, polling: 50 });
+  } catch (err) {
+    const hooks = await page.evaluate(() => JSON.stringify(window.__bead ?? null)).catch(() => 'unavailable');
+    const errText = await page.evaluate(() => document.querySelector('#command-error')?.textContent || '').catch(() => '');
+    throw new Error(`timed out after ${timeout / 1000} s waiting for ${what}\n  window.__bead = ${hooks}`
+      + (errText ? `\n  #command-error: ${errText}` : '') + `\n  (${err.message.split('\n')[0]})`);
+  }
+}
+
+const waitState = (page, state, timeout = 10_000) => waitFor(page, `session state "${state}" in #state`,
+  (s) => document.querySelector('#state')?.dataset.state === s, state, timeout);
+
+const hooks = (page) => page.evaluate(() => ({ ...window.__bead }));
+
+async function createSessionFromDemo(page, patientUrl) {
+  await page.goto(patientUrl);
+  await page.click('#new-session');
+  await waitFor(page, 'the demo plan in #plan-json', () => /point_to_point/.test(document.querySelector('#plan-json')?.value || ''));
+  await page.click('#create-session');
+  await waitFor(page, 'the session view', () => /^#\/sessions\/\d+$/.test(location.hash) && window.__bead?.route === 'session'
+    && document.querySelector('#state')?.dataset.state === 'created');
+}
+
+test('dashboard: patient, session from the demo plan, live view, pause, resume, E-STOP', { timeout: 90_000 }, async () => {
+  fs.mkdirSync(ARTIFACTS, { recursive: true });
+  const context = await browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const page = await context.newPage();
+  const pageErrors = [];
+  const failedRequests = [];
+  page.on('pageerror', (err) => pageErrors.push(err.message));
+  // 4xx answers the test provokes show up as "Failed to load resource" console errors: not page errors.
+  page.on('console', (msg) => {
+    if (msg.type() === 'error' && !/Failed to load resource/.test(msg.text())) pageErrors.push(`console: ${msg.text()}`);
+  });
+  page.on('response', (res) => { if (res.status() >= 500 || (res.status() === 404 && !res.url().includes('/api/'))) failedRequests.push(`${res.status()} ${res.url()}`); });
+
+  try {
+    await page.goto(`${baseUrl}/`);
+    await waitFor(page, 'the dashboard to load (window.__bead.ready)', () => window.__bead?.ready === true);
+
+    // --- a patient; the server's field error is shown next to its field first
+    await page.click('#new-patient');
+    await page.waitForSelector('#patient-form', { state: 'visible' });
+    await page.click('#pf-submit');
+    await waitFor(page, 'the server error next to display_name', () => {
+      const e = document.querySelector('[data-error-for="display_name"]');
+      return e && !e.hidden && e.textContent.trim().length > 0;
+    });
+    await page.fill('#pf-display-name', 'P-014');
+    await page.fill('#pf-birth-year', '1958');
+    await page.selectOption('#pf-affected-side', 'left');
+    await page.fill('#pf-notes', 'MCA stroke; browser test');
+    await page.click('#pf-submit');
+    await waitFor(page, 'the new patient page', () => /^#\/patients\/\d+$/.test(location.hash)
+      && document.querySelector('#patient-name')?.textContent === 'P-014');
+    const patientUrl = page.url();
+    assert.equal(await page.locator('#patient-list [data-testid="patient-item"]').count(), 1, 'the patient list shows the new patient');
+
+    // --- a session: a plan with a point outside the workspace gets a 422 shown at the plan
+    await page.click('#new-session');
+    await waitFor(page, 'the demo plan in #plan-json', () => /point_to_point/.test(document.querySelector('#plan-json')?.value || ''));
+    assert.equal(await page.inputValue('#pacing'), 'realtime', 'pacing defaults to realtime');
+    const demoPlan = JSON.parse(await page.inputValue('#plan-json'));
+    const bad = structuredClone(demoPlan);
+    bad.exercises[0].targets[1] = [0.9, 0, 0];
+    await page.fill('#plan-json', JSON.stringify(bad, null, 2));
+    await page.click('#create-session');
+    await waitFor(page, 'the 422 for the target outside the workspace, next to the plan', () => {
+      const e = document.querySelector('[data-error-for="plan"]');
+      return e && !e.hidden && /plan\.exercises\[0\]/.test(e.textContent);
+    });
+    assert.match(page.url(), /new-session$/, 'a rejected plan stays on the form');
+    await page.click('#reset-plan');
+    await waitFor(page, 'the demo plan back in #plan-json', (t) => {
+      try { return JSON.stringify(JSON.parse(document.querySelector('#plan-json').value)) === t; } catch { return false; }
+    }, JSON.stringify(demoPlan));
+    await page.selectOption('#pacing', 'realtime');
+    await page.click('#create-session');
+    await waitFor(page, 'the session view of the new session', () => /^#\/sessions\/\d+$/.test(location.hash)
+      && window.__bead?.route === 'session' && document.querySelector('#state')?.dataset.state === 'created');
+
+    assert.equal(await page.isEnabled('#start'), true, 'Start is enabled for a created session');
+    assert.equal(await page.isEnabled('#pause'), false, 'Pause is disabled before the start');
+    assert.equal(await page.isVisible('#estop'), true, 'the E-STOP is visible');
+    assert.match(await page.textContent('#estop'), /Space/, 'the E-STOP names its keyboard shortcut');
+
+    // --- start and watch the live views
+    await page.click('#start');
+    await waitState(page, 'running');
+    assert.equal(await page.isEnabled('#estop'), true, 'the E-STOP is enabled while running');
+    await waitFor(page, 'the socket to be live', () => window.__bead?.socket === 'live');
+    await waitFor(page, 'the speed plot to be fed telemetry (window.__bead.speedSamples > 40)',
+      () => window.__bead?.speedSamples > 40 && window.__bead?.plotPoints > 40 && window.__bead?.plotUpdates >= 3);
+    const p1 = (await hooks(page)).plotUpdates;
+    await waitFor(page, 'the speed plot to keep updating', (n) => window.__bead.plotUpdates > n + 5, p1);
+    // uPlot's own data agrees with the hook
+    const uplotLen = await page.evaluate(() => document.querySelectorAll('#speed-plot .u-over').length);
+    assert.equal(uplotLen, 1, 'uPlot rendered into #speed-plot');
+
+    await waitFor(page, 'a drawn hand position (window.__bead.hand)', () => window.__bead?.hand?.top);
+    const hand0 = (await hooks(page)).hand;
+    await waitFor(page, 'the hand to move on the top-view canvas by 15 px', (h0) => {
+      const h = window.__bead.hand;
+      return h && Math.hypot(h.top.px - h0.top.px, h.top.py - h0.top.py) > 15;
+    }, hand0, 8000);
+    const hand1 = (await hooks(page)).hand;
+    assert.ok(hand1.x > hand0.x, `the first movement goes forward (+x): ${hand0.x} → ${hand1.x}`);
+    assert.ok(hand1.top.py < hand0.top.py, 'forward (+x) is up on the top view');
+    assert.match(await page.textContent('#force'), /N$/, 'the force magnitude is shown');
+    assert.match(await page.textContent('#trial-counter'), /of 8/, 'trial n of N is shown');
+
+    await waitFor(page, 'the first trial row from a trial frame', () => document.querySelectorAll('#trials-body tr').length >= 1, null, 8000);
+    const row = await page.textContent('#trials-body tr');
+    assert.match(row, /\d\.\d/, `the trial row shows numbers: ${row}`);
+    await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-running.png') });
+
+    // --- pause: the state shows "paused" and the hand holds still
+    await page.click('#pause');
+    await waitState(page, 'paused');
+    assert.equal(await page.isEnabled('#resume'), true, 'Resume is enabled while paused');
+    assert.equal(await page.isEnabled('#pause'), false, 'Pause is disabled while paused');
+    assert.equal(await page.isEnabled('#estop'), true, 'the E-STOP is enabled while paused');
+    const hp = (await hooks(page)).hand;
+    await page.waitForTimeout(600);
+    const hp2 = (await hooks(page)).hand;
+    const held = Math.hypot(hp2.x - hp.x, hp2.y - hp.y, hp2.z - hp.z);
+    assert.ok(held < 0.01, `the hand holds still while paused (moved ${(held * 1000).toFixed(1)} mm)`);
+
+    // --- resume: telemetry flows again
+    await page.click('#resume');
+    await waitState(page, 'running');
+    const s1 = (await hooks(page)).speedSamples;
+    await waitFor(page, 'telemetry after the resume', (n) => window.__bead.speedSamples > n + 20, s1);
+
+    // --- E-STOP button
+    await page.click('#estop');
+    await waitState(page, 'aborted', 5000);
+    assert.equal(await page.isEnabled('#resume'), false, 'no Resume after an E-STOP');
+    assert.equal(await page.isEnabled('#start'), false, 'no Start after an E-STOP');
+    const csv = page.locator('#telemetry-csv');
+    await csv.waitFor({ state: 'visible', timeout: 5000 });
+    const href = await csv.getAttribute('href');
+    assert.match(href, /\/api\/sessions\/\d+\/telemetry\?format=csv$/, 'the CSV link points at the telemetry export');
+    const res = await page.request.get(new URL(href, baseUrl).href);
+    assert.equal(res.status(), 200, 'the telemetry CSV downloads');
+    assert.match(res.headers()['content-type'] || '', /text\/csv/, 'the telemetry is text/csv');
+    assert.match((await res.text()).split('\n')[0], /^t_s,x_m,y_m,z_m/, 'the CSV has its header row');
+    await waitFor(page, 'the trials table after the end', () => document.querySelectorAll('#trials-body tr').length >= 1);
+    await page.waitForTimeout(300); // let the last frame draw
+    await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard.png'), fullPage: true });
+
+    // --- a second session, stopped with the keyboard shortcut (Escape) while a button has focus
+    await createSessionFromDemo(page, patientUrl);
+    await page.click('#start');
+    await waitState(page, 'running');
+    await waitFor(page, 'telemetry in the second session', () => window.__bead?.speedSamples > 10);
+    await page.focus('#pause');
+    await page.keyboard.press('Escape');
+    await waitState(page, 'aborted', 5000);
+
+    // the patient's sessions list shows both, aborted
+    await page.goto(patientUrl);
+    await waitFor(page, 'two sessions in the patient\u2019s list', () => document.querySelectorAll('#sessions-body tr').length === 2);
+    const states = await page.$$eval('#sessions-body .badge', (b) => b.map((x) => x.dataset.state));
+    assert.deepEqual(states, ['aborted', 'aborted'], 'both sessions are listed as aborted');
+
+    assert.deepEqual(failedRequests, [], 'no failed static requests or server errors');
+    assert.deepEqual(pageErrors, [], 'no errors in the page');
+  } catch (err) {
+    await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-failure.png'), fullPage: true }).catch(() => {});
+    err.message += `\n  screenshot: ${path.join(ARTIFACTS, 'dashboard-failure.png')}\n  server log:\n${logTail()}`;
+    throw err;
+  } finally {
+    await context.close();
+  }
+});

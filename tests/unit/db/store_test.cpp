@@ -1,0 +1,392 @@
+#include "db/store.hpp"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "db/statement.hpp"
+#include "db/telemetry_codec.hpp"
+#include "tests/unit/db/test_support.hpp"
+
+namespace bead::db {
+namespace {
+
+using engine::SessionState;
+using testing::make_sample;
+using testing::same_sample;
+using testing::TempDir;
+
+class StoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto opened = Store::open(dir_.file("bead.db"));
+    ASSERT_TRUE(opened.ok()) << opened.error().message;
+    store_.emplace(std::move(opened.value()));
+  }
+
+  Store& store() { return *store_; }
+  Connection& sql() { return store_->database().connection(); }
+
+  std::int64_t count(const std::string& table) {
+    auto n = sql().query_int64("SELECT count(*) FROM " + table);
+    EXPECT_TRUE(n.ok());
+    return n.ok() ? *n : -1;
+  }
+
+  PatientRecord patient(const std::string& name = "P-014") {
+    NewPatient p;
+    p.display_name = name;
+    p.birth_year = 1958;
+    p.affected_side = "left";
+    p.notes = "MCA stroke";
+    auto created = store().create_patient(p);
+    EXPECT_TRUE(created.ok()) << created.error().message;
+    return created.value();
+  }
+
+  SessionRecord session(std::int64_t patient_id) {
+    NewSession s;
+    s.patient_id = patient_id;
+    s.plan_json = R"({"exercises":[]})";
+    s.patient_model_json = R"({"strength":0,"seed":7})";
+    s.pacing = "fast";
+    s.trials_total = 8;
+    auto created = store().create_session(s);
+    EXPECT_TRUE(created.ok()) << created.error().message;
+    return created.value();
+  }
+
+  // Inserts telemetry blocks directly (the writer has its own tests).
+  void insert_blocks(std::int64_t session_id, int blocks, int per_block) {
+    auto stmt = sql().prepare(
+        "INSERT INTO telemetry (session_id, seq, t0_s, sample_count, data) "
+        "VALUES (?1, ?2, ?3, ?4, ?5)");
+    ASSERT_TRUE(stmt.ok());
+    for (int b = 0; b < blocks; ++b) {
+      std::vector<engine::Sample> samples;
+      for (int k = 0; k < per_block; ++k) samples.push_back(make_sample(b * per_block + k));
+      const auto blob = pack_samples(samples);
+      stmt->reset();
+      stmt->bind_int64(1, session_id);
+      stmt->bind_int64(2, b);
+      stmt->bind_double(3, samples.front().t_s);
+      stmt->bind_int64(4, per_block);
+      stmt->bind_blob(5, blob);
+      ASSERT_TRUE(stmt->run().ok());
+    }
+  }
+
+  TempDir dir_;
+  std::optional<Store> store_;
+};
+
+bool is_iso8601_utc(const std::string& s) {
+  return std::regex_match(s, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)"));
+}
+
+TEST_F(StoreTest, CreateAndGetPatient) {
+  const auto created = patient();
+  EXPECT_GT(created.id, 0);
+  EXPECT_TRUE(is_iso8601_utc(created.created_at)) << created.created_at;
+
+  auto got = store().get_patient(created.id);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got->id, created.id);
+  EXPECT_EQ(got->display_name, "P-014");
+  EXPECT_EQ(got->birth_year, 1958);
+  EXPECT_EQ(got->affected_side, "left");
+  EXPECT_EQ(got->notes, "MCA stroke");
+  EXPECT_EQ(got->created_at, created.created_at);
+}
+
+TEST_F(StoreTest, PatientWithoutOptionalFields) {
+  NewPatient p;
+  p.display_name = "P-\xC3\xA9";  // UTF-8 survives
+  auto created = store().create_patient(p);
+  ASSERT_TRUE(created.ok());
+  auto got = store().get_patient(created->id);
+  ASSERT_TRUE(got.ok());
+  EXPECT_FALSE(got->birth_year.has_value());
+  EXPECT_EQ(got->affected_side, "unknown");
+  EXPECT_EQ(got->notes, "");
+  EXPECT_EQ(got->display_name, "P-\xC3\xA9");
+}
+
+TEST_F(StoreTest, BadAffectedSideIsAFieldError) {
+  NewPatient p;
+  p.display_name = "x";
+  p.affected_side = "up";
+  auto created = store().create_patient(p);
+  ASSERT_FALSE(created.ok());
+  EXPECT_EQ(created.error().code, "invalid_field");
+  EXPECT_EQ(created.error().field, "affected_side");
+  EXPECT_EQ(count("patients"), 0);
+}
+
+TEST_F(StoreTest, UnknownPatientIsNotFound) {
+  auto got = store().get_patient(999);
+  ASSERT_FALSE(got.ok());
+  EXPECT_EQ(got.error().code, "not_found");
+  EXPECT_NE(got.error().message.find("999"), std::string::npos);
+}
+
+TEST_F(StoreTest, ListPatientsNewestFirst) {
+  auto empty = store().list_patients();
+  ASSERT_TRUE(empty.ok());
+  EXPECT_TRUE(empty->empty());
+  const auto a = patient("A");
+  const auto b = patient("B");
+  const auto c = patient("C");
+  auto list = store().list_patients();
+  ASSERT_TRUE(list.ok());
+  ASSERT_EQ(list->size(), 3u);
+  EXPECT_EQ((*list)[0].id, c.id);
+  EXPECT_EQ((*list)[1].id, b.id);
+  EXPECT_EQ((*list)[2].id, a.id);
+}
+
+TEST_F(StoreTest, CreateSessionStoresPlanAndSession) {
+  const auto p = patient();
+  const auto s = session(p.id);
+  EXPECT_GT(s.id, 0);
+  EXPECT_EQ(s.patient_id, p.id);
+  EXPECT_GT(s.plan_id, 0);
+  EXPECT_EQ(s.plan_json, R"({"exercises":[]})");
+  EXPECT_EQ(s.patient_model_json, R"({"strength":0,"seed":7})");
+  EXPECT_EQ(s.pacing, "fast");
+  EXPECT_EQ(s.state, SessionState::created);
+  EXPECT_TRUE(is_iso8601_utc(s.created_at));
+  EXPECT_FALSE(s.started_at.has_value());
+  EXPECT_FALSE(s.ended_at.has_value());
+  EXPECT_FALSE(s.end_t_s.has_value());
+  EXPECT_EQ(s.trials_total, 8);
+  EXPECT_EQ(s.trials_completed, 0);
+  EXPECT_EQ(s.deadline_misses, 0);
+  EXPECT_EQ(count("plans"), 1);
+  EXPECT_EQ(*sql().query_int64("SELECT patient_id FROM plans"), p.id);
+
+  auto got = store().get_session(s.id);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got->plan_json, s.plan_json);
+  EXPECT_EQ(got->created_at, s.created_at);
+}
+
+TEST_F(StoreTest, SessionForUnknownPatientInsertsNothing) {
+  NewSession s;
+  s.patient_id = 4242;
+  s.plan_json = "{}";
+  auto created = store().create_session(s);
+  ASSERT_FALSE(created.ok());
+  EXPECT_EQ(created.error().code, "not_found");
+  EXPECT_EQ(created.error().field, "patient_id");
+  EXPECT_NE(created.error().message.find("4242"), std::string::npos);
+  EXPECT_EQ(count("plans"), 0);
+  EXPECT_EQ(count("sessions"), 0);
+  // The connection is still usable (no transaction left open).
+  EXPECT_TRUE(sqlite3_get_autocommit(sql().handle()));
+  EXPECT_TRUE(store().create_patient(NewPatient{"ok", std::nullopt, "unknown", ""}).ok());
+}
+
+TEST_F(StoreTest, BadPacingIsAFieldError) {
+  const auto p = patient();
+  NewSession s;
+  s.patient_id = p.id;
+  s.pacing = "slow";
+  auto created = store().create_session(s);
+  ASSERT_FALSE(created.ok());
+  EXPECT_EQ(created.error().field, "pacing");
+  EXPECT_EQ(count("plans"), 0);
+}
+
+TEST_F(StoreTest, UnknownSessionIsNotFound) {
+  EXPECT_EQ(store().get_session(77).error().code, "not_found");
+  EXPECT_EQ(store().list_trials(77).error().code, "not_found");
+  EXPECT_EQ(store().list_events(77).error().code, "not_found");
+  EXPECT_EQ(store().for_each_sample(77, [](const engine::Sample&) {}).error().code, "not_found");
+  EXPECT_EQ(store().set_session_state(77, SessionState::running).error().code, "not_found");
+  EXPECT_EQ(store().list_sessions_for_patient(77).error().code, "not_found");
+}
+
+TEST_F(StoreTest, ListSessionsForPatientNewestFirst) {
+  const auto p = patient("A");
+  const auto q = patient("B");
+  const auto s1 = session(p.id);
+  const auto other = session(q.id);
+  const auto s2 = session(p.id);
+  auto list = store().list_sessions_for_patient(p.id);
+  ASSERT_TRUE(list.ok());
+  ASSERT_EQ(list->size(), 2u);
+  EXPECT_EQ((*list)[0].id, s2.id);
+  EXPECT_EQ((*list)[1].id, s1.id);
+  auto none = store().list_sessions_for_patient(patient("C").id);
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
+  (void)other;
+}
+
+TEST_F(StoreTest, SetSessionState) {
+  const auto s = session(patient().id);
+  SessionStateUpdate started;
+  started.started_at = "2026-12-14T19:30:00Z";
+  ASSERT_TRUE(store().set_session_state(s.id, SessionState::running, started).ok());
+  auto got = store().get_session(s.id);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got->state, SessionState::running);
+  EXPECT_EQ(got->started_at, "2026-12-14T19:30:00Z");
+
+  SessionStateUpdate ended;
+  ended.ended_at = "2026-12-14T19:31:00Z";
+  ended.end_t_s = 60.5;
+  ended.deadline_misses = 3;
+  ASSERT_TRUE(store().set_session_state(s.id, SessionState::stopped, ended).ok());
+  got = store().get_session(s.id);
+  EXPECT_EQ(got->state, SessionState::stopped);
+  EXPECT_EQ(got->started_at, "2026-12-14T19:30:00Z");  // kept
+  EXPECT_EQ(got->ended_at, "2026-12-14T19:31:00Z");
+  EXPECT_EQ(got->end_t_s, 60.5);
+  EXPECT_EQ(got->deadline_misses, 3);
+  EXPECT_EQ(count("events"), 0);  // no event from this path
+}
+
+TEST_F(StoreTest, TrialsEventsAndMetrics) {
+  const auto s = session(patient().id);
+  ASSERT_TRUE(sql()
+                  .exec("INSERT INTO trials (session_id, idx, exercise_index, repetition, "
+                        "is_return, from_x, from_y, from_z, target_x, target_y, target_z, start_s, "
+                        "end_s, planned_duration_s, movement_time_s, rms_hand_bead_m, "
+                        "max_hand_bead_m, endpoint_error_m, peak_speed_m_per_s, completed) VALUES "
+                        "(" +
+                        std::to_string(s.id) +
+                        ", 1, 0, 0, 1, 0.1, 0, 0, 0, 0, 0, 2.0, 3.5, 1.5, 1.4, 0.001, 0.002, "
+                        "0.0004, 0.15, 0), (" +
+                        std::to_string(s.id) +
+                        ", 0, 0, 0, 0, 0, 0, 0, 0.12, 0, 0, 0.5, 2.0, 1.5, 1.43, 0.0011, 0.002, "
+                        "0.0004, 0.15, 1)")
+                  .ok());
+  auto trials = store().list_trials(s.id);
+  ASSERT_TRUE(trials.ok()) << trials.error().message;
+  ASSERT_EQ(trials->size(), 2u);
+  const auto& t0 = (*trials)[0];
+  EXPECT_EQ(t0.session_id, s.id);
+  EXPECT_EQ(t0.trial.index, 0);
+  EXPECT_FALSE(t0.trial.is_return);
+  EXPECT_EQ(t0.trial.target, Eigen::Vector3d(0.12, 0, 0));
+  EXPECT_EQ(t0.trial.start_s, 0.5);
+  EXPECT_EQ(t0.trial.movement_time_s, 1.43);
+  EXPECT_TRUE(t0.trial.completed);
+  EXPECT_EQ(t0.metrics_json, "{}");
+  EXPECT_EQ(t0.analysis_version, 0);
+  EXPECT_TRUE((*trials)[1].trial.is_return);
+  EXPECT_FALSE((*trials)[1].trial.completed);
+  EXPECT_EQ(store().get_session(s.id)->trials_completed, 1);
+
+  ASSERT_TRUE(store().set_trial_metrics(s.id, 1, R"({"sparc":-1.6})", 3).ok());
+  trials = store().list_trials(s.id);
+  EXPECT_EQ((*trials)[1].metrics_json, R"({"sparc":-1.6})");
+  EXPECT_EQ((*trials)[1].analysis_version, 3);
+  EXPECT_EQ(store().set_trial_metrics(s.id, 9, "{}", 1).error().code, "not_found");
+
+  ASSERT_TRUE(sql()
+                  .exec("INSERT INTO events (session_id, t_s, kind, state, value, created_at) "
+                        "VALUES (" +
+                        std::to_string(s.id) +
+                        ", 0, 'state_changed', 'running', 0, '2026-12-14T19:30:00Z'), (" +
+                        std::to_string(s.id) +
+                        ", 1.25, 'force_clamped', NULL, 120.5, '2026-12-14T19:30:01Z')")
+                  .ok());
+  auto events = store().list_events(s.id);
+  ASSERT_TRUE(events.ok()) << events.error().message;
+  ASSERT_EQ(events->size(), 2u);
+  EXPECT_EQ((*events)[0].kind, engine::SessionEventKind::state_changed);
+  EXPECT_EQ((*events)[0].state, SessionState::running);
+  EXPECT_EQ((*events)[0].created_at, "2026-12-14T19:30:00Z");
+  EXPECT_EQ((*events)[1].kind, engine::SessionEventKind::force_clamped);
+  EXPECT_FALSE((*events)[1].state.has_value());
+  EXPECT_EQ((*events)[1].t_s, 1.25);
+  EXPECT_EQ((*events)[1].value, 120.5);
+}
+
+TEST_F(StoreTest, ForEachSampleStreamsInOrder) {
+  const auto s = session(patient().id);
+  const auto other = session(patient("other").id);
+  insert_blocks(s.id, 5, 100);
+  insert_blocks(other.id, 2, 10);
+  std::int64_t k = 0;
+  bool in_order = true;
+  auto status = store().for_each_sample(s.id, [&](const engine::Sample& sample) {
+    in_order = in_order && same_sample(sample, make_sample(k));
+    ++k;
+  });
+  ASSERT_TRUE(status.ok()) << status.error().message;
+  EXPECT_EQ(k, 500);
+  EXPECT_TRUE(in_order);
+  EXPECT_EQ(*store().count_samples(s.id), 500);
+  EXPECT_EQ(*store().count_samples(other.id), 20);
+
+  const auto empty = session(patient("empty").id);
+  int calls = 0;
+  ASSERT_TRUE(store().for_each_sample(empty.id, [&](const engine::Sample&) { ++calls; }).ok());
+  EXPECT_EQ(calls, 0);
+}
+
+TEST_F(StoreTest, ForEachSampleReportsACorruptBlock) {
+  const auto s = session(patient().id);
+  insert_blocks(s.id, 2, 10);
+  ASSERT_TRUE(sql().exec("UPDATE telemetry SET data = x'00112233' WHERE seq = 1").ok());
+  int delivered = 0;
+  auto status = store().for_each_sample(s.id, [&](const engine::Sample&) { ++delivered; });
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.error().code, "telemetry_corrupt");
+  EXPECT_NE(status.error().message.find("block 1"), std::string::npos) << status.error().message;
+  EXPECT_EQ(delivered, 10);
+}
+
+TEST_F(StoreTest, MarkRunningSessionsInterrupted) {
+  const auto p = patient();
+  const auto running = session(p.id);
+  const auto paused = session(p.id);
+  const auto done = session(p.id);
+  const auto fresh = session(p.id);
+  ASSERT_TRUE(store().set_session_state(running.id, SessionState::running).ok());
+  ASSERT_TRUE(store().set_session_state(paused.id, SessionState::paused).ok());
+  ASSERT_TRUE(store().set_session_state(done.id, SessionState::completed).ok());
+  insert_blocks(running.id, 3, 100);  // last sample at t = 0.299 s
+
+  auto marked = store().mark_running_sessions_interrupted();
+  ASSERT_TRUE(marked.ok()) << marked.error().message;
+  EXPECT_EQ(*marked, 2);
+
+  auto r = store().get_session(running.id);
+  EXPECT_EQ(r->state, SessionState::interrupted);
+  ASSERT_TRUE(r->ended_at.has_value());
+  EXPECT_TRUE(is_iso8601_utc(*r->ended_at));
+  EXPECT_DOUBLE_EQ(*r->end_t_s, make_sample(299).t_s);
+  EXPECT_EQ(store().get_session(paused.id)->state, SessionState::interrupted);
+  EXPECT_EQ(*store().get_session(paused.id)->end_t_s, 0.0);
+  EXPECT_EQ(store().get_session(done.id)->state, SessionState::completed);
+  EXPECT_EQ(store().get_session(fresh.id)->state, SessionState::created);
+
+  auto events = store().list_events(running.id);
+  ASSERT_EQ(events->size(), 1u);
+  EXPECT_EQ((*events)[0].kind, engine::SessionEventKind::state_changed);
+  EXPECT_EQ((*events)[0].state, SessionState::interrupted);
+  EXPECT_DOUBLE_EQ((*events)[0].t_s, make_sample(299).t_s);
+  EXPECT_EQ(*store().count_samples(running.id), 300);  // telemetry kept
+
+  auto again = store().mark_running_sessions_interrupted();
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, 0);
+  EXPECT_EQ(store().list_events(running.id)->size(), 1u);
+}
+
+TEST_F(StoreTest, TwoStoresSeeEachOther) {
+  auto second = Store::open(dir_.file("bead.db"));
+  ASSERT_TRUE(second.ok());
+  const auto p = patient();
+  auto got = second->get_patient(p.id);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got->display_name, p.display_name);
+}
+
+}  // namespace
+}  // namespace bead::db

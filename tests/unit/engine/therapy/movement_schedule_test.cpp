@@ -1,0 +1,57 @@
+#include "engine/therapy/movement_schedule.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bead::engine {
+namespace {
+
+Plan demo_plan() {
+  Exercise e;
+  e.targets = {Eigen::Vector3d(0.12, 0, 0), Eigen::Vector3d(0, 0.1, 0.05)};
+  e.return_to_start = true;
+  e.duration_s = 1.5;
+  e.repetitions = 2;
+  e.rest_s = 0.5;
+  return Plan{{e}};
+}
+
+TEST(MovementSchedule, ExpandsTargetsReturnsAndRepetitions) {
+  const auto s = MovementSchedule::from_plan(demo_plan());
+  ASSERT_EQ(s.movements.size(), 8u);
+  EXPECT_EQ(s.movements[0].path.to, Eigen::Vector3d(0.12, 0, 0));
+  EXPECT_TRUE(s.movements[1].is_return);
+  EXPECT_EQ(s.movements[1].path.to, Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.movements[2].path.from, Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.movements[2].path.to, Eigen::Vector3d(0, 0.1, 0.05));
+  EXPECT_EQ(s.movements[4].repetition, 1);
+  // Each movement is preceded by its rest; the last one is followed by a settling rest.
+  EXPECT_DOUBLE_EQ(s.movements[0].start_s, 0.5);
+  EXPECT_DOUBLE_EQ(s.movements[1].start_s, 2.5);
+  EXPECT_DOUBLE_EQ(s.movements[0].end_s, s.movements[1].start_s);
+  EXPECT_DOUBLE_EQ(s.duration_s, 8 * 2.0 + 0.5);
+  EXPECT_DOUBLE_EQ(s.movements.back().end_s, s.duration_s);
+}
+
+TEST(MovementSchedule, WithoutReturnEachRepetitionStartsFromTheStart) {
+  Plan plan = demo_plan();
+  plan.exercises[0].return_to_start = false;
+  const auto s = MovementSchedule::from_plan(plan);
+  // t1, t2, back to start, t1, t2.
+  ASSERT_EQ(s.movements.size(), 5u);
+  EXPECT_EQ(s.movements[1].path.from, Eigen::Vector3d(0.12, 0, 0));
+  EXPECT_TRUE(s.movements[2].is_return);
+  EXPECT_EQ(s.movements[2].path.to, Eigen::Vector3d::Zero());
+}
+
+TEST(MovementSchedule, MovementAtFindsTheWindow) {
+  const auto s = MovementSchedule::from_plan(demo_plan());
+  EXPECT_EQ(s.movement_at(0.0, 0), -1);
+  EXPECT_EQ(s.movement_at(0.5, 0), 0);
+  EXPECT_EQ(s.movement_at(2.2, 0), 0);  // the rest after a movement belongs to its trial
+  EXPECT_EQ(s.movement_at(2.5, 0), 1);
+  EXPECT_EQ(s.movement_at(s.duration_s - 1e-6, 3), 7);
+  EXPECT_EQ(s.movement_at(s.duration_s, 0), 8);
+}
+
+}  // namespace
+}  // namespace bead::engine

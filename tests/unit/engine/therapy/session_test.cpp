@@ -1,0 +1,157 @@
+#include "engine/therapy/session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+namespace bead::engine {
+namespace {
+
+Plan demo_plan() {
+  Exercise e;
+  e.targets = {Eigen::Vector3d(0.12, 0, 0), Eigen::Vector3d(0, 0.1, 0.05)};
+  e.return_to_start = true;
+  e.duration_s = 1.5;
+  e.repetitions = 2;
+  return Plan{{e}};
+}
+
+struct Run {
+  std::vector<Sample> samples;
+  std::vector<TrialRecord> trials;
+  std::vector<SessionEvent> events;
+};
+
+void drain(Session& s, Run& run) {
+  Sample sample;
+  while (s.samples().pop(sample)) run.samples.push_back(sample);
+  TrialRecord trial;
+  while (s.trials().pop(trial)) run.trials.push_back(trial);
+  SessionEvent event;
+  while (s.events().pop(event)) run.events.push_back(event);
+}
+
+// Runs the session; `at_tick` may issue commands at given ticks.
+template <class F>
+Run run_session(Session& s, F at_tick) {
+  Run run;
+  s.attach();
+  EXPECT_TRUE(s.request(SessionCommand::start).ok());
+  for (std::uint64_t tick = 0; !s.finished() && tick < 200'000; ++tick) {
+    at_tick(s, tick);
+    s.tick();
+    drain(s, run);
+  }
+  return run;
+}
+
+Run run_demo(PatientModel patient = {0.0, 7, 1.0}) {
+  Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), patient);
+  return run_session(s, [](Session&, std::uint64_t) {});
+}
+
+std::uint64_t fnv1a(const std::vector<Sample>& samples) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  for (const Sample& s : samples) {
+    mix(&s.t_s, sizeof s.t_s);
+    mix(s.hand_position.data(), 3 * sizeof(double));
+    mix(s.interaction_force.data(), 3 * sizeof(double));
+    mix(s.command_force.data(), 3 * sizeof(double));
+  }
+  return h;
+}
+
+TEST(Session, PassiveDemoWithLimpPatientTracksTheBeadAndCompletes) {
+  const Run run = run_demo();
+  ASSERT_FALSE(run.samples.empty());
+  EXPECT_EQ(run.samples.back().state, SessionState::completed);
+  ASSERT_EQ(run.trials.size(), 8u);
+  double sum_sq = 0.0;
+  std::size_t n = 0;
+  for (const Sample& s : run.samples) {
+    if (s.state != SessionState::running) continue;
+    sum_sq += (s.hand_position - s.bead_position).squaredNorm();
+    ++n;
+  }
+  const double rms = std::sqrt(sum_sq / static_cast<double>(n));
+  EXPECT_LT(rms, 0.005) << "hand-bead RMS over the session, m";
+  for (const TrialRecord& t : run.trials) {
+    EXPECT_TRUE(t.completed);
+    EXPECT_LT(t.rms_hand_bead_m, 0.005) << "trial " << t.index;
+    EXPECT_GT(t.movement_time_s, 0.5) << "trial " << t.index;
+    EXPECT_LT(t.movement_time_s, 2.0) << "trial " << t.index;
+    EXPECT_LT(t.endpoint_error_m, 0.005) << "trial " << t.index;
+  }
+}
+
+TEST(Session, SamplesAreAtTheControlRateWithIncreasingTime) {
+  const Run run = run_demo();
+  for (std::size_t i = 1; i < run.samples.size(); ++i)
+    ASSERT_NEAR(run.samples[i].t_s - run.samples[i - 1].t_s, 0.001, 1e-12) << i;
+  // 16.5 s of plan plus 0.5 s of run-out after completion.
+  EXPECT_NEAR(static_cast<double>(run.samples.size()), 17000.0, 2.0);
+}
+
+TEST(Session, SamePlanPatientAndSeedGiveTheSameSamples) {
+  const Run a = run_demo();
+  const Run b = run_demo();
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  EXPECT_EQ(fnv1a(a.samples), fnv1a(b.samples));
+  EXPECT_EQ(0, std::memcmp(a.samples.back().hand_position.data(),
+                           b.samples.back().hand_position.data(), 3 * sizeof(double)));
+}
+
+TEST(Session, EstopCommandsZeroForceAtTheNextTickAndAborts) {
+  Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+  const std::uint64_t estop_tick = 1200;  // in the middle of the first reach
+  const Run run = run_session(s, [&](Session& session, std::uint64_t tick) {
+    if (tick == estop_tick) EXPECT_TRUE(session.request(SessionCommand::estop).ok());
+  });
+  ASSERT_GT(run.samples.size(), estop_tick);
+  EXPECT_GT(run.samples[estop_tick - 1].command_force.norm(), 0.0);
+  for (std::size_t i = estop_tick; i < run.samples.size(); ++i) {
+    ASSERT_EQ(run.samples[i].state, SessionState::aborted) << i;
+    ASSERT_EQ(run.samples[i].command_force.norm(), 0.0) << i;
+  }
+  EXPECT_EQ(s.state(), SessionState::aborted);
+  // The open trial is closed as not completed.
+  ASSERT_FALSE(run.trials.empty());
+  EXPECT_FALSE(run.trials.back().completed);
+  // A finished session refuses further commands.
+  EXPECT_EQ(s.request(SessionCommand::resume).error().code, "invalid_transition");
+}
+
+TEST(Session, PauseHoldsTheBeadAndPlanTime) {
+  Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+  Run run = run_session(s, [](Session& session, std::uint64_t tick) {
+    if (tick == 1000) EXPECT_TRUE(session.request(SessionCommand::pause).ok());
+    if (tick == 3000) EXPECT_TRUE(session.request(SessionCommand::resume).ok());
+  });
+  const Sample& paused_start = run.samples[1001];
+  const Sample& paused_end = run.samples[2999];
+  EXPECT_EQ(paused_start.state, SessionState::paused);
+  EXPECT_EQ(paused_end.state, SessionState::paused);
+  EXPECT_EQ(paused_start.bead_position, paused_end.bead_position);
+  EXPECT_LT((paused_end.hand_position - paused_end.bead_position).norm(), 0.002);
+  // Two seconds of pause make the session two seconds longer.
+  EXPECT_NEAR(static_cast<double>(run.samples.size()), 19000.0, 3.0);
+  EXPECT_EQ(run.samples.back().state, SessionState::completed);
+}
+
+TEST(Session, RefusesInvalidRequests) {
+  Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+  EXPECT_EQ(s.request(SessionCommand::pause).error().code, "invalid_transition");
+  EXPECT_TRUE(s.request(SessionCommand::start).ok());
+  EXPECT_EQ(s.request(SessionCommand::start).error().code, "invalid_transition");
+  EXPECT_TRUE(s.request(SessionCommand::pause).ok());
+  EXPECT_EQ(s.request(SessionCommand::pause).error().code, "invalid_transition");
+}
+
+}  // namespace
+}  // namespace bead::engine

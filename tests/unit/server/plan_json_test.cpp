@@ -1,0 +1,87 @@
+#include "server/plan_json.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bead::server {
+namespace {
+
+using nlohmann::json;
+
+engine::Error plan_error(const std::string& text) {
+  auto r = plan_from_json(json::parse(text), "plan", engine::RobotConfig{});
+  EXPECT_FALSE(r.ok()) << text;
+  return r.ok() ? engine::Error{} : r.error();
+}
+
+TEST(PlanJson, DemoPlanReadsWithDefaults) {
+  auto plan = plan_from_json(demo_plan_json(), "plan", engine::RobotConfig{});
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  ASSERT_EQ(plan->exercises.size(), 1u);
+  const auto& e = plan->exercises[0];
+  EXPECT_EQ(e.targets.size(), 2u);
+  EXPECT_TRUE(e.return_to_start);
+  EXPECT_EQ(e.repetitions, 2);
+  EXPECT_DOUBLE_EQ(e.duration_s, 1.5);
+  EXPECT_DOUBLE_EQ(e.stiffness_n_per_m, 1000.0);
+  EXPECT_DOUBLE_EQ(e.rest_s, 0.5);
+}
+
+TEST(PlanJson, RoundTripsThroughItsNormalForm) {
+  auto plan = plan_from_json(demo_plan_json(), "plan", engine::RobotConfig{});
+  ASSERT_TRUE(plan.ok());
+  const json normal = plan_to_json(*plan);
+  auto again = plan_from_json(normal, "plan", engine::RobotConfig{});
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(plan_to_json(*again), normal);
+}
+
+TEST(PlanJson, ErrorsNameTheField) {
+  EXPECT_EQ(plan_error(R"({})").field, "plan.exercises");
+  EXPECT_EQ(plan_error(R"({"exercises": []})").field, "plan.exercises");
+  EXPECT_EQ(plan_error(R"({"exercises": [{"kind": "juggle", "targets": [[0,0,0]]}]})").field,
+            "plan.exercises[0].kind");
+  const auto negative = plan_error(
+      R"({"exercises": [{"kind": "point_to_point", "targets": [[0.1,0,0]], "duration_s": -1}]})");
+  EXPECT_EQ(negative.field, "plan.exercises[0].duration_s");
+  EXPECT_EQ(negative.code, "invalid_field");
+  EXPECT_NE(negative.message.find("duration_s"), std::string::npos);
+  EXPECT_EQ(
+      plan_error(R"({"exercises": [{"kind": "point_to_point", "targets": [[0.1,0]]}]})").field,
+      "plan.exercises[0].targets[0]");
+  EXPECT_EQ(
+      plan_error(R"({"exercises": [{"kind": "point_to_point", "targets": [[0,0,0]], "speed": 3}]})")
+          .code,
+      "unknown_field");
+  EXPECT_EQ(
+      plan_error(
+          R"({"exercises": [{"kind": "point_to_point", "targets": [[0,0,0]], "repetitions": 1.5}]})")
+          .field,
+      "plan.exercises[0].repetitions");
+}
+
+TEST(PlanJson, PointsOutsideTheWorkspaceAreRefused) {
+  // 0.5 m toward the patient is 0.96 m from the column: past the radial extension.
+  const auto e = plan_error(
+      R"({"exercises": [{"kind": "point_to_point", "targets": [[0.1,0,0], [-0.5,0,0]]}]})");
+  EXPECT_EQ(e.field, "plan.exercises[0].targets[1]");
+  EXPECT_NE(e.message.find("column"), std::string::npos) << e.message;
+  EXPECT_EQ(
+      plan_error(R"({"exercises": [{"kind": "point_to_point", "targets": [[0,0,0.3]]}]})").field,
+      "plan.exercises[0].targets[0]");
+}
+
+TEST(PatientModelJson, DefaultsAndRanges) {
+  auto m = patient_model_from_json(json::parse(R"({"strength": 0, "seed": 7})"), "patient_model");
+  ASSERT_TRUE(m.ok());
+  EXPECT_EQ(m->seed, 7u);
+  EXPECT_DOUBLE_EQ(m->weight_support, 1.0);
+  auto bad = patient_model_from_json(json::parse(R"({"strength": 2})"), "patient_model");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().field, "patient_model.strength");
+  auto wrong = patient_model_from_json(json::parse(R"({"seed": "x"})"), "patient_model");
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_EQ(wrong.error().field, "patient_model.seed");
+}
+
+}  // namespace
+}  // namespace bead::server
