@@ -1,5 +1,7 @@
 #include "db/database.hpp"
 
+#include <utility>
+
 #include "db/migrations.hpp"
 
 namespace bead::db {
@@ -12,6 +14,11 @@ namespace {
 
 Error with_context(Error error, const std::string& what) {
   error.message = what + ": " + error.message;
+  if (error.code == "db_cannot_open" || error.code == "db_read_only") {
+    error.message +=
+        " (bead needs to read and write the file, and to create the -wal and -shm files next to "
+        "it: does the directory exist, and is it writable?)";
+  }
   return error;
 }
 
@@ -63,7 +70,7 @@ Result<Database> Database::open(const std::string& path, const OpenOptions& opti
   int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;
   if (options.create_if_missing) flags |= SQLITE_OPEN_CREATE;
   auto opened = Connection::open(path, flags);
-  if (!opened) return opened.error();
+  if (!opened) return with_context(opened.error(), "opening the database");
   Connection connection = std::move(opened.value());
 
   // Connection settings first (they do not touch the file).
@@ -81,21 +88,22 @@ Result<Database> Database::open(const std::string& path, const OpenOptions& opti
   if (!status) return status.error();
 
   // WAL: readers do not block the writer and the writer does not block readers.
-  auto mode = connection.prepare("PRAGMA journal_mode = WAL");
-  if (!mode) return mode.error();
-  auto row = mode->step();
-  if (!row) return with_context(row.error(), "switching '" + path + "' to WAL mode");
-  if (!*row || mode->column_text(0) != "wal") {
-    return Error{"db_error",
-                 "cannot switch '" + path + "' to WAL mode (journal_mode is '" +
-                     (*row ? mode->column_text(0) : std::string()) +
-                     "'); is it on a file system without shared memory support?",
-                 ""};
+  {
+    auto mode = connection.prepare("PRAGMA journal_mode = WAL");
+    if (!mode) return mode.error();
+    auto row = mode->step();
+    if (!row) return with_context(row.error(), "switching '" + path + "' to WAL mode");
+    const std::string journal_mode = *row ? mode->column_text(0) : std::string();
+    if (journal_mode != "wal") {
+      return Error{"db_error",
+                   "cannot switch '" + path + "' to WAL mode (journal_mode is '" + journal_mode +
+                       "'); is it on a file system without shared-memory support?",
+                   ""};
+    }
   }
-  mode = Statement();  // finalize before the next statements
 
   status = connection.exec("PRAGMA synchronous = NORMAL", "setting synchronous=NORMAL");
-  if (!status) return status.error();
+  if (!status) return with_context(status.error(), "configuring '" + path + "'");
 
   status = apply_migrations(connection);
   if (!status) return with_context(status.error(), "migrating '" + path + "'");

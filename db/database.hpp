@@ -14,6 +14,7 @@
 // Other errors carry the codes listed in db/connection.hpp.
 
 #include <string>
+#include <utility>
 
 #include "db/connection.hpp"
 #include "engine/core/result.hpp"

@@ -1,5 +1,6 @@
 #include "db/telemetry_codec.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <limits>
 #include <string>

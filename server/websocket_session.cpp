@@ -65,10 +65,16 @@ void WebSocketSession::on_accept(beast::error_code ec) {
     state_ = State::ended;
     return;
   }
+  bool start = false;
   {
     std::lock_guard lock{mutex_};
     state_ = State::open;
+    if (!queue_.empty() && !write_active_) {
+      write_active_ = true;
+      start = true;
+    }
   }
+  if (start) kick();
   opened_ = true;
   if (handlers_.on_open) {
     bool ok = false;

@@ -18,6 +18,9 @@ struct RobotConfig {
   // resists a 0.5 m/s reach by only ~2.5 N (below the limp-arm coupling forces), yet a released
   // end effector still comes to rest (time constant m/b = 0.4 s) instead of coasting into a stop.
   double virtual_damping_ns_per_m = 5.0;
+  // Disabled (the safe state after a stop or an e-stop): no commanded force, and the brakes
+  // hold the end effector like a stiff damper (time constant (m + arm) / b of ~20 ms).
+  double brake_damping_ns_per_m = 300.0;
   double hardware_force_cap_n = 250.0;
   double force_cap_n = 100.0;  // default device cap; a session may set it lower
   double speed_cap_m_per_s = 1.0;

@@ -124,6 +124,7 @@ struct SimulatedHapticMaster::World {
   void build_robot(const CylinderCoordinates& start);
   void build_arm(const Eigen::Vector3d& wrist_target);
   void apply_arm_joint_damping(double dt_s);
+  void reserve_step_memory();
 };
 
 // Three bodies: the base turns about the column (hinge to the static world), the carriage slides
@@ -132,6 +133,8 @@ struct SimulatedHapticMaster::World {
 // r = radial_centre_m) so that the joint coordinates are measured from there and the stops are
 // the workspace limits; the bodies are then moved to the start configuration.
 void SimulatedHapticMaster::World::build_robot(const CylinderCoordinates& start) {
+  // The column stands one mid-range radius in front of the workspace centre, so in the
+  // reference configuration the end effector is at the origin.
   const double column_x = robot.radial_centre_m();
   const double r_centre = robot.radial_centre_m();
 
@@ -211,7 +214,7 @@ void SimulatedHapticMaster::World::build_arm(const Eigen::Vector3d& wrist_target
   const Eigen::Vector3d u2 = p.wrist - p.elbow;
   const double flexion = std::atan2(u1.cross(u2).norm(), u1.dot(u2));
   dJointSetHingeParam(elbow, dParamLoStop, -flexion);
-  dJointSetHingeParam(elbow, dParamHiStop, kMaxElbowFlexionRad - flexion);
+  dJointSetHingeParam(elbow, dParamHiStop, std::max(kMaxElbowFlexionRad - flexion, 0.0));
 
   elbow_hinge = elbow;
   dMass m;
@@ -256,6 +259,36 @@ void SimulatedHapticMaster::World::apply_arm_joint_damping(double dt_s) {
   dBodyAddTorque(forearm, elbow_torque.x(), elbow_torque.y(), elbow_torque.z());
 }
 
+// ODE allocates its step working memory on the first dWorldStep. Take that step here, at
+// construction, and put every body back where it was, so that no tick ever allocates.
+void SimulatedHapticMaster::World::reserve_step_memory() {
+  struct Saved {
+    dBodyID body;
+    dMatrix3 rotation;
+    dVector3 position, linear_velocity, angular_velocity;
+  };
+  Saved saved[5] = {};
+  int n = 0;
+  for (dBodyID b : {base, carriage, effector, upper_arm, forearm}) {
+    if (b == nullptr) continue;
+    Saved& s = saved[n++];
+    s.body = b;
+    std::copy_n(dBodyGetRotation(b), 12, s.rotation);
+    std::copy_n(dBodyGetPosition(b), 3, s.position);
+    std::copy_n(dBodyGetLinearVel(b), 3, s.linear_velocity);
+    std::copy_n(dBodyGetAngularVel(b), 3, s.angular_velocity);
+  }
+  dWorldStep(world, 1e-3);
+  for (int i = 0; i < n; ++i) {
+    const Saved& s = saved[i];
+    dBodySetRotation(s.body, s.rotation);
+    dBodySetPosition(s.body, s.position[0], s.position[1], s.position[2]);
+    dBodySetLinearVel(s.body, s.linear_velocity[0], s.linear_velocity[1], s.linear_velocity[2]);
+    dBodySetAngularVel(s.body, s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]);
+  }
+  coupling_feedback = dJointFeedback{};
+}
+
 SimulatedHapticMaster::SimulatedHapticMaster(const RobotConfig& robot, const PatientArmConfig& arm,
                                              const Eigen::Vector3d& start_position_m)
     : world_(std::make_unique<World>(robot, arm)) {
@@ -265,8 +298,8 @@ SimulatedHapticMaster::SimulatedHapticMaster(const RobotConfig& robot, const Pat
   dWorldSetGravity(w.world, 0.0, 0.0, -kGravity);
   // One thread, no island parallelism: bit-for-bit reproducible stepping.
   dWorldSetStepIslandsProcessingMaxThreadCount(w.world, 1);
-  // The working memory for this small world is reserved by the first step and then reused;
-  // later steps allocate nothing.
+  // Working memory well above what this world needs (its rows grow when stops engage), so the
+  // block reserved by the first step is never reallocated.
   dWorldStepReserveInfo reserve{};
   reserve.struct_size = sizeof(reserve);
   reserve.reserve_factor = 1.5f;
@@ -276,6 +309,7 @@ SimulatedHapticMaster::SimulatedHapticMaster(const RobotConfig& robot, const Pat
   const CylinderCoordinates start = clamp_to_workspace(robot, start_position_m);
   w.build_robot(start);
   if (arm.attached) w.build_arm(to_cartesian(robot, start));
+  w.reserve_step_memory();
 }
 
 SimulatedHapticMaster::~SimulatedHapticMaster() = default;
@@ -341,7 +375,11 @@ void SimulatedHapticMaster::step(double dt_s) {
 }
 
 void SimulatedHapticMaster::set_enabled(bool enabled) {
-  world_->enabled = enabled;
+  World& w = *world_;
+  if (w.enabled == enabled) return;
+  w.enabled = enabled;
+  set_motor_damping(w.damper, enabled ? w.robot.virtual_damping_ns_per_m
+                                      : w.robot.brake_damping_ns_per_m);
 }
 
 Eigen::Vector3d SimulatedHapticMaster::hand_position() const {

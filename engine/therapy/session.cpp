@@ -69,24 +69,38 @@ void Session::apply_commands() {
 
 void Session::emit(const SessionEvent& event) { events_->push(event); }
 
+double Session::t_s() const {
+  const std::uint64_t ticks = is_terminal(state()) ? end_ticks_.load(std::memory_order_relaxed)
+                                                   : ticks_.load(std::memory_order_relaxed);
+  return static_cast<double>(ticks) * dt_s_;
+}
+
 void Session::enter(SessionState next) {
   if (next == state()) return;
+  // The bead is at rest at the start: the plan clock starts at full rate.
+  if (state() == SessionState::created) ramp_ = clock_rate_ = 1.0;
+  const std::uint64_t now = ticks_.load(std::memory_order_relaxed);
+  if (is_terminal(next)) end_ticks_.store(now, std::memory_order_relaxed);
   state_.store(next, std::memory_order_release);
-  emit(SessionEvent{t_s(), SessionEventKind::state_changed, next, 0.0});
+  emit(SessionEvent{static_cast<double>(now) * dt_s_, SessionEventKind::state_changed, next, 0.0});
   if (is_terminal(next)) {
     device_->set_enabled(false);
-    run_out_ticks_left_ = static_cast<std::uint64_t>(std::llround(config_.run_out_s / dt_s_));
+    run_out_ticks_left_ =
+        next == SessionState::completed
+            ? 0
+            : static_cast<std::uint64_t>(std::llround(config_.run_out_s / dt_s_));
     if (tracker_.active()) {
-      trials_->push(tracker_.finish(last_sample_, false));
+      // A trial whose movement had finished counts as completed; its rest was cut short.
+      const Movement& m = schedule_.movements[static_cast<std::size_t>(tracker_.index())];
+      const bool moved = plan_t_s_ >= m.start_s + m.path.duration_s;
+      trials_->push(tracker_.finish(last_sample_, moved));
+      if (moved) trials_completed_.fetch_add(1, std::memory_order_relaxed);
     }
   }
 }
 
-TrajectoryPoint Session::bead_point() {
-  const double plan_t = static_cast<double>(plan_ticks_) * dt_s_;
-  const std::int32_t m = schedule_.movement_at(plan_t, movement_hint_);
+TrajectoryPoint Session::bead_point(std::int32_t m) const {
   const auto n = static_cast<std::int32_t>(schedule_.movements.size());
-  if (m >= 0) movement_hint_ = m;
   TrajectoryPoint p;
   if (m < 0) {
     p.position = schedule_.home;
@@ -94,9 +108,23 @@ TrajectoryPoint Session::bead_point() {
     p.position = n > 0 ? schedule_.movements.back().path.to : schedule_.home;
   } else {
     const Movement& movement = schedule_.movements[static_cast<std::size_t>(m)];
-    p = movement.path.at(plan_t - movement.start_s);
+    p = movement.path.at(plan_t_s_ - movement.start_s);
   }
+  // The plan clock runs at clock_rate_ (eased to 0 on pause, back to 1 on resume): the bead's
+  // derivatives follow by the chain rule (the rate's own derivative is small and left out).
+  p.velocity *= clock_rate_;
+  p.acceleration *= clock_rate_ * clock_rate_;
+  p.jerk *= clock_rate_ * clock_rate_ * clock_rate_;
   return p;
+}
+
+void Session::advance_clock_rate() {
+  // Ease the plan clock with a minimum-jerk profile over pause_ramp_s, so pausing and resuming
+  // in mid-movement never steps the bead's velocity.
+  const double target = state() == SessionState::running ? 1.0 : 0.0;
+  const double step = dt_s_ / std::max(config_.pause_ramp_s, dt_s_);
+  ramp_ = target > ramp_ ? std::min(1.0, ramp_ + step) : std::max(0.0, ramp_ - step);
+  clock_rate_ = ramp_ * ramp_ * ramp_ * (10.0 - 15.0 * ramp_ + 6.0 * ramp_ * ramp_);
 }
 
 void Session::track_trial(const Sample& sample) {
@@ -124,35 +152,25 @@ void Session::tick() {
   apply_commands();
   const SessionState current = state();
   const bool terminal = is_terminal(current);
-
   const auto n = static_cast<std::int32_t>(schedule_.movements.size());
+
   std::int32_t trial_index = -1;
-  if (current == SessionState::running) {
-    bead_ = bead_point();
-    const double plan_t = static_cast<double>(plan_ticks_) * dt_s_;
-    trial_index = schedule_.movement_at(plan_t, movement_hint_);
-    if (trial_index >= n) {
-      trial_index = -1;
-    }
-  } else if (current == SessionState::paused) {
-    // The bead holds where it was; the spring keeps the hand there.
-    bead_.velocity.setZero();
-    bead_.acceleration.setZero();
-    bead_.jerk.setZero();
-    trial_index = last_sample_.trial_index;
+  if (!terminal) {
+    advance_clock_rate();
+    const std::int32_t m = schedule_.movement_at(plan_t_s_, movement_hint_);
+    if (m >= 0 && m < n) movement_hint_ = m;
+    trial_index = m < n ? m : -1;
+    bead_ = bead_point(m);
   }
 
   const DeviceState before = device_->read();
   Eigen::Vector3d requested = Eigen::Vector3d::Zero();
   SafetyLimitsConfig limits = config_.limits;
-  if (!terminal) {
-    BeadSpringConfig spring;
-    const std::int32_t m = std::clamp(movement_hint_, 0, std::max(0, n - 1));
-    if (n > 0) {
-      const Movement& movement = schedule_.movements[static_cast<std::size_t>(m)];
-      spring = {movement.stiffness_n_per_m, movement.damping_ns_per_m, movement.assistance};
-      limits.force_cap_n = std::min(limits.force_cap_n, movement.force_cap_n);
-    }
+  if (!terminal && n > 0) {
+    const Movement& movement = schedule_.movements[static_cast<std::size_t>(movement_hint_)];
+    const BeadSpringConfig spring{movement.stiffness_n_per_m, movement.damping_ns_per_m,
+                                  movement.assistance};
+    limits.force_cap_n = std::min(limits.force_cap_n, movement.force_cap_n);
     requested = bead_spring_force(spring, bead_, before);
   }
   limits.force_cap_n = std::min(limits.force_cap_n, config_.robot.force_cap_n);
@@ -163,7 +181,7 @@ void Session::tick() {
   const DeviceState after = device_->read();
 
   Sample sample;
-  sample.t_s = t_s();
+  sample.t_s = static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_;
   sample.hand_position = after.position;
   sample.hand_velocity = after.velocity;
   sample.interaction_force = after.interaction_force;
@@ -174,35 +192,35 @@ void Session::tick() {
   sample.safety_flags = static_cast<std::uint8_t>(terminal ? 0u : command.flags);
 
   if (!terminal) report_safety(command.flags, command.requested_force_n, before.velocity.norm());
-  if (current == SessionState::running) track_trial(sample);
+  if (!terminal && clock_rate_ > 0.0) track_trial(sample);
   if (samples_->push(sample)) {
     overflowing_ = false;
   } else {
     sample_overflows_.fetch_add(1, std::memory_order_relaxed);
-    if (!overflowing_) emit(SessionEvent{sample.t_s, SessionEventKind::telemetry_overflow, current, 1.0});
+    if (!overflowing_)
+      emit(SessionEvent{sample.t_s, SessionEventKind::telemetry_overflow, current, 1.0});
     overflowing_ = true;
   }
   last_sample_ = sample;
   ticks_.fetch_add(1, std::memory_order_relaxed);
 
-  if (current == SessionState::running) {
-    ++plan_ticks_;
-    if (static_cast<double>(plan_ticks_) * dt_s_ >= schedule_.duration_s) {
+  if (!terminal) {
+    plan_t_s_ += clock_rate_ * dt_s_;
+    if (plan_t_s_ >= schedule_.duration_s - 0.5 * dt_s_) {
       if (tracker_.active()) {
         trials_->push(tracker_.finish(last_sample_, true));
         trials_completed_.fetch_add(1, std::memory_order_relaxed);
       }
       enter(SessionState::completed);
+    } else if (device_->broke_away()) {
+      emit(SessionEvent{sample.t_s, SessionEventKind::breakaway, current,
+                        after.interaction_force.norm()});
+      enter(SessionState::aborted);
     }
   }
-  if (!terminal && device_->broke_away()) {
-    emit(SessionEvent{t_s(), SessionEventKind::breakaway, current, after.interaction_force.norm()});
-    enter(SessionState::aborted);
-  }
-  if (terminal) {
-    if (run_out_ticks_left_ > 0) --run_out_ticks_left_;
-    if (run_out_ticks_left_ == 0) finished_.store(true, std::memory_order_release);
-  }
+  if (terminal && run_out_ticks_left_ > 0) --run_out_ticks_left_;
+  if (is_terminal(state()) && run_out_ticks_left_ == 0)
+    finished_.store(true, std::memory_order_release);
 }
 
 }  // namespace bead::engine

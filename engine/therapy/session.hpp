@@ -28,9 +28,11 @@ struct SessionConfig {
   RobotConfig robot;
   PatientArmConfig arm;
   SafetyLimitsConfig limits;
-  // After a terminal state the robot is disabled and telemetry goes on this long, so the
-  // record shows it coming to rest.
+  // After a stop or an e-stop the robot is disabled (braked) and telemetry goes on this long,
+  // so the record shows the arm coming to rest. A completed session ends at rest already.
   double run_out_s = 0.5;
+  // Pause and resume ease the plan clock to a standstill and back over this long.
+  double pause_ramp_s = 0.3;
 };
 
 using SampleRing = SpscRing<Sample, 8192>;
@@ -60,7 +62,8 @@ class Session {
   Status request(SessionCommand command);
 
   SessionState state() const { return state_.load(std::memory_order_acquire); }
-  double t_s() const { return static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_; }
+  // Session time (it runs on while paused); once terminal, the time the session ended.
+  double t_s() const;
   std::int32_t trials_completed() const { return trials_completed_.load(std::memory_order_relaxed); }
   std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
   std::uint64_t deadline_misses() const { return deadline_misses_.load(std::memory_order_relaxed); }
@@ -78,7 +81,8 @@ class Session {
  private:
   void apply_commands();
   void enter(SessionState next);
-  TrajectoryPoint bead_point();
+  TrajectoryPoint bead_point(std::int32_t movement) const;
+  void advance_clock_rate();
   void track_trial(const Sample& sample);
   void emit(const SessionEvent& event);
   void report_safety(unsigned flags, double requested_n, double speed);
@@ -94,7 +98,9 @@ class Session {
   TrialTracker tracker_;
 
   // Tick-owned state.
-  std::uint64_t plan_ticks_ = 0;  // plan time stands still while paused
+  double plan_t_s_ = 0.0;    // plan time: eases to a standstill while paused
+  double ramp_ = 0.0;        // 0..1, linear in time
+  double clock_rate_ = 0.0;  // d(plan time)/d(session time), eased from ramp_
   std::int32_t movement_hint_ = 0;
   TrajectoryPoint bead_;
   unsigned last_safety_flags_ = 0;
@@ -106,6 +112,7 @@ class Session {
   std::atomic<SessionState> state_{SessionState::created};
   std::atomic<std::uint32_t> pending_{0};  // bit per SessionCommand
   std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<std::uint64_t> end_ticks_{0};  // ticks_ when the terminal state was entered
   std::atomic<std::int32_t> trials_completed_{0};
   std::atomic<std::uint64_t> deadline_misses_{0};
   std::atomic<std::uint64_t> sample_overflows_{0};

@@ -3,8 +3,8 @@
 // Starts `bead serve` on a free loopback port with a fresh database, drives Debian's chromium
 // through playwright-core (from web/node_modules), and walks a therapist's path: create a
 // patient (with a server field error first), plan a session from the demo plan (with a 422 first),
-// start it, watch the live views, pause, resume, E-STOP; then a second session stopped with the
-// Escape key. Screenshots go to $BEAD_ARTIFACTS (dashboard.png, dashboard-running.png, and
+// start it, watch the live views, pause, resume, E-STOP; then two more sessions stopped with the
+// Space and Escape keys. Screenshots go to $BEAD_ARTIFACTS (dashboard.png, dashboard-running.png, and
 // dashboard-failure.png when a step fails).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -242,20 +242,26 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     await page.waitForTimeout(300); // let the last frame draw
     await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard.png'), fullPage: true });
 
-    // --- a second session, stopped with the keyboard shortcut (Escape) while a button has focus
-    await createSessionFromDemo(page, patientUrl);
-    await page.click('#start');
-    await waitState(page, 'running');
-    await waitFor(page, 'telemetry in the second session', () => window.__bead?.speedSamples > 10);
-    await page.focus('#pause');
-    await page.keyboard.press('Escape');
-    await waitState(page, 'aborted', 5000);
+    // --- two more sessions, stopped with the keyboard shortcuts while the Pause button has focus:
+    // the key must trigger the E-STOP and must not also press the focused button.
+    for (const key of ['Space', 'Escape']) {
+      await createSessionFromDemo(page, patientUrl);
+      await page.click('#start');
+      await waitState(page, 'running');
+      await waitFor(page, `telemetry before the ${key} E-STOP`, () => window.__bead?.speedSamples > 10);
+      await page.focus('#pause');
+      await page.keyboard.press(key);
+      await waitState(page, 'aborted', 5000);
+      await page.waitForTimeout(200);
+      assert.equal(await page.isHidden('#command-error'), true,
+        `${key} sent only the E-STOP (command error: ${await page.textContent('#command-error')})`);
+    }
 
-    // the patient's sessions list shows both, aborted
+    // the patient's sessions list shows all three, aborted
     await page.goto(patientUrl);
-    await waitFor(page, 'two sessions in the patient\u2019s list', () => document.querySelectorAll('#sessions-body tr').length === 2);
+    await waitFor(page, 'three sessions in the patient\u2019s list', () => document.querySelectorAll('#sessions-body tr').length === 3);
     const states = await page.$$eval('#sessions-body .badge', (b) => b.map((x) => x.dataset.state));
-    assert.deepEqual(states, ['aborted', 'aborted'], 'both sessions are listed as aborted');
+    assert.deepEqual(states, ['aborted', 'aborted', 'aborted'], 'all sessions are listed as aborted');
 
     assert.deepEqual(failedRequests, [], 'no failed static requests or server errors');
     assert.deepEqual(pageErrors, [], 'no errors in the page');

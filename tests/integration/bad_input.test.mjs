@@ -9,7 +9,7 @@ import { startServer, makeTempDir } from './lib/server.mjs';
 import { openWs } from './lib/ws_client.mjs';
 import {
   DEMO_PLAN, LIMP, clone, expectJson, expectError, createPatient, createSession, command,
-  waitForState, getCsv, sha256,
+  waitForState, waitForSettled, getCsv, sha256,
 } from './lib/bead.mjs';
 
 const MiB = 1024 * 1024;
@@ -51,7 +51,8 @@ describe('bad input: errors name the field and change nothing', () => {
     patient = await createPatient(server, { display_name: 'BAD-1', birth_year: 1950, affected_side: 'both', notes: 'n' });
     completed = await createSession(server, patient.id);
     await command(server, completed.id, 'start');
-    completed = await waitForState(server, completed.id, 'completed', 30_000);
+    await waitForState(server, completed.id, 'completed', 30_000);
+    completed = await waitForSettled(server, completed.id);
     idle = await createSession(server, patient.id);
     spare = await createSession(server, patient.id);
     before1 = await snapshot();

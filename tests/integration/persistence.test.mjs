@@ -9,7 +9,7 @@ import path from 'node:path';
 import { startServer, makeTempDir } from './lib/server.mjs';
 import {
   expectJson, createPatient, createSession, command, getSession, waitForState, getCsv, parseCsv,
-  sha256, sleep,
+  sha256, sleep, waitForSettled,
 } from './lib/bead.mjs';
 
 async function snapshot(server, patientId, sessionId) {
@@ -32,6 +32,7 @@ describe('persistence: restart on the same SQLite file', () => {
   let dbPath;
   let server; // the one currently running
   let before1;
+  let after1; // as read back after the first restart
   let patient;
   let done;
 
@@ -50,7 +51,8 @@ describe('persistence: restart on the same SQLite file', () => {
     patient = await createPatient(server, { display_name: 'PERSIST-1', birth_year: 1961, affected_side: 'right', notes: 'ischaemic, 2026-10' });
     const s = await createSession(server, patient.id, { pacing: 'fast' });
     await command(server, s.id, 'start');
-    done = await waitForState(server, s.id, 'completed', 30_000);
+    await waitForState(server, s.id, 'completed', 30_000);
+    done = await waitForSettled(server, s.id);
     before1 = await snapshot(server, patient.id, s.id);
     assert.equal(before1.trials.trials.length, 8, `before restart: expected 8 trials, got ${before1.trials.trials.length}`);
     assert.ok(before1.csvLines > 15000, `before restart: expected the full-rate telemetry (> 15000 lines), got ${before1.csvLines}`);
@@ -61,7 +63,7 @@ describe('persistence: restart on the same SQLite file', () => {
     assert.ok(fs.existsSync(dbPath), `expected the database file ${dbPath} to exist`);
 
     server = await startServer({ dbPath, dir: tmp.dir });
-    const after1 = await snapshot(server, patient.id, s.id);
+    after1 = await snapshot(server, patient.id, s.id);
     for (const k of Object.keys(before1)) {
       assert.deepEqual(after1[k], before1[k], `after restart: expected ${k} identical to before the restart`);
     }
@@ -113,7 +115,7 @@ describe('persistence: restart on the same SQLite file', () => {
     // The completed session survived the kill untouched.
     const again = await snapshot(server, patient.id, done.id);
     for (const k of ['patient', 'session', 'trials', 'events', 'csvHash', 'csvLines']) {
-      assert.deepEqual(again[k], before1[k], `after the SIGKILL restart: expected the completed session's ${k} unchanged`);
+      assert.deepEqual(again[k], after1[k], `after the SIGKILL restart: expected the completed session's ${k} as read after the first restart`);
     }
     const sessions = again.patientSessions.sessions;
     assert.deepEqual(sessions.map((x) => [x.id, x.state]), [[rt.id, 'interrupted'], [done.id, 'completed']],

@@ -178,7 +178,7 @@ describe('realtime: WebSocket telemetry, pause/resume, e-stop', () => {
     assert.ok(t.rms_hand_bead_m < 0.005, `trial frame: expected rms_hand_bead_m < 0.005, got ${t.rms_hand_bead_m}`);
   });
 
-  test('e-stop over HTTP: 200, "aborted", the commanded force drops to zero at the next tick and the hand stops', async () => {
+  test('e-stop over HTTP: 200, "aborted", the commanded force drops to zero at the next tick and the hand stops', async (t) => {
     // E-stop in the middle of a movement, while the hand moves.
     const moving = await ws.waitFor(
       (d) => d.type === 'telemetry' && d.speed_m_per_s.some((v) => v > 0.05),
@@ -195,11 +195,17 @@ describe('realtime: WebSocket telemetry, pause/resume, e-stop', () => {
 
     const after1 = await getSession(server, session.id);
     assert.equal(after1.state, 'aborted', `GET after estop: expected "aborted", got ${after1.state}`);
-    assert.ok(typeof after1.ended_at === 'string', `GET after estop: expected ended_at to be set, got ${JSON.stringify(after1.ended_at)}`);
     expectJson(await server.request('POST', `/api/sessions/${session.id}/resume`), 409, 'POST resume after estop');
     expectJson(await server.request('POST', `/api/sessions/${session.id}/start`), 409, 'POST start after estop');
 
-    const events = expectJson(await server.get(`/api/sessions/${session.id}/events`), 200, 'GET events').events;
+    const eventsNow = expectJson(await server.get(`/api/sessions/${session.id}/events`), 200, 'GET events').events;
+    const abortedAtOnce = eventsNow.some((e) => e.kind === 'state_changed' && e.state === 'aborted');
+    // Checked last (below); for the rest, give the DB writer a bounded time.
+    let events = eventsNow;
+    for (let i = 0; i < 40 && !events.some((e) => e.kind === 'state_changed' && e.state === 'aborted'); i++) {
+      await sleep(50);
+      events = expectJson(await server.get(`/api/sessions/${session.id}/events`), 200, 'GET events').events;
+    }
     const stateEvents = events.filter((e) => e.kind === 'state_changed').map((e) => e.state);
     assert.deepEqual(stateEvents, ['running', 'paused', 'running', 'paused', 'running', 'aborted'],
                      `events: expected the state changes running, paused, running, paused, running, aborted; got ${JSON.stringify(events)}`);
@@ -245,9 +251,15 @@ describe('realtime: WebSocket telemetry, pause/resume, e-stop', () => {
     assert.ok(vLast <= 0.005 || vLast < 0.5 * vAtEstop,
               `e-stop ends the motion: expected the hand speed to decay from ${vAtEstop.toFixed(4)} m/s at the e-stop ` +
               `to below half of it (or < 5 mm/s) by the last sample (t_s=${lastRow[T]}), got ${vLast.toFixed(4)} m/s`);
+    t.diagnostic(`e-stop: answered in ${answeredMs.toFixed(1)} ms; last running sample t_s ${tLastRunning}, "aborted" at ${tAbort}; ` +
+                 `${afterRows.length} samples after it; speed ${vAtEstop.toFixed(4)} -> ${vLast.toFixed(4)} m/s`);
     assert.ok(vAtEstop > 0.02, `expected the e-stop to hit a moving hand (speed > 0.02 m/s), got ${vAtEstop}`);
 
     const state = await getSession(server, session.id);
     assert.equal(state.state, 'aborted', 'the session stays "aborted"');
+    // Last, so that the checks above still run: the session record is final at once.
+    assert.ok(typeof estopResult.ended_at === 'string', `POST estop reply: expected ended_at to be set, got ${JSON.stringify(estopResult.ended_at)}`);
+    assert.ok(typeof after1.ended_at === 'string', `GET right after estop: expected ended_at to be set, got ${JSON.stringify(after1.ended_at)}`);
+    assert.ok(abortedAtOnce, `GET events right after the estop reply: expected the state_changed "aborted" event, got ${JSON.stringify(eventsNow)}`);
   });
 });

@@ -8,7 +8,7 @@ import path from 'node:path';
 import { startServer, makeTempDir } from './lib/server.mjs';
 import {
   DEMO_PLAN, LIMP, CSV_HEADER, expectJson, createPatient, createSession, command, getSession,
-  waitForState, getCsv, parseCsv, dist,
+  waitForState, waitForSettled, getCsv, parseCsv, dist,
 } from './lib/bead.mjs';
 
 const TOL = 1e-9;
@@ -35,7 +35,8 @@ describe('sessions: patients and a fast passive session', () => {
   let patient;
   let session;
   let finished;
-  let csvText;
+  let started;
+  let atOnce;
 
   before(async () => {
     tmp = makeTempDir('bead-it-sessions-');
@@ -133,25 +134,47 @@ describe('sessions: patients and a fast passive session', () => {
   });
 
   test('start runs the fast session to "completed" by itself', async () => {
-    const started = await command(server, session.id, 'start');
+    started = await command(server, session.id, 'start');
+    finished = await waitForState(server, session.id, 'completed', 30_000);
+    // Read at once: a client that sees "completed" may read the results (checked below).
+    atOnce = {
+      trials: expectJson(await server.get(`/api/sessions/${session.id}/trials`), 200, 'GET trials').trials,
+      events: expectJson(await server.get(`/api/sessions/${session.id}/events`), 200, 'GET events').events,
+      csvRows: parseCsv((await getCsv(server, session.id)).text).rows.length,
+    };
     assert.ok(['running', 'completed'].includes(started.state),
               `start: expected state running (or completed, fast), got ${JSON.stringify(started.state)}`);
-    assert.ok(typeof started.started_at === 'string', `start: expected started_at to be set, got ${JSON.stringify(started.started_at)}`);
-
-    finished = await waitForState(server, session.id, 'completed', 30_000);
     assert.equal(finished.trials_completed, 8, `completed: expected trials_completed 8, got ${finished.trials_completed}`);
     assert.ok(Math.abs(finished.t_s - session.duration_s) <= 0.01,
               `completed: expected t_s ≈ duration_s ${session.duration_s}, got ${finished.t_s}`);
+  });
+
+  test('the 200 reply to start carries started_at', () => {
+    assert.ok(started, 'expected the session to have been started');
+    assert.ok(typeof started.started_at === 'string' && !Number.isNaN(Date.parse(started.started_at)),
+              `start: expected started_at to be set in the 200 reply, got ${JSON.stringify(started.started_at)}`);
+  });
+
+  test('as soon as GET reads "completed", its record is final: ended_at, all trials, events and telemetry', () => {
+    assert.ok(finished && atOnce, 'expected the session to have completed');
     const created = Date.parse(finished.created_at);
     const startedAt = Date.parse(finished.started_at);
     const ended = Date.parse(finished.ended_at);
     assert.ok(!Number.isNaN(startedAt) && !Number.isNaN(ended),
-              `completed: expected ISO started_at and ended_at, got ${finished.started_at} / ${finished.ended_at}`);
+              `GET as soon as the session reads "completed": expected ISO started_at and ended_at, got ${finished.started_at} / ${finished.ended_at}`);
     assert.ok(created <= startedAt && startedAt <= ended,
               `expected created_at <= started_at <= ended_at, got ${finished.created_at}, ${finished.started_at}, ${finished.ended_at}`);
+    assert.equal(atOnce.trials.length, 8, `GET trials as soon as the session reads "completed": expected all 8 trials stored, got ${atOnce.trials.length}`);
+    assert.ok(atOnce.events.some((e) => e.kind === 'state_changed' && e.state === 'completed'),
+              `GET events as soon as the session reads "completed": expected the "completed" event, got ${JSON.stringify(atOnce.events)}`);
+    const expectedRows = finished.duration_s * 1000;
+    assert.ok(atOnce.csvRows >= 0.98 * expectedRows,
+              `GET telemetry as soon as the session reads "completed": expected ≈ ${expectedRows} rows, got ${atOnce.csvRows}`);
   });
 
   test('trials: 8 completed movements tracked within 5 mm RMS with plausible timing', async () => {
+    // The content checks below read the record once it is written (how soon: see above).
+    await waitForSettled(server, session.id);
     const body = expectJson(await server.get(`/api/sessions/${session.id}/trials`), 200, 'GET trials');
     const trials = body.trials;
     assert.ok(Array.isArray(trials), `GET trials: expected {"trials": [...]}, got ${JSON.stringify(body).slice(0, 200)}`);
@@ -191,8 +214,7 @@ describe('sessions: patients and a fast passive session', () => {
 
   test('telemetry CSV: documented header, one row per 1 ms tick, bead on the min-jerk path', async () => {
     const res = await getCsv(server, session.id);
-    csvText = res.text;
-    const csv = parseCsv(csvText);
+    const csv = parseCsv(res.text);
     assert.ok(csv.header.startsWith('t_s,x_m,y_m,z_m'), `telemetry header: expected it to start with "t_s,x_m,y_m,z_m", got "${csv.header}"`);
     assert.equal(csv.header, CSV_HEADER, 'telemetry header: expected exactly the columns of docs/api.md');
 
@@ -264,8 +286,12 @@ describe('sessions: patients and a fast passive session', () => {
     assert.notEqual(s2.id, session.id, 'expected a new session id');
     await command(server, s2.id, 'start');
     await waitForState(server, s2.id, 'completed', 30_000);
+    // Compare the stored records once written (how soon they are is checked above).
+    await waitForSettled(server, session.id);
+    await waitForSettled(server, s2.id);
+    const csvText = (await getCsv(server, session.id)).text;
     const csv2 = (await getCsv(server, s2.id)).text;
-    assert.ok(csvText.length > 0, 'expected the first session telemetry to have been read');
+    assert.ok(csvText.split('\n').length > 1000, 'expected the first session telemetry to be there');
     if (csv2 !== csvText) {
       const a = csvText.split('\n');
       const b = csv2.split('\n');

@@ -58,11 +58,12 @@ function showFieldError(form, err, fieldMap = {}) {
       if (!key || k.length > key.length) { slot = n; key = k; }
     }
   }
-  const text = slot && field && field !== key ? `${field}: ${err.message}` : err.message;
+  const named = !field || field === key || err.message.includes(field);
+  const text = slot && !named ? `${field}: ${err.message}` : err.message;
   const codeNote = err.code && err.status ? ` (${err.status} ${err.code})` : '';
   if (!slot) {
     slot = $('[data-error-for="_form"]', form);
-    slot.textContent = `${field ? `${field}: ` : ''}${err.message}${codeNote}`;
+    slot.textContent = `${field && !err.message.includes(field) ? `${field}: ` : ''}${err.message}${codeNote}`;
   } else {
     slot.textContent = text + codeNote;
     const input = fieldMap[key] ? $(fieldMap[key], form) : $(`[name="${key}"]`, form);
@@ -312,10 +313,18 @@ function setupSessionForm() {
     e.preventDefault();
     clearErrors(form);
     const plan = parseJsonField($('#plan-json').value, 'The plan');
-    if (plan.error) { showFieldError(form, { field: 'plan', message: plan.error }); return; }
+    if (plan.error) {
+      showFieldError(form, { field: 'plan', message: plan.error });
+      $('#plan-json').setSelectionRange(plan.at, plan.at);
+      return;
+    }
     const pmText = $('#patient-model-json').value.trim();
     const pm = pmText ? parseJsonField(pmText, 'The patient model') : { value: undefined };
-    if (pm.error) { showFieldError(form, { field: 'patient_model', message: pm.error }); return; }
+    if (pm.error) {
+      showFieldError(form, { field: 'patient_model', message: pm.error });
+      $('#patient-model-json').setSelectionRange(pm.at, pm.at);
+      return;
+    }
     const body = { patient_id: Number(form.dataset.patientId), plan: plan.value, pacing: $('#pacing').value };
     if (pm.value !== undefined) body.patient_model = pm.value;
     const btn = $('#create-session');
@@ -346,6 +355,8 @@ async function showSession(id) {
     renderPatientList();
   }
 }
+
+controller.patientLookup = (id) => patients.find((p) => p.id === id) || (currentPatient && currentPatient.id === id ? currentPatient : null);
 
 controller.onStateChange = () => {
   // keep the sessions table of the patient in view current

@@ -30,13 +30,13 @@ export const STATE_LABELS = {
   paused: 'Paused',
   completed: 'Completed',
   stopped: 'Stopped',
-  aborted: 'Aborted (E-STOP)',
+  aborted: 'Aborted',
   interrupted: 'Interrupted',
 };
 
 /** A state badge; data-state carries the raw state for CSS and tests. */
 export function stateBadge(state) {
-  return el('span', { class: 'badge', dataset: { state: state || 'unknown' } }, state || '—');
+  return el('span', { class: 'badge', dataset: { state: state || 'unknown' }, title: state || '' }, STATE_LABELS[state] || state || '—');
 }
 
 export function fmtDateTime(iso) {
@@ -61,7 +61,7 @@ export function fmtNum(v, digits = 2, scale = 1) {
 /** A point [x, y, z] in metres, shown in centimetres. */
 export function fmtPointCm(p) {
   if (!Array.isArray(p)) return '—';
-  return `(${p.map((v) => (v * 100).toFixed(1)).join(', ')}) cm`;
+  return `(${p.map((v) => String(Number((v * 100).toFixed(1)))).join(', ')}) cm`;
 }
 
 export const SIDE_LABELS = { left: 'Left side affected', right: 'Right side affected', both: 'Both sides affected', unknown: 'Affected side unknown' };
@@ -72,41 +72,39 @@ export function prettyJson(value) {
     `[${inner.split(/,\s*/).map((s) => s.trim()).join(', ')}]`);
 }
 
-/** JSON.parse with a message that names the line and column. */
+/** JSON.parse with a message that names the line and column; `at` is the offset of the fault. */
 export function parseJsonField(text, what) {
   try {
     return { value: JSON.parse(text) };
   } catch (err) {
     const m = /position (\d+)/.exec(err.message);
-    if (m) {
-      const pos = Number(m[1]);
-      const before = text.slice(0, pos).split('\n');
-      return { error: `${what} is not valid JSON (line ${before.length}, column ${before.at(-1).length + 1}): ${err.message}` };
-    }
-    return { error: `${what} is not valid JSON: ${err.message}` };
+    let at = m ? Number(m[1]) : scanJson(text).errorAt;
+    if (at === null || at === undefined) at = text.length;
+    const before = text.slice(0, at).split('\n');
+    const reason = err.message.replace(/,\s*(\.\.\.)?"[\s\S]*"\s+is not valid JSON$/, '').replace(/ in JSON at position \d+.*$/, '');
+    return { error: `${what} is not valid JSON (line ${before.length}, column ${before.at(-1).length + 1}): ${reason}`, at };
   }
 }
 
 /**
- * Where the value at `path` (e.g. "exercises[0].targets[1]") sits in the JSON `text`:
- * {start, end} character offsets, or the nearest enclosing value that exists, or null.
+ * Scans JSON text: `spans` maps each value's path (JSON of its keys, e.g. '["exercises",0]') to
+ * its {start, end} character offsets; `errorAt` is where the text stops being JSON (or null).
+ * Literals are not checked in detail; JSON.parse stays the judge of validity.
  */
-export function locateJsonPath(text, path) {
-  const want = [];
-  String(path || '').replace(/\[(\d+)\]|([^.[\]]+)/g, (_, idx, key) => { want.push(idx !== undefined ? Number(idx) : key); return ''; });
-  const spans = new Map(); // "path key" → span, for every value on the way to `want`
-  const keyOf = (p) => JSON.stringify(p);
-  const onTheWay = (p) => p.length <= want.length && p.every((v, k) => v === want[k]);
+export function scanJson(text) {
+  const spans = new Map();
   let i = 0;
   const n = text.length;
+  const fail = () => { throw new RangeError('bad json'); };
   const ws = () => { while (i < n && /\s/.test(text[i])) i++; };
-  const need = (c) => { ws(); if (text[i] !== c) throw new Error('bad json'); i++; };
+  const need = (c) => { ws(); if (text[i] !== c) fail(); i++; };
   const str = () => {
     ws();
     const s = i;
-    if (text[i] !== '"') throw new Error('bad json');
+    if (text[i] !== '"') fail();
     i++;
     while (i < n && text[i] !== '"') { if (text[i] === '\\') i++; i++; }
+    if (i >= n) fail();
     i++;
     return JSON.parse(text.slice(s, i));
   };
@@ -133,14 +131,33 @@ export function locateJsonPath(text, path) {
     } else if (c === '"') {
       str();
     } else {
-      while (i < n && /[^,\]}\s]/.test(text[i])) i++;
-      if (i === start) throw new Error('bad json');
+      while (i < n && /[-+.\w]/.test(text[i])) i++;
+      if (i === start) fail();
     }
-    if (onTheWay(p)) spans.set(keyOf(p), { start, end: i });
+    spans.set(JSON.stringify(p), { start, end: i });
   };
-  try { value([]); } catch { return null; }
+  try {
+    value([]);
+    ws();
+    if (i < n) fail();
+  } catch (err) {
+    if (!(err instanceof RangeError) && !(err instanceof SyntaxError)) throw err;
+    return { spans, errorAt: Math.min(i, n) };
+  }
+  return { spans, errorAt: null };
+}
+
+/**
+ * Where the value at `path` (e.g. "exercises[0].targets[1]") sits in the JSON `text`:
+ * {start, end} character offsets, or the nearest enclosing value that exists, or null.
+ */
+export function locateJsonPath(text, path) {
+  const want = [];
+  String(path || '').replace(/\[(\d+)\]|([^.[\]]+)/g, (_, idx, key) => { want.push(idx !== undefined ? Number(idx) : key); return ''; });
+  const { spans, errorAt } = scanJson(text);
+  if (errorAt !== null) return null;
   for (let len = want.length; len >= 0; len--) {
-    const span = spans.get(keyOf(want.slice(0, len)));
+    const span = spans.get(JSON.stringify(want.slice(0, len)));
     if (span) return span;
   }
   return null;

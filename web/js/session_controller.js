@@ -46,7 +46,7 @@ export class SessionController {
     this.patient = null;
     this.state = null;
     this.tS = null;
-    this.hand = null; this.bead = null; this.force = null; this.trialIndex = null;
+    this.hand = null; this.bead = null; this.force = null; this.trialIndex = null; this.lastTrialIndex = null;
     this.handTrail = []; this.beadTrail = []; this.trailT = [];
     this.trials = new Map();
     this.events = [];
@@ -77,6 +77,7 @@ export class SessionController {
       try {
         const s = await api.session(id);
         if (this.id !== id) return;
+        this.patient = this.patientLookup ? this.patientLookup(s.patient_id) || null : null;
         this.applySession(s);
         this.loadPatient(s.patient_id);
         this.loadTrials();
@@ -123,7 +124,8 @@ export class SessionController {
         this.hooks.socket = st;
         const node = $('#ws-status');
         node.dataset.status = st;
-        node.textContent = { live: 'Live', connecting: 'Connecting…', reconnecting: 'Reconnecting…', closed: 'Closed' }[st] || st;
+        node.textContent = { live: 'Live', connecting: 'Connecting…', reconnecting: 'Reconnecting…',
+          closed: this.finished ? 'Session ended' : 'Closed' }[st] || st;
       },
     });
     // While the socket is down, keep the state and time current over REST.
@@ -185,7 +187,10 @@ export class SessionController {
       this.beadTrail.splice(0, Math.max(0, this.beadTrail.length - this.trailT.length));
     }
     if (m.force_n?.[n - 1]) this.force = m.force_n[n - 1];
-    if (m.trial_index) this.trialIndex = m.trial_index[n - 1];
+    if (m.trial_index) {
+      this.trialIndex = m.trial_index[n - 1];
+      for (const k of m.trial_index) if (k >= 0 && k > (this.lastTrialIndex ?? -1)) this.lastTrialIndex = k;
+    }
     if (tEnd > (this.tS ?? -Infinity)) this.tS = tEnd;
     this.plot.push(ts, m.speed_m_per_s, m.bead);
     this.dirty = true; this.textDirty = true;
@@ -232,7 +237,8 @@ export class SessionController {
       if (this.id !== id) return;
       this.session = { ...(this.session || {}), ...s };
       if (typeof s.t_s === 'number') this.tS = s.t_s;
-      this.trials = new Map(trials.map((t) => [t.index, t]));
+      // Merge: the stored trials lag the live trial frames by the DB writer's batch.
+      for (const t of trials) this.trials.set(t.index, t);
       this.trialsDirty = true; this.textDirty = true; this.dirty = true;
     } catch (err) {
       if (this.id === id) this.showError(`Could not load the results: ${err.message}`);
@@ -308,13 +314,26 @@ export class SessionController {
 
   // ---- rendering -------------------------------------------------------------------------
 
+  /**
+   * The movement under way ({movement, moving: true}) or the next one ({movement, moving: false}).
+   * Taken from the telemetry's trial_index (-1 between movements): the session clock t_s keeps
+   * running while paused, so the planned start_s of later movements no longer match t_s after a
+   * pause. Without telemetry (socket down) it falls back to the plan's times.
+   */
   currentMovement() {
     const mv = this.session?.movements || [];
-    if (!mv.length) return null;
-    const t = this.tS ?? 0;
-    if (TERMINAL_STATES.has(this.state)) return null;
-    for (const m of mv) if (t < m.start_s + m.duration_s) return m;
-    return null;
+    if (!mv.length || TERMINAL_STATES.has(this.state)) return null;
+    if (this.trialIndex !== null && this.trialIndex >= 0 && this.trialIndex < mv.length) {
+      return { movement: mv[this.trialIndex], moving: true };
+    }
+    let last = this.lastTrialIndex ?? -1;
+    for (const k of this.trials.keys()) last = Math.max(last, k);
+    if (this.trialIndex === null && last < 0) {
+      const t = this.tS ?? 0; // no telemetry yet: the plan's times
+      for (const m of mv) if (t < m.start_s + m.duration_s) return { movement: m, moving: t >= m.start_s };
+      return null;
+    }
+    return last + 1 < mv.length ? { movement: mv[last + 1], moving: false } : null;
   }
 
   targetNumber(point) {
@@ -355,7 +374,8 @@ export class SessionController {
     const s = this.session;
     $('#t-s').textContent = this.tS === null ? '—' : `${fmtClock(this.tS)}${s?.duration_s ? ` / ${fmtClock(s.duration_s)}` : ''}`;
     const total = s?.trials_total ?? s?.movements?.length ?? 0;
-    const cur = this.currentMovement();
+    const current = this.currentMovement();
+    const cur = current?.movement;
     const done = Math.max(this.trials.size, s?.trials_completed ?? 0);
     let n;
     if (TERMINAL_STATES.has(this.state)) n = `${done} of ${total} done`;
@@ -366,16 +386,17 @@ export class SessionController {
     if (cur) {
       const num = cur.is_return ? null : this.targetNumber(cur.to);
       target = cur.is_return ? `Start ${fmtPointCm(cur.to)}` : `${num ? `Target ${num} ` : ''}${fmtPointCm(cur.to)}`;
-      if ((this.tS ?? 0) < cur.start_s) target = `next: ${target}`;
     }
     $('#current-target').textContent = target;
+    $('#current-target').title = target;
+    $('#current-target-label').textContent = cur && !current.moving ? 'Next target' : 'Current target';
     $('#force').textContent = this.force ? `${Math.hypot(...this.force).toFixed(1)} N` : '—';
     const summary = $('#session-summary');
     if (s) {
       const ex = s.plan?.exercises || [];
       summary.textContent = `${ex.length} exercise${ex.length === 1 ? '' : 's'} (${[...new Set(ex.map((e) => `${e.kind} · ${e.mode}`))].join(', ')}) · `
         + `${total} movements · ${fmtNum(s.duration_s, 1)} s planned · ${s.pacing} pacing`
-        + (typeof s.deadline_misses === 'number' ? ` · ${s.deadline_misses} deadline misses` : '');
+        + (typeof s.deadline_misses === 'number' ? ` · realtime deadline misses: ${s.deadline_misses}` : '');
     } else summary.textContent = '';
     const outcome = $('#session-outcome');
     const at = fmtClock(this.tS);
@@ -398,11 +419,11 @@ export class SessionController {
       const what = t.is_return ? `Back to start ${fmtPointCm(t.target)}` : `To target ${num ?? ''} ${fmtPointCm(t.target)}`;
       return el('tr', { dataset: { trialIndex: t.index, testid: 'trial-row' } },
         el('td', { class: 'num' }, t.index + 1),
-        el('td', {}, what),
+        el('td', { class: 'movement' }, what),
         el('td', { class: 'num' }, fmtNum(t.movement_time_s, 2)),
         el('td', { class: 'num' }, fmtNum(t.rms_hand_bead_m, 1, 1000)),
         el('td', { class: 'num' }, fmtNum(t.max_hand_bead_m, 1, 1000)),
-        el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 1, 1000)),
+        el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 2, 1000)),
         el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 3)),
         el('td', {}, t.completed === false ? el('span', { class: 'tag tag-warn' }, 'incomplete') : el('span', { class: 'tag tag-ok' }, 'completed')));
     });
@@ -425,7 +446,7 @@ export class SessionController {
     const pos = this.views.draw({
       plan: this.session?.plan,
       movements: this.session?.movements,
-      currentMovement: this.currentMovement(),
+      currentMovement: this.currentMovement()?.movement,
       hand: this.hand, bead: this.bead,
       handTrail: this.handTrail, beadTrail: this.beadTrail,
     });

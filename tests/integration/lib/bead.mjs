@@ -135,3 +135,24 @@ export function parseCsv(text) {
 
 export const norm = (v) => Math.hypot(...v);
 export const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+
+// Waits until a finished session's stored record stops changing: GET session, its trials and
+// its telemetry size read the same twice 300 ms apart. For test set-ups that must not depend
+// on how soon after the state change the rest is written (sessions.test.mjs checks that).
+export async function waitForSettled(server, id, timeoutMs = 15_000) {
+  const read = async () => {
+    const s = await getSession(server, id);
+    const trials = (await server.get(`/api/sessions/${id}/trials`)).text;
+    const csv = (await server.get(`/api/sessions/${id}/telemetry?format=csv`)).text.length;
+    return JSON.stringify([s, trials, csv]);
+  };
+  const deadline = Date.now() + timeoutMs;
+  let prev = await read();
+  for (;;) {
+    await sleep(300);
+    const cur = await read();
+    if (cur === prev) return JSON.parse(cur)[0];
+    if (Date.now() > deadline) assert.fail(`session ${id}: expected its stored record to settle within ${timeoutMs} ms`);
+    prev = cur;
+  }
+}

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <cctype>
 
 #include "db/statement.hpp"
 #include "db/telemetry_codec.hpp"
@@ -80,8 +80,16 @@ class StoreTest : public ::testing::Test {
   std::optional<Store> store_;
 };
 
+// "YYYY-MM-DDTHH:MM:SSZ"
 bool is_iso8601_utc(const std::string& s) {
-  return std::regex_match(s, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)"));
+  const std::string shape = "dddd-dd-ddTdd:dd:ddZ";
+  if (s.size() != shape.size()) return false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const bool ok =
+        shape[i] == 'd' ? std::isdigit(static_cast<unsigned char>(s[i])) != 0 : s[i] == shape[i];
+    if (!ok) return false;
+  }
+  return true;
 }
 
 TEST_F(StoreTest, CreateAndGetPatient) {

@@ -33,7 +33,7 @@ TrackingResult track_there_and_back(const PatientArmConfig& arm) {
   device.set_enabled(true);
   TrackingResult r;
   double sum_sq = 0.0;
-  const int ticks = 3500;  // 1.5 s out, 1.5 s back, 0.5 s settling
+  const int ticks = 3000;  // 1.5 s out, 1.5 s back
   for (int i = 0; i < ticks; ++i) {
     const double t = i * kDt;
     const TrajectoryPoint bead = t < 1.5 ? out.at(t) : back.at(t - 1.5);

@@ -351,19 +351,25 @@ TEST(SimulatedHapticMaster, IsDeterministicBitForBit) {
   }
 }
 
-TEST(SimulatedHapticMaster, StepAllocatesNothingAfterWarmUp) {
+// ODE's own step memory comes from malloc and is reserved at construction; this checks that the
+// tick path (read, command, step, sensor, hand) never reaches operator new, from the first tick.
+TEST(SimulatedHapticMaster, TicksAllocateNothing) {
   SimulatedHapticMaster device(RobotConfig{}, PatientArmConfig{}, Eigen::Vector3d::Zero());
   device.set_enabled(true);
   MinJerk reach;
   reach.to = Eigen::Vector3d(0.12, 0.0, 0.0);
-  for (int i = 0; i < 10; ++i) hold_bead(device, reach.at(i * kDt));
 
   g_allocations = 0;
   g_count_allocations = true;
-  for (int i = 10; i < 1000; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     hold_bead(device, reach.at(i * kDt));
     (void)device.hand_position();
+    (void)device.arm_pose();
     (void)device.broke_away();
+  }
+  for (int i = 0; i < 500; ++i) {  // into the stops, until the orthosis breaks away
+    device.command_force(Eigen::Vector3d(100.0, 100.0, -100.0));
+    device.step(kDt);
   }
   g_count_allocations = false;
   EXPECT_EQ(g_allocations.load(), 0);

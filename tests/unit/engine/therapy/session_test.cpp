@@ -18,13 +18,13 @@ Plan demo_plan() {
   return Plan{{e}};
 }
 
-struct Run {
+struct Recording {
   std::vector<Sample> samples;
   std::vector<TrialRecord> trials;
   std::vector<SessionEvent> events;
 };
 
-void drain(Session& s, Run& run) {
+void drain(Session& s, Recording& run) {
   Sample sample;
   while (s.samples().pop(sample)) run.samples.push_back(sample);
   TrialRecord trial;
@@ -35,8 +35,8 @@ void drain(Session& s, Run& run) {
 
 // Runs the session; `at_tick` may issue commands at given ticks.
 template <class F>
-Run run_session(Session& s, F at_tick) {
-  Run run;
+Recording run_session(Session& s, F at_tick) {
+  Recording run;
   s.attach();
   EXPECT_TRUE(s.request(SessionCommand::start).ok());
   for (std::uint64_t tick = 0; !s.finished() && tick < 200'000; ++tick) {
@@ -47,7 +47,7 @@ Run run_session(Session& s, F at_tick) {
   return run;
 }
 
-Run run_demo(PatientModel patient = {0.0, 7, 1.0}) {
+Recording run_demo(PatientModel patient = {0.0, 7, 1.0}) {
   Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), patient);
   return run_session(s, [](Session&, std::uint64_t) {});
 }
@@ -68,9 +68,12 @@ std::uint64_t fnv1a(const std::vector<Sample>& samples) {
 }
 
 TEST(Session, PassiveDemoWithLimpPatientTracksTheBeadAndCompletes) {
-  const Run run = run_demo();
+  const Recording run = run_demo();
   ASSERT_FALSE(run.samples.empty());
-  EXPECT_EQ(run.samples.back().state, SessionState::completed);
+  ASSERT_FALSE(run.events.empty());
+  EXPECT_EQ(run.events.back().kind, SessionEventKind::state_changed);
+  EXPECT_EQ(run.events.back().state, SessionState::completed);
+  EXPECT_NEAR(run.events.back().t_s, 16.5, 0.0015);
   ASSERT_EQ(run.trials.size(), 8u);
   double sum_sq = 0.0;
   std::size_t n = 0;
@@ -91,16 +94,16 @@ TEST(Session, PassiveDemoWithLimpPatientTracksTheBeadAndCompletes) {
 }
 
 TEST(Session, SamplesAreAtTheControlRateWithIncreasingTime) {
-  const Run run = run_demo();
+  const Recording run = run_demo();
   for (std::size_t i = 1; i < run.samples.size(); ++i)
     ASSERT_NEAR(run.samples[i].t_s - run.samples[i - 1].t_s, 0.001, 1e-12) << i;
-  // 16.5 s of plan plus 0.5 s of run-out after completion.
-  EXPECT_NEAR(static_cast<double>(run.samples.size()), 17000.0, 2.0);
+  // 16.5 s of plan; a completed session records no run-out.
+  EXPECT_NEAR(static_cast<double>(run.samples.size()), 16500.0, 2.0);
 }
 
 TEST(Session, SamePlanPatientAndSeedGiveTheSameSamples) {
-  const Run a = run_demo();
-  const Run b = run_demo();
+  const Recording a = run_demo();
+  const Recording b = run_demo();
   ASSERT_EQ(a.samples.size(), b.samples.size());
   EXPECT_EQ(fnv1a(a.samples), fnv1a(b.samples));
   EXPECT_EQ(0, std::memcmp(a.samples.back().hand_position.data(),
@@ -110,8 +113,10 @@ TEST(Session, SamePlanPatientAndSeedGiveTheSameSamples) {
 TEST(Session, EstopCommandsZeroForceAtTheNextTickAndAborts) {
   Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
   const std::uint64_t estop_tick = 1200;  // in the middle of the first reach
-  const Run run = run_session(s, [&](Session& session, std::uint64_t tick) {
-    if (tick == estop_tick) EXPECT_TRUE(session.request(SessionCommand::estop).ok());
+  const Recording run = run_session(s, [&](Session& session, std::uint64_t tick) {
+    if (tick == estop_tick) {
+      EXPECT_TRUE(session.request(SessionCommand::estop).ok());
+    }
   });
   ASSERT_GT(run.samples.size(), estop_tick);
   EXPECT_GT(run.samples[estop_tick - 1].command_force.norm(), 0.0);
@@ -129,19 +134,32 @@ TEST(Session, EstopCommandsZeroForceAtTheNextTickAndAborts) {
 
 TEST(Session, PauseHoldsTheBeadAndPlanTime) {
   Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
-  Run run = run_session(s, [](Session& session, std::uint64_t tick) {
-    if (tick == 1000) EXPECT_TRUE(session.request(SessionCommand::pause).ok());
-    if (tick == 3000) EXPECT_TRUE(session.request(SessionCommand::resume).ok());
+  Recording run = run_session(s, [](Session& session, std::uint64_t tick) {
+    if (tick == 1000) {
+      EXPECT_TRUE(session.request(SessionCommand::pause).ok());
+    }
+    if (tick == 3000) {
+      EXPECT_TRUE(session.request(SessionCommand::resume).ok());
+    }
   });
-  const Sample& paused_start = run.samples[1001];
+  // The bead eases to a standstill within the 0.3 s ramp, then holds.
+  const Sample& paused_start = run.samples[1400];
   const Sample& paused_end = run.samples[2999];
   EXPECT_EQ(paused_start.state, SessionState::paused);
   EXPECT_EQ(paused_end.state, SessionState::paused);
   EXPECT_EQ(paused_start.bead_position, paused_end.bead_position);
   EXPECT_LT((paused_end.hand_position - paused_end.bead_position).norm(), 0.002);
   // Two seconds of pause make the session two seconds longer.
-  EXPECT_NEAR(static_cast<double>(run.samples.size()), 19000.0, 3.0);
-  EXPECT_EQ(run.samples.back().state, SessionState::completed);
+  EXPECT_NEAR(static_cast<double>(run.samples.size()), 18500.0, 5.0);
+  EXPECT_EQ(s.state(), SessionState::completed);
+  // Pausing and resuming in mid-movement never steps the bead's velocity.
+  double max_step = 0.0;
+  for (std::size_t i = 1100; i + 1 < 3600; ++i) {
+    const Eigen::Vector3d v0 = (run.samples[i].bead_position - run.samples[i - 1].bead_position);
+    const Eigen::Vector3d v1 = (run.samples[i + 1].bead_position - run.samples[i].bead_position);
+    max_step = std::max(max_step, (v1 - v0).norm() / (0.001 * 0.001));
+  }
+  EXPECT_LT(max_step, 5.0) << "largest bead acceleration around pause and resume, m/s^2";
 }
 
 TEST(Session, RefusesInvalidRequests) {
