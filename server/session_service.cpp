@@ -48,10 +48,12 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
   service->pump_ = std::make_unique<TelemetryPump>(*service->writer_, service->hub_,
                                                    service->config_.pump);
   service->pump_->on_finished([s = service.get()](std::int64_t id, const engine::Session& session) {
-    s->pump_store_->set_session_state(
-        id, session.state(),
-        db::SessionStateUpdate{std::nullopt, std::nullopt, std::nullopt,
-                               static_cast<int>(session.deadline_misses())});
+    if (session.config().pacing == engine::Pacing::realtime) {
+      db::SessionStateUpdate update;
+      update.deadline_misses = static_cast<int>(session.deadline_misses());
+      (void)s->pump_store_->set_session_state(id, session.state(), update);
+    }
+    if (auto entry = s->live_entry(id)) entry->drained.store(true);
   });
   return service;
 }
@@ -67,7 +69,7 @@ void SessionService::shutdown() {
   if (!pump_) return;
   {
     std::lock_guard lock(live_mutex_);
-    for (auto& [id, session] : live_) (void)session->request(engine::SessionCommand::stop);
+    for (auto& [id, entry] : live_) (void)entry->session->request(engine::SessionCommand::stop);
   }
   pump_->wait_idle(std::chrono::seconds(10));
   pump_.reset();    // drains what is left, then joins
@@ -76,10 +78,25 @@ void SessionService::shutdown() {
   writer_.reset();
 }
 
-std::shared_ptr<engine::Session> SessionService::live(std::int64_t id) {
+std::shared_ptr<SessionService::LiveSession> SessionService::live_entry(std::int64_t id) {
   std::lock_guard lock(live_mutex_);
   auto it = live_.find(id);
   return it == live_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<engine::Session> SessionService::live(std::int64_t id) {
+  auto entry = live_entry(id);
+  return entry ? entry->session : nullptr;
+}
+
+void SessionService::settle(std::int64_t id) {
+  auto entry = live_entry(id);
+  if (!entry || entry->settled.load() || !engine::is_terminal(entry->session->state())) return;
+  // Bounded: a stop's run-out is 0.5 s, then the pump drains within a period.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (!entry->drained.load() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (entry->drained.load() && writer_ && writer_->flush().ok()) entry->settled.store(true);
 }
 
 namespace {
@@ -173,8 +190,15 @@ json SessionService::session_json(const db::SessionRecord& s) {
             {"duration_s", duration},
             {"movements", movements}};
   if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
-  if (auto session = live(s.id)) {
-    j["state"] = std::string(to_string(session->state()));
+  if (auto entry = live_entry(s.id); entry && !entry->settled.load()) {
+    const auto& session = entry->session;
+    const engine::SessionState state = session->state();
+    j["state"] = std::string(to_string(state));
+    if (engine::is_terminal(state) && j["ended_at"].is_null()) {
+      std::lock_guard lock(entry->mutex);
+      if (entry->ended_at.empty()) entry->ended_at = db::utc_now_iso8601();
+      j["ended_at"] = entry->ended_at;
+    }
     j["t_s"] = session->t_s();
     j["trials_completed"] = session->trials_completed();
     if (s.pacing == "realtime") j["deadline_misses"] = session->deadline_misses();
@@ -211,6 +235,7 @@ Result<json> SessionService::create_session(const json& body) {
 }
 
 Result<json> SessionService::get_session(std::int64_t id) {
+  settle(id);
   db::SessionRecord record;
   {
     std::lock_guard lock(store_mutex_);
@@ -258,12 +283,23 @@ Result<json> SessionService::command(std::int64_t id, engine::SessionCommand com
       if (!built) return built.error();
       auto requested = (*built)->request(engine::SessionCommand::start);
       if (!requested) return requested.error();
-      live_[id] = *built;
+      db::SessionStateUpdate update;
+      update.started_at = db::utc_now_iso8601();
+      {
+        std::lock_guard store_lock(store_mutex_);
+        if (auto stored = store_.set_session_state(id, engine::SessionState::running, update);
+            !stored)
+          return stored.error();
+      }
+      record.started_at = update.started_at;
+      auto entry = std::make_shared<LiveSession>();
+      entry->session = *built;
+      live_[id] = entry;
       pump_->add(id, *built);
       runner_->run(*built);
       session = *built;
     } else {
-      session = live_[id];
+      session = live_[id]->session;
       auto requested = session->request(command);
       if (!requested) return requested.error();
     }
@@ -281,6 +317,7 @@ Result<json> SessionService::command(std::int64_t id, engine::SessionCommand com
 }
 
 Result<json> SessionService::trials(std::int64_t id) {
+  settle(id);
   std::lock_guard lock(store_mutex_);
   auto rows = store_.list_trials(id);
   if (!rows) return rows.error();
@@ -295,6 +332,7 @@ Result<json> SessionService::trials(std::int64_t id) {
 }
 
 Result<json> SessionService::events(std::int64_t id) {
+  settle(id);
   std::lock_guard lock(store_mutex_);
   auto rows = store_.list_events(id);
   if (!rows) return rows.error();
@@ -310,6 +348,7 @@ Result<json> SessionService::events(std::int64_t id) {
 }
 
 engine::Status SessionService::telemetry_csv(std::int64_t id, std::string& out) {
+  settle(id);
   // Its own connection: a long export must not hold up the other requests.
   auto store = db::Store::open(config_.db_path);
   if (!store) return store.error();

@@ -68,8 +68,22 @@ class SessionService {
   std::unique_ptr<db::RecordingWriter> writer_;
   std::unique_ptr<engine::SessionRunner> runner_;
   std::unique_ptr<TelemetryPump> pump_;
+  // A session started in this process. Kept after it ends (without its rings' contents) so
+  // that replies can show its live figures until the database has everything.
+  struct LiveSession {
+    std::shared_ptr<engine::Session> session;
+    std::atomic<bool> drained{false};  // the pump has handed everything to the writer
+    std::atomic<bool> settled{false};  // ... and the writer has committed it
+    std::mutex mutex;
+    std::string ended_at;  // when this process first saw it terminal, until the record has it
+  };
+  std::shared_ptr<LiveSession> live_entry(std::int64_t id);
+  // For a session that has ended in this process, waits until all it recorded is committed,
+  // so that a read after "completed" or "aborted" sees every trial, event and sample.
+  void settle(std::int64_t id);
+
   std::mutex live_mutex_;
-  std::map<std::int64_t, std::shared_ptr<engine::Session>> live_;
+  std::map<std::int64_t, std::shared_ptr<LiveSession>> live_;
   std::unique_ptr<db::Store> pump_store_;  // pump thread only: deadline-miss counts
 };
 
