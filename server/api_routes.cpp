@@ -11,7 +11,9 @@ using engine::Error;
 using engine::Result;
 using nlohmann::json;
 
-Response error_reply(const Error& e) { return error_response(status_for(e), e.code, e.message, e.field); }
+Response error_reply(const Error& e) {
+  return error_response(status_for(e), e.code, e.message, e.field);
+}
 
 Response reply(const Result<json>& result, http::status ok = http::status::ok) {
   if (!result) return error_reply(result.error());
@@ -29,8 +31,7 @@ Result<std::int64_t> id_param(const RequestContext& c, std::string_view name = "
 
 Result<json> body_json(const RequestContext& c) {
   json body = json::parse(c.request.body(), nullptr, false);
-  if (body.is_discarded())
-    return Error{"malformed_json", "the request body is not valid JSON", ""};
+  if (body.is_discarded()) return Error{"malformed_json", "the request body is not valid JSON", ""};
   if (!body.is_object())
     return Error{"malformed_json", "the request body must be a JSON object", ""};
   return body;
@@ -80,9 +81,8 @@ void add_websocket(Router& router, SessionService& service) {
     const auto command = engine::session_command_from_string(name);
     if (!command) {
       result["ok"] = false;
-      result["error"] = error_object("invalid_field",
-                                     "command must be one of start, pause, resume, stop, estop",
-                                     "command");
+      result["error"] = error_object(
+          "invalid_field", "command must be one of start, pause, resume, stop, estop", "command");
     } else if (auto done = service.command(id, *command); !done) {
       result["ok"] = false;
       result["error"] = error_object(done.error().code, done.error().message, done.error().field);
@@ -113,8 +113,8 @@ void add_api_routes(Router& router, SessionService& service) {
     return json_response(http::status::ok, {{"status", "ok"}});
   });
   router.add(http::verb::get, "/api/demo-plan", [](const RequestContext&) {
-    return json_response(http::status::ok,
-                         {{"plan", demo_plan_json()}, {"patient_model", demo_patient_model_json()}});
+    return json_response(http::status::ok, {{"plan", demo_plan_json()},
+                                            {"patient_model", demo_patient_model_json()}});
   });
 
   router.add(http::verb::post, "/api/patients", [&service](const RequestContext& c) {
@@ -161,8 +161,10 @@ void add_api_routes(Router& router, SessionService& service) {
                  return error_response(http::status::unprocessable_entity, "invalid_field",
                                        "format must be \"csv\"", "format");
                std::string csv;
-               if (auto done = service.telemetry_csv(id, csv); !done) return error_reply(done.error());
-               Response r = text_response(http::status::ok, std::move(csv), "text/csv; charset=utf-8");
+               if (auto done = service.telemetry_csv(id, csv); !done)
+                 return error_reply(done.error());
+               Response r =
+                   text_response(http::status::ok, std::move(csv), "text/csv; charset=utf-8");
                r.set(http::field::content_disposition,
                      "attachment; filename=\"session-" + std::to_string(id) + "-telemetry.csv\"");
                return r;

@@ -1,10 +1,9 @@
 #include "server/cli.hpp"
 
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 
 #include "server/api_routes.hpp"
 #include "server/authenticator.hpp"
@@ -55,7 +54,8 @@ int run_serve(const ServeOptions& options) {
     return 1;
   }
   if (int n = (*service)->interrupted_at_start(); n > 0)
-    std::cerr << "bead serve: marked " << n << " session(s) interrupted (running at the last stop)\n";
+    std::cerr << "bead serve: marked " << n
+              << " session(s) interrupted (running at the last stop)\n";
 
   Router router;
   add_api_routes(router, **service);
@@ -100,8 +100,9 @@ int run_cli(int argc, char** argv) {
   serve_cmd->add_option("--io-threads", serve.io_threads, "HTTP/WebSocket threads")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  serve_cmd->add_option("--control-workers", serve.control_workers,
-                        "Realtime control threads (0: one per core)")
+  serve_cmd
+      ->add_option("--control-workers", serve.control_workers,
+                   "Realtime control threads (0: one per core)")
       ->capture_default_str();
   serve_cmd->add_option("--rate", serve.control_rate_hz, "Control rate in Hz")
       ->check(CLI::Range(100.0, 2500.0))

@@ -189,6 +189,8 @@ std::optional<Eigen::Vector3d> point_from_json(const nlohmann::json& value) {
   return p;
 }
 
-nlohmann::json point_to_json(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+nlohmann::json point_to_json(const Eigen::Vector3d& p) {
+  return {p.x(), p.y(), p.z()};
+}
 
 }  // namespace bead::server

@@ -1,13 +1,12 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "engine/core/result.hpp"
 

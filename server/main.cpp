@@ -1,3 +1,5 @@
 #include "server/cli.hpp"
 
-int main(int argc, char** argv) { return bead::server::run_cli(argc, argv); }
+int main(int argc, char** argv) {
+  return bead::server::run_cli(argc, argv);
+}

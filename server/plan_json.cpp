@@ -112,6 +112,8 @@ nlohmann::json demo_plan_json() {
     "repetitions": 2}]})");
 }
 
-nlohmann::json demo_patient_model_json() { return {{"strength", 0}, {"seed", 7}}; }
+nlohmann::json demo_patient_model_json() {
+  return {{"strength", 0}, {"seed", 7}};
+}
 
 }  // namespace bead::server

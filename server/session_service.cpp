@@ -21,7 +21,9 @@ long long current_utc_year() {
   return static_cast<int>(std::chrono::year_month_day(days).year());
 }
 
-json optional_json(const std::optional<std::string>& v) { return v ? json(*v) : json(nullptr); }
+json optional_json(const std::optional<std::string>& v) {
+  return v ? json(*v) : json(nullptr);
+}
 
 void append_number(std::string& out, double v) {
   char buffer[32];
@@ -45,8 +47,8 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
   service->pump_store_ = std::make_unique<db::Store>(std::move(*pump_store));
   service->writer_ = std::move(*writer);
   service->runner_ = std::make_unique<engine::SessionRunner>(service->config_.runner);
-  service->pump_ = std::make_unique<TelemetryPump>(*service->writer_, service->hub_,
-                                                   service->config_.pump);
+  service->pump_ =
+      std::make_unique<TelemetryPump>(*service->writer_, service->hub_, service->config_.pump);
   service->pump_->on_finished([s = service.get()](std::int64_t id, const engine::Session& session) {
     if (session.config().pacing == engine::Pacing::realtime) {
       db::SessionStateUpdate update;
@@ -63,7 +65,9 @@ SessionService::SessionService(ServiceConfig config, db::Store store, int interr
   config_.runner.rate_hz = config_.session.control_rate_hz;
 }
 
-SessionService::~SessionService() { shutdown(); }
+SessionService::~SessionService() {
+  shutdown();
+}
 
 void SessionService::shutdown() {
   if (!pump_) return;
@@ -118,7 +122,8 @@ Result<json> SessionService::create_patient(const json& body) {
   db::NewPatient p;
   p.display_name = r.string("display_name", std::nullopt, 100, true);
   if (r.has("birth_year")) {
-    p.birth_year = static_cast<int>(r.integer("birth_year", std::nullopt, 1900, current_utc_year()));
+    p.birth_year =
+        static_cast<int>(r.integer("birth_year", std::nullopt, 1900, current_utc_year()));
   }
   p.affected_side = r.one_of("affected_side", "unknown", {"left", "right", "both", "unknown"});
   p.notes = r.string("notes", "", 2000);
@@ -215,7 +220,8 @@ Result<json> SessionService::create_session(const json& body) {
   if (!body.contains("plan")) return Error{"missing_field", "plan is required", "plan"};
   auto plan = plan_from_json(body["plan"], "plan", config_.session.robot);
   if (!plan) return plan.error();
-  auto model = patient_model_from_json(body.value("patient_model", json::object()), "patient_model");
+  auto model =
+      patient_model_from_json(body.value("patient_model", json::object()), "patient_model");
   if (!model) return model.error();
   const auto schedule = engine::MovementSchedule::from_plan(*plan);
   db::NewSession n;
@@ -248,8 +254,8 @@ Result<json> SessionService::get_session(std::int64_t id) {
 
 Result<std::shared_ptr<engine::Session>> SessionService::build_session(
     const db::SessionRecord& record) {
-  auto plan = plan_from_json(json::parse(record.plan_json, nullptr, false), "plan",
-                             config_.session.robot);
+  auto plan =
+      plan_from_json(json::parse(record.plan_json, nullptr, false), "plan", config_.session.robot);
   if (!plan) return plan.error();
   auto model = patient_model_from_json(json::parse(record.patient_model_json, nullptr, false),
                                        "patient_model");
@@ -310,8 +316,8 @@ Result<json> SessionService::command(std::int64_t id, engine::SessionCommand com
   // The command is honoured at the next tick; wait for it briefly so the reply shows it.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
   const auto expected = engine::transition(session->state(), command);
-  while (expected && session->state() != *expected &&
-         !engine::is_terminal(session->state()) && std::chrono::steady_clock::now() < deadline)
+  while (expected && session->state() != *expected && !engine::is_terminal(session->state()) &&
+         std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   return session_json(record);
 }

@@ -60,7 +60,8 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
               {"ticks", session.ticks()},
               {"samples", samples},
               {"wall_time_s", wall_s},
-              {"mean_tick_us", 1e6 * wall_s / static_cast<double>(std::max<std::uint64_t>(1, session.ticks()))},
+              {"mean_tick_us",
+               1e6 * wall_s / static_cast<double>(std::max<std::uint64_t>(1, session.ticks()))},
               {"plan", plan_to_json(*plan)},
               {"patient_model", patient_model_to_json(*model)},
               {"trials", trials}};
@@ -88,8 +89,8 @@ int run_simulate(const SimulateOptions& options) {
   auto result = simulate_session(plan_body, patient, config);
   if (!result) {
     const auto& e = result.error();
-    std::cerr << "bead simulate: " << e.message << (e.field.empty() ? "" : " (field " + e.field + ")")
-              << "\n";
+    std::cerr << "bead simulate: " << e.message
+              << (e.field.empty() ? "" : " (field " + e.field + ")") << "\n";
     return 2;
   }
   const std::string text = result->dump(2) + "\n";

@@ -67,9 +67,12 @@ bool TelemetryFrameBuilder::add(const engine::Sample& s) {
 }
 
 std::string TelemetryFrameBuilder::close_frame() {
-  nlohmann::json frame = {{"type", "telemetry"}, {"t_s", std::move(t_)},
-                          {"hand", std::move(hand_)}, {"bead", std::move(bead_)},
-                          {"speed_m_per_s", std::move(speed_)}, {"force_n", std::move(force_)},
+  nlohmann::json frame = {{"type", "telemetry"},
+                          {"t_s", std::move(t_)},
+                          {"hand", std::move(hand_)},
+                          {"bead", std::move(bead_)},
+                          {"speed_m_per_s", std::move(speed_)},
+                          {"force_n", std::move(force_)},
                           {"trial_index", std::move(trial_)}};
   reset();
   return dump_json(frame);

@@ -7,7 +7,7 @@
 namespace bead::engine {
 
 struct SafetyLimitsConfig {
-  double force_cap_n = 100.0;        // never above the hardware cap (250 N)
+  double force_cap_n = 100.0;  // never above the hardware cap (250 N)
   double speed_cap_m_per_s = 1.0;
   double speed_brake_ns_per_m = 200.0;  // extra damping applied while above the speed cap
 };

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "engine/sim/robot_config.hpp"
 
@@ -11,7 +10,7 @@ namespace bead::engine {
 // The robot's reachable workspace: a cylinder segment around the column axis, which stands at
 // x = radial_centre_m() in front of the workspace centre (docs/api.md).
 struct CylinderCoordinates {
-  double radius_m = 0.0;    // from the column axis
+  double radius_m = 0.0;      // from the column axis
   double rotation_rad = 0.0;  // 0 points from the column toward the patient (-x)
   double height_m = 0.0;
 };

@@ -378,8 +378,8 @@ void SimulatedHapticMaster::set_enabled(bool enabled) {
   World& w = *world_;
   if (w.enabled == enabled) return;
   w.enabled = enabled;
-  set_motor_damping(w.damper, enabled ? w.robot.virtual_damping_ns_per_m
-                                      : w.robot.brake_damping_ns_per_m);
+  set_motor_damping(w.damper,
+                    enabled ? w.robot.virtual_damping_ns_per_m : w.robot.brake_damping_ns_per_m);
 }
 
 Eigen::Vector3d SimulatedHapticMaster::hand_position() const {

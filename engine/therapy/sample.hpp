@@ -1,8 +1,7 @@
 #pragma once
 
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "engine/therapy/session_state.hpp"
 
@@ -33,12 +32,12 @@ struct TrialRecord {
   double start_s = 0.0;
   double end_s = 0.0;
   double planned_duration_s = 0.0;
-  double movement_time_s = 0.0;     // hand onset to offset (speed above 5% of its peak)
-  double rms_hand_bead_m = 0.0;     // RMS distance between hand and bead over the movement
+  double movement_time_s = 0.0;  // hand onset to offset (speed above 5% of its peak)
+  double rms_hand_bead_m = 0.0;  // RMS distance between hand and bead over the movement
   double max_hand_bead_m = 0.0;
-  double endpoint_error_m = 0.0;    // hand to target at the movement's end
+  double endpoint_error_m = 0.0;  // hand to target at the movement's end
   double peak_speed_m_per_s = 0.0;
-  bool completed = true;            // false when the session ended during the movement
+  bool completed = true;  // false when the session ended during the movement
 };
 
 enum class SessionEventKind : std::uint8_t {

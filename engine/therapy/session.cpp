@@ -6,7 +6,9 @@
 namespace bead::engine {
 namespace {
 
-std::uint32_t bit(SessionCommand command) { return 1u << static_cast<unsigned>(command); }
+std::uint32_t bit(SessionCommand command) {
+  return 1u << static_cast<unsigned>(command);
+}
 
 std::size_t longest_trial_ticks(const MovementSchedule& schedule, double dt_s) {
   double longest = 0.0;
@@ -67,7 +69,9 @@ void Session::apply_commands() {
   }
 }
 
-void Session::emit(const SessionEvent& event) { events_->push(event); }
+void Session::emit(const SessionEvent& event) {
+  events_->push(event);
+}
 
 double Session::t_s() const {
   const std::uint64_t ticks = is_terminal(state()) ? end_ticks_.load(std::memory_order_relaxed)
@@ -85,10 +89,9 @@ void Session::enter(SessionState next) {
   emit(SessionEvent{static_cast<double>(now) * dt_s_, SessionEventKind::state_changed, next, 0.0});
   if (is_terminal(next)) {
     device_->set_enabled(false);
-    run_out_ticks_left_ =
-        next == SessionState::completed
-            ? 0
-            : static_cast<std::uint64_t>(std::llround(config_.run_out_s / dt_s_));
+    run_out_ticks_left_ = next == SessionState::completed
+                              ? 0
+                              : static_cast<std::uint64_t>(std::llround(config_.run_out_s / dt_s_));
     if (tracker_.active()) {
       // A trial whose movement had finished counts as completed; its rest was cut short.
       const Movement& m = schedule_.movements[static_cast<std::size_t>(tracker_.index())];

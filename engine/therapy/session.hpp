@@ -64,11 +64,15 @@ class Session {
   SessionState state() const { return state_.load(std::memory_order_acquire); }
   // Session time (it runs on while paused); once terminal, the time the session ended.
   double t_s() const;
-  std::int32_t trials_completed() const { return trials_completed_.load(std::memory_order_relaxed); }
+  std::int32_t trials_completed() const {
+    return trials_completed_.load(std::memory_order_relaxed);
+  }
   std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
   std::uint64_t deadline_misses() const { return deadline_misses_.load(std::memory_order_relaxed); }
   void add_deadline_miss() { deadline_misses_.fetch_add(1, std::memory_order_relaxed); }
-  std::uint64_t sample_overflows() const { return sample_overflows_.load(std::memory_order_relaxed); }
+  std::uint64_t sample_overflows() const {
+    return sample_overflows_.load(std::memory_order_relaxed);
+  }
 
   const MovementSchedule& schedule() const { return schedule_; }
   const SessionConfig& config() const { return config_; }

@@ -59,14 +59,18 @@ int main(int argc, char** argv) {
   (void)session->request(SessionCommand::stop);
   std::sort(lag_ms.begin(), lag_ms.end());
   auto pct = [&](double p) {
-    return lag_ms.empty() ? 0.0 : lag_ms[static_cast<std::size_t>(p * static_cast<double>(lag_ms.size() - 1))];
+    return lag_ms.empty()
+               ? 0.0
+               : lag_ms[static_cast<std::size_t>(p * static_cast<double>(lag_ms.size() - 1))];
   };
-  std::printf("realtime session: %.0f s wall, %.0f ticks (%.1f%% of 1 kHz), %.0f deadline misses "
-              "(%.4f%%)\n",
-              seconds, ticks, 100.0 * ticks / (seconds * 1000.0), misses,
-              100.0 * misses / std::max(1.0, ticks));
-  std::printf("sample delivery lag vs wall clock (ms, includes the 5 ms drain period): p50 %.3f "
-              "p99 %.3f max %.3f\n",
-              pct(0.5), pct(0.99), lag_ms.empty() ? 0.0 : lag_ms.back());
+  std::printf(
+      "realtime session: %.0f s wall, %.0f ticks (%.1f%% of 1 kHz), %.0f deadline misses "
+      "(%.4f%%)\n",
+      seconds, ticks, 100.0 * ticks / (seconds * 1000.0), misses,
+      100.0 * misses / std::max(1.0, ticks));
+  std::printf(
+      "sample delivery lag vs wall clock (ms, includes the 5 ms drain period): p50 %.3f "
+      "p99 %.3f max %.3f\n",
+      pct(0.5), pct(0.99), lag_ms.empty() ? 0.0 : lag_ms.back());
   return 0;
 }

@@ -111,6 +111,21 @@ TEST(HttpServer, OversizeBodyWithContentLengthIsAnswered413) {
   EXPECT_TRUE(client.closed_by_server());
 }
 
+TEST(HttpServer, OversizeBodySentInFullStillGetsItsAnswer) {
+  Router router = api_router();
+  RunningServer server{router};  // the default 1 MiB limit
+  HttpClient client{server.port()};
+  ASSERT_FALSE(client.connect());
+  const std::string body(2 * 1024 * 1024, 'z');
+  const std::string request = "POST /api/echo HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+                              std::to_string(body.size()) + "\r\n\r\n" + body;
+  ClientResponse res;
+  const auto ec = client.write_and_read(request, res);
+  ASSERT_FALSE(ec) << ec.message();
+  EXPECT_EQ(res.result(), http::status::payload_too_large);
+  EXPECT_EQ(body_of(res)["error"]["code"], "body_too_large");
+}
+
 TEST(HttpServer, OversizeChunkedBodyIsAnswered413) {
   Router router = api_router();
   RunningServer server{router, small_limits()};

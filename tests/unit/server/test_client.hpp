@@ -50,6 +50,17 @@ class Driver {
     }
     return *result;
   }
+  // Runs handlers until `done()` or the deadline; true when done.
+  template <class Done>
+  bool run_until(Done&& done, std::chrono::milliseconds timeout = 5000ms) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    ioc_.restart();
+    while (!done() && std::chrono::steady_clock::now() < deadline) {
+      ioc_.run_one_for(deadline - std::chrono::steady_clock::now());
+      if (ioc_.stopped()) ioc_.restart();
+    }
+    return done();
+  }
   net::io_context& ioc() { return ioc_; }
 
  private:
@@ -104,6 +115,24 @@ class HttpClient {
     const auto ec = send(std::move(req), res);
     EXPECT_FALSE(ec) << verb << " " << target << ": " << ec.message();
     return res;
+  }
+
+  // Writes `data` and reads the response at the same time (the server may answer before it
+  // has read everything).
+  beast::error_code write_and_read(const std::string& data, ClientResponse& res) {
+    http::response_parser<http::string_body> parser;
+    std::optional<beast::error_code> read_ec;
+    bool write_done = false;
+    net::async_write(stream_, net::buffer(data),
+                     [&](beast::error_code, std::size_t) { write_done = true; });
+    http::async_read(stream_, buffer_, parser,
+                     [&](beast::error_code ec, std::size_t) { read_ec = ec; });
+    const bool done = driver_.run_until([&] { return read_ec.has_value(); });
+    stream_.cancel();
+    driver_.run_until([&] { return write_done && read_ec.has_value(); }, 1000ms);
+    if (!done) return net::error::timed_out;
+    if (!*read_ec) res = parser.release();
+    return *read_ec;
   }
 
   // Reads until the server closes the connection: true when it did within the deadline.

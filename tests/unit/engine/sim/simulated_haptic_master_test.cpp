@@ -9,30 +9,11 @@
 #include <new>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "engine/control/bead_spring.hpp"
 #include "engine/control/safety_limits.hpp"
 #include "engine/control/workspace.hpp"
 #include "engine/trajectory/min_jerk.hpp"
-
-// Counts operator new on threads that ask for it (the test below), for the whole binary.
-namespace {
-thread_local bool g_count_allocations = false;
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_count_allocations) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-// noipa: GCC would otherwise see free() meet memory from operator new at the inlined call sites
-// and warn, although both sides of this pair are malloc.
-[[gnu::noipa]] void operator delete(void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noipa]] void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace bead::engine {
 namespace {
@@ -359,8 +340,7 @@ TEST(SimulatedHapticMaster, TicksAllocateNothing) {
   MinJerk reach;
   reach.to = Eigen::Vector3d(0.12, 0.0, 0.0);
 
-  g_allocations = 0;
-  g_count_allocations = true;
+  const bead::testing::ScopedAllocationCount allocations;
   for (int i = 0; i < 1000; ++i) {
     hold_bead(device, reach.at(i * kDt));
     (void)device.hand_position();
@@ -371,8 +351,7 @@ TEST(SimulatedHapticMaster, TicksAllocateNothing) {
     device.command_force(Eigen::Vector3d(100.0, 100.0, -100.0));
     device.step(kDt);
   }
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocations.count(), 0);
 }
 
 TEST(SimulatedHapticMaster, IgnoresNonFiniteCommandsAndSteps) {

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <vector>
 
+#include "allocation_counter.hpp"
+
 namespace bead::engine {
 namespace {
 
@@ -160,6 +162,39 @@ TEST(Session, PauseHoldsTheBeadAndPlanTime) {
     max_step = std::max(max_step, (v1 - v0).norm() / (0.001 * 0.001));
   }
   EXPECT_LT(max_step, 5.0) << "largest bead acceleration around pause and resume, m/s^2";
+}
+
+// The whole tick (commands, bead, spring, limits, device step, trial tracking, rings) never
+// reaches operator new, through every movement, a pause, a resume and the end.
+TEST(Session, TicksAllocateNothing) {
+  Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+  s.attach();
+  ASSERT_TRUE(s.request(SessionCommand::start).ok());
+  long allocations = 0;
+  Sample sample;
+  TrialRecord trial;
+  SessionEvent event;
+  for (std::uint64_t tick = 0; !s.finished() && tick < 40'000; ++tick) {
+    if (tick == 3000) {
+      EXPECT_TRUE(s.request(SessionCommand::pause).ok());
+    }
+    if (tick == 4000) {
+      EXPECT_TRUE(s.request(SessionCommand::resume).ok());
+    }
+    {
+      const bead::testing::ScopedAllocationCount counted;
+      s.tick();
+      allocations += counted.count();
+    }
+    while (s.samples().pop(sample)) {
+    }
+    while (s.trials().pop(trial)) {
+    }
+    while (s.events().pop(event)) {
+    }
+  }
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(allocations, 0);
 }
 
 TEST(Session, RefusesInvalidRequests) {
