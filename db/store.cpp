@@ -53,6 +53,14 @@ Result<bool> exists(Connection& connection, std::string_view sql, std::int64_t i
   return stmt->step();
 }
 
+// "not_found" (field session_id) unless the session exists.
+engine::Status require_session(Connection& connection, std::int64_t session_id) {
+  auto found = exists(connection, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
+  if (!found) return found.error();
+  if (!*found) return not_found("session", session_id, "session_id");
+  return engine::Ok{};
+}
+
 constexpr std::string_view kPatientColumns =
     "SELECT id, display_name, birth_year, affected_side, notes, created_at FROM patients";
 
@@ -319,9 +327,7 @@ Result<std::vector<TrialRow>> Store::list_trials(std::int64_t session_id) {
   auto& db = database_.connection();
   auto tx = Transaction::begin(db, Transaction::Mode::deferred);
   if (!tx) return tx.error();
-  auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
-  if (!found) return found.error();
-  if (!*found) return not_found("session", session_id, "session_id");
+  if (auto known = require_session(db, session_id); !known) return known.error();
   auto stmt = db.prepare(
       "SELECT session_id, idx, exercise_index, repetition, is_return, from_x, from_y, from_z, "
       "target_x, target_y, target_z, start_s, end_s, planned_duration_s, movement_time_s, "
@@ -358,9 +364,7 @@ Result<std::vector<EventRow>> Store::list_events(std::int64_t session_id) {
   auto& db = database_.connection();
   auto tx = Transaction::begin(db, Transaction::Mode::deferred);
   if (!tx) return tx.error();
-  auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
-  if (!found) return found.error();
-  if (!*found) return not_found("session", session_id, "session_id");
+  if (auto known = require_session(db, session_id); !known) return known.error();
   auto stmt = db.prepare(
       "SELECT id, session_id, t_s, kind, state, value, created_at FROM events "
       "WHERE session_id = ?1 ORDER BY id");
@@ -398,9 +402,7 @@ Status Store::for_each_sample(std::int64_t session_id,
   auto& db = database_.connection();
   auto tx = Transaction::begin(db, Transaction::Mode::deferred);
   if (!tx) return tx.error();
-  auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
-  if (!found) return found.error();
-  if (!*found) return not_found("session", session_id, "session_id");
+  if (auto known = require_session(db, session_id); !known) return known.error();
   auto stmt = db.prepare(
       "SELECT seq, sample_count, data FROM telemetry WHERE session_id = ?1 ORDER BY seq");
   if (!stmt) return stmt.error();
@@ -433,9 +435,7 @@ Result<std::int64_t> Store::count_samples(std::int64_t session_id) {
   auto& db = database_.connection();
   auto tx = Transaction::begin(db, Transaction::Mode::deferred);
   if (!tx) return tx.error();
-  auto found = exists(db, "SELECT 1 FROM sessions WHERE id = ?1", session_id);
-  if (!found) return found.error();
-  if (!*found) return not_found("session", session_id, "session_id");
+  if (auto known = require_session(db, session_id); !known) return known.error();
   auto stmt =
       db.prepare("SELECT coalesce(sum(sample_count), 0) FROM telemetry WHERE session_id = ?1");
   if (!stmt) return stmt.error();

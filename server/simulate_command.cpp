@@ -83,7 +83,10 @@ int run_simulate(const SimulateOptions& options) {
     patient = *p;
   }
   // A plan file may hold the plan itself or a whole session request {"plan": ...}.
-  const json& plan_body = plan->contains("plan") ? (*plan)["plan"] : *plan;
+  const bool request = plan->contains("plan");
+  const json& plan_body = request ? (*plan)["plan"] : *plan;
+  if (options.patient_path.empty() && request && plan->contains("patient_model"))
+    patient = (*plan)["patient_model"];
   engine::SessionConfig config;
   config.control_rate_hz = options.control_rate_hz;
   auto result = simulate_session(plan_body, patient, config);

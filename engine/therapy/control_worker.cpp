@@ -1,5 +1,9 @@
 #include "engine/therapy/control_worker.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
+
 #include <algorithm>
 #include <chrono>
 
@@ -39,8 +43,19 @@ void ControlWorker::adopt() {
   inbox_.clear();
 }
 
+void ControlWorker::make_realtime() {
+  // Wake-ups as exact as the kernel allows, and a real-time priority when permitted (root or
+  // CAP_SYS_NICE), so that other load on the machine does not delay the robot's ticks.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  sched_param param{};
+  param.sched_priority = config_.realtime_priority;
+  realtime_priority_.store(config_.realtime_priority > 0 &&
+                           pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0);
+}
+
 void ControlWorker::run() {
   using clock = std::chrono::steady_clock;
+  if (config_.pacing == Pacing::realtime) make_realtime();
   const auto period = std::chrono::duration_cast<clock::duration>(
       std::chrono::duration<double>(1.0 / config_.rate_hz));
   auto deadline = clock::now();

@@ -16,6 +16,9 @@ struct ControlWorkerConfig {
   Pacing pacing = Pacing::realtime;
   double rate_hz = 1000.0;
   std::size_t max_sessions = 512;
+  // SCHED_FIFO priority for realtime workers (0: leave the thread's policy alone). Taken only
+  // where the process may (root or CAP_SYS_NICE); see realtime_priority().
+  int realtime_priority = 50;
 };
 
 // One control thread stepping every session it owns once per period. Realtime pacing keeps
@@ -34,10 +37,13 @@ class ControlWorker {
   std::uint64_t periods() const { return periods_.load(std::memory_order_relaxed); }
   std::uint64_t deadline_misses() const { return misses_.load(std::memory_order_relaxed); }
   Pacing pacing() const { return config_.pacing; }
+  // True once the thread runs with SCHED_FIFO.
+  bool realtime_priority() const { return realtime_priority_.load(); }
 
  private:
   void run();
   void adopt();
+  void make_realtime();
 
   ControlWorkerConfig config_;
   std::vector<std::shared_ptr<Session>> owned_;  // touched by the worker thread only
@@ -48,6 +54,7 @@ class ControlWorker {
   std::atomic<std::uint64_t> periods_{0};
   std::atomic<std::uint64_t> misses_{0};
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> realtime_priority_{false};
   std::thread thread_;
 };
 
