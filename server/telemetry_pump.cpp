@@ -77,6 +77,7 @@ bool TelemetryPump::drain(Live& live) {
   if (!finished || n == buffer_.size()) return false;
   if (watched) publish_frame(live);
   writer_.finish_session(live.id);
+  s.release_rings();
   if (on_finished_) on_finished_(live.id, s);
   return true;
 }

@@ -32,6 +32,13 @@ Session::Session(SessionConfig config, MovementSchedule schedule, PatientModel p
 
 Session::~Session() = default;
 
+void Session::release_rings() {
+  if (!finished()) return;
+  samples_.reset();
+  trials_.reset();
+  events_.reset();
+}
+
 void Session::attach() {
   if (device_) return;
   ode_thread_init();

@@ -78,6 +78,10 @@ class Session {
   const SessionConfig& config() const { return config_; }
   double dt_s() const { return dt_s_; }
 
+  // Frees the rings of a finished session once its consumer has drained them for the last time
+  // (the session keeps its figures and state; samples() and friends must not be used after).
+  void release_rings();
+
   SampleRing& samples() { return *samples_; }
   TrialRing& trials() { return *trials_; }
   EventRing& events() { return *events_; }

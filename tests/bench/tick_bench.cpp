@@ -3,6 +3,7 @@
 // Run: build/tests/bench/tick_bench
 #include <benchmark/benchmark.h>
 
+#include "engine/sim/simulated_haptic_master.hpp"
 #include "engine/therapy/session.hpp"
 
 namespace {
@@ -41,6 +42,20 @@ void BM_SessionTick(benchmark::State& state) {
       static_cast<double>(state.iterations()) * session.dt_s(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SessionTick)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+// Baseline: the simulated device alone (ODE world of robot and arm, one dWorldStep), holding a
+// constant command; the tick's cost above this is Bead's own.
+void BM_DeviceStep(benchmark::State& state) {
+  ode_thread_init();
+  SimulatedHapticMaster device(RobotConfig{}, PatientArmConfig{}, Eigen::Vector3d::Zero());
+  device.set_enabled(true);
+  for (auto _ : state) {
+    device.command_force(Eigen::Vector3d(0.5, 0.0, 0.0));
+    device.step(0.001);
+    benchmark::DoNotOptimize(device.read());
+  }
+}
+BENCHMARK(BM_DeviceStep)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
 void BM_MinJerkEvaluate(benchmark::State& state) {
   const MinJerk path{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.12, 0.05, 0.02), 1.5};

@@ -117,8 +117,9 @@ TEST(HttpServer, OversizeBodySentInFullStillGetsItsAnswer) {
   HttpClient client{server.port()};
   ASSERT_FALSE(client.connect());
   const std::string body(2 * 1024 * 1024, 'z');
-  const std::string request = "POST /api/echo HTTP/1.1\r\nHost: x\r\nContent-Length: " +
-                              std::to_string(body.size()) + "\r\n\r\n" + body;
+  const std::string request =
+      "POST /api/echo HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(body.size()) +
+      "\r\n\r\n" + body;
   ClientResponse res;
   const auto ec = client.write_and_read(request, res);
   ASSERT_FALSE(ec) << ec.message();
