@@ -19,7 +19,7 @@ struct ServeOptions {
   std::uint16_t port = 8080;
   std::string db_path = "data/bead.db";
   std::string web_root = BEAD_WEB_ROOT;
-  int io_threads = 2;
+  int io_threads = 4;
   unsigned control_workers = 0;
   double control_rate_hz = 1000.0;
 };

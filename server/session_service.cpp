@@ -55,7 +55,14 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
       update.deadline_misses = static_cast<int>(session.deadline_misses());
       (void)s->pump_store_->set_session_state(id, session.state(), update);
     }
-    if (auto entry = s->live_entry(id)) entry->drained.store(true);
+    // Commit everything the session recorded before reads of it stop waiting (this blocks the
+    // pump for at most one writer batch).
+    const bool committed = s->writer_->flush().ok();
+    if (auto entry = s->live_entry(id)) {
+      std::lock_guard lock(entry->mutex);
+      entry->settled.store(committed);
+      entry->settled_cv.notify_all();
+    }
   });
   return service;
 }
@@ -96,11 +103,9 @@ std::shared_ptr<engine::Session> SessionService::live(std::int64_t id) {
 void SessionService::settle(std::int64_t id) {
   auto entry = live_entry(id);
   if (!entry || entry->settled.load() || !engine::is_terminal(entry->session->state())) return;
-  // Bounded: a stop's run-out is 0.5 s, then the pump drains within a period.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-  while (!entry->drained.load() && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  if (entry->drained.load() && writer_ && writer_->flush().ok()) entry->settled.store(true);
+  // The pump settles an ended session within its run-out (0.2 s) and one writer batch.
+  std::unique_lock lock(entry->mutex);
+  entry->settled_cv.wait_for(lock, std::chrono::seconds(2), [&] { return entry->settled.load(); });
 }
 
 namespace {

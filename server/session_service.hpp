@@ -1,5 +1,6 @@
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -71,9 +72,9 @@ class SessionService {
   // that replies can show its live figures until the database has everything.
   struct LiveSession {
     std::shared_ptr<engine::Session> session;
-    std::atomic<bool> drained{false};  // the pump has handed everything to the writer
-    std::atomic<bool> settled{false};  // ... and the writer has committed it
+    std::atomic<bool> settled{false};  // ended, and the writer has committed all it recorded
     std::mutex mutex;
+    std::condition_variable settled_cv;
     std::string ended_at;  // when this process first saw it terminal, until the record has it
   };
   std::shared_ptr<LiveSession> live_entry(std::int64_t id);

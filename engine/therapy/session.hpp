@@ -30,7 +30,7 @@ struct SessionConfig {
   SafetyLimitsConfig limits;
   // After a stop or an e-stop the robot is disabled (braked) and telemetry goes on this long,
   // so the record shows the arm coming to rest. A completed session ends at rest already.
-  double run_out_s = 0.5;
+  double run_out_s = 0.2;
   // Pause and resume ease the plan clock to a standstill and back over this long.
   double pause_ramp_s = 0.3;
 };

@@ -207,17 +207,19 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     assert.match(row, /\d\.\d/, `the trial row shows numbers: ${row}`);
     await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-running.png') });
 
-    // --- pause: the state shows "paused" and the hand holds still
+    // --- pause: the state shows "paused" and, once the bead has eased to a standstill (0.3 s,
+    // docs/api.md), the hand holds still
     await page.click('#pause');
     await waitState(page, 'paused');
     assert.equal(await page.isEnabled('#resume'), true, 'Resume is enabled while paused');
     assert.equal(await page.isEnabled('#pause'), false, 'Pause is disabled while paused');
     assert.equal(await page.isEnabled('#estop'), true, 'the E-STOP is enabled while paused');
+    await page.waitForTimeout(500);
     const hp = (await hooks(page)).hand;
     await page.waitForTimeout(600);
     const hp2 = (await hooks(page)).hand;
     const held = Math.hypot(hp2.x - hp.x, hp2.y - hp.y, hp2.z - hp.z);
-    assert.ok(held < 0.01, `the hand holds still while paused (moved ${(held * 1000).toFixed(1)} mm)`);
+    assert.ok(held < 0.002, `the hand holds still while paused (moved ${(held * 1000).toFixed(1)} mm)`);
 
     // --- resume: telemetry flows again
     await page.click('#resume');

@@ -284,7 +284,7 @@ export class SessionController {
       for (let attempt = 0; attempt < 20; attempt++) {
         try {
           const s = await api.command(id, 'estop');
-          this.applySession(s);
+          if (this.id === id) this.applySession(s);
           return;
         } catch (err) {
           if (err.status === 409) {
