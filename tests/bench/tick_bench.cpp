@@ -43,14 +43,14 @@ void BM_SessionTick(benchmark::State& state) {
 }
 BENCHMARK(BM_SessionTick)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
-// Baseline: the simulated device alone (ODE world of robot and arm, one dWorldStep), holding a
-// constant command; the tick's cost above this is Bead's own.
+// Baseline: the simulated device alone (ODE world of robot and limp arm, one dWorldStep) with no
+// commanded force, resting at the workspace centre; the tick's cost above this is Bead's own.
 void BM_DeviceStep(benchmark::State& state) {
   ode_thread_init();
   SimulatedHapticMaster device(RobotConfig{}, PatientArmConfig{}, Eigen::Vector3d::Zero());
   device.set_enabled(true);
   for (auto _ : state) {
-    device.command_force(Eigen::Vector3d(0.5, 0.0, 0.0));
+    device.command_force(Eigen::Vector3d::Zero());
     device.step(0.001);
     benchmark::DoNotOptimize(device.read());
   }
