@@ -67,9 +67,10 @@ void add_websocket(Router& router, SessionService& service) {
     std::int64_t id = 0;
     const auto text = params.path_param("id");
     std::from_chars(text.data(), text.data() + text.size(), id);
+    // Subscribe first: a state change between the hello and the subscription would be lost.
+    service.hub().subscribe(id, connection);
     auto session = service.get_session(id);
     connection->send_text(dump_json({{"type", "hello"}, {"session", session ? *session : json()}}));
-    service.hub().subscribe(id, connection);
   };
   ws.on_message = [&service](std::shared_ptr<WsConnection> connection, const std::string& text) {
     std::int64_t id = 0;
@@ -103,6 +104,7 @@ http::status status_for(const Error& e) {
   if (e.code == "not_found") return http::status::not_found;
   if (e.code == "invalid_transition") return http::status::conflict;
   if (e.code == "malformed_json") return http::status::bad_request;
+  if (e.code == "shutting_down") return http::status::service_unavailable;
   if (e.code == "invalid_field" || e.code == "missing_field" || e.code == "unknown_field")
     return http::status::unprocessable_entity;
   return http::status::internal_server_error;

@@ -1,6 +1,7 @@
 #include "server/plan_json.hpp"
 
 #include "engine/control/workspace.hpp"
+#include "engine/therapy/movement_schedule.hpp"
 #include "server/json_reader.hpp"
 
 namespace bead::server {
@@ -10,6 +11,7 @@ using engine::Error;
 using engine::Exercise;
 
 constexpr double kMaxFeasibleCapN = 100.0;
+constexpr std::size_t kMaxMovements = 2000;
 
 engine::Result<Exercise> exercise_from_json(const nlohmann::json& j, const std::string& path,
                                             const engine::RobotConfig& robot) {
@@ -65,6 +67,13 @@ engine::Result<engine::Plan> plan_from_json(const nlohmann::json& j, const std::
                                 robot);
     if (!e) return e.error();
     plan.exercises.push_back(std::move(*e));
+  }
+  const std::size_t movements = engine::MovementSchedule::from_plan(plan).movements.size();
+  if (movements > kMaxMovements) {
+    return engine::invalid(r.field("exercises"), r.field("exercises") + " add up to " +
+                                                     std::to_string(movements) +
+                                                     " movements; a session may have at most " +
+                                                     std::to_string(kMaxMovements));
   }
   return plan;
 }

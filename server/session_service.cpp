@@ -50,17 +50,20 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
   service->pump_ =
       std::make_unique<TelemetryPump>(*service->writer_, service->hub_, service->config_.pump);
   service->pump_->on_finished([s = service.get()](std::int64_t id, const engine::Session& session) {
-    if (session.config().pacing == engine::Pacing::realtime) {
-      db::SessionStateUpdate update;
+    // The final state and time once more, through the pump's own connection: they are right
+    // even if the session's last state event did not reach the writer.
+    db::SessionStateUpdate update;
+    update.end_t_s = session.t_s();
+    if (session.config().pacing == engine::Pacing::realtime)
       update.deadline_misses = static_cast<int>(session.deadline_misses());
-      (void)s->pump_store_->set_session_state(id, session.state(), update);
-    }
+    (void)s->pump_store_->set_session_state(id, session.state(), update);
     // Commit everything the session recorded before reads of it stop waiting (this blocks the
-    // pump for at most one writer batch).
-    const bool committed = s->writer_->flush().ok();
+    // pump for at most one writer batch). A failed flush is retried by the writer; the reads
+    // must not wait on it forever.
+    (void)s->writer_->flush();
     if (auto entry = s->live_entry(id)) {
       std::lock_guard lock(entry->mutex);
-      entry->settled.store(committed);
+      entry->settled.store(true);
       entry->settled_cv.notify_all();
     }
   });
@@ -77,9 +80,10 @@ SessionService::~SessionService() {
 }
 
 void SessionService::shutdown() {
-  if (!pump_) return;
   {
     std::lock_guard lock(live_mutex_);
+    if (shutting_down_) return;
+    shutting_down_ = true;  // from now on, start is refused
     for (auto& [id, entry] : live_) (void)entry->session->request(engine::SessionCommand::stop);
   }
   pump_->wait_idle(std::chrono::seconds(10));
@@ -289,6 +293,8 @@ Result<json> SessionService::command(std::int64_t id, engine::SessionCommand com
                    ""};
     }
     std::lock_guard lock(live_mutex_);
+    if (shutting_down_)
+      return Error{"shutting_down", "the server is shutting down; start the session later", ""};
     if (live_.count(id) == 0) {
       auto built = build_session(record);
       if (!built) return built.error();

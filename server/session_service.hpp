@@ -83,6 +83,7 @@ class SessionService {
   void settle(std::int64_t id);
 
   std::mutex live_mutex_;
+  bool shutting_down_ = false;  // guarded by live_mutex_
   std::map<std::int64_t, std::shared_ptr<LiveSession>> live_;
   std::unique_ptr<db::Store> pump_store_;  // pump thread only: deadline-miss counts
 };

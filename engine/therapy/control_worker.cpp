@@ -12,6 +12,7 @@ namespace bead::engine {
 ControlWorker::ControlWorker(ControlWorkerConfig config) : config_(config) {
   owned_.reserve(config_.max_sessions);
   inbox_.reserve(config_.max_sessions);
+  adopting_.reserve(config_.max_sessions);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -33,14 +34,19 @@ void ControlWorker::add(std::shared_ptr<Session> session) {
   inbox_ready_.notify_one();
 }
 
-void ControlWorker::adopt() {
-  std::unique_lock lock(inbox_mutex_, std::try_to_lock);
-  if (!lock.owns_lock() || inbox_.empty()) return;
-  for (auto& session : inbox_) {
+bool ControlWorker::adopt() {
+  {
+    std::unique_lock lock(inbox_mutex_, std::try_to_lock);
+    if (!lock.owns_lock() || inbox_.empty()) return false;
+    adopting_.swap(inbox_);
+  }
+  // Building a device takes a while: done outside the lock so add() never waits on it.
+  for (auto& session : adopting_) {
     session->attach();
     owned_.push_back(std::move(session));
   }
-  inbox_.clear();
+  adopting_.clear();
+  return true;
 }
 
 void ControlWorker::make_realtime() {
@@ -60,7 +66,8 @@ void ControlWorker::run() {
       std::chrono::duration<double>(1.0 / config_.rate_hz));
   auto deadline = clock::now();
   while (!stopping_.load(std::memory_order_relaxed)) {
-    adopt();
+    // Attaching new sessions took time that no tick was late for: start the deadlines afresh.
+    if (adopt()) deadline = clock::now();
     if (owned_.empty()) {
       std::unique_lock lock(inbox_mutex_);
       inbox_ready_.wait_for(lock, std::chrono::milliseconds(50),
@@ -68,7 +75,10 @@ void ControlWorker::run() {
       deadline = clock::now();
       continue;
     }
-    for (const auto& session : owned_) session->tick();
+    for (const auto& session : owned_) {
+      if (config_.pacing == Pacing::fast && !session->has_ring_room()) continue;
+      session->tick();
+    }
     periods_.fetch_add(1, std::memory_order_relaxed);
 
     // Finished sessions leave; the telemetry pump still holds them, so none is freed here.
@@ -76,7 +86,13 @@ void ControlWorker::run() {
     std::erase_if(owned_, [](const std::shared_ptr<Session>& s) { return s->finished(); });
     load_.fetch_sub(before - owned_.size(), std::memory_order_relaxed);
 
-    if (config_.pacing == Pacing::fast) continue;
+    if (config_.pacing == Pacing::fast) {
+      // Every session waiting for its consumer: let it catch up.
+      if (std::none_of(owned_.begin(), owned_.end(),
+                       [](const auto& session) { return session->has_ring_room(); }))
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      continue;
+    }
     deadline += period;
     const auto now = clock::now();
     if (now > deadline) {

@@ -42,7 +42,7 @@ class ControlWorker {
 
  private:
   void run();
-  void adopt();
+  bool adopt();  // true when sessions were attached
   void make_realtime();
 
   ControlWorkerConfig config_;
@@ -50,6 +50,7 @@ class ControlWorker {
   std::mutex inbox_mutex_;
   std::condition_variable inbox_ready_;
   std::vector<std::shared_ptr<Session>> inbox_;
+  std::vector<std::shared_ptr<Session>> adopting_;  // worker thread only
   std::atomic<std::size_t> load_{0};
   std::atomic<std::uint64_t> periods_{0};
   std::atomic<std::uint64_t> misses_{0};

@@ -6,14 +6,11 @@
 namespace bead::engine {
 namespace {
 
-std::uint32_t bit(SessionCommand command) {
-  return 1u << static_cast<unsigned>(command);
-}
-
 std::size_t longest_trial_ticks(const MovementSchedule& schedule, double dt_s) {
   double longest = 0.0;
   for (const Movement& m : schedule.movements) longest = std::max(longest, m.end_s - m.start_s);
-  return static_cast<std::size_t>(std::ceil(longest / dt_s)) + 16;
+  // Pause and resume ramps add ticks to a trial's window in session time: room for 20 of them.
+  return static_cast<std::size_t>(std::ceil((longest + 20.0 * 0.6) / dt_s)) + 16;
 }
 
 }  // namespace
@@ -59,24 +56,24 @@ Status Session::request(SessionCommand command) {
                  ""};
   }
   requested_ = *next;
-  pending_.fetch_or(bit(command), std::memory_order_release);
+  target_.store(*next, std::memory_order_release);
   return Ok{};
 }
 
 void Session::apply_commands() {
-  const std::uint32_t pending = pending_.exchange(0, std::memory_order_acq_rel);
-  if (pending == 0) return;
-  // E-stop first: whatever else was asked in the same period, the robot stops.
-  static constexpr SessionCommand kOrder[] = {SessionCommand::estop, SessionCommand::stop,
-                                              SessionCommand::start, SessionCommand::resume,
-                                              SessionCommand::pause};
-  for (SessionCommand command : kOrder) {
-    if ((pending & bit(command)) == 0) continue;
-    if (const auto next = transition(state(), command)) enter(*next);
-  }
+  // The tick goes straight to the state the requests lead to, so commands that arrive within
+  // one period (start then e-stop, pause then resume) act as a whole, in the order they were
+  // accepted. A session that ended on its own (completed, breakaway) stays ended.
+  const SessionState target = target_.load(std::memory_order_acquire);
+  if (target != state() && !is_terminal(state())) enter(target);
 }
 
 void Session::emit(const SessionEvent& event) {
+  // Safety events are dropped once the ring is three-quarters full, so that state changes (and
+  // telemetry_overflow) always fit.
+  const bool safety = event.kind == SessionEventKind::force_clamped ||
+                      event.kind == SessionEventKind::speed_limited;
+  if (safety && events_->size_approx() >= EventRing::capacity() * 3 / 4) return;
   events_->push(event);
 }
 

@@ -49,6 +49,12 @@ class Session {
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
+  // False while a fast session's sample ring is nearly full: its worker then waits for the
+  // consumer rather than lose samples (fast pacing has no clock to keep).
+  bool has_ring_room() const {
+    return finished() || samples_->size_approx() + 64 < SampleRing::capacity();
+  }
+
   // Builds the simulated device and reserves every buffer; on the ticking thread, before tick().
   void attach();
   bool attached() const { return device_ != nullptr; }
@@ -118,7 +124,8 @@ class Session {
 
   // Shared with other threads.
   std::atomic<SessionState> state_{SessionState::created};
-  std::atomic<std::uint32_t> pending_{0};  // bit per SessionCommand
+  std::atomic<SessionState> target_{
+      SessionState::created};  // where requests lead; set in request()
   std::atomic<std::uint64_t> ticks_{0};
   std::atomic<std::uint64_t> end_ticks_{0};  // ticks_ when the terminal state was entered
   std::atomic<std::int32_t> trials_completed_{0};

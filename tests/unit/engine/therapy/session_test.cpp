@@ -197,6 +197,34 @@ TEST(Session, TicksAllocateNothing) {
   EXPECT_EQ(allocations, 0);
 }
 
+// Commands accepted within one period act in the order they were accepted.
+TEST(Session, CommandsWithinOnePeriodAreAllHonoured) {
+  {
+    Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+    s.attach();
+    ASSERT_TRUE(s.request(SessionCommand::start).ok());
+    ASSERT_TRUE(s.request(SessionCommand::estop).ok());
+    s.tick();
+    EXPECT_EQ(s.state(), SessionState::aborted);
+  }
+  {
+    Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+    s.attach();
+    ASSERT_TRUE(s.request(SessionCommand::start).ok());
+    s.tick();
+    ASSERT_TRUE(s.request(SessionCommand::pause).ok());
+    ASSERT_TRUE(s.request(SessionCommand::resume).ok());
+    s.tick();
+    EXPECT_EQ(s.state(), SessionState::running);
+    EXPECT_TRUE(s.request(SessionCommand::pause).ok()) << "pause works again at once";
+    s.tick();
+    EXPECT_EQ(s.state(), SessionState::paused);
+    ASSERT_TRUE(s.request(SessionCommand::stop).ok());
+    s.tick();
+    EXPECT_EQ(s.state(), SessionState::stopped);
+  }
+}
+
 TEST(Session, RefusesInvalidRequests) {
   Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
   EXPECT_EQ(s.request(SessionCommand::pause).error().code, "invalid_transition");
