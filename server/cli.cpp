@@ -102,7 +102,7 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   serve_cmd
       ->add_option("--control-workers", serve.control_workers,
-                   "Realtime control threads (0: one per core)")
+                   "Realtime control threads (0: one per core but one)")
       ->capture_default_str();
   serve_cmd->add_option("--rate", serve.control_rate_hz, "Control rate in Hz")
       ->check(CLI::Range(100.0, 2500.0))

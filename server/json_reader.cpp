@@ -127,7 +127,10 @@ std::string JsonReader::string(std::string_view name, std::optional<std::string>
       return {};
     }
   }
-  if (s.size() > max_length) {
+  // Characters, not bytes: a name in any script gets the same room.
+  const auto characters = static_cast<std::size_t>(std::count_if(
+      s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+  if (characters > max_length) {
     fail(field(name), "invalid_field",
          "must be at most " + std::to_string(max_length) + " characters");
     return {};

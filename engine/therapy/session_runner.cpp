@@ -7,7 +7,9 @@ namespace bead::engine {
 
 SessionRunner::SessionRunner(SessionRunnerConfig config) {
   unsigned n = config.realtime_workers;
-  if (n == 0) n = std::max(1u, std::thread::hardware_concurrency());
+  // Leave one core to the io threads, the pump and the writer: a realtime worker under
+  // SCHED_FIFO that falls behind never sleeps, and the e-stop request must still get through.
+  if (n == 0) n = std::max(1u, std::thread::hardware_concurrency() - 1);
   for (unsigned i = 0; i < n; ++i)
     realtime_.push_back(
         std::make_unique<ControlWorker>(ControlWorkerConfig{Pacing::realtime, config.rate_hz}));

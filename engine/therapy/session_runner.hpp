@@ -8,7 +8,7 @@
 namespace bead::engine {
 
 struct SessionRunnerConfig {
-  unsigned realtime_workers = 0;  // 0: one per core
+  unsigned realtime_workers = 0;  // 0: one per core but one
   double rate_hz = 1000.0;
 };
 

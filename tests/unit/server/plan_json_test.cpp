@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "server/json_reader.hpp"
+
 namespace bead::server {
 namespace {
 
@@ -81,6 +83,25 @@ TEST(PatientModelJson, DefaultsAndRanges) {
   auto wrong = patient_model_from_json(json::parse(R"({"seed": "x"})"), "patient_model");
   ASSERT_FALSE(wrong.ok());
   EXPECT_EQ(wrong.error().field, "patient_model.seed");
+}
+
+}  // namespace
+}  // namespace bead::server
+
+namespace bead::server {
+namespace {
+
+TEST(JsonReader, StringLimitsCountCharactersNotBytes) {
+  std::string name;
+  for (int i = 0; i < 40; ++i) name += "\xE6\x9D\x8E";  // 40 CJK characters, 120 bytes
+  const nlohmann::json body = {{"display_name", name}};
+  JsonReader ok(body, "");
+  EXPECT_EQ(ok.string("display_name", std::nullopt, 100, true), name);
+  EXPECT_TRUE(ok.ok());
+  JsonReader too_long(body, "");
+  too_long.string("display_name", std::nullopt, 39, true);
+  ASSERT_FALSE(too_long.ok());
+  EXPECT_EQ(too_long.error()->field, "display_name");
 }
 
 }  // namespace
