@@ -2,18 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "demo_plan.hpp"
+
 namespace bead::engine {
 namespace {
 
-Plan demo_plan() {
-  Exercise e;
-  e.targets = {Eigen::Vector3d(0.12, 0, 0), Eigen::Vector3d(0, 0.1, 0.05)};
-  e.return_to_start = true;
-  e.duration_s = 1.5;
-  e.repetitions = 2;
-  e.rest_s = 0.5;
-  return Plan{{e}};
-}
+using bead::testing::demo_plan;
 
 TEST(MovementSchedule, ExpandsTargetsReturnsAndRepetitions) {
   const auto s = MovementSchedule::from_plan(demo_plan());
