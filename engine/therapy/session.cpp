@@ -77,6 +77,14 @@ void Session::emit(const SessionEvent& event) {
   events_->push(event);
 }
 
+void Session::report_overflow_run() {
+  // One event per run of lost samples, when the run ends: its start time and its length.
+  if (overflow_run_ == 0) return;
+  emit(SessionEvent{overflow_run_t_s_, SessionEventKind::telemetry_overflow, state(),
+                    static_cast<double>(overflow_run_)});
+  overflow_run_ = 0;
+}
+
 double Session::t_s() const {
   const std::uint64_t ticks = is_terminal(state()) ? end_ticks_.load(std::memory_order_relaxed)
                                                    : ticks_.load(std::memory_order_relaxed);
@@ -201,12 +209,11 @@ void Session::tick() {
   if (!terminal) report_safety(command.flags, command.requested_force_n, before.velocity.norm());
   if (!terminal && clock_rate_ > 0.0) track_trial(sample);
   if (samples_->push(sample)) {
-    overflowing_ = false;
+    report_overflow_run();
   } else {
     sample_overflows_.fetch_add(1, std::memory_order_relaxed);
-    if (!overflowing_)
-      emit(SessionEvent{sample.t_s, SessionEventKind::telemetry_overflow, current, 1.0});
-    overflowing_ = true;
+    if (overflow_run_ == 0) overflow_run_t_s_ = sample.t_s;
+    ++overflow_run_;
   }
   last_sample_ = sample;
   ticks_.fetch_add(1, std::memory_order_relaxed);
@@ -226,8 +233,10 @@ void Session::tick() {
     }
   }
   if (terminal && run_out_ticks_left_ > 0) --run_out_ticks_left_;
-  if (is_terminal(state()) && run_out_ticks_left_ == 0)
+  if (is_terminal(state()) && run_out_ticks_left_ == 0) {
+    report_overflow_run();
     finished_.store(true, std::memory_order_release);
+  }
 }
 
 }  // namespace bead::engine

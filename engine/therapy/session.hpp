@@ -100,6 +100,7 @@ class Session {
   void track_trial(const Sample& sample);
   void emit(const SessionEvent& event);
   void report_safety(unsigned flags, double requested_n, double speed);
+  void report_overflow_run();
 
   SessionConfig config_;
   MovementSchedule schedule_;
@@ -119,7 +120,8 @@ class Session {
   TrajectoryPoint bead_;
   unsigned last_safety_flags_ = 0;
   std::uint64_t run_out_ticks_left_ = 0;
-  bool overflowing_ = false;
+  std::uint64_t overflow_run_ = 0;  // samples lost since the ring was last accepting
+  double overflow_run_t_s_ = 0.0;
   Sample last_sample_;
 
   // Shared with other threads.

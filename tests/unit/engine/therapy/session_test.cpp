@@ -219,6 +219,28 @@ TEST(Session, CommandsWithinOnePeriodAreAllHonoured) {
   }
 }
 
+// A consumer that stops draining loses samples, never ticks; the loss is one counted event.
+TEST(Session, FullSampleRingIsCountedAndReportedOnce) {
+  Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+  s.attach();
+  ASSERT_TRUE(s.request(SessionCommand::start).ok());
+  const std::size_t capacity = SampleRing::capacity();
+  for (std::size_t i = 0; i < capacity + 500; ++i) s.tick();
+  EXPECT_EQ(s.ticks(), capacity + 500);
+  EXPECT_EQ(s.sample_overflows(), 500u);
+  Sample sample;
+  while (s.samples().pop(sample)) {
+  }
+  s.tick();  // accepted again: the run of losses is reported
+  std::vector<SessionEvent> overflows;
+  SessionEvent event;
+  while (s.events().pop(event))
+    if (event.kind == SessionEventKind::telemetry_overflow) overflows.push_back(event);
+  ASSERT_EQ(overflows.size(), 1u);
+  EXPECT_DOUBLE_EQ(overflows[0].value, 500.0);
+  EXPECT_NEAR(overflows[0].t_s, static_cast<double>(capacity) * 0.001, 1e-9);
+}
+
 TEST(Session, RefusesInvalidRequests) {
   Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
   EXPECT_EQ(s.request(SessionCommand::pause).error().code, "invalid_transition");
