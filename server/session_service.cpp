@@ -326,8 +326,7 @@ Result<json> SessionService::command(std::int64_t id, engine::SessionCommand com
   }
   // The command is honoured at the next tick; wait for it briefly so the reply shows it.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
-  const auto expected = engine::transition(session->state(), command);
-  while (expected && session->state() != *expected && !engine::is_terminal(session->state()) &&
+  while (session->state() != session->target_state() && !engine::is_terminal(session->state()) &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   return session_json(record);
@@ -354,12 +353,12 @@ Result<json> SessionService::events(std::int64_t id) {
   auto rows = store_.list_events(id);
   if (!rows) return rows.error();
   json list = json::array();
-  for (const auto& e : *rows) {
-    list.push_back({{"t_s", e.t_s},
-                    {"kind", std::string(to_string(e.kind))},
-                    {"state", e.state ? json(std::string(to_string(*e.state))) : json(nullptr)},
-                    {"value", e.value},
-                    {"created_at", e.created_at}});
+  for (const auto& row : *rows) {
+    json e = event_to_json(engine::SessionEvent{
+        row.t_s, row.kind, row.state.value_or(engine::SessionState::created), row.value});
+    e["state"] = row.state ? json(std::string(to_string(*row.state))) : json(nullptr);
+    e["created_at"] = row.created_at;
+    list.push_back(std::move(e));
   }
   return json{{"events", list}};
 }

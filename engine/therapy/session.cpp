@@ -47,7 +47,7 @@ void Session::attach() {
 Status Session::request(SessionCommand command) {
   std::lock_guard lock(request_mutex_);
   const SessionState actual = state();
-  const SessionState from = is_terminal(actual) ? actual : requested_;
+  const SessionState from = is_terminal(actual) ? actual : target_state();
   const auto next = transition(from, command);
   if (!next) {
     return Error{"invalid_transition",
@@ -55,7 +55,6 @@ Status Session::request(SessionCommand command) {
                      std::string(to_string(from)),
                  ""};
   }
-  requested_ = *next;
   target_.store(*next, std::memory_order_release);
   return Ok{};
 }

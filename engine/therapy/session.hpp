@@ -68,6 +68,8 @@ class Session {
   Status request(SessionCommand command);
 
   SessionState state() const { return state_.load(std::memory_order_acquire); }
+  // The state the accepted requests lead to; the next tick goes there.
+  SessionState target_state() const { return target_.load(std::memory_order_acquire); }
   // Session time (it runs on while paused); once terminal, the time the session ended.
   double t_s() const;
   std::int32_t trials_completed() const {
@@ -135,7 +137,6 @@ class Session {
   std::atomic<std::uint64_t> sample_overflows_{0};
   std::atomic<bool> finished_{false};
   std::mutex request_mutex_;  // serialises request() callers; never taken by tick()
-  SessionState requested_ = SessionState::created;
 };
 
 }  // namespace bead::engine
