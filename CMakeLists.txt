@@ -27,11 +27,11 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bead_empty_unit.cpp "// intentionally empty\n")
 set(BEAD_EMPTY_UNIT ${CMAKE_CURRENT_BINARY_DIR}/bead_empty_unit.cpp)
 
-# bead_engine: Eigen + ODE only.
+# bead_engine: Eigen, ODE and header-only Boost (Math quadrature).
 file(GLOB_RECURSE BEAD_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
 add_library(bead_engine STATIC ${BEAD_ENGINE_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(bead_engine PUBLIC Eigen3::Eigen PkgConfig::ODE Threads::Threads)
+target_link_libraries(bead_engine PUBLIC Eigen3::Eigen Boost::headers PkgConfig::ODE Threads::Threads)
 
 # bead_db: SQLite schema, store, telemetry writer, exports.
 file(GLOB_RECURSE BEAD_DB_SOURCES CONFIGURE_DEPENDS db/*.cpp)

@@ -182,10 +182,10 @@ json SessionService::session_json(const db::SessionRecord& s) {
     duration = schedule.duration_s;
     for (const auto& m : schedule.movements) {
       movements.push_back({{"index", m.index},
-                           {"from", point_to_json(m.path.from)},
-                           {"to", point_to_json(m.path.to)},
+                           {"from", point_to_json(m.path.start())},
+                           {"to", point_to_json(m.path.end())},
                            {"start_s", m.start_s},
-                           {"duration_s", m.path.duration_s},
+                           {"duration_s", m.path.duration_s()},
                            {"is_return", m.is_return}});
     }
   }

@@ -16,7 +16,7 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan) {
     m.is_return = is_return;
     t += e.rest_s;
     m.start_s = t;
-    m.path = MinJerk{position, to, e.duration_s};
+    m.path = Trajectory::min_jerk(position, to, e.duration_s);
     t += e.duration_s;
     m.stiffness_n_per_m = e.stiffness_n_per_m;
     m.damping_ns_per_m = e.damping_ns_per_m;

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "engine/therapy/plan.hpp"
-#include "engine/trajectory/min_jerk.hpp"
+#include "engine/trajectory/trajectory.hpp"
 
 namespace bead::engine {
 
@@ -17,7 +17,7 @@ struct Movement {
   bool is_return = false;
   double start_s = 0.0;  // the bead starts moving
   double end_s = 0.0;    // the trial's window closes (the next movement's rest begins)
-  MinJerk path;
+  Trajectory path;
   double stiffness_n_per_m = 1000.0;
   double damping_ns_per_m = 40.0;
   double assistance = 1.0;

@@ -106,7 +106,7 @@ void Session::enter(SessionState next) {
     if (tracker_.active()) {
       // A trial whose movement had finished counts as completed; its rest was cut short.
       const Movement& m = schedule_.movements[static_cast<std::size_t>(tracker_.index())];
-      const bool moved = plan_t_s_ >= m.start_s + m.path.duration_s;
+      const bool moved = plan_t_s_ >= m.start_s + m.path.duration_s();
       trials_->push(tracker_.finish(last_sample_, moved));
       if (moved) trials_completed_.fetch_add(1, std::memory_order_relaxed);
     }
@@ -119,7 +119,7 @@ TrajectoryPoint Session::bead_point(std::int32_t m) const {
   if (m < 0) {
     p.position = schedule_.home;
   } else if (m >= n) {
-    p.position = n > 0 ? schedule_.movements.back().path.to : schedule_.home;
+    p.position = n > 0 ? schedule_.movements.back().path.end() : schedule_.home;
   } else {
     const Movement& movement = schedule_.movements[static_cast<std::size_t>(m)];
     p = movement.path.at(plan_t_s_ - movement.start_s);

@@ -15,9 +15,9 @@ void TrialTracker::begin(const Movement& movement) {
   record_.exercise_index = movement.exercise_index;
   record_.repetition = movement.repetition;
   record_.is_return = movement.is_return;
-  record_.from = movement.path.from;
-  record_.target = movement.path.to;
-  record_.planned_duration_s = movement.path.duration_s;
+  record_.from = movement.path.start();
+  record_.target = movement.path.end();
+  record_.planned_duration_s = movement.path.duration_s();
   record_.start_s = movement.start_s;
   count_ = 0;
   sum_sq_ = 0.0;

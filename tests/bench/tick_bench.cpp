@@ -57,16 +57,6 @@ void BM_DeviceStep(benchmark::State& state) {
 }
 BENCHMARK(BM_DeviceStep)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
-void BM_MinJerkEvaluate(benchmark::State& state) {
-  const MinJerk path{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.12, 0.05, 0.02), 1.5};
-  double t = 0.0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(path.at(t));
-    t = t > 1.5 ? 0.0 : t + 0.001;
-  }
-}
-BENCHMARK(BM_MinJerkEvaluate);
-
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -8,7 +8,7 @@
 #include "engine/control/bead_spring.hpp"
 #include "engine/control/safety_limits.hpp"
 #include "engine/sim/simulated_haptic_master.hpp"
-#include "engine/trajectory/min_jerk.hpp"
+#include "engine/trajectory/trajectory.hpp"
 
 namespace bead::engine {
 namespace {
@@ -24,8 +24,8 @@ TrackingResult track_there_and_back(const PatientArmConfig& arm) {
   constexpr double kDt = 0.001;
   const Eigen::Vector3d start = Eigen::Vector3d::Zero();
   const Eigen::Vector3d target(0.12, 0.0, 0.0);
-  MinJerk out{start, target, 1.5};
-  MinJerk back{target, start, 1.5};
+  const Trajectory out = Trajectory::min_jerk(start, target, 1.5);
+  const Trajectory back = Trajectory::min_jerk(target, start, 1.5);
   const BeadSpringConfig spring;  // 1000 N/m, 40 N s/m
   const SafetyLimitsConfig limits;
 

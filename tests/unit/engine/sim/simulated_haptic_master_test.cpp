@@ -13,7 +13,7 @@
 #include "engine/control/bead_spring.hpp"
 #include "engine/control/safety_limits.hpp"
 #include "engine/control/workspace.hpp"
-#include "engine/trajectory/min_jerk.hpp"
+#include "engine/trajectory/trajectory.hpp"
 
 namespace bead::engine {
 namespace {
@@ -210,9 +210,8 @@ TEST(SimulatedHapticMaster, ForceSensorIsSmoothWithALimpArmHeldStill) {
 TEST(SimulatedHapticMaster, ForceSensorIsSmoothDuringAPassiveReach) {
   SimulatedHapticMaster device(RobotConfig{}, PatientArmConfig{}, Eigen::Vector3d::Zero());
   device.set_enabled(true);
-  MinJerk reach;
-  reach.to = Eigen::Vector3d(0.12, 0.0, 0.0);
-  reach.duration_s = 1.5;
+  const Trajectory reach =
+      Trajectory::min_jerk(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.12, 0.0, 0.0), 1.5);
   std::vector<Eigen::Vector3d> forces;
   for (int i = 0; i < 2000; ++i) {
     hold_bead(device, reach.at(i * kDt));
@@ -305,9 +304,8 @@ struct Trace {
 Trace run_reach() {
   SimulatedHapticMaster device(RobotConfig{}, PatientArmConfig{}, Eigen::Vector3d::Zero());
   device.set_enabled(true);
-  MinJerk reach;
-  reach.to = Eigen::Vector3d(0.1, -0.05, 0.08);
-  reach.duration_s = 1.0;
+  const Trajectory reach =
+      Trajectory::min_jerk(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.1, -0.05, 0.08), 1.0);
   Trace t;
   for (int i = 0; i < 1200; ++i) {
     hold_bead(device, reach.at(i * kDt));
@@ -337,8 +335,8 @@ TEST(SimulatedHapticMaster, IsDeterministicBitForBit) {
 TEST(SimulatedHapticMaster, TicksAllocateNothing) {
   SimulatedHapticMaster device(RobotConfig{}, PatientArmConfig{}, Eigen::Vector3d::Zero());
   device.set_enabled(true);
-  MinJerk reach;
-  reach.to = Eigen::Vector3d(0.12, 0.0, 0.0);
+  const Trajectory reach =
+      Trajectory::min_jerk(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.12, 0.0, 0.0), 1.0);
 
   const bead::testing::ScopedAllocationCount allocations;
   for (int i = 0; i < 1000; ++i) {

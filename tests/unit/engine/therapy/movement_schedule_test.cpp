@@ -12,11 +12,11 @@ using bead::testing::demo_plan;
 TEST(MovementSchedule, ExpandsTargetsReturnsAndRepetitions) {
   const auto s = MovementSchedule::from_plan(demo_plan());
   ASSERT_EQ(s.movements.size(), 8u);
-  EXPECT_EQ(s.movements[0].path.to, Eigen::Vector3d(0.12, 0, 0));
+  EXPECT_EQ(s.movements[0].path.end(), Eigen::Vector3d(0.12, 0, 0));
   EXPECT_TRUE(s.movements[1].is_return);
-  EXPECT_EQ(s.movements[1].path.to, Eigen::Vector3d::Zero());
-  EXPECT_EQ(s.movements[2].path.from, Eigen::Vector3d::Zero());
-  EXPECT_EQ(s.movements[2].path.to, Eigen::Vector3d(0, 0.1, 0.05));
+  EXPECT_EQ(s.movements[1].path.end(), Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.movements[2].path.start(), Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.movements[2].path.end(), Eigen::Vector3d(0, 0.1, 0.05));
   EXPECT_EQ(s.movements[4].repetition, 1);
   // Each movement is preceded by its rest; the last one is followed by a settling rest.
   EXPECT_DOUBLE_EQ(s.movements[0].start_s, 0.5);
@@ -32,9 +32,9 @@ TEST(MovementSchedule, WithoutReturnEachRepetitionStartsFromTheStart) {
   const auto s = MovementSchedule::from_plan(plan);
   // t1, t2, back to start, t1, t2.
   ASSERT_EQ(s.movements.size(), 5u);
-  EXPECT_EQ(s.movements[1].path.from, Eigen::Vector3d(0.12, 0, 0));
+  EXPECT_EQ(s.movements[1].path.start(), Eigen::Vector3d(0.12, 0, 0));
   EXPECT_TRUE(s.movements[2].is_return);
-  EXPECT_EQ(s.movements[2].path.to, Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.movements[2].path.end(), Eigen::Vector3d::Zero());
 }
 
 TEST(MovementSchedule, MovementAtFindsTheWindow) {
