@@ -36,7 +36,9 @@ TauState TimeMap::at(double t_s) const {
   return s;
 }
 
-double max_quadratic_b_per_s(double duration_s) { return 4.0 / duration_s; }
+double max_quadratic_b_per_s(double duration_s) {
+  return 4.0 / duration_s;
+}
 
 Status check_time_map(const TimeMapSpec& map, double duration_s, const std::string& path) {
   if (map.kind != TimeMapKind::quadratic) return Ok{};

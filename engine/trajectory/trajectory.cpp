@@ -84,8 +84,8 @@ double Trajectory::path_length_m() const {
     const double piece = (cuts[i + 1] - cuts[i]) / kPathLengthPiecesPerInterval;
     for (int k = 0; k < kPathLengthPiecesPerInterval; ++k) {
       const double a = cuts[i] + k * piece;
-      length += Gauss12::integrate([this](double t) { return at(t).velocity.norm(); }, a,
-                                   a + piece);
+      length +=
+          Gauss12::integrate([this](double t) { return at(t).velocity.norm(); }, a, a + piece);
     }
   }
   return length;

@@ -159,7 +159,8 @@ Status check_continuity(const std::vector<TrajectorySegment>& segments, const st
     const TrajectorySegment& s = segments[i];
     if (i > 0 && !s.starts_at_rest) {
       const std::string f = join(s.field, "from");
-      return invalid(f, f + ": a later component must start at rest (v and a zero): its "
+      return invalid(f, f +
+                            ": a later component must start at rest (v and a zero): its "
                             "displacement is added from start_s " +
                             number_text(s.start_s) + " s on, so the path's velocity would jump");
     }
