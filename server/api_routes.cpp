@@ -2,7 +2,9 @@
 
 #include <charconv>
 
+#include "server/json_reader.hpp"
 #include "server/plan_json.hpp"
+#include "server/trajectory_json.hpp"
 
 namespace bead::server {
 namespace {
@@ -52,6 +54,23 @@ void add_command(Router& router, SessionService& service, engine::SessionCommand
              with_id([&service, command](const RequestContext&, std::int64_t id) {
                return reply(service.command(id, command));
              }));
+}
+
+// A preview is drawn by a browser: a few hundred thousand samples at most.
+constexpr std::size_t kMaxPreviewSamples = 200'000;
+
+Result<json> trajectory_preview(const json& body) {
+  JsonReader r(body, "");
+  r.only({"spec", "rate_hz"});
+  const double rate_hz = r.finite_number("rate_hz", 100.0);
+  if (!r.ok()) return *r.error();
+  if (!r.has("spec")) return Error{"missing_field", "spec is required", "spec"};
+  auto trajectory = trajectory_from_json(body.at("spec"), "spec");
+  if (!trajectory) return trajectory.error();
+  auto times =
+      engine::SampleTimes::make(trajectory->duration_s(), rate_hz, "rate_hz", kMaxPreviewSamples);
+  if (!times) return times.error();
+  return trajectory_preview_json(*trajectory, *times);
 }
 
 void add_websocket(Router& router, SessionService& service) {
@@ -117,6 +136,12 @@ void add_api_routes(Router& router, SessionService& service) {
   router.add(http::verb::get, "/api/demo-plan", [](const RequestContext&) {
     return json_response(http::status::ok, {{"plan", demo_plan_json()},
                                             {"patient_model", demo_patient_model_json()}});
+  });
+
+  router.add(http::verb::post, "/api/trajectories/preview", [](const RequestContext& c) {
+    auto body = body_json(c);
+    if (!body) return error_reply(body.error());
+    return reply(trajectory_preview(*body));
   });
 
   router.add(http::verb::post, "/api/patients", [&service](const RequestContext& c) {

@@ -10,6 +10,7 @@
 #include "server/http_server.hpp"
 #include "server/session_service.hpp"
 #include "server/simulate_command.hpp"
+#include "server/trajectory_command.hpp"
 
 namespace bead::server {
 namespace {
@@ -121,6 +122,14 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::Range(100.0, 2500.0))
       ->capture_default_str();
 
+  TrajectoryOptions trajectory;
+  CLI::App* trajectory_cmd = app.add_subcommand(
+      "trajectory", "Sample a trajectory spec (docs/api.md) and print it as CSV on stdout");
+  trajectory_cmd->add_option("--spec", trajectory.spec_path, "Spec JSON file ('-' for stdin)")
+      ->required();
+  trajectory_cmd->add_option("--rate", trajectory.rate_hz, "Samples per second")
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -128,6 +137,7 @@ int run_cli(int argc, char** argv) {
   }
   if (serve_cmd->parsed()) return run_serve(serve);
   if (simulate_cmd->parsed()) return run_simulate(simulate);
+  if (trajectory_cmd->parsed()) return run_trajectory(trajectory);
   return 2;
 }
 

@@ -31,7 +31,15 @@ void JsonReader::fail(std::string field_path, std::string code, std::string mess
   error_ = engine::Error{std::move(code), subject + " " + message, std::move(field_path)};
 }
 
+void JsonReader::adopt(const engine::Error& error) {
+  if (!error_) error_ = error;
+}
+
 void JsonReader::only(std::initializer_list<std::string_view> known) {
+  only(std::vector<std::string_view>(known));
+}
+
+void JsonReader::only(const std::vector<std::string_view>& known) {
   if (!object_.is_object()) return;
   for (const auto& [key, value] : object_.items()) {
     if (std::find(known.begin(), known.end(), key) == known.end()) {
@@ -70,6 +78,17 @@ double JsonReader::number(std::string_view name, std::optional<double> fallback,
     fail(field(name), "invalid_field",
          "must be between " + format_number(min) + " and " + format_number(max) + " (got " +
              v->dump() + ")");
+    return fallback.value_or(0.0);
+  }
+  return d;
+}
+
+double JsonReader::finite_number(std::string_view name, std::optional<double> fallback) {
+  const nlohmann::json* v = find(name, !fallback);
+  if (!v) return fallback.value_or(0.0);
+  const double d = v->is_number() ? v->get<double>() : 0.0;
+  if (!v->is_number() || !std::isfinite(d)) {
+    fail(field(name), "invalid_field", "must be a finite number (got " + v->dump() + ")");
     return fallback.value_or(0.0);
   }
   return d;

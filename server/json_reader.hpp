@@ -21,9 +21,12 @@ class JsonReader {
 
   // Fails on any field of the object not in `known`.
   void only(std::initializer_list<std::string_view> known);
+  void only(const std::vector<std::string_view>& known);
 
   bool has(std::string_view name) const;
   double number(std::string_view name, std::optional<double> fallback, double min, double max);
+  // Any finite number; ranges are the reader's caller's to check.
+  double finite_number(std::string_view name, std::optional<double> fallback);
   long long integer(std::string_view name, std::optional<long long> fallback, long long min,
                     long long max);
   bool boolean(std::string_view name, std::optional<bool> fallback);
@@ -37,6 +40,9 @@ class JsonReader {
 
   std::string field(std::string_view name) const;
   void fail(std::string field, std::string code, std::string message);
+  // Takes an error found by a reader of a nested object (the first error is kept).
+  void adopt(const engine::Error& error);
+  const nlohmann::json& object() const { return object_; }
   const std::optional<engine::Error>& error() const { return error_; }
   bool ok() const { return !error_; }
 

@@ -3,30 +3,15 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "server/http_types.hpp"
+#include "server/json_input.hpp"
 #include "server/plan_json.hpp"
 #include "server/telemetry_frames.hpp"
 
 namespace bead::server {
-namespace {
 
 using nlohmann::json;
-
-engine::Result<json> read_json_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) return engine::Error{"cannot_read", "cannot read the " + what + " file " + path, what};
-  std::stringstream text;
-  text << in.rdbuf();
-  json j = json::parse(text.str(), nullptr, false);
-  if (j.is_discarded())
-    return engine::Error{"malformed_json", "the " + what + " file " + path + " is not valid JSON",
-                         what};
-  return j;
-}
-
-}  // namespace
 
 engine::Result<json> simulate_session(const json& plan_json, const json& patient_json,
                                       engine::SessionConfig config) {
@@ -68,14 +53,14 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
 }
 
 int run_simulate(const SimulateOptions& options) {
-  auto plan = read_json_file(options.plan_path, "plan");
+  auto plan = read_json_input(options.plan_path, "plan");
   if (!plan) {
     std::cerr << "bead simulate: " << plan.error().message << "\n";
     return 2;
   }
   json patient = json::object();
   if (!options.patient_path.empty()) {
-    auto p = read_json_file(options.patient_path, "patient");
+    auto p = read_json_input(options.patient_path, "patient");
     if (!p) {
       std::cerr << "bead simulate: " << p.error().message << "\n";
       return 2;

@@ -30,7 +30,10 @@ class Quintic {
   const std::array<Eigen::Vector3d, 6>& coefficients() const { return a_; }
 
  private:
-  std::array<Eigen::Vector3d, 6> a_{};
+  // Eigen leaves a default-constructed vector unset; a default quintic is all zeros.
+  std::array<Eigen::Vector3d, 6> a_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                    Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                    Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   double duration_s_ = 0.0;
 };
 

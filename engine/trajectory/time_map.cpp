@@ -19,23 +19,6 @@ TimeMap::TimeMap(const TimeMapSpec& spec, double duration_s) : duration_s_(durat
   }
 }
 
-TauState TimeMap::at(double t_s) const {
-  TauState s;
-  if (!(t_s >= 0.0)) return s;  // before the start, and NaN
-  if (t_s > duration_s_ || !(duration_s_ > 0.0)) {
-    s.tau = 1.0;
-    return s;
-  }
-  if (t_s == duration_s_) {
-    s.tau = 1.0;  // exact, whatever the rounding of the polynomial
-  } else {
-    s.tau = (a_ * t_s + b_) * t_s - 1.0;
-  }
-  s.rate = 2.0 * a_ * t_s + b_;
-  s.rate2 = 2.0 * a_;
-  return s;
-}
-
 double max_quadratic_b_per_s(double duration_s) {
   return 4.0 / duration_s;
 }

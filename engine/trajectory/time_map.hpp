@@ -37,8 +37,22 @@ class TimeMap {
   TimeMap() = default;
   TimeMap(const TimeMapSpec& spec, double duration_s);
 
-  TauState at(double t_s) const;
+  TauState at(double t_s) const {
+    TauState s;
+    if (!(t_s >= 0.0)) return s;  // before the start, and NaN
+    if (t_s > duration_s_ || !(duration_s_ > 0.0)) {
+      s.tau = 1.0;
+      return s;
+    }
+    // Exactly +1 at the end, whatever the rounding of the polynomial.
+    s.tau = t_s == duration_s_ ? 1.0 : (a_ * t_s + b_) * t_s - 1.0;
+    s.rate = 2.0 * a_ * t_s + b_;
+    s.rate2 = 2.0 * a_;
+    return s;
+  }
   double duration_s() const { return duration_s_; }
+  bool linear() const { return a_ == 0.0; }
+  double inverse_duration() const { return 0.5 * b_; }
 
  private:
   double duration_s_ = 0.0;

@@ -19,20 +19,14 @@ TrajectorySegment resting_at(const Eigen::Vector3d& p) {
   return s;
 }
 
-void accumulate(TrajectoryPoint& sum, const TrajectoryPoint& q, const Eigen::Vector3d& origin) {
-  sum.position += q.position - origin;
-  sum.velocity += q.velocity;
-  sum.acceleration += q.acceleration;
-  sum.jerk += q.jerk;
-}
-
 }  // namespace
 
 Trajectory::Trajectory() : Trajectory(std::vector<TrajectorySegment>{resting_at({0, 0, 0})}) {}
 
 Trajectory::Trajectory(std::vector<TrajectorySegment> segments) : segments_(std::move(segments)) {
   for (const auto& s : segments_) duration_s_ = std::max(duration_s_, s.start_s + s.duration_s);
-  start_ = at(0.0).position;
+  // Later components add nothing at their own start, so the path starts where the first does.
+  start_ = segments_[0].from;
   end_ = at(duration_s_).position;
 }
 
@@ -52,15 +46,13 @@ Trajectory Trajectory::min_jerk(const Eigen::Vector3d& from, const Eigen::Vector
   return Trajectory(std::vector<TrajectorySegment>{std::move(s)});
 }
 
-TrajectoryPoint Trajectory::at(double t_s) const {
-  const TrajectorySegment& first = segments_[0];
-  TrajectoryPoint p = first.at_local(t_s - first.start_s);
-  for (std::size_t i = 1; i < segments_.size(); ++i) {
-    const TrajectorySegment& s = segments_[i];
-    if (t_s < s.start_s) continue;
-    accumulate(p, s.at_local(t_s - s.start_s), s.from);
-  }
-  return p;
+void Trajectory::add_component(const TrajectorySegment& s, double t_s, TrajectoryPoint& sum) {
+  if (t_s < s.start_s) return;
+  const TrajectoryPoint q = s.at_local(t_s - s.start_s);
+  sum.position += q.position - s.from;
+  sum.velocity += q.velocity;
+  sum.acceleration += q.acceleration;
+  sum.jerk += q.jerk;
 }
 
 TrajectoryPoint Trajectory::at_tau(const TauState& tau) const {

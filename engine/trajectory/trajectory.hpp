@@ -26,7 +26,12 @@ class Trajectory {
   static Trajectory min_jerk(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                              double duration_s);
 
-  TrajectoryPoint at(double t_s) const;
+  TrajectoryPoint at(double t_s) const {
+    const TrajectorySegment& first = segments_[0];
+    TrajectoryPoint p = first.at_local(t_s - first.start_s);
+    for (std::size_t i = 1; i < segments_.size(); ++i) add_component(segments_[i], t_s, p);
+    return p;
+  }
   // For a progress-driven movement ("time_map": {"kind": "progress"}): the point where the
   // caller's tau puts it, with derivatives through the caller's tau rates.
   TrajectoryPoint at_tau(const TauState& tau) const;
@@ -47,6 +52,8 @@ class Trajectory {
 
  private:
   explicit Trajectory(std::vector<TrajectorySegment> segments);
+  // A later component's displacement from its own start point, from its start on.
+  static void add_component(const TrajectorySegment& s, double t_s, TrajectoryPoint& sum);
   std::vector<double> breakpoints() const;
 
   std::vector<TrajectorySegment> segments_;

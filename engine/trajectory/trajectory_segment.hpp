@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <string>
 
 #include "engine/trajectory/quintic.hpp"
@@ -32,9 +33,61 @@ struct TrajectorySegment {
   std::string field;  // the spec path it came from, for messages
 
   // At tau (with its time derivatives), in the segment's own frame.
-  TrajectoryPoint at_tau(const TauState& tau) const;
+  TrajectoryPoint at_tau(const TauState& tau) const {
+    switch (shape) {
+      case Shape::min_jerk:
+        return along(through_time_map(min_jerk_shape(tau.tau), tau));
+      case Shape::tau7:
+        return along(through_time_map(tau7.at(tau.tau), tau));
+      case Shape::up_and_over: {
+        TrajectoryPoint p = along(through_time_map(tau7.at(tau.tau), tau));
+        add_lift(tau, p);
+        return p;
+      }
+      case Shape::quintic:
+        break;
+    }
+    return quintic_at_tau(tau);
+  }
   // At time t_s since the segment's start.
-  TrajectoryPoint at_local(double t_s) const { return at_tau(time_map.at(t_s)); }
+  TrajectoryPoint at_local(double t_s) const {
+    if (shape == Shape::min_jerk && time_map.linear()) return min_jerk_linear(t_s);
+    return at_tau(time_map.at(t_s));
+  }
+
+ private:
+  // Fligge eq 3 directly in e = t / d, without the general chain rule: the common case.
+  TrajectoryPoint min_jerk_linear(double t_s) const {
+    if (!(t_s >= 0.0)) return resting_at(from);
+    if (t_s > duration_s || !(duration_s > 0.0)) return resting_at(to);
+    const double r = time_map.inverse_duration();
+    const double e = t_s == duration_s ? 1.0 : t_s * r;
+    const double u = 1.0 - e;
+    const double r2 = r * r;
+    return along({e * e * e * (10.0 + e * (-15.0 + 6.0 * e)), 30.0 * e * e * u * u * r,
+                  60.0 * e * u * (1.0 - 2.0 * e) * r2, 60.0 * (1.0 - 6.0 * e * u) * r2 * r});
+  }
+  static TrajectoryPoint resting_at(const Eigen::Vector3d& p) {
+    TrajectoryPoint rest;
+    rest.position = p;
+    return rest;
+  }
+  // The point at shape value s (0 at from, 1 at to) of a straight-line shape.
+  TrajectoryPoint along(const Derivatives& s) const {
+    TrajectoryPoint p;
+    // Per axis, which the compiler schedules better than Eigen's expressions at -O2. Blend
+    // rather than from + s delta: exact at s = 0 and s = 1.
+    for (int i = 0; i < 3; ++i) {
+      const double delta = to[i] - from[i];
+      p.position[i] = (1.0 - s.value) * from[i] + s.value * to[i];
+      p.velocity[i] = s.d1 * delta;
+      p.acceleration[i] = s.d2 * delta;
+      p.jerk[i] = s.d3 * delta;
+    }
+    return p;
+  }
+  TrajectoryPoint quintic_at_tau(const TauState& tau) const;
+  void add_lift(const TauState& tau, TrajectoryPoint& p) const;
 };
 
 }  // namespace bead::engine
