@@ -133,7 +133,8 @@ int run_cli(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help is a success; every usage error exits 2, as bad input does after parsing.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   if (serve_cmd->parsed()) return run_serve(serve);
   if (simulate_cmd->parsed()) return run_simulate(simulate);

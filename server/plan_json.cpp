@@ -3,6 +3,7 @@
 #include "engine/control/workspace.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "server/json_reader.hpp"
+#include "server/trajectory_json.hpp"
 
 namespace bead::server {
 namespace {
@@ -16,8 +17,9 @@ constexpr std::size_t kMaxMovements = 2000;
 engine::Result<Exercise> exercise_from_json(const nlohmann::json& j, const std::string& path,
                                             const engine::RobotConfig& robot) {
   JsonReader r(j, path);
-  r.only({"kind", "mode", "start", "targets", "return_to_start", "duration_s", "repetitions",
-          "rest_s", "stiffness_n_per_m", "damping_ns_per_m", "assistance", "force_cap_n"});
+  r.only({"kind", "mode", "start", "targets", "return_to_start", "duration_s", "time_map",
+          "repetitions", "rest_s", "stiffness_n_per_m", "damping_ns_per_m", "assistance",
+          "force_cap_n"});
   Exercise e;
   r.one_of("kind", std::nullopt, {"point_to_point"});
   r.one_of("mode", "passive", {"passive"});
@@ -41,6 +43,18 @@ engine::Result<Exercise> exercise_from_json(const nlohmann::json& j, const std::
   e.assistance = r.number("assistance", 1.0, 0.0, 1.0);
   e.force_cap_n = r.number("force_cap_n", kMaxFeasibleCapN, 1.0, kMaxFeasibleCapN);
   if (!r.ok()) return *r.error();
+  if (r.has("time_map")) {
+    auto map = time_map_from_json(j.at("time_map"), r.field("time_map"));
+    if (!map) return map.error();
+    e.time_map = *map;
+  }
+  if (e.time_map.kind == engine::TimeMapKind::progress) {
+    const std::string f = r.field("time_map.kind");
+    return engine::invalid(f, f + ": progress needs mode \"active\" (the bead follows the "
+                                  "patient's progress); a passive bead runs on the clock");
+  }
+  if (auto st = engine::check_time_map(e.time_map, e.duration_s, r.field("time_map")); !st)
+    return st.error();
 
   if (const std::string why = engine::workspace_violation(robot, e.start); !why.empty())
     return engine::invalid(r.field("start"), r.field("start") + " " + why);
@@ -89,6 +103,7 @@ nlohmann::json plan_to_json(const engine::Plan& plan) {
                          {"targets", targets},
                          {"return_to_start", e.return_to_start},
                          {"duration_s", e.duration_s},
+                         {"time_map", time_map_to_json(e.time_map)},
                          {"repetitions", e.repetitions},
                          {"rest_s", e.rest_s},
                          {"stiffness_n_per_m", e.stiffness_n_per_m},

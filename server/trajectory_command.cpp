@@ -11,8 +11,10 @@ namespace bead::server {
 namespace {
 
 // Formats like printf's %.17g (std::to_chars general with precision 17), without locale.
+// Adding +0.0 turns a negative zero (a rest on an axis that moves backwards) into 0, and changes
+// no other value.
 char* put_number(char* at, char* end, double value) {
-  return std::to_chars(at, end, value, std::chars_format::general, 17).ptr;
+  return std::to_chars(at, end, value + 0.0, std::chars_format::general, 17).ptr;
 }
 
 char* put_vector(char* at, char* end, const Eigen::Vector3d& v) {

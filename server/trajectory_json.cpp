@@ -10,22 +10,6 @@ using engine::TrajectoryKind;
 using engine::TrajectorySpec;
 using nlohmann::json;
 
-engine::Result<engine::TimeMapSpec> time_map_from_json(const json& j, const std::string& path) {
-  JsonReader r(j, path);
-  const std::string kind = r.one_of("kind", "linear", {"linear", "quadratic", "progress"});
-  engine::TimeMapSpec map;
-  if (kind == "quadratic") {
-    r.only({"kind", "b_per_s"});
-    map.kind = TimeMapKind::quadratic;
-    map.b_per_s = r.finite_number("b_per_s", std::nullopt);
-  } else {
-    r.only({"kind"});
-    map.kind = kind == "progress" ? TimeMapKind::progress : TimeMapKind::linear;
-  }
-  if (!r.ok()) return *r.error();
-  return map;
-}
-
 void read_boundary(JsonReader& parent, std::string_view name, engine::BoundaryState& state) {
   if (!parent.ok()) return;
   const std::string field = parent.field(name);
@@ -104,6 +88,22 @@ engine::Result<TrajectorySpec> spec_from_json(const json& j, const std::string& 
 }
 
 }  // namespace
+
+engine::Result<engine::TimeMapSpec> time_map_from_json(const json& j, const std::string& path) {
+  JsonReader r(j, path);
+  const std::string kind = r.one_of("kind", "linear", {"linear", "quadratic", "progress"});
+  engine::TimeMapSpec map;
+  if (kind == "quadratic") {
+    r.only({"kind", "b_per_s"});
+    map.kind = TimeMapKind::quadratic;
+    map.b_per_s = r.finite_number("b_per_s", std::nullopt);
+  } else {
+    r.only({"kind"});
+    map.kind = kind == "progress" ? TimeMapKind::progress : TimeMapKind::linear;
+  }
+  if (!r.ok()) return *r.error();
+  return map;
+}
 
 engine::Result<TrajectorySpec> trajectory_spec_from_json(const json& j, const std::string& path) {
   return spec_from_json(j, path, false, 0);

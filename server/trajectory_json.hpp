@@ -19,6 +19,8 @@ engine::Result<engine::TrajectorySpec> trajectory_spec_from_json(const nlohmann:
 engine::Result<engine::Trajectory> trajectory_from_json(const nlohmann::json& j,
                                                         const std::string& path);
 
+engine::Result<engine::TimeMapSpec> time_map_from_json(const nlohmann::json& j,
+                                                       const std::string& path);
 nlohmann::json time_map_to_json(const engine::TimeMapSpec& map);
 
 // The body of POST /api/trajectories/preview: samples as parallel arrays plus the summary.

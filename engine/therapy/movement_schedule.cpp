@@ -16,7 +16,14 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan) {
     m.is_return = is_return;
     t += e.rest_s;
     m.start_s = t;
-    m.path = Trajectory::min_jerk(position, to, e.duration_s);
+    TrajectorySpec spec;
+    spec.from.p = position;
+    spec.to.p = to;
+    spec.duration_s = e.duration_s;
+    spec.time_map = e.time_map;
+    // A plan from plan_from_json always builds; anything else falls back to the linear map.
+    auto path = Trajectory::build(spec);
+    m.path = path ? std::move(*path) : Trajectory::min_jerk(position, to, e.duration_s);
     t += e.duration_s;
     m.stiffness_n_per_m = e.stiffness_n_per_m;
     m.damping_ns_per_m = e.damping_ns_per_m;

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/trajectory/time_map.hpp"
+
 namespace bead::engine {
 
 enum class ExerciseKind : std::uint8_t { point_to_point };
@@ -18,6 +20,7 @@ struct Exercise {
   std::vector<Eigen::Vector3d> targets;
   bool return_to_start = false;
   double duration_s = 2.0;  // per movement
+  TimeMapSpec time_map;     // of each movement (Amirabdollahian section VI)
   int repetitions = 1;
   double rest_s = 0.5;  // before each movement
   double stiffness_n_per_m = 1000.0;

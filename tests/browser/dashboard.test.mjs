@@ -154,6 +154,16 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     await waitFor(page, 'the demo plan in #plan-json', () => /point_to_point/.test(document.querySelector('#plan-json')?.value || ''));
     assert.equal(await page.inputValue('#pacing'), 'realtime', 'pacing defaults to realtime');
     const demoPlan = JSON.parse(await page.inputValue('#plan-json'));
+    // The engine samples the planned movements: paths and the planned speed profile.
+    await waitFor(page, 'the server preview of the demo plan', () => window.__bead.planPreviews >= 1
+      && window.__bead.planSpeedPoints > 100 && window.__bead.planPreviewError === null);
+    const steep = structuredClone(demoPlan);
+    steep.exercises[0].time_map = { kind: 'quadratic', b_per_s: 5 };
+    await page.fill('#plan-json', JSON.stringify(steep, null, 2));
+    await waitFor(page, 'the preview naming the time map field', () => {
+      const s = document.querySelector('#plan-summary');
+      return /exercises\[0\]\.time_map\.b_per_s: 5 is outside \[0, 2\.66/.test(s?.textContent || '') && s.classList.contains('bad');
+    });
     const bad = structuredClone(demoPlan);
     bad.exercises[0].targets[1] = [0.9, 0, 0];
     await page.fill('#plan-json', JSON.stringify(bad, null, 2));

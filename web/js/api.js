@@ -45,6 +45,8 @@ export const api = {
   createPatient: (body) => request('POST', '/api/patients', body),
   patientSessions: (id) => request('GET', `/api/patients/${id}/sessions`).then((r) => r.sessions || []),
   demoPlan: () => request('GET', '/api/demo-plan'),
+  /** spec: a trajectory spec (docs/api.md) → samples, duration_s, jerk_cost, path_length_m. */
+  previewTrajectory: (spec, rateHz = 50) => request('POST', '/api/trajectories/preview', { spec, rate_hz: rateHz }),
   createSession: (body) => request('POST', '/api/sessions', body),
   session: (id) => request('GET', `/api/sessions/${id}`),
   trials: (id) => request('GET', `/api/sessions/${id}/trials`).then((r) => r.trials || []),

@@ -8,6 +8,7 @@ import { api } from './api.js';
 import { $, $$, el, stateBadge, fmtDateTime, prettyJson, parseJsonField, locateJsonPath, SIDE_LABELS, ACTIVE_STATES } from './dom.js';
 import { SessionController } from './session_controller.js';
 import { WorkspaceViews, inWorkspace } from './workspace_views.js';
+import { PlannedSpeedPlot } from './planned_speed_plot.js';
 
 // Test hook, read by tests/browser (documented in web/README.md). Counters only; no control.
 const hooks = (window.__bead = {
@@ -26,6 +27,9 @@ const hooks = (window.__bead = {
   handDraws: 0,
   trials: 0,
   estopRequests: 0,
+  planPreviews: 0,       // plans previewed by the server
+  planSpeedPoints: 0,    // points of the planned speed plot
+  planPreviewError: null,
 });
 
 const controller = new SessionController(hooks);
@@ -254,20 +258,68 @@ async function fillDemo() {
 /** Movements as the server derives them, for the preview only (rest before each movement). */
 function previewMovements(plan) {
   const out = [];
-  for (const ex of plan?.exercises || []) {
+  let clock = 0;
+  (plan?.exercises || []).forEach((ex, exercise) => {
     const start = Array.isArray(ex.start) ? ex.start : [0, 0, 0];
     const reps = Number.isInteger(ex.repetitions) ? ex.repetitions : 1;
     const targets = Array.isArray(ex.targets) ? ex.targets.filter((t) => Array.isArray(t) && t.length === 3) : [];
+    const duration = typeof ex.duration_s === 'number' ? ex.duration_s : 2.0;
+    const rest = typeof ex.rest_s === 'number' ? ex.rest_s : 0.5;
+    const add = (from, to, isReturn) => {
+      clock += rest;
+      out.push({ index: out.length, exercise, from, to, is_return: isReturn, start_s: clock, duration_s: duration, time_map: ex.time_map });
+      clock += duration;
+    };
     let at = start;
     for (let r = 0; r < Math.min(reps, 100); r++) {
       for (const t of targets) {
-        out.push({ index: out.length, from: at, to: t, is_return: false });
+        add(at, t, false);
         at = t;
-        if (ex.return_to_start) { out.push({ index: out.length, from: t, to: start, is_return: true }); at = start; }
+        if (ex.return_to_start) { add(t, start, true); at = start; }
       }
     }
-  }
+  });
   return out;
+}
+
+// The server samples each planned movement (POST /api/trajectories/preview): the paths and the
+// planned speed profile come from the engine's own trajectories. Debounced while typing; a
+// newer plan discards the answers for an older one.
+const MAX_PREVIEWED_MOVEMENTS = 40;
+let planSpeed = null;
+let previewTimer = null;
+let previewGeneration = 0;
+
+function schedulePlanPreview(plan, movements) {
+  clearTimeout(previewTimer);
+  const generation = ++previewGeneration;
+  previewTimer = setTimeout(() => previewPlan(plan, movements, generation), 250);
+}
+
+async function previewPlan(plan, movements, generation) {
+  if (!planSpeed) planSpeed = new PlannedSpeedPlot($('#plan-speed'));
+  const shown = movements.slice(0, MAX_PREVIEWED_MOVEMENTS);
+  const answers = await Promise.all(shown.map((m) => api.previewTrajectory({
+    kind: 'min_jerk', from: m.from, to: m.to, duration_s: m.duration_s, ...(m.time_map ? { time_map: m.time_map } : {}),
+  }).catch((err) => ({ err, m }))));
+  if (generation !== previewGeneration) return;
+  const failed = answers.find((a) => a.err);
+  if (failed) {
+    // The server names the spec's field; the therapist wrote it in an exercise.
+    const where = `exercises[${failed.m.exercise}].`;
+    const message = failed.err.message.replace(/^spec\./, where);
+    hooks.planPreviewError = message;
+    const summary = $('#plan-summary');
+    summary.classList.add('bad');
+    summary.textContent = `Preview: ${message}`;
+    return;
+  }
+  shown.forEach((m, i) => { m.points = answers[i].position; });
+  preview.draw({ plan, movements, currentMovement: null });
+  planSpeed.show(shown.map((m, i) => ({ start_s: m.start_s, preview: answers[i] })));
+  hooks.planPreviewError = null;
+  hooks.planPreviews++;
+  hooks.planSpeedPoints = planSpeed.points;
 }
 
 function updatePreview() {
@@ -283,6 +335,7 @@ function updatePreview() {
   const plan = parsed.value;
   const movements = previewMovements(plan);
   preview.draw({ plan, movements, currentMovement: null });
+  schedulePlanPreview(plan, movements);
   const ex = Array.isArray(plan?.exercises) ? plan.exercises : [];
   let seconds = 0;
   for (const e of ex) {

@@ -237,7 +237,8 @@ export class WorkspaceViews {
     const { ctx } = view;
     const movements = scene.movements || [];
     // every planned movement, faintly
-    for (const m of movements) view.polyline([m.from, m.to], COLORS.pathAll, 1);
+    // (sampled by the server when it has previewed them: an up-and-over is not a line)
+    for (const m of movements) view.polyline(m.points || [m.from, m.to], COLORS.pathAll, 1);
     // the current (or next) movement, clearly
     const cur = scene.currentMovement;
     if (cur) view.arrow(cur.from, cur.to, COLORS.path);

@@ -106,3 +106,35 @@ TEST(JsonReader, StringLimitsCountCharactersNotBytes) {
 
 }  // namespace
 }  // namespace bead::server
+
+namespace bead::server {
+namespace {
+
+TEST(PlanJson, ExerciseTimeMapIsReadCheckedAndWrittenBack) {
+  auto plan = plan_from_json(json::parse(R"({"exercises": [{"kind": "point_to_point",
+      "targets": [[0.1, 0, 0]], "duration_s": 2,
+      "time_map": {"kind": "quadratic", "b_per_s": 1.5}}]})"),
+                             "plan", engine::RobotConfig{});
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_EQ(plan->exercises[0].time_map.kind, engine::TimeMapKind::quadratic);
+  EXPECT_DOUBLE_EQ(plan->exercises[0].time_map.b_per_s, 1.5);
+  EXPECT_EQ(plan_to_json(*plan)["exercises"][0]["time_map"],
+            json::parse(R"({"kind": "quadratic", "b_per_s": 1.5})"));
+
+  const auto too_steep = plan_error(R"({"exercises": [{"kind": "point_to_point",
+      "targets": [[0.1, 0, 0]], "duration_s": 2, "time_map": {"kind": "quadratic", "b_per_s": 5}}]})");
+  EXPECT_EQ(too_steep.field, "plan.exercises[0].time_map.b_per_s");
+  EXPECT_NE(too_steep.message.find("outside [0, 2]"), std::string::npos) << too_steep.message;
+
+  const auto progress = plan_error(R"({"exercises": [{"kind": "point_to_point",
+      "targets": [[0.1, 0, 0]], "time_map": {"kind": "progress"}}]})");
+  EXPECT_EQ(progress.field, "plan.exercises[0].time_map.kind");
+  EXPECT_NE(progress.message.find("active"), std::string::npos) << progress.message;
+
+  const auto unknown = plan_error(R"({"exercises": [{"kind": "point_to_point",
+      "targets": [[0.1, 0, 0]], "time_map": {"kind": "linear", "b_per_s": 1}}]})");
+  EXPECT_EQ(unknown.field, "plan.exercises[0].time_map.b_per_s");
+}
+
+}  // namespace
+}  // namespace bead::server

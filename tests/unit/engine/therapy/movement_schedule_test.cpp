@@ -49,3 +49,25 @@ TEST(MovementSchedule, MovementAtFindsTheWindow) {
 
 }  // namespace
 }  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+// Amirabdollahian eqs 24-27: with tau = a t^2 + b t - 1 the bead leaves at d tau/dt = b, so its
+// initial acceleration is p''(tau = -1) b^2 = 0 but its speed rises faster than on the linear map.
+TEST(MovementSchedule, MovementsFollowTheExerciseTimeMap) {
+  Plan plan = bead::testing::demo_plan();
+  plan.exercises[0].time_map = {TimeMapKind::quadratic, 4.0 / plan.exercises[0].duration_s};
+  const auto quadratic = MovementSchedule::from_plan(plan);
+  const auto linear = MovementSchedule::from_plan(bead::testing::demo_plan());
+  const Movement& q = quadratic.movements[0];
+  const Movement& l = linear.movements[0];
+  EXPECT_EQ(q.path.end(), l.path.end());
+  const double d = q.path.duration_s();
+  EXPECT_GT(q.path.at(0.25 * d).velocity.norm(), 1.2 * l.path.at(0.25 * d).velocity.norm());
+  EXPECT_LT((q.path.at(d).position - l.path.end()).norm(), 1e-12);
+  EXPECT_LT(q.path.at(d).velocity.norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace bead::engine
