@@ -74,17 +74,9 @@ struct TrajectorySegment {
   }
   // The point at shape value s (0 at from, 1 at to) of a straight-line shape.
   TrajectoryPoint along(const Derivatives& s) const {
-    TrajectoryPoint p;
-    // Per axis, which the compiler schedules better than Eigen's expressions at -O2. Blend
-    // rather than from + s delta: exact at s = 0 and s = 1.
-    for (int i = 0; i < 3; ++i) {
-      const double delta = to[i] - from[i];
-      p.position[i] = (1.0 - s.value) * from[i] + s.value * to[i];
-      p.velocity[i] = s.d1 * delta;
-      p.acceleration[i] = s.d2 * delta;
-      p.jerk[i] = s.d3 * delta;
-    }
-    return p;
+    const Eigen::Vector3d delta = to - from;
+    // Blend rather than from + s delta: exact at s = 0 and s = 1.
+    return {(1.0 - s.value) * from + s.value * to, s.d1 * delta, s.d2 * delta, s.d3 * delta};
   }
   TrajectoryPoint quintic_at_tau(const TauState& tau) const;
   void add_lift(const TauState& tau, TrajectoryPoint& p) const;

@@ -4,6 +4,7 @@
 // Also the cost of building trajectories and a whole session's movement schedule.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -59,6 +60,13 @@ TrajectorySpec target_switch() {
   second.start_s = 0.6;
   s.components = {first, second};
   return s;
+}
+
+void per_sample(benchmark::State& state) {
+  state.SetItemsProcessed(state.iterations() * kBatch);
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * kBatch),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void sample(benchmark::State& state, const Trajectory& trajectory) {
@@ -126,6 +134,29 @@ void BM_NaiveMinJerkBaseline(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The floor: Fligge eq 3 and its derivatives written out by hand for one fixed movement, no
+// rests, no map, no dispatch: what the arithmetic itself costs.
+TrajectoryPoint hand_written_min_jerk(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                      double inverse_d, double t) {
+  const double e = t * inverse_d;
+  const double u = 1.0 - e;
+  const double s = e * e * e * (10.0 + e * (-15.0 + 6.0 * e));
+  const Eigen::Vector3d delta = to - from;
+  return {from + s * delta, (30.0 * e * e * u * u * inverse_d) * delta,
+          (60.0 * e * u * (1.0 - 2.0 * e) * inverse_d * inverse_d) * delta,
+          (60.0 * (1.0 - 6.0 * e * u) * inverse_d * inverse_d * inverse_d) * delta};
+}
+
+void BM_HandWrittenMinJerkFloor(benchmark::State& state) {
+  std::vector<double> times = sample_times(1.5);
+  for (double& t : times) t = std::clamp(t, 0.0, 1.5);
+  for (auto _ : state) {
+    for (double t : times)
+      benchmark::DoNotOptimize(hand_written_min_jerk(a_point(), b_point(), 1.0 / 1.5, t));
+  }
+  per_sample(state);
+}
+
 void BM_Build(benchmark::State& state, TrajectorySpec spec) {
   for (auto _ : state) benchmark::DoNotOptimize(Trajectory::build(spec));
 }
@@ -138,6 +169,7 @@ void BM_BuildDemoSchedule(benchmark::State& state) {
 }
 
 BENCHMARK(BM_NaiveMinJerkBaseline);
+BENCHMARK(BM_HandWrittenMinJerkFloor);
 BENCHMARK_CAPTURE(BM_Sample, min_jerk, movement(TrajectoryKind::min_jerk));
 BENCHMARK(BM_SampleQuadraticMinJerk);
 BENCHMARK_CAPTURE(BM_Sample, tau7, movement(TrajectoryKind::tau7));
