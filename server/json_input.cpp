@@ -16,11 +16,16 @@ engine::Result<nlohmann::json> read_json_input(const std::string& path, const st
     if (!in) return engine::Error{"cannot_read", "cannot read the " + what + " " + source, what};
     text << in.rdbuf();
   }
-  nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
-  if (j.is_discarded())
-    return engine::Error{"malformed_json", "the " + what + " " + source + " is not valid JSON",
-                         what};
-  return j;
+  try {
+    return nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::exception& e) {
+    // "[json.exception.parse_error.101] parse error at line 1, column 3: ..." without the tag.
+    std::string why = e.what();
+    if (const auto tag_end = why.find("] "); why.starts_with("[json.") && tag_end != why.npos)
+      why = why.substr(tag_end + 2);
+    return engine::Error{"malformed_json",
+                         "the " + what + " " + source + " is not valid JSON: " + why, what};
+  }
 }
 
 }  // namespace bead::server
