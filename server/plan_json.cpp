@@ -114,22 +114,6 @@ nlohmann::json plan_to_json(const engine::Plan& plan) {
   return {{"exercises", exercises}};
 }
 
-engine::Result<engine::PatientModel> patient_model_from_json(const nlohmann::json& j,
-                                                             const std::string& path) {
-  JsonReader r(j, path);
-  r.only({"strength", "seed", "weight_support"});
-  engine::PatientModel m;
-  m.strength = r.number("strength", 0.0, 0.0, 1.0);
-  m.seed = static_cast<std::uint64_t>(r.integer("seed", 0, 0, (1LL << 53)));
-  m.weight_support = r.number("weight_support", 1.0, 0.0, 1.0);
-  if (!r.ok()) return *r.error();
-  return m;
-}
-
-nlohmann::json patient_model_to_json(const engine::PatientModel& m) {
-  return {{"strength", m.strength}, {"seed", m.seed}, {"weight_support", m.weight_support}};
-}
-
 nlohmann::json demo_plan_json() {
   return nlohmann::json::parse(R"({"exercises": [{"kind": "point_to_point", "mode": "passive",
     "targets": [[0.12, 0, 0], [0, 0.1, 0.05]], "return_to_start": true, "duration_s": 1.5,

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/sim/patient_model.hpp"
 #include "engine/trajectory/time_map.hpp"
 
 namespace bead::engine {
@@ -31,14 +32,6 @@ struct Exercise {
 
 struct Plan {
   std::vector<Exercise> exercises;
-};
-
-// The simulated patient. Only a limp arm (strength 0) is simulated so far; the other fields
-// are the seam for the motor model of a later issue.
-struct PatientModel {
-  double strength = 0.0;
-  std::uint64_t seed = 0;
-  double weight_support = 1.0;
 };
 
 }  // namespace bead::engine

@@ -19,6 +19,7 @@ Session::Session(SessionConfig config, MovementSchedule schedule, PatientModel p
     : config_(std::move(config)),
       schedule_(std::move(schedule)),
       patient_(patient),
+      patient_motor_(patient_),
       dt_s_(1.0 / config_.control_rate_hz),
       samples_(std::make_unique<SampleRing>()),
       trials_(std::make_unique<TrialRing>()),
@@ -178,6 +179,13 @@ void Session::tick() {
   }
 
   const DeviceState before = device_->read();
+  const double now_s = static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_;
+  if (!terminal && trial_index >= 0 && trial_index != cue_.id) {
+    const Movement& cued = schedule_.movements[static_cast<std::size_t>(trial_index)];
+    cue_ = PatientCue{trial_index, now_s, cued.path.end(), cued.path.duration_s()};
+  }
+  device_->set_patient_force(
+      patient_motor_.force(now_s, dt_s_, before.position, before.velocity, cue_));
   Eigen::Vector3d requested = Eigen::Vector3d::Zero();
   SafetyLimitsConfig limits = config_.limits;
   if (!terminal && n > 0) {

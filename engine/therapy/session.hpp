@@ -10,6 +10,7 @@
 #include "engine/core/result.hpp"
 #include "engine/core/spsc_ring.hpp"
 #include "engine/sim/patient_arm_config.hpp"
+#include "engine/sim/patient_motor.hpp"
 #include "engine/sim/robot_config.hpp"
 #include "engine/sim/simulated_haptic_master.hpp"
 #include "engine/therapy/movement_schedule.hpp"
@@ -107,6 +108,8 @@ class Session {
   SessionConfig config_;
   MovementSchedule schedule_;
   PatientModel patient_;
+  PatientMotor patient_motor_;
+  PatientCue cue_;  // the movement the patient was last asked to make
   double dt_s_;
   std::unique_ptr<SimulatedHapticMaster> device_;
   std::unique_ptr<SampleRing> samples_;

@@ -22,7 +22,9 @@ Plan demo_plan() {
 void BM_SessionTick(benchmark::State& state) {
   SessionConfig config;
   config.pacing = Pacing::fast;
-  Session session(config, MovementSchedule::from_plan(demo_plan()), PatientModel{0.0, 7, 1.0});
+  PatientModel limp;
+  limp.seed = 7;
+  Session session(config, MovementSchedule::from_plan(demo_plan()), limp);
   session.attach();
   (void)session.request(SessionCommand::start);
   Sample sample;

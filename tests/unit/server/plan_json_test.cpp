@@ -72,19 +72,6 @@ TEST(PlanJson, PointsOutsideTheWorkspaceAreRefused) {
       "plan.exercises[0].targets[0]");
 }
 
-TEST(PatientModelJson, DefaultsAndRanges) {
-  auto m = patient_model_from_json(json::parse(R"({"strength": 0, "seed": 7})"), "patient_model");
-  ASSERT_TRUE(m.ok());
-  EXPECT_EQ(m->seed, 7u);
-  EXPECT_DOUBLE_EQ(m->weight_support, 1.0);
-  auto bad = patient_model_from_json(json::parse(R"({"strength": 2})"), "patient_model");
-  ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.error().field, "patient_model.strength");
-  auto wrong = patient_model_from_json(json::parse(R"({"seed": "x"})"), "patient_model");
-  ASSERT_FALSE(wrong.ok());
-  EXPECT_EQ(wrong.error().field, "patient_model.seed");
-}
-
 }  // namespace
 }  // namespace bead::server
 

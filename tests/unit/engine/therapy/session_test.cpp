@@ -43,7 +43,13 @@ Recording run_session(Session& s, F at_tick) {
   return run;
 }
 
-Recording run_demo(PatientModel patient = {0.0, 7, 1.0}) {
+PatientModel limp_patient() {
+  PatientModel p;
+  p.seed = 7;
+  return p;
+}
+
+Recording run_demo(PatientModel patient = limp_patient()) {
   Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), patient);
   return run_session(s, [](Session&, std::uint64_t) {});
 }
@@ -248,6 +254,34 @@ TEST(Session, RefusesInvalidRequests) {
   EXPECT_EQ(s.request(SessionCommand::start).error().code, "invalid_transition");
   EXPECT_TRUE(s.request(SessionCommand::pause).ok());
   EXPECT_EQ(s.request(SessionCommand::pause).error().code, "invalid_transition");
+}
+
+}  // namespace
+}  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+// With the robot's spring off (assistance 0) only the patient can move the hand: a healthy
+// patient reaches every target by itself, a limp one stays where it is.
+double worst_endpoint_error_without_assistance(const PatientModel& patient) {
+  Plan plan = bead::testing::demo_plan();
+  plan.exercises[0].assistance = 0.0;
+  plan.exercises[0].rest_s = 1.0;  // time to settle before each endpoint is measured
+  Session s(SessionConfig{}, MovementSchedule::from_plan(plan), patient);
+  const Recording run = run_session(s, [](Session&, std::uint64_t) {});
+  EXPECT_EQ(run.trials.size(), 8u);
+  double worst = 0.0;
+  for (const TrialRecord& t : run.trials) worst = std::max(worst, t.endpoint_error_m);
+  return worst;
+}
+
+TEST(Session, AHealthyPatientReachesTheTargetsWithoutAssistanceAndALimpOneDoesNot) {
+  PatientModel healthy = limp_patient();
+  healthy.strength = 1.0;
+  healthy.reaction_time_s = 0.2;
+  EXPECT_LT(worst_endpoint_error_without_assistance(healthy), 0.02);
+  EXPECT_GT(worst_endpoint_error_without_assistance(limp_patient()), 0.08);
 }
 
 }  // namespace

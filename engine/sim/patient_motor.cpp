@@ -1,0 +1,81 @@
+#include "engine/sim/patient_motor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace bead::engine {
+namespace {
+
+// A push below this is the patient holding still, not working: it does not tire.
+constexpr double kPushingThresholdN = 0.5;
+
+}  // namespace
+
+PatientMotor::PatientMotor(const PatientModel& model) : model_(model), random_state_(model.seed) {
+  // A random direction, uniform on the sphere, and a phase: fixed for the session.
+  const double z = 2.0 * uniform() - 1.0;
+  const double azimuth = 2.0 * std::numbers::pi * uniform();
+  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  tremor_direction_ = Eigen::Vector3d(r * std::cos(azimuth), r * std::sin(azimuth), z);
+  tremor_phase_ = 2.0 * std::numbers::pi * uniform();
+}
+
+double PatientMotor::uniform() {
+  // splitmix64: the same sequence on every platform, unlike the std distributions.
+  std::uint64_t x = (random_state_ += 0x9E3779B97F4A7C15ULL);
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) * 0x1.0p-53;
+}
+
+double PatientMotor::effective_strength() const {
+  const double worn = model_.fatigue_per_min * pushing_s_ / 60.0;
+  return std::clamp(model_.strength * (1.0 - worn), 0.0, 1.0);
+}
+
+std::int32_t PatientMotor::choose(std::int32_t options) {
+  if (options <= 1) return 0;
+  const std::uint32_t choice = choices_++;
+  if (model_.intent.random) {
+    return std::min(options - 1, static_cast<std::int32_t>(uniform() * options));
+  }
+  if (model_.intent.targets.empty()) return 0;
+  const std::size_t i = std::min<std::size_t>(choice, model_.intent.targets.size() - 1);
+  return std::clamp(model_.intent.targets[i], 0, options - 1);
+}
+
+Eigen::Vector3d PatientMotor::force(double t_s, double dt_s, const Eigen::Vector3d& hand_position,
+                                    const Eigen::Vector3d& hand_velocity, const PatientCue& cue) {
+  Eigen::Vector3d f = -model_.tone_ns_per_m * hand_velocity;
+  if (model_.tremor.amplitude_n > 0.0) {
+    const double w = 2.0 * std::numbers::pi * model_.tremor.frequency_hz;
+    f += model_.tremor.amplitude_n * std::sin(w * t_s + tremor_phase_) * tremor_direction_;
+  }
+  if (cue.id != cue_id_) {
+    cue_id_ = cue.id;
+    planned_ = false;
+  }
+  const double strength = effective_strength();
+  if (cue.id < 0 || !(strength > 0.0)) return f;
+  if (!planned_) {
+    if (t_s < cue.start_s + model_.reaction_time_s) return f;
+    const BoundaryState from{hand_position, hand_velocity, Eigen::Vector3d::Zero()};
+    const BoundaryState to{cue.target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    plan_ = Quintic(from, to, std::max(cue.duration_s, 0.05));
+    plan_start_s_ = t_s;
+    planned_ = true;
+  }
+  const double local = std::clamp(t_s - plan_start_s_, 0.0, plan_.duration_s());
+  const TrajectoryPoint ref = plan_.at(local);  // holds the target after the plan's end
+  Eigen::Vector3d push = model_.tracking_stiffness_n_per_m * (ref.position - hand_position) +
+                         model_.tracking_damping_ns_per_m * (ref.velocity - hand_velocity);
+  const double limit = strength * model_.max_force_n;
+  const double magnitude = push.norm();
+  if (magnitude > limit) push *= limit / magnitude;
+  if (magnitude > kPushingThresholdN) pushing_s_ += dt_s;
+  return f + push;
+}
+
+}  // namespace bead::engine

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "engine/sim/patient_model.hpp"
+#include "engine/trajectory/quintic.hpp"
+
+namespace bead::engine {
+
+// A movement the patient is asked to make: a cue at start_s (session time) toward target.
+struct PatientCue {
+  std::int32_t id = -1;  // the movement; -1: nothing asked
+  double start_s = 0.0;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  double duration_s = 1.0;  // the pace the patient plans its own movement at
+};
+
+// The simulated patient's motor behaviour (DESIGN.md "Simulated patient"): after its reaction
+// time it plans its own minimum-jerk movement from where its hand is (a general quintic, Fligge
+// eq 6, when the hand is already moving) to the target it intends, and follows it with a push
+// bounded by its strength, which fatigue wears down; tone resists velocity; tremor adds a
+// sinusoidal force along a seeded direction. Deterministic for a seed; allocates nothing.
+class PatientMotor {
+ public:
+  explicit PatientMotor(const PatientModel& model);
+
+  // The force the patient's arm applies at the wrist over the next period.
+  Eigen::Vector3d force(double t_s, double dt_s, const Eigen::Vector3d& hand_position,
+                        const Eigen::Vector3d& hand_velocity, const PatientCue& cue);
+  // Of `options` offered targets, the index the patient goes for (its intent).
+  std::int32_t choose(std::int32_t options);
+
+  // strength after fatigue, 0..1
+  double effective_strength() const;
+  double pushing_s() const { return pushing_s_; }
+  const Eigen::Vector3d& tremor_direction() const { return tremor_direction_; }
+
+ private:
+  double uniform();  // [0, 1), from the seed
+
+  PatientModel model_;
+  std::uint64_t random_state_;
+  Eigen::Vector3d tremor_direction_ = Eigen::Vector3d::UnitZ();
+  double tremor_phase_ = 0.0;
+  std::int32_t cue_id_ = -1;
+  bool planned_ = false;
+  double plan_start_s_ = 0.0;
+  Quintic plan_;
+  double pushing_s_ = 0.0;
+  std::uint32_t choices_ = 0;
+};
+
+}  // namespace bead::engine

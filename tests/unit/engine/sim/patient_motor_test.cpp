@@ -1,0 +1,181 @@
+#include "engine/sim/patient_motor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "allocation_counter.hpp"
+
+namespace bead::engine {
+namespace {
+
+constexpr double kDt = 0.001;
+
+PatientCue reach_cue() {
+  return PatientCue{0, 1.0, Eigen::Vector3d(0.1, 0.0, 0.0), 1.0};
+}
+
+TEST(PatientMotor, ALimpPatientWithoutToneOrTremorPushesNothing) {
+  PatientMotor motor{PatientModel{}};
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d f =
+        motor.force(i * kDt, kDt, Eigen::Vector3d::Zero(), Eigen::Vector3d(0.1, 0, 0), reach_cue());
+    ASSERT_EQ(f, Eigen::Vector3d::Zero()) << i;
+  }
+}
+
+TEST(PatientMotor, WaitsItsReactionTimeThenPushesTowardTheTarget) {
+  PatientModel model;
+  model.strength = 1.0;
+  model.reaction_time_s = 0.25;
+  PatientMotor motor(model);
+  const PatientCue cue = reach_cue();
+  const Eigen::Vector3d hand = Eigen::Vector3d::Zero();
+  // Before the cue and during the reaction time: nothing.
+  for (double t = 0.0; t < cue.start_s + 0.25 - 1e-9; t += kDt)
+    ASSERT_EQ(motor.force(t, kDt, hand, Eigen::Vector3d::Zero(), cue), Eigen::Vector3d::Zero());
+  // Then it follows its own min-jerk plan from where the hand is: at rest at first (the plan
+  // starts at the hand), pushing toward the target as the plan moves on while the hand stays.
+  (void)motor.force(cue.start_s + 0.25, kDt, hand, Eigen::Vector3d::Zero(), cue);  // plans
+  const Eigen::Vector3d later =
+      motor.force(cue.start_s + 0.25 + 0.5, kDt, hand, Eigen::Vector3d::Zero(), cue);
+  EXPECT_GT(later.x(), 1.0);
+  EXPECT_NEAR(later.y(), 0.0, 1e-12);
+  EXPECT_NEAR(later.z(), 0.0, 1e-12);
+}
+
+TEST(PatientMotor, ThePushIsBoundedByStrength) {
+  for (double strength : {0.1, 0.5, 1.0}) {
+    PatientModel model;
+    model.strength = strength;
+    model.reaction_time_s = 0.0;
+    PatientMotor motor(model);
+    PatientCue cue = reach_cue();
+    cue.target = Eigen::Vector3d(0.6, 0.0, 0.0);  // far: the tracking spring saturates
+    cue.start_s = 0.0;
+    double peak = 0.0;
+    for (int i = 0; i < 2000; ++i)
+      peak = std::max(
+          peak,
+          motor.force(i * kDt, kDt, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), cue).norm());
+    EXPECT_NEAR(peak, strength * model.max_force_n, 1e-9) << strength;
+  }
+}
+
+TEST(PatientMotor, ToneResistsVelocity) {
+  PatientModel model;
+  model.tone_ns_per_m = 12.0;
+  PatientMotor motor(model);
+  const Eigen::Vector3d v(0.2, -0.1, 0.05);
+  const Eigen::Vector3d f = motor.force(0.5, kDt, Eigen::Vector3d::Zero(), v, PatientCue{});
+  EXPECT_LT((f + 12.0 * v).norm(), 1e-12);
+}
+
+TEST(PatientMotor, TremorHasItsAmplitudeAndFrequencyAlongOneDirection) {
+  PatientModel model;
+  model.tremor = {2.5, 6.0};
+  model.seed = 11;
+  PatientMotor motor(model);
+  const Eigen::Vector3d dir = motor.tremor_direction();
+  EXPECT_NEAR(dir.norm(), 1.0, 1e-12);
+  double peak = 0.0;
+  int sign_changes = 0;
+  double previous = 0.0;
+  for (int i = 0; i < 2000; ++i) {  // 2 s
+    const Eigen::Vector3d f =
+        motor.force(i * kDt, kDt, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), PatientCue{});
+    EXPECT_LT((f - f.dot(dir) * dir).norm(), 1e-12);  // along the direction only
+    const double along = f.dot(dir);
+    peak = std::max(peak, std::abs(along));
+    if (i > 0 && (along > 0) != (previous > 0)) ++sign_changes;
+    previous = along;
+  }
+  EXPECT_NEAR(peak, 2.5, 0.01);
+  EXPECT_NEAR(sign_changes, 2 * 6 * 2, 1);  // two zero crossings per cycle
+}
+
+TEST(PatientMotor, FatigueWearsStrengthDownWithPushingTime) {
+  PatientModel model;
+  model.strength = 0.8;
+  model.fatigue_per_min = 0.5;  // half the strength per minute of pushing
+  model.reaction_time_s = 0.0;
+  PatientMotor motor(model);
+  PatientCue cue = reach_cue();
+  cue.start_s = 0.0;
+  cue.target = Eigen::Vector3d(0.5, 0.0, 0.0);
+  for (int i = 0; i < 30000; ++i)  // 30 s pushing against a hand that does not move
+    motor.force(i * kDt, kDt, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), cue);
+  EXPECT_NEAR(motor.pushing_s(), 30.0, 0.05);  // less the first ms of a push under 0.5 N
+  EXPECT_NEAR(motor.effective_strength(), 0.8 * (1.0 - 0.5 * 0.5), 1e-3);
+  const double f =
+      motor.force(30.0, kDt, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), cue).norm();
+  EXPECT_NEAR(f, motor.effective_strength() * model.max_force_n, 1e-3);
+}
+
+TEST(PatientMotor, ScriptedAndRandomIntent) {
+  PatientModel scripted;
+  scripted.intent.targets = {1, 0, 2};
+  PatientMotor a(scripted);
+  EXPECT_EQ(a.choose(3), 1);
+  EXPECT_EQ(a.choose(3), 0);
+  EXPECT_EQ(a.choose(3), 2);
+  EXPECT_EQ(a.choose(3), 2);  // the last repeats
+  EXPECT_EQ(a.choose(2), 1);  // clamped to what is offered
+  EXPECT_EQ(a.choose(1), 0);
+
+  PatientModel random;
+  random.intent.random = true;
+  random.seed = 3;
+  PatientMotor r1(random);
+  PatientMotor r2(random);
+  std::vector<int> counts(4, 0);
+  for (int i = 0; i < 4000; ++i) {
+    const int c = r1.choose(4);
+    ASSERT_EQ(c, r2.choose(4));  // the same seed, the same choices
+    ASSERT_GE(c, 0);
+    ASSERT_LT(c, 4);
+    ++counts[static_cast<std::size_t>(c)];
+  }
+  for (int n : counts) EXPECT_NEAR(n, 1000, 150);
+}
+
+TEST(PatientMotor, TheSameSeedGivesTheSameForcesAndAnotherSeedOtherTremor) {
+  PatientModel model;
+  model.strength = 0.6;
+  model.tremor = {1.0, 5.0};
+  model.seed = 42;
+  PatientMotor a(model);
+  PatientMotor b(model);
+  model.seed = 43;
+  PatientMotor c(model);
+  bool differs = false;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d hand(0.001 * std::sin(i * 0.01), 0.0, 0.0);
+    const Eigen::Vector3d fa = a.force(i * kDt, kDt, hand, Eigen::Vector3d::Zero(), reach_cue());
+    const Eigen::Vector3d fb = b.force(i * kDt, kDt, hand, Eigen::Vector3d::Zero(), reach_cue());
+    const Eigen::Vector3d fc = c.force(i * kDt, kDt, hand, Eigen::Vector3d::Zero(), reach_cue());
+    ASSERT_EQ(fa, fb) << i;
+    differs = differs || fa != fc;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(PatientMotor, ForceAllocatesNothing) {
+  PatientModel model;
+  model.strength = 1.0;
+  model.tremor = {1.0, 5.0};
+  model.tone_ns_per_m = 5.0;
+  PatientMotor motor(model);
+  const bead::testing::ScopedAllocationCount allocations;
+  for (int i = 0; i < 3000; ++i) {
+    PatientCue cue = reach_cue();
+    cue.id = i / 1000;  // new cues re-plan
+    (void)motor.force(i * kDt, kDt, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), cue);
+  }
+  EXPECT_EQ(allocations.count(), 0);
+}
+
+}  // namespace
+}  // namespace bead::engine
