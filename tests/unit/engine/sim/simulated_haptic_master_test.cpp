@@ -81,6 +81,25 @@ TEST(SimulatedHapticMaster, ConstantForceReachesTerminalVelocityOfTheDamper) {
   EXPECT_GT(s.position.x(), -0.15 + 0.08);
 }
 
+// Issue 4: with full weight support and no commanded force the limp arm and the device stay
+// where they were placed: the arm hangs at rest.
+TEST(SimulatedHapticMaster, ALimpArmWithFullWeightSupportHangsAtRestAtZeroForce) {
+  PatientArmConfig arm;
+  arm.weight_support = 1.0;
+  const Eigen::Vector3d start(0.05, -0.04, 0.02);
+  SimulatedHapticMaster device(RobotConfig{}, arm, start);
+  device.set_enabled(true);
+  for (int i = 0; i < 3000; ++i) {  // 3 s
+    device.command_force(Eigen::Vector3d::Zero());
+    device.step(kDt);
+  }
+  const DeviceState s = device.read();
+  EXPECT_TRUE(s.coupled);
+  EXPECT_LT((s.position - start).norm(), 1e-3);
+  EXPECT_LT(s.velocity.norm(), 1e-4);
+  EXPECT_LT(s.interaction_force.norm(), 0.5);
+}
+
 TEST(SimulatedHapticMaster, DampingIsImplicitAndStableForAnyCoefficient) {
   // Explicit damping at 1 kHz would diverge for b > 2 m / dt = 4000 N s/m.
   RobotConfig robot;
