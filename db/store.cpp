@@ -37,7 +37,7 @@ Error corrupt_row(std::string message) {
 
 std::optional<SessionEventKind> event_kind_from_string(std::string_view name) {
   // Every SessionEventKind, in declaration order; extend together with engine/therapy/sample.hpp.
-  constexpr auto kLast = static_cast<std::uint8_t>(SessionEventKind::telemetry_overflow);
+  constexpr auto kLast = static_cast<std::uint8_t>(engine::kLastSessionEventKind);
   for (std::uint8_t i = 0; i <= kLast; ++i) {
     const auto kind = static_cast<SessionEventKind>(i);
     if (engine::to_string(kind) == name) return kind;

@@ -1,6 +1,7 @@
 #include "server/plan_json.hpp"
 
 #include "engine/control/workspace.hpp"
+#include "engine/control/workspace_wall.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "server/json_reader.hpp"
 #include "server/trajectory_json.hpp"
@@ -13,6 +14,8 @@ using engine::Exercise;
 
 constexpr double kMaxFeasibleCapN = 100.0;
 constexpr std::size_t kMaxMovements = 2000;
+// Plan points keep clear of the soft wall's band inside the device's limits.
+const double kWallMarginM = engine::WorkspaceWallConfig{}.margin_m;
 
 engine::Result<Exercise> exercise_from_json(const nlohmann::json& j, const std::string& path,
                                             const engine::RobotConfig& robot) {
@@ -56,10 +59,12 @@ engine::Result<Exercise> exercise_from_json(const nlohmann::json& j, const std::
   if (auto st = engine::check_time_map(e.time_map, e.duration_s, r.field("time_map")); !st)
     return st.error();
 
-  if (const std::string why = engine::workspace_violation(robot, e.start); !why.empty())
+  if (const std::string why = engine::workspace_violation(robot, e.start, kWallMarginM);
+      !why.empty())
     return engine::invalid(r.field("start"), r.field("start") + " " + why);
   for (std::size_t i = 0; i < e.targets.size(); ++i) {
-    if (const std::string why = engine::workspace_violation(robot, e.targets[i]); !why.empty()) {
+    if (const std::string why = engine::workspace_violation(robot, e.targets[i], kWallMarginM);
+        !why.empty()) {
       const std::string field = r.field("targets") + "[" + std::to_string(i) + "]";
       return engine::invalid(field, field + " " + why);
     }

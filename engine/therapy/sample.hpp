@@ -46,7 +46,9 @@ enum class SessionEventKind : std::uint8_t {
   speed_limited,
   breakaway,
   telemetry_overflow,
+  workspace_wall,  // value: how far into the soft wall's band (m)
 };
+inline constexpr SessionEventKind kLastSessionEventKind = SessionEventKind::workspace_wall;
 
 // A state change or safety event, carried to the database and the dashboard.
 struct SessionEvent {

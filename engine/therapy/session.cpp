@@ -72,7 +72,8 @@ void Session::emit(const SessionEvent& event) {
   // Safety events are dropped once the ring is three-quarters full, so that state changes (and
   // telemetry_overflow) always fit.
   const bool safety = event.kind == SessionEventKind::force_clamped ||
-                      event.kind == SessionEventKind::speed_limited;
+                      event.kind == SessionEventKind::speed_limited ||
+                      event.kind == SessionEventKind::workspace_wall;
   if (safety && events_->size_approx() >= EventRing::capacity() * 3 / 4) return;
   events_->push(event);
 }
@@ -153,13 +154,15 @@ void Session::track_trial(const Sample& sample) {
   if (tracker_.active()) tracker_.add(sample);
 }
 
-void Session::report_safety(unsigned flags, double requested_n, double speed) {
+void Session::report_safety(unsigned flags, double requested_n, double speed, double wall_depth_m) {
   const unsigned rising = flags & ~last_safety_flags_;
   last_safety_flags_ = flags;
   if (rising & kForceClamped)
     emit(SessionEvent{t_s(), SessionEventKind::force_clamped, state(), requested_n});
   if (rising & kSpeedLimited)
     emit(SessionEvent{t_s(), SessionEventKind::speed_limited, state(), speed});
+  if (rising & kWorkspaceWall)
+    emit(SessionEvent{t_s(), SessionEventKind::workspace_wall, state(), wall_depth_m});
 }
 
 void Session::tick() {
@@ -196,7 +199,12 @@ void Session::tick() {
     requested = bead_spring_force(spring, bead_, before);
   }
   limits.force_cap_n = std::min(limits.force_cap_n, config_.robot.force_cap_n);
-  const SafeCommand command = apply_safety_limits(limits, before, requested);
+  // The soft wall pushes back within its margin of a workspace limit, before the force cap.
+  const WallForce wall =
+      workspace_wall_force(config_.robot, config_.wall, before.position, before.velocity);
+  requested += wall.force_n;
+  SafeCommand command = apply_safety_limits(limits, before, requested);
+  if (wall.penetration_m > 0.0) command.flags |= kWorkspaceWall;
   const Eigen::Vector3d force = terminal ? Eigen::Vector3d::Zero() : command.force_n;
   device_->command_force(force);
   device_->step(dt_s_);
@@ -213,7 +221,9 @@ void Session::tick() {
   sample.state = current;
   sample.safety_flags = static_cast<std::uint8_t>(terminal ? 0u : command.flags);
 
-  if (!terminal) report_safety(command.flags, command.requested_force_n, before.velocity.norm());
+  if (!terminal)
+    report_safety(command.flags, command.requested_force_n, before.velocity.norm(),
+                  wall.penetration_m);
   if (!terminal && clock_rate_ > 0.0) track_trial(sample);
   if (samples_->push(sample)) {
     report_overflow_run();

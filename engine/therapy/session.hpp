@@ -7,6 +7,7 @@
 
 #include "engine/control/bead_spring.hpp"
 #include "engine/control/safety_limits.hpp"
+#include "engine/control/workspace_wall.hpp"
 #include "engine/core/result.hpp"
 #include "engine/core/spsc_ring.hpp"
 #include "engine/sim/patient_arm_config.hpp"
@@ -29,6 +30,7 @@ struct SessionConfig {
   RobotConfig robot;
   PatientArmConfig arm;
   SafetyLimitsConfig limits;
+  WorkspaceWallConfig wall;
   // After a stop or an e-stop the robot is disabled (braked) and telemetry goes on this long,
   // so the record shows the arm coming to rest. A completed session ends at rest already.
   double run_out_s = 0.2;
@@ -102,7 +104,7 @@ class Session {
   void advance_clock_rate();
   void track_trial(const Sample& sample);
   void emit(const SessionEvent& event);
-  void report_safety(unsigned flags, double requested_n, double speed);
+  void report_safety(unsigned flags, double requested_n, double speed, double wall_depth_m);
   void report_overflow_run();
 
   SessionConfig config_;

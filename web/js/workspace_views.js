@@ -12,17 +12,21 @@ export const WORKSPACE = Object.freeze({
   rot: 0.5,      // base rotation, ±rad
   zMin: -0.2,    // vertical travel, m
   zMax: 0.2,
+  wall: 0.01,    // the soft wall's band inside the limits: plan points keep clear of it
 });
 
-/** Whether a point [x, y, z] lies in the cylinder segment (the server has the last word). */
+/**
+ * Whether a plan may use the point [x, y, z]: inside the cylinder segment and clear of the soft
+ * wall's band (the server has the last word).
+ */
 export function inWorkspace(p, W = WORKSPACE) {
   if (!Array.isArray(p) || p.length !== 3 || !p.every(Number.isFinite)) return false;
   const dx = W.axisX - p[0];
   const r = Math.hypot(dx, p[1]);
   const th = Math.atan2(p[1], dx);
-  const eps = 1e-9;
-  return r >= W.rMin - eps && r <= W.rMax + eps && Math.abs(th) <= W.rot + eps &&
-    p[2] >= W.zMin - eps && p[2] <= W.zMax + eps;
+  const m = W.wall - 1e-9;
+  return r >= W.rMin + m && r <= W.rMax - m && Math.abs(th) <= W.rot - m / Math.max(r, 1e-6) &&
+    p[2] >= W.zMin + m && p[2] <= W.zMax - m;
 }
 
 const COLORS = {

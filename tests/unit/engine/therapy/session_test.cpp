@@ -286,3 +286,41 @@ TEST(Session, AHealthyPatientReachesTheTargetsWithoutAssistanceAndALimpOneDoesNo
 
 }  // namespace
 }  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+// With a wide soft wall (0.07 m) the demo's first target (0.34 m from the column axis, 0.06 m
+// from the inner limit) lies 0.01 m deep in the wall's band: the wall acts, the samples carry
+// its flag, one workspace_wall event per entry records the depth, and the force cap still holds.
+TEST(Session, TheSoftWallActsNearAWorkspaceLimitAndIsASafetyEvent) {
+  SessionConfig config;
+  config.wall.margin_m = 0.07;
+  Session s(config, MovementSchedule::from_plan(demo_plan()), limp_patient());
+  const Recording run = run_session(s, [](Session&, std::uint64_t) {});
+  std::size_t flagged = 0;
+  double furthest_x = -1.0;
+  for (const Sample& sample : run.samples) {
+    if (sample.safety_flags & kWorkspaceWall) ++flagged;
+    furthest_x = std::max(furthest_x, sample.hand_position.x());
+    ASSERT_LE(sample.command_force.norm(), config.limits.force_cap_n + 1e-9);
+  }
+  EXPECT_GT(flagged, 100u);
+  std::size_t events = 0;
+  for (const SessionEvent& e : run.events) {
+    if (e.kind != SessionEventKind::workspace_wall) continue;
+    ++events;
+    EXPECT_GT(e.value, 0.0);
+    EXPECT_LE(e.value, 0.0101);
+  }
+  EXPECT_GE(events, 2u);  // the first target is visited twice
+  // The wall (from x = 0.46 - 0.35 = 0.11) holds the hand short of the target at x = 0.12: spring
+  // 1000 N/m against wall 2000 N/m balance at x = 0.1133.
+  EXPECT_GT(furthest_x, 0.11);
+  EXPECT_LT(furthest_x, 0.116);
+  const Recording free_run = run_demo();
+  for (const Sample& sample : free_run.samples) ASSERT_EQ(sample.safety_flags & kWorkspaceWall, 0);
+}
+
+}  // namespace
+}  // namespace bead::engine
