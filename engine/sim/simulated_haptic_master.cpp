@@ -343,6 +343,18 @@ void SimulatedHapticMaster::set_patient_force(const Eigen::Vector3d& force_n) {
   world_->patient_force_n = force_n.allFinite() ? force_n : Eigen::Vector3d::Zero();
 }
 
+void SimulatedHapticMaster::world_step_only(double dt_s) {
+  World& w = *world_;
+  // Only the weight support, so that the world stays in the state the tick keeps it in (an
+  // unsupported arm would sink onto its joint limits, a different and dearer problem).
+  if (w.forearm != nullptr) {
+    const double support = std::clamp(w.arm.weight_support, 0.0, 1.0) * kGravity;
+    dBodyAddForce(w.upper_arm, 0.0, 0.0, support * w.arm.upper_arm_mass_kg);
+    dBodyAddForce(w.forearm, 0.0, 0.0, support * w.arm.forearm_mass_kg);
+  }
+  dWorldStep(w.world, dt_s);
+}
+
 void SimulatedHapticMaster::step(double dt_s) {
   World& w = *world_;
   w.broke_away = false;

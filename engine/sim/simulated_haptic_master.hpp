@@ -32,13 +32,17 @@ class SimulatedHapticMaster final : public HapticDevice {
   void step(double dt_s) override;
   void set_enabled(bool enabled) override;
 
-  // Force on the wrist the patient's own muscles produce (zero for a limp arm). A seam for the
-  // patient motor model of a later issue.
+  // Force on the wrist the patient's own muscles produce (engine/sim/patient_motor; zero for a
+  // limp arm).
   void set_patient_force(const Eigen::Vector3d& force_n);
   Eigen::Vector3d hand_position() const;  // patient's wrist, for tracking metrics
   bool broke_away() const;                // the orthosis released during the last step
   // The arm's joint positions; all zero when no patient is attached.
   ArmPose arm_pose() const;
+  // The benchmarks' baseline: one bare dWorldStep of the same bodies and joints (with only the
+  // arm's weight support applied), none of step()'s command, patient force, joint damping,
+  // sensing or breakaway check. Not for control.
+  void world_step_only(double dt_s);
 
  private:
   struct World;

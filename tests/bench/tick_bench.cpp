@@ -59,6 +59,15 @@ void BM_DeviceStep(benchmark::State& state) {
 }
 BENCHMARK(BM_DeviceStep)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
+// Baseline of issue 4: a bare dWorldStep of the same world (robot, limp arm, their joints).
+void BM_BareWorldStep(benchmark::State& state) {
+  ode_thread_init();
+  SimulatedHapticMaster device(RobotConfig{}, PatientArmConfig{}, Eigen::Vector3d::Zero());
+  device.set_enabled(true);
+  for (auto _ : state) device.world_step_only(0.001);
+}
+BENCHMARK(BM_BareWorldStep)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
 }  // namespace
 
 BENCHMARK_MAIN();
