@@ -324,3 +324,25 @@ TEST(Session, TheSoftWallActsNearAWorkspaceLimitAndIsASafetyEvent) {
 
 }  // namespace
 }  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+// The HapticMaster's own loop rate: the same plan at 2.5 kHz completes with samples every
+// 0.4 ms and tracks as well as at 1 kHz.
+TEST(Session, RunsAtTwoAndAHalfKilohertz) {
+  SessionConfig config;
+  config.control_rate_hz = 2500.0;
+  Session s(config, MovementSchedule::from_plan(demo_plan()), limp_patient());
+  const Recording run = run_session(s, [](Session&, std::uint64_t) {});
+  EXPECT_EQ(s.state(), SessionState::completed);
+  ASSERT_GT(run.samples.size(), 2u);
+  for (std::size_t i = 1; i < run.samples.size(); ++i)
+    ASSERT_NEAR(run.samples[i].t_s - run.samples[i - 1].t_s, 0.0004, 1e-12) << i;
+  EXPECT_NEAR(static_cast<double>(run.samples.size()), 16.5 * 2500.0, 3.0);
+  ASSERT_EQ(run.trials.size(), 8u);
+  for (const TrialRecord& t : run.trials) EXPECT_LT(t.endpoint_error_m, 0.005) << t.index;
+}
+
+}  // namespace
+}  // namespace bead::engine
