@@ -9,6 +9,16 @@ namespace {
 
 // A push below this is the patient holding still, not working: it does not tire.
 constexpr double kPushingThresholdN = 0.5;
+// Catching (after Fligge): the predictive sub-movement covers this share of the way and of the
+// time to the interception point; interception is planned at least this far ahead.
+constexpr double kPredictiveShare = 0.85;
+constexpr double kMinCatchTimeS = 0.25;
+constexpr double kLookAheadS = 2.0;
+
+Eigen::Vector3d ball_at(const PatientCue& cue, double t_s) {
+  const double t = t_s - cue.ball_launch_s;
+  return cue.ball.position + cue.ball.velocity * t + 0.5 * t * t * cue.ball.gravity;
+}
 
 }  // namespace
 
@@ -61,11 +71,10 @@ Eigen::Vector3d PatientMotor::force(double t_s, double dt_s, const Eigen::Vector
   if (cue.id < 0 || !(strength > 0.0)) return f;
   if (!planned_) {
     if (t_s < cue.start_s + model_.reaction_time_s) return f;
-    const BoundaryState from{hand_position, hand_velocity, Eigen::Vector3d::Zero()};
-    const BoundaryState to{cue.target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    plan_ = Quintic(from, to, std::max(cue.duration_s, 0.05));
-    plan_start_s_ = t_s;
-    planned_ = true;
+    sub_movement_ = 0;
+    plan(t_s, hand_position, hand_velocity, cue);
+  } else if (sub_movement_ == 1 && t_s >= plan_start_s_ + plan_.duration_s()) {
+    plan(t_s, hand_position, hand_velocity, cue);  // at the PMV: the corrective sub-movement
   }
   const double local = std::clamp(t_s - plan_start_s_, 0.0, plan_.duration_s());
   const TrajectoryPoint ref = plan_.at(local);  // holds the target after the plan's end
@@ -76,6 +85,36 @@ Eigen::Vector3d PatientMotor::force(double t_s, double dt_s, const Eigen::Vector
   if (magnitude > limit) push *= limit / magnitude;
   if (magnitude > kPushingThresholdN) pushing_s_ += dt_s;
   return f + push;
+}
+
+void PatientMotor::plan(double t_s, const Eigen::Vector3d& hand_position,
+                        const Eigen::Vector3d& hand_velocity, const PatientCue& cue) {
+  const BoundaryState from{hand_position, hand_velocity, Eigen::Vector3d::Zero()};
+  BoundaryState to{cue.target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  double duration = std::max(cue.duration_s, 0.05);
+  if (cue.has_ball && sub_movement_ == 0) {
+    // Predict where the ball passes closest to the hand, no sooner than it could get there.
+    intercept_s_ = t_s + kMinCatchTimeS;
+    double best = (ball_at(cue, intercept_s_) - hand_position).norm();
+    for (double t = intercept_s_; t <= t_s + kLookAheadS; t += 0.005) {
+      const double d = (ball_at(cue, t) - hand_position).norm();
+      if (d < best) {
+        best = d;
+        intercept_s_ = t;
+      }
+    }
+    const Eigen::Vector3d intercept = ball_at(cue, intercept_s_);
+    to.p = hand_position + kPredictiveShare * (intercept - hand_position);
+    duration = kPredictiveShare * (intercept_s_ - t_s);
+    sub_movement_ = 1;
+  } else if (cue.has_ball) {
+    to.p = ball_at(cue, intercept_s_);
+    duration = std::max(intercept_s_ - t_s, 0.05);
+    sub_movement_ = 2;
+  }
+  plan_ = Quintic(from, to, duration);
+  plan_start_s_ = t_s;
+  planned_ = true;
 }
 
 }  // namespace bead::engine

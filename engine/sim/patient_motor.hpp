@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "engine/sim/ball.hpp"
 #include "engine/sim/patient_model.hpp"
 #include "engine/trajectory/quintic.hpp"
 
@@ -14,13 +15,20 @@ struct PatientCue {
   double start_s = 0.0;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   double duration_s = 1.0;  // the pace the patient plans its own movement at
+  // An intercept: the ball (launched at ball_launch_s, session time) is the target instead.
+  bool has_ball = false;
+  BallConfig ball;
+  double ball_launch_s = 0.0;
 };
 
 // The simulated patient's motor behaviour (DESIGN.md "Simulated patient"): after its reaction
 // time it plans its own minimum-jerk movement from where its hand is (a general quintic, Fligge
 // eq 6, when the hand is already moving) to the target it intends, and follows it with a push
 // bounded by its strength, which fatigue wears down; tone resists velocity; tremor adds a
-// sinusoidal force along a seeded direction. Deterministic for a seed; allocates nothing.
+// sinusoidal force along a seeded direction. For a ball it follows Fligge's catching strategy: a
+// predictive sub-movement toward near the interception point that ends at rest (the point of
+// minimal velocity), then a corrective sub-movement onto the ball's predicted position at the
+// interception time. Deterministic for a seed; allocates nothing.
 class PatientMotor {
  public:
   explicit PatientMotor(const PatientModel& model);
@@ -38,6 +46,9 @@ class PatientMotor {
 
  private:
   double uniform();  // [0, 1), from the seed
+  // Plans the next sub-movement for the cue at t_s from the hand's state.
+  void plan(double t_s, const Eigen::Vector3d& hand_position, const Eigen::Vector3d& hand_velocity,
+            const PatientCue& cue);
 
   PatientModel model_;
   std::uint64_t random_state_;
@@ -45,6 +56,8 @@ class PatientMotor {
   double tremor_phase_ = 0.0;
   std::int32_t cue_id_ = -1;
   bool planned_ = false;
+  int sub_movement_ = 0;  // of a catch: 1 predictive, 2 corrective
+  double intercept_s_ = 0.0;
   double plan_start_s_ = 0.0;
   Quintic plan_;
   double pushing_s_ = 0.0;

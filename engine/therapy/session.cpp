@@ -185,7 +185,11 @@ void Session::tick() {
   const double now_s = static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_;
   if (!terminal && trial_index >= 0 && trial_index != cue_.id) {
     const Movement& cued = schedule_.movements[static_cast<std::size_t>(trial_index)];
-    cue_ = PatientCue{trial_index, now_s, cued.path.end(), cued.path.duration_s()};
+    cue_ = PatientCue{};
+    cue_.id = trial_index;
+    cue_.start_s = now_s;
+    cue_.target = cued.path.end();
+    cue_.duration_s = cued.path.duration_s();
   }
   device_->set_patient_force(
       patient_motor_.force(now_s, dt_s_, before.position, before.velocity, cue_));

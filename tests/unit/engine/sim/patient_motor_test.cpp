@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "engine/sim/ball.hpp"
+#include "engine/sim/simulated_haptic_master.hpp"
 
 namespace bead::engine {
 namespace {
@@ -14,7 +16,12 @@ namespace {
 constexpr double kDt = 0.001;
 
 PatientCue reach_cue() {
-  return PatientCue{0, 1.0, Eigen::Vector3d(0.1, 0.0, 0.0), 1.0};
+  PatientCue cue;
+  cue.id = 0;
+  cue.start_s = 1.0;
+  cue.target = Eigen::Vector3d(0.1, 0.0, 0.0);
+  cue.duration_s = 1.0;
+  return cue;
 }
 
 TEST(PatientMotor, ALimpPatientWithoutToneOrTremorPushesNothing) {
@@ -160,6 +167,64 @@ TEST(PatientMotor, TheSameSeedGivesTheSameForcesAndAnotherSeedOtherTremor) {
     differs = differs || fa != fc;
   }
   EXPECT_TRUE(differs);
+}
+
+struct Catch {
+  bool caught = false;
+  double first_peak_speed = 0.0;
+  double pmv_speed = 0.0;  // the lowest hand speed after the first peak, before the catch
+};
+
+// A ball thrown past the hand at 0.12 m from where it starts; the patient's arm on the device
+// (enabled, no commanded force) is the only thing that can move the hand to it.
+Catch throw_ball(double strength) {
+  ode_thread_init();
+  SimulatedHapticMaster device(RobotConfig{}, PatientArmConfig{}, Eigen::Vector3d::Zero());
+  device.set_enabled(true);
+  PatientModel model;
+  model.strength = strength;
+  model.reaction_time_s = 0.2;
+  PatientMotor motor(model);
+  BallConfig ball_config;
+  const Eigen::Vector3d pass(0.0, 0.12, 0.0);
+  const double flight_s = 1.0;
+  ball_config.position = Eigen::Vector3d(1.2, 0.5, 0.2);
+  ball_config.velocity =
+      (pass - ball_config.position - 0.5 * flight_s * flight_s * ball_config.gravity) / flight_s;
+  Ball ball(ball_config);
+  PatientCue cue;
+  cue.id = 0;
+  cue.target = pass;
+  cue.has_ball = true;
+  cue.ball = ball_config;
+  Catch out;
+  bool past_peak = false;
+  for (int i = 0; i < 1500 && !ball.caught(); ++i) {
+    const DeviceState s = device.read();
+    device.set_patient_force(motor.force(i * kDt, kDt, s.position, s.velocity, cue));
+    device.command_force(Eigen::Vector3d::Zero());
+    device.step(kDt);
+    ball.step(kDt, device.read().position);
+    const double speed = device.read().velocity.norm();
+    if (!past_peak && speed > out.first_peak_speed) out.first_peak_speed = speed;
+    if (!past_peak && out.first_peak_speed > 0.05 && speed < 0.9 * out.first_peak_speed) {
+      past_peak = true;
+      out.pmv_speed = speed;
+    }
+    if (past_peak) out.pmv_speed = std::min(out.pmv_speed, speed);
+  }
+  out.caught = ball.caught();
+  return out;
+}
+
+TEST(PatientMotor, CatchesABallWithAPredictiveThenACorrectiveSubMovement) {
+  const Catch healthy = throw_ball(1.0);
+  EXPECT_TRUE(healthy.caught);
+  // Fligge: the predictive sub-movement slows to a point of minimal velocity before the
+  // corrective one.
+  EXPECT_GT(healthy.first_peak_speed, 0.1);
+  EXPECT_LT(healthy.pmv_speed, 0.6 * healthy.first_peak_speed);
+  EXPECT_FALSE(throw_ball(0.0).caught);  // a limp arm leaves the hand where the ball misses it
 }
 
 TEST(PatientMotor, ForceAllocatesNothing) {
