@@ -215,7 +215,7 @@ void Session::tick() {
   const DeviceState after = device_->read();
 
   Sample sample;
-  sample.t_s = static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_;
+  sample.t_s = now_s;
   sample.hand_position = after.position;
   sample.hand_velocity = after.velocity;
   sample.interaction_force = after.interaction_force;

@@ -17,7 +17,11 @@ struct Derivatives {
 // position = (1 - s) from + s to; they are written in factored form so that the boundary
 // velocity and acceleration are exactly zero.
 
-// Flash-Hogan minimum jerk (Fligge eq 3) with e = (tau + 1) / 2: s = 10 e^3 - 15 e^4 + 6 e^5.
+// Flash-Hogan minimum jerk (Fligge eq 3) in normalised time e in [0, 1]:
+// s = 10 e^3 - 15 e^4 + 6 e^5, its derivatives with respect to e times `rate`^n, where rate is
+// de/dx (1 / d for time, 1/2 for tau).
+Derivatives min_jerk_in_e(double e, double rate);
+// The same on tau: e = (tau + 1) / 2.
 Derivatives min_jerk_shape(double tau);
 
 // Amirabdollahian eq 3, p = a + b tau + d tau^3 + f tau^5 + h tau^7, per unit displacement
@@ -56,13 +60,17 @@ inline Derivatives through_time_map(const Derivatives& f, const TauState& s) {
 
 // Defined here so that the tick inlines them.
 
-inline Derivatives min_jerk_shape(double tau) {
-  // Fligge eq 3 in e = (tau + 1) / 2, d e / d tau = 1/2; the derivatives in factored form:
+inline Derivatives min_jerk_in_e(double e, double rate) {
+  // Derivatives in factored form, exactly zero at the ends:
   // s' = 30 e^2 (1 - e)^2, s'' = 60 e (1 - e)(1 - 2e), s''' = 60 (1 - 6e + 6e^2).
-  const double e = 0.5 * (tau + 1.0);
   const double u = 1.0 - e;
-  return {e * e * e * (10.0 + e * (-15.0 + 6.0 * e)), 15.0 * e * e * u * u,
-          15.0 * e * u * (1.0 - 2.0 * e), 7.5 * (1.0 - 6.0 * e * u)};
+  const double r2 = rate * rate;
+  return {e * e * e * (10.0 + e * (-15.0 + 6.0 * e)), 30.0 * e * e * u * u * rate,
+          60.0 * e * u * (1.0 - 2.0 * e) * r2, 60.0 * (1.0 - 6.0 * e * u) * r2 * rate};
+}
+
+inline Derivatives min_jerk_shape(double tau) {
+  return min_jerk_in_e(0.5 * (tau + 1.0), 0.5);
 }
 
 inline OddTau7::OddTau7(double mid_velocity_ratio)

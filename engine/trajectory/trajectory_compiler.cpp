@@ -155,9 +155,8 @@ Status flatten(const TrajectorySpec& spec, const std::string& path, double offse
 Status check_continuity(const std::vector<TrajectorySegment>& segments, const std::string& path) {
   double end_s = 0.0;
   for (const auto& s : segments) end_s = std::max(end_s, s.start_s + s.duration_s);
-  for (std::size_t i = 0; i < segments.size(); ++i) {
-    const TrajectorySegment& s = segments[i];
-    if (i > 0 && !s.starts_at_rest) {
+  for (const TrajectorySegment& s : segments) {
+    if (s.relative && !s.starts_at_rest) {
       const std::string f = join(s.field, "from");
       return invalid(f, f +
                             ": a later component must start at rest (v and a zero): its "

@@ -61,11 +61,7 @@ struct TrajectorySegment {
     if (!(t_s >= 0.0)) return resting_at(from);
     if (t_s > duration_s || !(duration_s > 0.0)) return resting_at(to);
     const double r = time_map.inverse_duration();
-    const double e = t_s == duration_s ? 1.0 : t_s * r;
-    const double u = 1.0 - e;
-    const double r2 = r * r;
-    return along({e * e * e * (10.0 + e * (-15.0 + 6.0 * e)), 30.0 * e * e * u * u * r,
-                  60.0 * e * u * (1.0 - 2.0 * e) * r2, 60.0 * (1.0 - 6.0 * e * u) * r2 * r});
+    return along(min_jerk_in_e(t_s == duration_s ? 1.0 : t_s * r, r));
   }
   static TrajectoryPoint resting_at(const Eigen::Vector3d& p) {
     TrajectoryPoint rest;

@@ -337,11 +337,10 @@ function updatePreview() {
   preview.draw({ plan, movements, currentMovement: null });
   schedulePlanPreview(plan, movements);
   const ex = Array.isArray(plan?.exercises) ? plan.exercises : [];
-  let seconds = 0;
-  for (const e of ex) {
-    const n = (Array.isArray(e.targets) ? e.targets.length : 0) * (e.return_to_start ? 2 : 1) * (Number.isInteger(e.repetitions) ? e.repetitions : 1);
-    seconds += n * ((typeof e.duration_s === 'number' ? e.duration_s : 2.0) + (typeof e.rest_s === 'number' ? e.rest_s : 0.5));
-  }
+  // The movements carry plan time: the last one's end plus the settling rest.
+  const last = movements[movements.length - 1];
+  const settle = typeof ex[ex.length - 1]?.rest_s === 'number' ? ex[ex.length - 1].rest_s : 0.5;
+  const seconds = last ? last.start_s + last.duration_s + settle : 0;
   const outside = [];
   ex.forEach((e, i) => (e.targets || []).forEach((t, j) => { if (!inWorkspace(t)) outside.push(`exercises[${i}].targets[${j}]`); }));
   ex.forEach((e, i) => { if (e.start && !inWorkspace(e.start)) outside.push(`exercises[${i}].start`); });

@@ -53,6 +53,26 @@ std::vector<std::string> split(const std::string& text, char separator) {
   return parts;
 }
 
+// run_trajectory with its standard output and error captured.
+struct CommandRun {
+  int status = 0;
+  std::string out;
+  std::string err;
+};
+
+CommandRun run_captured(const std::string& spec_path, double rate_hz) {
+  TrajectoryOptions options;
+  options.spec_path = spec_path;
+  options.rate_hz = rate_hz;
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  CommandRun run;
+  run.status = run_trajectory(options);
+  run.out = ::testing::internal::GetCapturedStdout();
+  run.err = ::testing::internal::GetCapturedStderr();
+  return run;
+}
+
 // The whole field must be a number: strtod consumes all of it.
 double parse_number(const std::string& field) {
   EXPECT_FALSE(field.empty());
@@ -186,14 +206,7 @@ TEST(TrajectoryCommand, ReadsASpecFileAndPrintsOnlyTheCsv) {
     std::ofstream(path)
         << R"({"kind": "min_jerk", "from": [0, 0, 0], "to": [0.1, 0, 0], "duration_s": 0.5})";
   }
-  TrajectoryOptions options;
-  options.spec_path = path.string();
-  options.rate_hz = 20.0;
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  const int status = run_trajectory(options);
-  const std::string out = testing::internal::GetCapturedStdout();
-  const std::string err = testing::internal::GetCapturedStderr();
+  const auto [status, out, err] = run_captured(path.string(), 20.0);
   std::filesystem::remove(path);
   EXPECT_EQ(status, 0) << err;
   EXPECT_EQ(err, "");
@@ -220,14 +233,7 @@ TEST(TrajectoryCommand, ErrorsGoToStderrWithStatus2) {
       {path.string(), -1.0, "time_map.b_per_s"},  // the spec is checked before the rate
   };
   for (const Case& c : cases) {
-    TrajectoryOptions options;
-    options.spec_path = c.spec_path;
-    options.rate_hz = c.rate_hz;
-    testing::internal::CaptureStdout();
-    testing::internal::CaptureStderr();
-    const int status = run_trajectory(options);
-    const std::string out = testing::internal::GetCapturedStdout();
-    const std::string err = testing::internal::GetCapturedStderr();
+    const auto [status, out, err] = run_captured(c.spec_path, c.rate_hz);
     EXPECT_EQ(status, 2) << c.spec_path;
     EXPECT_EQ(out, "") << c.spec_path;
     EXPECT_NE(err.find(c.expect_in_stderr), std::string::npos) << err;
@@ -238,14 +244,7 @@ TEST(TrajectoryCommand, ErrorsGoToStderrWithStatus2) {
     std::ofstream(path)
         << R"({"kind": "min_jerk", "from": [0, 0, 0], "to": [0.1, 0, 0], "duration_s": 1})";
   }
-  TrajectoryOptions options;
-  options.spec_path = path.string();
-  options.rate_hz = 0.0;
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  const int status = run_trajectory(options);
-  const std::string out = testing::internal::GetCapturedStdout();
-  const std::string err = testing::internal::GetCapturedStderr();
+  const auto [status, out, err] = run_captured(path.string(), 0.0);
   std::filesystem::remove(path);
   EXPECT_EQ(status, 2);
   EXPECT_EQ(out, "");

@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include "spec_builders.hpp"
+
 namespace bead::engine {
 namespace {
 
@@ -12,16 +14,7 @@ using Shape = TrajectorySegment::Shape;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-TrajectorySpec movement(TrajectoryKind kind, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
-                        double duration_s, double start_s = 0.0) {
-  TrajectorySpec s;
-  s.kind = kind;
-  s.from.p = from;
-  s.to.p = to;
-  s.duration_s = duration_s;
-  s.start_s = start_s;
-  return s;
-}
+using spec_builders::movement;
 
 TrajectorySpec min_jerk(double duration_s = 1.0, double start_s = 0.0) {
   return movement(TrajectoryKind::min_jerk, {0.0, 0.0, 0.0}, {0.1, 0.0, 0.0}, duration_s, start_s);

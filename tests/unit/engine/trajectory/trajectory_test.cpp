@@ -10,6 +10,7 @@
 
 #include "allocation_counter.hpp"
 #include "closed_forms.hpp"
+#include "spec_builders.hpp"
 
 namespace bead::engine {
 namespace {
@@ -20,16 +21,7 @@ const Eigen::Vector3d kA(0.05, -0.1, 0.02);
 const Eigen::Vector3d kB(-0.12, 0.15, 0.1);
 const Eigen::Vector3d kC(0.2, 0.1, -0.05);
 
-TrajectorySpec movement(TrajectoryKind kind, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
-                        double duration_s, double start_s = 0.0) {
-  TrajectorySpec s;
-  s.kind = kind;
-  s.from.p = from;
-  s.to.p = to;
-  s.duration_s = duration_s;
-  s.start_s = start_s;
-  return s;
-}
+using spec_builders::movement;
 
 TrajectorySpec tau7(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double duration_s,
                     double r) {
