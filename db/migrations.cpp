@@ -109,6 +109,25 @@ CREATE INDEX events_by_session ON events (session_id);
 PRAGMA application_id = 1113940324;  -- kBeadApplicationId, "Bead"
 )sql";
 
+// Trials of every exercise kind and therapy mode: how each ended and what the patient chose.
+constexpr std::string_view kMigration2 = R"sql(
+ALTER TABLE trials ADD COLUMN kind TEXT NOT NULL DEFAULT 'point_to_point'
+  CHECK (kind IN ('point_to_point', 'up_and_over', 'superposition', 'fork', 'intercept'));
+ALTER TABLE trials ADD COLUMN mode TEXT NOT NULL DEFAULT 'passive'
+  CHECK (mode IN ('passive', 'active_assisted', 'active'));
+-- Trials stored before this version were passive reaches: reached unless the session ended.
+ALTER TABLE trials ADD COLUMN outcome TEXT NOT NULL DEFAULT 'reached'
+  CHECK (outcome IN ('reached', 'timed_out', 'caught', 'missed', 'aborted'));
+UPDATE trials SET outcome = 'aborted' WHERE completed = 0;
+ALTER TABLE trials ADD COLUMN selected_target INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN intended_target INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE trials ADD COLUMN robot_initiated INTEGER NOT NULL DEFAULT 0
+  CHECK (robot_initiated IN (0, 1));
+ALTER TABLE trials ADD COLUMN initiation_s REAL NOT NULL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN stalls INTEGER NOT NULL DEFAULT 0 CHECK (stalls >= 0);
+ALTER TABLE trials ADD COLUMN assist_impulse_ns REAL NOT NULL DEFAULT 0;
+)sql";
+
 static_assert(kBeadApplicationId == 1113940324);
 
 }  // namespace
@@ -116,6 +135,7 @@ static_assert(kBeadApplicationId == 1113940324);
 const std::vector<Migration>& migrations() {
   static const std::vector<Migration> kMigrations = {
       {1, "patients, plans, sessions, trials, telemetry, events", kMigration1},
+      {2, "trial kind, mode, outcome, selection and initiation", kMigration2},
   };
   return kMigrations;
 }

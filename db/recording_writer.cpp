@@ -129,8 +129,10 @@ struct RecordingWriter::Impl {
          "INSERT INTO trials (session_id, idx, exercise_index, repetition, is_return, from_x, "
          "from_y, from_z, target_x, target_y, target_z, start_s, end_s, planned_duration_s, "
          "movement_time_s, rms_hand_bead_m, max_hand_bead_m, endpoint_error_m, "
-         "peak_speed_m_per_s, completed) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
-         "?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)"},
+         "peak_speed_m_per_s, completed, kind, mode, outcome, selected_target, intended_target, "
+         "robot_initiated, initiation_s, stalls, assist_impulse_ns) VALUES (?1, ?2, ?3, ?4, ?5, "
+         "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, "
+         "?24, ?25, ?26, ?27, ?28, ?29)"},
         {&insert_event,
          "INSERT INTO events (session_id, t_s, kind, state, value, created_at) "
          "VALUES (?1, ?2, ?3, ?4, ?5, ?6)"},
@@ -269,6 +271,15 @@ struct RecordingWriter::Impl {
     s.bind_double(18, t.endpoint_error_m);
     s.bind_double(19, t.peak_speed_m_per_s);
     s.bind_bool(20, t.completed);
+    s.bind_text(21, engine::to_string(t.kind));
+    s.bind_text(22, engine::to_string(t.mode));
+    s.bind_text(23, engine::to_string(t.outcome));
+    s.bind_int64(24, t.selected_target);
+    s.bind_int64(25, t.intended_target);
+    s.bind_bool(26, t.robot_initiated);
+    s.bind_double(27, t.initiation_s);
+    s.bind_int64(28, t.stalls);
+    s.bind_double(29, t.assist_impulse_ns);
     auto status = s.run();
     s.reset();
     if (status) {

@@ -332,7 +332,9 @@ Result<std::vector<TrialRow>> Store::list_trials(std::int64_t session_id) {
       "SELECT session_id, idx, exercise_index, repetition, is_return, from_x, from_y, from_z, "
       "target_x, target_y, target_z, start_s, end_s, planned_duration_s, movement_time_s, "
       "rms_hand_bead_m, max_hand_bead_m, endpoint_error_m, peak_speed_m_per_s, completed, "
-      "metrics_json, analysis_version FROM trials WHERE session_id = ?1 ORDER BY idx");
+      "metrics_json, analysis_version, kind, mode, outcome, selected_target, intended_target, "
+      "robot_initiated, initiation_s, stalls, assist_impulse_ns FROM trials "
+      "WHERE session_id = ?1 ORDER BY idx");
   if (!stmt) return stmt.error();
   stmt->bind_int64(1, session_id);
   return collect<TrialRow>(*stmt, [](const Statement& s) -> Result<TrialRow> {
@@ -356,6 +358,20 @@ Result<std::vector<TrialRow>> Store::list_trials(std::int64_t session_id) {
     t.completed = s.column_int64(19) != 0;
     row.metrics_json = s.column_text(20);
     row.analysis_version = static_cast<int>(s.column_int64(21));
+    const std::string kind = s.column_text(22), mode = s.column_text(23),
+                      outcome = s.column_text(24);
+    if (!engine::exercise_kind_from_string(kind, t.kind) ||
+        !engine::therapy_mode_from_string(mode, t.mode) ||
+        !engine::trial_outcome_from_string(outcome, t.outcome)) {
+      return corrupt_row("trial " + std::to_string(t.index) + " has an unknown kind, mode or " +
+                         "outcome ('" + kind + "', '" + mode + "', '" + outcome + "')");
+    }
+    t.selected_target = static_cast<std::int32_t>(s.column_int64(25));
+    t.intended_target = static_cast<std::int32_t>(s.column_int64(26));
+    t.robot_initiated = s.column_int64(27) != 0;
+    t.initiation_s = s.column_double(28);
+    t.stalls = static_cast<std::int32_t>(s.column_int64(29));
+    t.assist_impulse_ns = s.column_double(30);
     return row;
   });
 }

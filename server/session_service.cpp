@@ -178,12 +178,19 @@ json SessionService::session_json(const db::SessionRecord& s) {
   json movements = json::array();
   double duration = 0.0;
   if (auto parsed = plan_from_json(plan, "plan", config_.session.robot)) {
-    const auto schedule = engine::MovementSchedule::from_plan(*parsed);
+    const auto schedule = engine::MovementSchedule::from_plan(*parsed, config_.session.robot);
     duration = schedule.duration_s;
     for (const auto& m : schedule.movements) {
+      json offered = json::array();
+      for (std::size_t i = 0; i < m.option_count(); ++i)
+        offered.push_back(point_to_json(m.option(i)));
       movements.push_back({{"index", m.index},
+                           {"exercise", m.exercise_index},
+                           {"kind", std::string(to_string(m.kind))},
+                           {"mode", std::string(to_string(m.mode))},
                            {"from", point_to_json(m.path.start())},
                            {"to", point_to_json(m.path.end())},
+                           {"targets", offered},
                            {"start_s", m.start_s},
                            {"duration_s", m.path.duration_s()},
                            {"is_return", m.is_return}});
@@ -232,7 +239,7 @@ Result<json> SessionService::create_session(const json& body) {
   auto model =
       patient_model_from_json(body.value("patient_model", json::object()), "patient_model");
   if (!model) return model.error();
-  const auto schedule = engine::MovementSchedule::from_plan(*plan);
+  const auto schedule = engine::MovementSchedule::from_plan(*plan, config_.session.robot);
   db::NewSession n;
   n.patient_id = patient_id;
   n.plan_json = dump_json(plan_to_json(*plan));
@@ -271,8 +278,8 @@ Result<std::shared_ptr<engine::Session>> SessionService::build_session(
   if (!model) return model.error();
   engine::SessionConfig config = config_.session;
   config.pacing = record.pacing == "fast" ? engine::Pacing::fast : engine::Pacing::realtime;
-  return std::make_shared<engine::Session>(config, engine::MovementSchedule::from_plan(*plan),
-                                           *model);
+  return std::make_shared<engine::Session>(
+      config, engine::MovementSchedule::from_plan(*plan, config.robot), *model);
 }
 
 Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command) {

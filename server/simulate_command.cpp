@@ -20,12 +20,13 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
   auto model = patient_model_from_json(patient_json, "patient_model");
   if (!model) return model.error();
   config.pacing = engine::Pacing::fast;
-  engine::Session session(config, engine::MovementSchedule::from_plan(*plan), *model);
+  engine::Session session(config, engine::MovementSchedule::from_plan(*plan, config.robot), *model);
   session.attach();
   if (auto started = session.request(engine::SessionCommand::start); !started)
     return started.error();
 
   json trials = json::array();
+  json events = json::array();
   engine::Sample sample;
   engine::TrialRecord trial;
   engine::SessionEvent event;
@@ -35,8 +36,7 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
     session.tick();
     while (session.samples().pop(sample)) ++samples;
     while (session.trials().pop(trial)) trials.push_back(trial_to_json(trial));
-    while (session.events().pop(event)) {
-    }
+    while (session.events().pop(event)) events.push_back(event_to_json(event));
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -49,7 +49,8 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
                1e6 * wall_s / static_cast<double>(std::max<std::uint64_t>(1, session.ticks()))},
               {"plan", plan_to_json(*plan)},
               {"patient_model", patient_model_to_json(*model)},
-              {"trials", trials}};
+              {"trials", trials},
+              {"events", events}};
 }
 
 int run_simulate(const SimulateOptions& options) {

@@ -1,65 +1,155 @@
 #include "engine/therapy/movement_schedule.hpp"
 
-namespace bead::engine {
+#include "engine/therapy/intercept_plan.hpp"
 
-MovementSchedule MovementSchedule::from_plan(const Plan& plan) {
+namespace bead::engine {
+namespace {
+
+// A plan from plan_from_json always builds; anything else falls back to a linear minimum jerk.
+Trajectory build_or_line(const TrajectorySpec& spec) {
+  auto path = Trajectory::build(spec);
+  return path ? std::move(*path) : Trajectory::min_jerk(spec.from.p, spec.to.p, spec.duration_s);
+}
+
+TrajectorySpec reach_spec(const Exercise& e, const Eigen::Vector3d& from,
+                          const Eigen::Vector3d& to) {
+  TrajectorySpec spec;
+  spec.from.p = from;
+  spec.to.p = to;
+  spec.duration_s = e.duration_s;
+  spec.time_map = e.time_map;
+  return spec;
+}
+
+// The outbound path of an exercise's kind from `from` to `to` (returns are straight reaches,
+// except over an obstacle, which is crossed again).
+Trajectory outbound_path(const Exercise& e, const Eigen::Vector3d& from,
+                         const Eigen::Vector3d& to) {
+  TrajectorySpec spec = reach_spec(e, from, to);
+  if (e.kind == ExerciseKind::up_and_over) {
+    spec.kind = TrajectoryKind::up_and_over;
+    spec.height_m = e.height_m;
+  } else if (e.kind == ExerciseKind::superposition) {
+    // Amirabdollahian eqs 16-18: each later part adds its own minimum-jerk displacement.
+    TrajectorySpec first = spec;
+    spec = TrajectorySpec{};
+    spec.kind = TrajectoryKind::superposition;
+    spec.components.push_back(first);
+    Eigen::Vector3d at = to;
+    for (const SuperpositionPart& part : e.parts) {
+      TrajectorySpec c;
+      c.from.p = at;
+      c.to.p = at + part.displacement;
+      c.duration_s = part.duration_s;
+      c.start_s = part.start_s;
+      spec.components.push_back(c);
+      at = c.to.p;
+    }
+  }
+  return build_or_line(spec);
+}
+
+void copy_settings(const Exercise& e, Movement& m) {
+  m.rest_s = e.rest_s;
+  m.stiffness_n_per_m = e.stiffness_n_per_m;
+  m.damping_ns_per_m = e.damping_ns_per_m;
+  m.assistance = e.assistance;
+  m.force_cap_n = e.force_cap_n;
+  m.force_threshold_n = e.force_threshold_n;
+  m.initiation_timeout_s = e.initiation_timeout_s;
+  m.corridor_m = e.corridor_m;
+  m.stall_s = e.stall_s;
+  m.movement_timeout_s = e.movement_timeout_s;
+  m.target_radius_m = e.target_radius_m;
+}
+
+}  // namespace
+
+MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig& robot) {
   MovementSchedule schedule;
   if (!plan.exercises.empty()) schedule.home = plan.exercises.front().start;
   double t = 0.0;
   Eigen::Vector3d position = schedule.home;
-  auto add = [&](const Exercise& e, int exercise_index, int repetition, bool is_return,
-                 const Eigen::Vector3d& to) {
-    Movement m;
+  bool position_known = true;  // false after a fork or a catch: only the session knows
+  auto add = [&](Movement m, const Eigen::Vector3d& end, bool end_known, double window_s) {
     m.index = static_cast<std::int32_t>(schedule.movements.size());
-    m.exercise_index = exercise_index;
-    m.repetition = repetition;
-    m.is_return = is_return;
-    t += e.rest_s;
+    m.starts_where_previous_ended = !position_known;
+    t += m.rest_s;
     m.start_s = t;
-    TrajectorySpec spec;
-    spec.from.p = position;
-    spec.to.p = to;
-    spec.duration_s = e.duration_s;
-    spec.time_map = e.time_map;
-    // A plan from plan_from_json always builds; anything else falls back to the linear map.
-    auto path = Trajectory::build(spec);
-    m.path = path ? std::move(*path) : Trajectory::min_jerk(position, to, e.duration_s);
-    t += e.duration_s;
-    m.stiffness_n_per_m = e.stiffness_n_per_m;
-    m.damping_ns_per_m = e.damping_ns_per_m;
-    m.assistance = e.assistance;
-    m.force_cap_n = e.force_cap_n;
-    if (!schedule.movements.empty()) schedule.movements.back().end_s = m.start_s;
-    schedule.movements.push_back(m);
-    position = to;
+    t += window_s + kSettleS;
+    m.end_s = t;
+    schedule.movements.push_back(std::move(m));
+    position = end;
+    position_known = end_known;
   };
+  auto movement = [&](const Exercise& e, int exercise, int rep, bool is_return) {
+    Movement m;
+    m.exercise_index = exercise;
+    m.repetition = rep;
+    m.is_return = is_return;
+    m.kind = e.kind;
+    m.mode = e.mode;
+    copy_settings(e, m);
+    return m;
+  };
+  auto go_back = [&](const Exercise& e, int exercise, int rep, TherapyMode mode) {
+    Movement m = movement(e, exercise, rep, true);
+    m.mode = mode;
+    if (e.kind != ExerciseKind::up_and_over) m.kind = ExerciseKind::point_to_point;
+    m.path = e.kind == ExerciseKind::up_and_over && position_known
+                 ? outbound_path(e, position, e.start)
+                 : build_or_line(reach_spec(e, position, e.start));
+    const double d = m.path.duration_s();
+    add(std::move(m), e.start, true, d);
+  };
+  auto go_out = [&](const Exercise& e, int exercise, int rep, const Eigen::Vector3d& target) {
+    Movement m = movement(e, exercise, rep, false);
+    m.path = outbound_path(e, position, target);
+    const Eigen::Vector3d end = m.path.end();
+    const double d = m.path.duration_s();
+    add(std::move(m), end, true, d);
+  };
+
   for (std::size_t i = 0; i < plan.exercises.size(); ++i) {
     const Exercise& e = plan.exercises[i];
     const int index = static_cast<int>(i);
-    // Moving from the previous exercise's end to this one's start is a movement of its own.
-    if ((position - e.start).norm() > 1e-9) add(e, index, 0, true, e.start);
+    // Moving from the previous exercise's end to this one's start is a passive movement of its
+    // own: the robot brings the arm there.
+    if (!position_known || (position - e.start).norm() > 1e-9)
+      go_back(e, index, 0, TherapyMode::passive);
     for (int rep = 0; rep < e.repetitions; ++rep) {
-      for (const Eigen::Vector3d& target : e.targets) {
-        add(e, index, rep, false, target);
-        if (e.return_to_start) add(e, index, rep, true, e.start);
+      if (e.kind == ExerciseKind::fork) {
+        Movement m = movement(e, index, rep, false);
+        m.offered = e.targets;
+        for (const Eigen::Vector3d& target : e.targets)
+          m.offered_paths.push_back(build_or_line(reach_spec(e, e.start, target)));
+        m.path = m.offered_paths.front();
+        add(std::move(m), e.targets.front(), false, e.duration_s);
+        if (e.return_to_start) go_back(e, index, rep, e.mode);
+      } else if (e.kind == ExerciseKind::intercept) {
+        Movement m = movement(e, index, rep, false);
+        m.has_ball = true;
+        m.ball = e.launch;
+        m.ball_window_s = e.duration_s;
+        InterceptSearch search;
+        search.window_s = e.duration_s;
+        const auto meet = plan_intercept(robot, e.start, e.launch, search);
+        m.intercept_s = meet ? meet->t_s : e.duration_s;
+        m.path = Trajectory::min_jerk(e.start, meet ? meet->point : e.start, m.intercept_s);
+        const Eigen::Vector3d end = m.path.end();
+        add(std::move(m), end, false, e.duration_s);
+        if (e.return_to_start) go_back(e, index, rep, e.mode);
+      } else {
+        for (const Eigen::Vector3d& target : e.targets) {
+          go_out(e, index, rep, target);
+          if (e.return_to_start) go_back(e, index, rep, e.mode);
+        }
       }
-      if (!e.return_to_start && rep + 1 < e.repetitions) add(e, index, rep, true, e.start);
+      if (!e.return_to_start && rep + 1 < e.repetitions) go_back(e, index, rep, e.mode);
     }
   }
-  // The last trial's window includes a settling rest, as every other trial's does.
-  const double settle = plan.exercises.empty() ? 0.0 : plan.exercises.back().rest_s;
-  t += settle;
-  if (!schedule.movements.empty()) schedule.movements.back().end_s = t;
   schedule.duration_s = t;
   return schedule;
-}
-
-std::int32_t MovementSchedule::movement_at(double t_s, std::int32_t hint) const {
-  std::int32_t i = hint < 0 ? 0 : hint;
-  const auto n = static_cast<std::int32_t>(movements.size());
-  while (i < n && t_s >= movements[static_cast<std::size_t>(i)].end_s) ++i;
-  if (i >= n) return n;
-  return t_s >= movements[static_cast<std::size_t>(i)].start_s ? i : i - 1;
 }
 
 }  // namespace bead::engine

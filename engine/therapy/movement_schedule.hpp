@@ -3,38 +3,71 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/sim/robot_config.hpp"
 #include "engine/therapy/plan.hpp"
 #include "engine/trajectory/trajectory.hpp"
 
 namespace bead::engine {
 
-// One planned movement of the bead: a trial. Times are plan time (which stands still while
-// the session is paused).
+// One planned movement: a trial. The times are nominal (the plan run without waiting for the
+// patient): active modes wait for initiation and follow the patient, so the live times differ.
 struct Movement {
   std::int32_t index = 0;
   std::int32_t exercise_index = 0;
   std::int32_t repetition = 0;
   bool is_return = false;
-  double start_s = 0.0;  // the bead starts moving
-  double end_s = 0.0;    // the trial's window closes (the next movement's rest begins)
+  ExerciseKind kind = ExerciseKind::point_to_point;
+  TherapyMode mode = TherapyMode::passive;
+  double rest_s = 0.5;   // before the movement
+  double start_s = 0.0;  // nominal: the bead starts moving
+  double end_s = 0.0;    // nominal: the trial closes
+  // The planned path from the movement's planned start (a fork: to its first target).
   Trajectory path;
+  // A fork's offered targets and the planned path to each (empty for every other kind).
+  std::vector<Eigen::Vector3d> offered;
+  std::vector<Trajectory> offered_paths;
+  // The movement starts where the previous one ended, which only the session knows (after a
+  // fork or a catch): it is planned live, minimum jerk from there to path.end().
+  bool starts_where_previous_ended = false;
+  // An intercept: the ball, launched when the movement starts, is in play for window_s; the
+  // robot's plan meets it at intercept_s after the launch, at path.end().
+  bool has_ball = false;
+  BallConfig ball;
+  double ball_window_s = 0.0;
+  double intercept_s = 0.0;
+
   double stiffness_n_per_m = 1000.0;
   double damping_ns_per_m = 40.0;
   double assistance = 1.0;
   double force_cap_n = 100.0;
+  double force_threshold_n = 3.0;
+  double initiation_timeout_s = 10.0;
+  double corridor_m = 0.02;
+  double stall_s = 3.0;
+  double movement_timeout_s = 120.0;
+  double target_radius_m = 0.02;
+
+  std::size_t option_count() const { return offered.empty() ? 1 : offered.size(); }
+  const Eigen::Vector3d& option(std::size_t i) const {
+    return offered.empty() ? path.end() : offered[i];
+  }
+  const Trajectory& option_path(std::size_t i) const {
+    return offered_paths.empty() ? path : offered_paths[i];
+  }
 };
 
 // A plan expanded into its movements, in order. Each repetition of an exercise runs
 // start -> target_1 [-> start] -> target_2 [-> start] ...; each movement is preceded by the
-// exercise's rest. The session completes after the last movement's window.
+// exercise's rest and followed by a settling time (kSettleS at most) in which the hand comes to
+// its target.
 struct MovementSchedule {
+  static constexpr double kSettleS = 0.5;
+
   std::vector<Movement> movements;
-  double duration_s = 0.0;
+  double duration_s = 0.0;                         // nominal
   Eigen::Vector3d home = Eigen::Vector3d::Zero();  // where the hand starts
 
-  static MovementSchedule from_plan(const Plan& plan);
-  // The movement whose window contains plan time t, or -1 before the first one.
-  std::int32_t movement_at(double t_s, std::int32_t hint) const;
+  static MovementSchedule from_plan(const Plan& plan, const RobotConfig& robot = {});
 };
 
 }  // namespace bead::engine

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "engine/therapy/plan.hpp"
 #include "engine/therapy/session_state.hpp"
 
 namespace bead::engine {
@@ -21,6 +22,17 @@ struct Sample {
   std::uint8_t safety_flags = 0;  // engine/control/safety_limits.hpp SafetyFlag bits
 };
 
+// How a trial ended.
+enum class TrialOutcome : std::uint8_t {
+  reached,    // the hand came within the target radius
+  timed_out,  // it did not, in the trial's time
+  caught,     // intercept: the ball came within the catch radius of the hand
+  missed,     // intercept: the ball's time in play ran out
+  aborted,    // the session ended during the trial
+};
+std::string_view to_string(TrialOutcome outcome);
+bool trial_outcome_from_string(std::string_view text, TrialOutcome& outcome);
+
 // A finished movement (trial): what the tick measured while it ran.
 struct TrialRecord {
   std::int32_t index = 0;
@@ -38,6 +50,17 @@ struct TrialRecord {
   double endpoint_error_m = 0.0;  // hand to target at the movement's end
   double peak_speed_m_per_s = 0.0;
   bool completed = true;  // false when the session ended during the movement
+  ExerciseKind kind = ExerciseKind::point_to_point;
+  TherapyMode mode = TherapyMode::passive;
+  TrialOutcome outcome = TrialOutcome::reached;
+  // Of the offered targets (one unless a fork): the one the movement went to, and the one the
+  // simulated patient meant (-1: none selected / not known).
+  std::int32_t selected_target = 0;
+  std::int32_t intended_target = -1;
+  bool robot_initiated = false;    // the patient did not initiate in time: the robot started
+  double initiation_s = 0.0;       // from the cue to the movement's start (passive: 0)
+  std::int32_t stalls = 0;         // active: stalls of progress along the path
+  double assist_impulse_ns = 0.0;  // the integral of the robot's force magnitude over the trial
 };
 
 enum class SessionEventKind : std::uint8_t {
@@ -47,8 +70,9 @@ enum class SessionEventKind : std::uint8_t {
   breakaway,
   telemetry_overflow,
   workspace_wall,  // value: how far into the soft wall's band (m)
+  stall,           // active: no progress along the path for the exercise's stall_s (value)
 };
-inline constexpr SessionEventKind kLastSessionEventKind = SessionEventKind::workspace_wall;
+inline constexpr SessionEventKind kLastSessionEventKind = SessionEventKind::stall;
 
 // A state change or safety event, carried to the database and the dashboard.
 struct SessionEvent {

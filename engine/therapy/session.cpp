@@ -4,22 +4,12 @@
 #include <cmath>
 
 namespace bead::engine {
-namespace {
-
-std::size_t longest_trial_ticks(const MovementSchedule& schedule, double dt_s) {
-  double longest = 0.0;
-  for (const Movement& m : schedule.movements) longest = std::max(longest, m.end_s - m.start_s);
-  // Pause and resume ramps add ticks to a trial's window in session time: room for 20 of them.
-  return static_cast<std::size_t>(std::ceil((longest + 20.0 * 0.6) / dt_s)) + 16;
-}
-
-}  // namespace
-
 Session::Session(SessionConfig config, MovementSchedule schedule, PatientModel patient)
     : config_(std::move(config)),
       schedule_(std::move(schedule)),
       patient_(patient),
       patient_motor_(patient_),
+      runner_(schedule_),
       dt_s_(1.0 / config_.control_rate_hz),
       samples_(std::make_unique<SampleRing>()),
       trials_(std::make_unique<TrialRing>()),
@@ -42,7 +32,7 @@ void Session::attach() {
   ode_thread_init();
   device_ = std::make_unique<SimulatedHapticMaster>(config_.robot, config_.arm, schedule_.home);
   device_->set_enabled(true);
-  tracker_.reserve(longest_trial_ticks(schedule_, dt_s_));
+  runner_.reserve(dt_s_);
 }
 
 Status Session::request(SessionCommand command) {
@@ -105,33 +95,8 @@ void Session::enter(SessionState next) {
     run_out_ticks_left_ = next == SessionState::completed
                               ? 0
                               : static_cast<std::uint64_t>(std::llround(config_.run_out_s / dt_s_));
-    if (tracker_.active()) {
-      // A trial whose movement had finished counts as completed; its rest was cut short.
-      const Movement& m = schedule_.movements[static_cast<std::size_t>(tracker_.index())];
-      const bool moved = plan_t_s_ >= m.start_s + m.path.duration_s();
-      trials_->push(tracker_.finish(last_sample_, moved));
-      if (moved) trials_completed_.fetch_add(1, std::memory_order_relaxed);
-    }
+    if (runner_.abort(last_sample_)) push_trial(runner_.finished_trial());
   }
-}
-
-TrajectoryPoint Session::bead_point(std::int32_t m) const {
-  const auto n = static_cast<std::int32_t>(schedule_.movements.size());
-  TrajectoryPoint p;
-  if (m < 0) {
-    p.position = schedule_.home;
-  } else if (m >= n) {
-    p.position = n > 0 ? schedule_.movements.back().path.end() : schedule_.home;
-  } else {
-    const Movement& movement = schedule_.movements[static_cast<std::size_t>(m)];
-    p = movement.path.at(plan_t_s_ - movement.start_s);
-  }
-  // The plan clock runs at clock_rate_ (eased to 0 on pause, back to 1 on resume): the bead's
-  // derivatives follow by the chain rule (the rate's own derivative is small and left out).
-  p.velocity *= clock_rate_;
-  p.acceleration *= clock_rate_ * clock_rate_;
-  p.jerk *= clock_rate_ * clock_rate_ * clock_rate_;
-  return p;
 }
 
 void Session::advance_clock_rate() {
@@ -143,15 +108,9 @@ void Session::advance_clock_rate() {
   clock_rate_ = ramp_ * ramp_ * ramp_ * (10.0 - 15.0 * ramp_ + 6.0 * ramp_ * ramp_);
 }
 
-void Session::track_trial(const Sample& sample) {
-  const auto n = static_cast<std::int32_t>(schedule_.movements.size());
-  const std::int32_t m = sample.trial_index;
-  if (tracker_.active() && tracker_.index() != m) {
-    trials_->push(tracker_.finish(last_sample_, true));
-    trials_completed_.fetch_add(1, std::memory_order_relaxed);
-  }
-  if (m >= 0 && m < n && !tracker_.active()) tracker_.begin(schedule_.movements[m]);
-  if (tracker_.active()) tracker_.add(sample);
+void Session::push_trial(const TrialRecord& trial) {
+  trials_->push(trial);
+  if (trial.completed) trials_completed_.fetch_add(1, std::memory_order_relaxed);
 }
 
 void Session::report_safety(unsigned flags, double requested_n, double speed, double wall_depth_m) {
@@ -170,39 +129,32 @@ void Session::tick() {
   apply_commands();
   const SessionState current = state();
   const bool terminal = is_terminal(current);
-  const auto n = static_cast<std::int32_t>(schedule_.movements.size());
-
-  std::int32_t trial_index = -1;
-  if (!terminal) {
-    advance_clock_rate();
-    const std::int32_t m = schedule_.movement_at(plan_t_s_, movement_hint_);
-    if (m >= 0 && m < n) movement_hint_ = m;
-    trial_index = m < n ? m : -1;
-    bead_ = bead_point(m);
-  }
 
   const DeviceState before = device_->read();
   const double now_s = static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_;
-  if (!terminal && trial_index >= 0 && trial_index != cue_.id) {
-    const Movement& cued = schedule_.movements[static_cast<std::size_t>(trial_index)];
-    cue_ = PatientCue{};
-    cue_.id = trial_index;
-    cue_.start_s = now_s;
-    cue_.target = cued.path.end();
-    cue_.duration_s = cued.path.duration_s();
+  Guidance guidance;
+  if (!terminal) {
+    advance_clock_rate();
+    guidance = runner_.step(now_s, clock_rate_ * dt_s_, clock_rate_,
+                            current == SessionState::paused, before);
+    bead_ = guidance.bead;
+    if (guidance.trial_finished) push_trial(runner_.finished_trial());
+    if (guidance.new_cue) {
+      const Movement& m = schedule_.movements[static_cast<std::size_t>(guidance.trial_index)];
+      // The simulated patient's intent among a fork's targets; a single target is meant.
+      runner_.set_intended(m.option_count() > 1
+                               ? patient_motor_.choose(static_cast<std::int32_t>(m.option_count()))
+                               : 0);
+    }
+    if (guidance.stall_s > 0.0)
+      emit(SessionEvent{now_s, SessionEventKind::stall, current, guidance.stall_s});
   }
   device_->set_patient_force(
-      patient_motor_.force(now_s, dt_s_, before.position, before.velocity, cue_));
-  Eigen::Vector3d requested = Eigen::Vector3d::Zero();
+      patient_motor_.force(now_s, dt_s_, before.position, before.velocity, runner_.cue()));
+  Eigen::Vector3d requested = terminal ? Eigen::Vector3d::Zero() : guidance.force_n;
   SafetyLimitsConfig limits = config_.limits;
-  if (!terminal && n > 0) {
-    const Movement& movement = schedule_.movements[static_cast<std::size_t>(movement_hint_)];
-    const BeadSpringConfig spring{movement.stiffness_n_per_m, movement.damping_ns_per_m,
-                                  movement.assistance};
-    limits.force_cap_n = std::min(limits.force_cap_n, movement.force_cap_n);
-    requested = bead_spring_force(spring, bead_, before);
-  }
-  limits.force_cap_n = std::min(limits.force_cap_n, config_.robot.force_cap_n);
+  limits.force_cap_n =
+      std::min({limits.force_cap_n, guidance.force_cap_n, config_.robot.force_cap_n});
   // The soft wall pushes back within its margin of a workspace limit, before the force cap.
   const WallForce wall =
       workspace_wall_force(config_.robot, config_.wall, before.position, before.velocity);
@@ -221,14 +173,14 @@ void Session::tick() {
   sample.interaction_force = after.interaction_force;
   sample.bead_position = bead_.position;
   sample.command_force = force;
-  sample.trial_index = trial_index;
+  sample.trial_index = terminal ? -1 : guidance.trial_index;
   sample.state = current;
   sample.safety_flags = static_cast<std::uint8_t>(terminal ? 0u : command.flags);
 
   if (!terminal)
     report_safety(command.flags, command.requested_force_n, before.velocity.norm(),
                   wall.penetration_m);
-  if (!terminal && clock_rate_ > 0.0) track_trial(sample);
+  if (!terminal && clock_rate_ > 0.0) runner_.record(sample);
   if (samples_->push(sample)) {
     report_overflow_run();
   } else {
@@ -240,12 +192,7 @@ void Session::tick() {
   ticks_.fetch_add(1, std::memory_order_relaxed);
 
   if (!terminal) {
-    plan_t_s_ += clock_rate_ * dt_s_;
-    if (plan_t_s_ >= schedule_.duration_s - 0.5 * dt_s_) {
-      if (tracker_.active()) {
-        trials_->push(tracker_.finish(last_sample_, true));
-        trials_completed_.fetch_add(1, std::memory_order_relaxed);
-      }
+    if (runner_.done()) {
       enter(SessionState::completed);
     } else if (device_->broke_away()) {
       emit(SessionEvent{sample.t_s, SessionEventKind::breakaway, current,

@@ -18,7 +18,7 @@
 #include "engine/therapy/plan.hpp"
 #include "engine/therapy/sample.hpp"
 #include "engine/therapy/session_state.hpp"
-#include "engine/therapy/trial_tracker.hpp"
+#include "engine/therapy/trial_runner.hpp"
 
 namespace bead::engine {
 
@@ -100,9 +100,8 @@ class Session {
  private:
   void apply_commands();
   void enter(SessionState next);
-  TrajectoryPoint bead_point(std::int32_t movement) const;
   void advance_clock_rate();
-  void track_trial(const Sample& sample);
+  void push_trial(const TrialRecord& trial);
   void emit(const SessionEvent& event);
   void report_safety(unsigned flags, double requested_n, double speed, double wall_depth_m);
   void report_overflow_run();
@@ -111,19 +110,16 @@ class Session {
   MovementSchedule schedule_;
   PatientModel patient_;
   PatientMotor patient_motor_;
-  PatientCue cue_;  // the movement the patient was last asked to make
+  TrialRunner runner_;  // over schedule_
   double dt_s_;
   std::unique_ptr<SimulatedHapticMaster> device_;
   std::unique_ptr<SampleRing> samples_;
   std::unique_ptr<TrialRing> trials_;
   std::unique_ptr<EventRing> events_;
-  TrialTracker tracker_;
 
   // Tick-owned state.
-  double plan_t_s_ = 0.0;    // plan time: eases to a standstill while paused
   double ramp_ = 0.0;        // 0..1, linear in time
-  double clock_rate_ = 0.0;  // d(plan time)/d(session time), eased from ramp_
-  std::int32_t movement_hint_ = 0;
+  double clock_rate_ = 0.0;  // d(plan time)/d(session time), eased from ramp_: 0 while paused
   TrajectoryPoint bead_;
   unsigned last_safety_flags_ = 0;
   std::uint64_t run_out_ticks_left_ = 0;

@@ -15,6 +15,8 @@ void TrialTracker::begin(const Movement& movement) {
   record_.exercise_index = movement.exercise_index;
   record_.repetition = movement.repetition;
   record_.is_return = movement.is_return;
+  record_.kind = movement.kind;
+  record_.mode = movement.mode;
   record_.from = movement.path.start();
   record_.target = movement.path.end();
   record_.planned_duration_s = movement.path.duration_s();
@@ -32,14 +34,19 @@ void TrialTracker::add(const Sample& sample) {
   record_.peak_speed_m_per_s = std::max(record_.peak_speed_m_per_s, speed);
   if (count_ == 0) first_t_s_ = sample.t_s;
   if (count_ == 1) dt_estimate_s_ = sample.t_s - first_t_s_;
+  if (count_ > 0)
+    record_.assist_impulse_ns += sample.command_force.norm() * (sample.t_s - last_.t_s);
+  last_ = sample;
   // A trial held paused for longer than its buffer keeps its earlier speeds only.
   if (count_ < speeds_.size()) speeds_[count_] = static_cast<float>(speed);
   ++count_;
 }
 
-TrialRecord TrialTracker::finish(const Sample& last, bool completed) {
+TrialRecord TrialTracker::finish(TrialOutcome outcome) {
   TrialRecord r = record_;
-  r.completed = completed;
+  const Sample& last = last_;
+  r.outcome = outcome;
+  r.completed = outcome != TrialOutcome::aborted;
   r.end_s = last.t_s;
   if (count_ > 0) r.start_s = first_t_s_;  // session time, as in the telemetry
   const std::size_t n = std::min(count_, speeds_.size());

@@ -16,10 +16,12 @@ class TrialTracker {
   void begin(const Movement& movement);
   // One running tick inside the current trial's window.
   void add(const Sample& sample);
-  // Closes the current trial; `completed` is false when the session ended during it.
-  TrialRecord finish(const Sample& last, bool completed);
+  // Closes the current trial at its last added sample.
+  TrialRecord finish(TrialOutcome outcome);
   bool active() const { return active_; }
   std::int32_t index() const { return record_.index; }
+  // The running trial's record, for what the therapy controller decides (selection, stalls).
+  TrialRecord& record() { return record_; }
 
  private:
   std::vector<float> speeds_;
@@ -27,6 +29,7 @@ class TrialTracker {
   double dt_estimate_s_ = 0.0;
   double first_t_s_ = 0.0;
   double sum_sq_ = 0.0;
+  Sample last_;
   bool active_ = false;
   TrialRecord record_;
 };

@@ -175,7 +175,7 @@ describe('realtime: WebSocket telemetry, pause/resume, e-stop', () => {
     const t = trial.data.trial;
     assert.equal(t?.index, 0, `trial frame: expected trial 0 first, got ${JSON.stringify(t)}`);
     assert.equal(t.completed, true, 'trial frame: expected trial 0 completed');
-    assert.ok(t.rms_hand_bead_m < 0.005, `trial frame: expected rms_hand_bead_m < 0.005, got ${t.rms_hand_bead_m}`);
+    assert.ok(t.tracking_rms_m < 0.005, `trial frame: expected tracking_rms_m < 0.005, got ${t.tracking_rms_m}`);
   });
 
   test('e-stop over HTTP: 200, "aborted", the commanded force drops to zero at the next tick and the hand stops', async (t) => {

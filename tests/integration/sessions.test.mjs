@@ -184,17 +184,17 @@ describe('sessions: patients and a fast passive session', () => {
       const [from, to, isReturn] = EXPECTED_MOVES[i];
       const w = `trial ${i}`;
       assert.equal(t.index, i, `${w}: expected index ${i}, got ${t.index}`);
-      assert.equal(t.exercise_index, 0, `${w}: expected exercise_index 0, got ${t.exercise_index}`);
+      assert.equal(t.exercise, 0, `${w}: expected exercise 0, got ${t.exercise}`);
       assert.equal(t.repetition, i < 4 ? 0 : 1, `${w}: expected repetition ${i < 4 ? 0 : 1}, got ${t.repetition}`);
       assert.equal(t.is_return, isReturn, `${w}: expected is_return ${isReturn}`);
       assertVec(t.from, from, TOL, `${w}.from`);
       assertVec(t.target, to, TOL, `${w}.target`);
       assert.equal(t.completed, true, `${w}: expected completed true`);
       assert.equal(t.planned_duration_s, 1.5, `${w}: expected planned_duration_s 1.5, got ${t.planned_duration_s}`);
-      assert.ok(t.rms_hand_bead_m >= 0 && t.rms_hand_bead_m < 0.005,
-                `${w}: expected rms_hand_bead_m < 0.005 m (limp patient, passive, default stiffness), got ${t.rms_hand_bead_m}`);
-      assert.ok(t.max_hand_bead_m >= t.rms_hand_bead_m && t.max_hand_bead_m < 0.015,
-                `${w}: expected rms <= max_hand_bead_m < 0.015 m, got max ${t.max_hand_bead_m}, rms ${t.rms_hand_bead_m}`);
+      assert.ok(t.tracking_rms_m >= 0 && t.tracking_rms_m < 0.005,
+                `${w}: expected tracking_rms_m < 0.005 m (limp patient, passive, default stiffness), got ${t.tracking_rms_m}`);
+      assert.ok(t.tracking_max_m >= t.tracking_rms_m && t.tracking_max_m < 0.015,
+                `${w}: expected rms <= tracking_max_m < 0.015 m, got max ${t.tracking_max_m}, rms ${t.tracking_rms_m}`);
       assert.ok(t.movement_time_s >= 0.5 && t.movement_time_s <= 2.0,
                 `${w}: expected movement_time_s in 0.5..2.0 s for a 1.5 s planned movement, got ${t.movement_time_s}`);
       assert.ok(t.end_s > t.start_s, `${w}: expected end_s > start_s, got ${t.start_s}..${t.end_s}`);

@@ -421,8 +421,8 @@ export class SessionController {
         el('td', { class: 'num' }, t.index + 1),
         el('td', { class: 'movement' }, what),
         el('td', { class: 'num' }, fmtNum(t.movement_time_s, 2)),
-        el('td', { class: 'num' }, fmtNum(t.rms_hand_bead_m, 1, 1000)),
-        el('td', { class: 'num' }, fmtNum(t.max_hand_bead_m, 1, 1000)),
+        el('td', { class: 'num' }, fmtNum(t.tracking_rms_m, 1, 1000)),
+        el('td', { class: 'num' }, fmtNum(t.tracking_max_m, 1, 1000)),
         el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 2, 1000)),
         el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 3)),
         el('td', {}, t.completed === false ? el('span', { class: 'tag tag-warn' }, 'incomplete') : el('span', { class: 'tag tag-ok' }, 'completed')));

@@ -198,3 +198,37 @@ TEST(Migrations, ReadsUseIndexes) {
 
 }  // namespace
 }  // namespace bead::db
+
+namespace bead::db {
+namespace {
+
+// A file written by the first schema (passive reaches only) upgrades with its trials kept: a
+// finished one reads as reached, one the session ended during as aborted.
+TEST(Migrations, SchemaOneTrialsGainTheirOutcome) {
+  TempDir dir;
+  Connection c = raw(dir.file("v1.db"));
+  const std::vector<Migration> v1(migrations().begin(), migrations().begin() + 1);
+  ASSERT_TRUE(apply_migrations(c, v1).ok());
+  ASSERT_TRUE(c.exec("INSERT INTO patients (display_name) VALUES ('A')").ok());
+  ASSERT_TRUE(c.exec("INSERT INTO plans (patient_id, spec_json) VALUES (1, '{}')").ok());
+  ASSERT_TRUE(
+      c.exec("INSERT INTO sessions (patient_id, plan_id, pacing) VALUES (1, 1, 'fast')").ok());
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(c.exec("INSERT INTO trials VALUES (1, " + std::to_string(i) +
+                       ", 0, 0, 0, 0, 0, 0, 0.1, 0, 0, 0.5, 2.5, 1.5, 1.4, 0.001, 0.002, 0.001, "
+                       "0.2, " +
+                       std::to_string(1 - i) + ", '{}', 0)")
+                    .ok());
+  }
+  ASSERT_TRUE(apply_migrations(c).ok());
+  EXPECT_EQ(*schema_version(c), latest_schema_version());
+  EXPECT_EQ(*c.query_int64("SELECT count(*) FROM trials WHERE outcome = 'reached' AND idx = 0"), 1);
+  EXPECT_EQ(*c.query_int64("SELECT count(*) FROM trials WHERE outcome = 'aborted' AND idx = 1"), 1);
+  EXPECT_EQ(*c.query_int64("SELECT count(*) FROM trials WHERE kind = 'point_to_point' AND "
+                           "mode = 'passive' AND intended_target = -1"),
+            2);
+  EXPECT_FALSE(c.exec("UPDATE trials SET outcome = 'won'").ok());
+}
+
+}  // namespace
+}  // namespace bead::db

@@ -18,12 +18,15 @@ TEST(MovementSchedule, ExpandsTargetsReturnsAndRepetitions) {
   EXPECT_EQ(s.movements[2].path.start(), Eigen::Vector3d::Zero());
   EXPECT_EQ(s.movements[2].path.end(), Eigen::Vector3d(0, 0.1, 0.05));
   EXPECT_EQ(s.movements[4].repetition, 1);
-  // Each movement is preceded by its rest; the last one is followed by a settling rest.
+  // Nominally each movement is its rest, the movement and at most kSettleS of settling.
+  const double settle = MovementSchedule::kSettleS;
   EXPECT_DOUBLE_EQ(s.movements[0].start_s, 0.5);
-  EXPECT_DOUBLE_EQ(s.movements[1].start_s, 2.5);
-  EXPECT_DOUBLE_EQ(s.movements[0].end_s, s.movements[1].start_s);
-  EXPECT_DOUBLE_EQ(s.duration_s, 8 * 2.0 + 0.5);
+  EXPECT_DOUBLE_EQ(s.movements[0].end_s, 0.5 + 1.5 + settle);
+  EXPECT_DOUBLE_EQ(s.movements[1].start_s, s.movements[0].end_s + 0.5);
+  EXPECT_DOUBLE_EQ(s.duration_s, 8 * (2.0 + settle));
   EXPECT_DOUBLE_EQ(s.movements.back().end_s, s.duration_s);
+  EXPECT_EQ(s.movements[0].option_count(), 1u);
+  EXPECT_FALSE(s.movements[1].starts_where_previous_ended);
 }
 
 TEST(MovementSchedule, WithoutReturnEachRepetitionStartsFromTheStart) {
@@ -37,14 +40,70 @@ TEST(MovementSchedule, WithoutReturnEachRepetitionStartsFromTheStart) {
   EXPECT_EQ(s.movements[2].path.end(), Eigen::Vector3d::Zero());
 }
 
-TEST(MovementSchedule, MovementAtFindsTheWindow) {
-  const auto s = MovementSchedule::from_plan(demo_plan());
-  EXPECT_EQ(s.movement_at(0.0, 0), -1);
-  EXPECT_EQ(s.movement_at(0.5, 0), 0);
-  EXPECT_EQ(s.movement_at(2.2, 0), 0);  // the rest after a movement belongs to its trial
-  EXPECT_EQ(s.movement_at(2.5, 0), 1);
-  EXPECT_EQ(s.movement_at(s.duration_s - 1e-6, 3), 7);
-  EXPECT_EQ(s.movement_at(s.duration_s, 0), 8);
+TEST(MovementSchedule, ForkOffersItsTargetsAndItsReturnStartsWhereTheChoiceEnded) {
+  Exercise e;
+  e.kind = ExerciseKind::fork;
+  e.mode = TherapyMode::active_assisted;
+  e.targets = {Eigen::Vector3d(0.1, 0.08, 0), Eigen::Vector3d(0.1, -0.08, 0),
+               Eigen::Vector3d(0, 0.1, 0)};
+  e.return_to_start = true;
+  e.repetitions = 2;
+  const auto s = MovementSchedule::from_plan(Plan{{e}});
+  ASSERT_EQ(s.movements.size(), 4u);
+  const Movement& fork = s.movements[0];
+  EXPECT_EQ(fork.option_count(), 3u);
+  ASSERT_EQ(fork.offered_paths.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(fork.option(i), e.targets[i]);
+    EXPECT_EQ(fork.option_path(i).end(), e.targets[i]);
+    EXPECT_EQ(fork.option_path(i).start(), e.start);
+  }
+  EXPECT_EQ(s.movements[1].mode, TherapyMode::active_assisted);
+  EXPECT_EQ(s.movements[1].kind, ExerciseKind::point_to_point);
+  EXPECT_TRUE(s.movements[1].starts_where_previous_ended);
+  EXPECT_FALSE(s.movements[2].starts_where_previous_ended);
+}
+
+TEST(MovementSchedule, InterceptMeetsTheBallInsideTheWorkspace) {
+  Exercise e;
+  e.kind = ExerciseKind::intercept;
+  // Tossed up from below the workspace: it peaks inside it about 0.47 s after the launch.
+  e.launch.position = Eigen::Vector3d(0.05, 0.35, -1.0);
+  e.launch.velocity = Eigen::Vector3d(0.0, -0.5, 4.65);
+  e.duration_s = 2.0;
+  const auto s = MovementSchedule::from_plan(Plan{{e}});
+  ASSERT_EQ(s.movements.size(), 1u);
+  const Movement& m = s.movements[0];
+  EXPECT_TRUE(m.has_ball);
+  EXPECT_GE(m.intercept_s, 0.3);
+  EXPECT_LE(m.intercept_s, 2.0);
+  const double t = m.intercept_s;
+  const Eigen::Vector3d ball =
+      e.launch.position + e.launch.velocity * t + 0.5 * t * t * e.launch.gravity;
+  EXPECT_LT((m.path.end() - ball).norm(), 1e-9);
+  EXPECT_DOUBLE_EQ(m.path.duration_s(), t);
+}
+
+TEST(MovementSchedule, SuperpositionAddsItsPartsAndUpAndOverLifts) {
+  Exercise shelf;
+  shelf.kind = ExerciseKind::superposition;
+  shelf.targets = {Eigen::Vector3d(0.12, 0, 0)};
+  shelf.parts = {SuperpositionPart{Eigen::Vector3d(0, 0, 0.1), 0.8, 1.2}};
+  Exercise over;
+  over.kind = ExerciseKind::up_and_over;
+  over.start = Eigen::Vector3d(0.12, 0, 0.1);
+  over.targets = {Eigen::Vector3d(0.12, 0.15, 0.1)};
+  over.height_m = 0.05;
+  over.return_to_start = true;
+  const auto s = MovementSchedule::from_plan(Plan{{shelf, over}});
+  ASSERT_EQ(s.movements.size(), 3u);
+  EXPECT_LT((s.movements[0].path.end() - Eigen::Vector3d(0.12, 0, 0.1)).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(s.movements[0].path.duration_s(), 2.0);
+  // The shelf's end is the next exercise's start: no transfer movement.
+  const Movement& up = s.movements[1];
+  EXPECT_EQ(up.kind, ExerciseKind::up_and_over);
+  EXPECT_NEAR(up.path.at(0.5 * up.path.duration_s()).position.z(), 0.15, 1e-9);
+  EXPECT_NEAR(s.movements[2].path.at(0.5 * up.path.duration_s()).position.z(), 0.15, 1e-9);
 }
 
 }  // namespace

@@ -8,40 +8,14 @@
 
 #include "allocation_counter.hpp"
 #include "demo_plan.hpp"
+#include "session_recording.hpp"
 
 namespace bead::engine {
 namespace {
 
 using bead::testing::demo_plan;
-
-struct Recording {
-  std::vector<Sample> samples;
-  std::vector<TrialRecord> trials;
-  std::vector<SessionEvent> events;
-};
-
-void drain(Session& s, Recording& run) {
-  Sample sample;
-  while (s.samples().pop(sample)) run.samples.push_back(sample);
-  TrialRecord trial;
-  while (s.trials().pop(trial)) run.trials.push_back(trial);
-  SessionEvent event;
-  while (s.events().pop(event)) run.events.push_back(event);
-}
-
-// Runs the session; `at_tick` may issue commands at given ticks.
-template <class F>
-Recording run_session(Session& s, F at_tick) {
-  Recording run;
-  s.attach();
-  EXPECT_TRUE(s.request(SessionCommand::start).ok());
-  for (std::uint64_t tick = 0; !s.finished() && tick < 200'000; ++tick) {
-    at_tick(s, tick);
-    s.tick();
-    drain(s, run);
-  }
-  return run;
-}
+using bead::testing::Recording;
+using bead::testing::run_session;
 
 PatientModel limp_patient() {
   PatientModel p;
@@ -75,7 +49,8 @@ TEST(Session, PassiveDemoWithLimpPatientTracksTheBeadAndCompletes) {
   ASSERT_FALSE(run.events.empty());
   EXPECT_EQ(run.events.back().kind, SessionEventKind::state_changed);
   EXPECT_EQ(run.events.back().state, SessionState::completed);
-  EXPECT_NEAR(run.events.back().t_s, 16.5, 0.0015);
+  // 8 movements of 0.5 s rest and 1.5 s; each settles at its target within a few ticks.
+  EXPECT_NEAR(run.events.back().t_s, 16.0, 0.05);
   ASSERT_EQ(run.trials.size(), 8u);
   double sum_sq = 0.0;
   std::size_t n = 0;
@@ -88,6 +63,10 @@ TEST(Session, PassiveDemoWithLimpPatientTracksTheBeadAndCompletes) {
   EXPECT_LT(rms, 0.005) << "hand-bead RMS over the session, m";
   for (const TrialRecord& t : run.trials) {
     EXPECT_TRUE(t.completed);
+    EXPECT_EQ(t.outcome, TrialOutcome::reached) << "trial " << t.index;
+    EXPECT_EQ(t.kind, ExerciseKind::point_to_point);
+    EXPECT_EQ(t.mode, TherapyMode::passive);
+    EXPECT_EQ(t.selected_target, 0);
     EXPECT_LT(t.rms_hand_bead_m, 0.005) << "trial " << t.index;
     EXPECT_GT(t.movement_time_s, 0.5) << "trial " << t.index;
     EXPECT_LT(t.movement_time_s, 2.0) << "trial " << t.index;
@@ -99,8 +78,8 @@ TEST(Session, SamplesAreAtTheControlRateWithIncreasingTime) {
   const Recording run = run_demo();
   for (std::size_t i = 1; i < run.samples.size(); ++i)
     ASSERT_NEAR(run.samples[i].t_s - run.samples[i - 1].t_s, 0.001, 1e-12) << i;
-  // 16.5 s of plan; a completed session records no run-out.
-  EXPECT_NEAR(static_cast<double>(run.samples.size()), 16500.0, 2.0);
+  // 16 s of plan and the settling; a completed session records no run-out.
+  EXPECT_NEAR(static_cast<double>(run.samples.size()), 16000.0, 50.0);
 }
 
 TEST(Session, SamePlanPatientAndSeedGiveTheSameSamples) {
@@ -152,7 +131,7 @@ TEST(Session, PauseHoldsTheBeadAndPlanTime) {
   EXPECT_EQ(paused_start.bead_position, paused_end.bead_position);
   EXPECT_LT((paused_end.hand_position - paused_end.bead_position).norm(), 0.002);
   // Two seconds of pause make the session two seconds longer.
-  EXPECT_NEAR(static_cast<double>(run.samples.size()), 18500.0, 5.0);
+  EXPECT_NEAR(static_cast<double>(run.samples.size()), 18000.0, 50.0);
   EXPECT_EQ(s.state(), SessionState::completed);
   // Pausing and resuming in mid-movement never steps the bead's velocity.
   double max_step = 0.0;
@@ -339,7 +318,7 @@ TEST(Session, RunsAtTwoAndAHalfKilohertz) {
   ASSERT_GT(run.samples.size(), 2u);
   for (std::size_t i = 1; i < run.samples.size(); ++i)
     ASSERT_NEAR(run.samples[i].t_s - run.samples[i - 1].t_s, 0.0004, 1e-12) << i;
-  EXPECT_NEAR(static_cast<double>(run.samples.size()), 16.5 * 2500.0, 3.0);
+  EXPECT_NEAR(static_cast<double>(run.samples.size()), 16.0 * 2500.0, 125.0);
   ASSERT_EQ(run.trials.size(), 8u);
   for (const TrialRecord& t : run.trials) EXPECT_LT(t.endpoint_error_m, 0.005) << t.index;
 }

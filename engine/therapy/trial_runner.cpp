@@ -1,0 +1,324 @@
+#include "engine/therapy/trial_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/control/bead_spring.hpp"
+#include "engine/control/corridor_force.hpp"
+#include "engine/therapy/fork_selection.hpp"
+#include "engine/trajectory/nearest_point.hpp"
+
+namespace bead::engine {
+namespace {
+
+constexpr double kTareS = 0.1;             // the sensor's bias is averaged over this long
+constexpr double kInitiationHoldS = 0.02;  // a selection must hold this long to count
+constexpr double kSettleSpeedMPerS = 0.02;
+constexpr double kMinLiveDurationS = 0.15;
+// Active: the share of the path's nominal time that counts as progress, and that the hand's
+// nearest point is searched around its last one.
+constexpr double kProgressStep = 0.01;
+constexpr double kSearchWindow = 0.15;
+
+TrajectoryPoint resting_at(const Eigen::Vector3d& p) {
+  TrajectoryPoint rest;
+  rest.position = p;
+  return rest;
+}
+
+BeadSpringConfig spring_of(const Movement& m) {
+  return BeadSpringConfig{m.stiffness_n_per_m, m.damping_ns_per_m, m.assistance};
+}
+
+bool waits_for_patient(const Movement& m) {
+  return m.mode == TherapyMode::active_assisted ||
+         (m.mode == TherapyMode::active && m.option_count() > 1);
+}
+
+}  // namespace
+
+TrajectoryPoint TrialRunner::LivePath::at(double t_s) const {
+  if (planned != nullptr) return planned->at(t_s);
+  const double d = quintic.duration_s();
+  if (t_s >= d) return resting_at(quintic.at(d).position);
+  return quintic.at(std::max(t_s, 0.0));
+}
+
+double TrialRunner::LivePath::duration_s() const {
+  return planned != nullptr ? planned->duration_s() : quintic.duration_s();
+}
+
+TrialRunner::TrialRunner(const MovementSchedule& schedule)
+    : schedule_(schedule), hold_(schedule.home), origin_(schedule.home) {}
+
+void TrialRunner::reserve(double dt_s) {
+  // The longest window a trial can have, with room for pauses; a longer one keeps its earliest
+  // speeds only (TrialTracker).
+  double longest = 0.0;
+  for (const Movement& m : schedule_.movements) {
+    double window = m.path.duration_s() + MovementSchedule::kSettleS;
+    if (waits_for_patient(m)) window += m.initiation_timeout_s;
+    if (m.mode == TherapyMode::active) window = std::max(window, m.movement_timeout_s);
+    if (m.has_ball) window = m.ball_window_s + m.initiation_timeout_s;
+    longest = std::max(longest, window);
+  }
+  longest = std::min(longest + 20.0 * 0.6, 300.0);
+  tracker_.reserve(static_cast<std::size_t>(std::ceil(longest / dt_s)) + 16);
+}
+
+void TrialRunner::set_intended(std::int32_t target) {
+  tracker_.record().intended_target = target;
+  cue_.target = movement().option(static_cast<std::size_t>(target));
+}
+
+void TrialRunner::begin_trial(double now_s, const DeviceState& hand, Guidance& g) {
+  const Movement& m = movement();
+  tracker_.begin(m);
+  tracking_ = true;
+  origin_ = m.starts_where_previous_ended ? hold_ : m.path.start();
+  cue_ = PatientCue{};
+  cue_.id = m.index;
+  cue_.start_s = now_s;
+  cue_.target = m.path.end();
+  cue_.duration_s = m.has_ball ? m.intercept_s : m.path.duration_s();
+  if (m.has_ball) {
+    ball_ = Ball(m.ball);
+    cue_.has_ball = true;
+    cue_.ball = m.ball;
+    cue_.ball_launch_s = now_s;
+  }
+  g.new_cue = true;
+  trial_t_s_ = 0.0;
+  phase_t_s_ = 0.0;
+  tare_sum_.setZero();
+  tare_t_s_ = 0.0;
+  candidate_ = -1;
+  if (waits_for_patient(m)) {
+    phase_ = Phase::waiting;
+  } else {
+    start_moving(hand, 0, false);
+  }
+}
+
+void TrialRunner::start_moving(const DeviceState& hand, std::int32_t target, bool robot_initiated) {
+  const Movement& m = movement();
+  selected_ = target;
+  TrialRecord& r = tracker_.record();
+  r.selected_target = target;
+  r.robot_initiated = robot_initiated;
+  r.initiation_s = trial_t_s_;
+  r.from = origin_;
+  r.target = m.option(static_cast<std::size_t>(target));
+  phase_ = Phase::moving;
+  phase_t_s_ = 0.0;
+  progress_s_ = last_progress_s_ = last_progress_at_s_ = 0.0;
+  stalled_ = false;
+  if (m.mode == TherapyMode::active) {
+    path_.planned = &m.option_path(static_cast<std::size_t>(target));
+    if (m.starts_where_previous_ended) {
+      path_.planned = nullptr;
+      path_.quintic =
+          Quintic(BoundaryState{origin_, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
+                  BoundaryState{r.target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
+                  m.path.duration_s());
+    }
+    return;
+  }
+  if (m.mode == TherapyMode::passive && !m.starts_where_previous_ended) {
+    path_.planned = &m.path;
+    return;
+  }
+  // From the hand's state: a general quintic (Fligge eq 6) when it is already moving; to an
+  // intercept, timed to meet the ball.
+  path_.planned = nullptr;
+  const bool from_hand = m.mode == TherapyMode::active_assisted;
+  const BoundaryState from{from_hand ? hand.position : origin_,
+                           from_hand ? hand.velocity : Eigen::Vector3d::Zero(),
+                           Eigen::Vector3d::Zero()};
+  double duration = m.path.duration_s();
+  if (m.has_ball) duration = m.intercept_s - trial_t_s_;
+  path_.quintic =
+      Quintic(from, BoundaryState{r.target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
+              std::max(duration, kMinLiveDurationS));
+}
+
+void TrialRunner::finish_trial(TrialOutcome outcome, const Eigen::Vector3d& hold, Guidance& g) {
+  finished_ = tracker_.finish(outcome);
+  tracking_ = false;
+  g.trial_finished = true;
+  hold_ = hold;
+  phase_ = Phase::rest;
+  phase_t_s_ = 0.0;
+  cue_.id = -1;
+  ++index_;
+}
+
+bool TrialRunner::abort(const Sample& last) {
+  if (!tracking_) return false;
+  tracker_.add(last);
+  // A trial whose movement had finished counts as reached; its settling was cut short.
+  const bool moved = phase_ == Phase::settling;
+  finished_ = tracker_.finish(moved ? TrialOutcome::reached : TrialOutcome::aborted);
+  tracking_ = false;
+  return true;
+}
+
+std::int32_t TrialRunner::detect_initiation(const DeviceState& hand, double plan_dt_s) {
+  if (tare_t_s_ < kTareS) {
+    tare_sum_ += hand.interaction_force * plan_dt_s;
+    tare_t_s_ += plan_dt_s;
+    if (tare_t_s_ >= kTareS) tare_ = tare_sum_ / tare_t_s_;
+    return -1;
+  }
+  const Movement& m = movement();
+  // One target unless a fork (for an intercept, where the plan meets the ball).
+  const Eigen::Vector3d single = m.path.end();
+  const Eigen::Vector3d* targets = m.offered.empty() ? &single : m.offered.data();
+  const ForkSelection s = select_fork_target(origin_, targets, m.option_count(),
+                                             hand.interaction_force - tare_, m.force_threshold_n);
+  if (s.target != candidate_) {
+    candidate_ = s.target;
+    candidate_t_s_ = 0.0;
+    return -1;
+  }
+  if (candidate_ < 0) return -1;
+  candidate_t_s_ += plan_dt_s;
+  return candidate_t_s_ >= kInitiationHoldS ? candidate_ : -1;
+}
+
+void TrialRunner::follow_progress(const DeviceState& hand, Guidance& g) {
+  const Movement& m = movement();
+  const double d = path_.duration_s();
+  progress_s_ = nearest_path_parameter([this](double u) { return path_.at(u).position; }, d,
+                                       hand.position, progress_s_, kSearchWindow * d);
+  g.bead = resting_at(path_.at(progress_s_).position);
+  const CorridorConfig corridor{m.corridor_m, m.stiffness_n_per_m, m.damping_ns_per_m,
+                                m.assistance};
+  g.force_n = corridor_force(corridor, g.bead.position, hand.position, hand.velocity);
+  if (progress_s_ > last_progress_s_ + kProgressStep * d) {
+    last_progress_s_ = progress_s_;
+    last_progress_at_s_ = phase_t_s_;
+    stalled_ = false;
+  } else if (!stalled_ && phase_t_s_ - last_progress_at_s_ >= m.stall_s) {
+    stalled_ = true;
+    ++tracker_.record().stalls;
+    g.stall_s = phase_t_s_ - last_progress_at_s_;
+  }
+}
+
+void TrialRunner::guide_moving(const DeviceState& hand, double clock_rate, Guidance& g) {
+  const Movement& m = movement();
+  if (m.mode == TherapyMode::active) {
+    follow_progress(hand, g);
+    return;
+  }
+  // The plan clock runs at clock_rate (eased to 0 on pause, back to 1 on resume): the bead's
+  // derivatives follow by the chain rule (the rate's own derivative is small and left out).
+  TrajectoryPoint p = path_.at(phase_t_s_);
+  p.velocity *= clock_rate;
+  p.acceleration *= clock_rate * clock_rate;
+  p.jerk *= clock_rate * clock_rate * clock_rate;
+  g.bead = p;
+  g.force_n = bead_spring_force(spring_of(m), p, hand);
+}
+
+Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bool holding,
+                           const DeviceState& hand) {
+  Guidance g;
+  g.bead = resting_at(hold_);
+  if (done()) {
+    g.force_n = bead_spring_force(BeadSpringConfig{}, g.bead, hand);
+    return g;
+  }
+  const Movement& m = movement();
+  g.force_cap_n = m.force_cap_n;
+  phase_t_s_ += plan_dt_s;
+  if (tracking_) trial_t_s_ += plan_dt_s;
+  if (cue_.has_ball && tracking_) ball_.step(plan_dt_s, hand.position);
+
+  switch (phase_) {
+    case Phase::rest:
+      if (phase_t_s_ >= m.rest_s) {
+        begin_trial(now_s, hand, g);
+        break;
+      }
+      g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
+      return g;
+    case Phase::waiting: {
+      const std::int32_t initiated = detect_initiation(hand, plan_dt_s);
+      if (initiated >= 0) {
+        start_moving(hand, initiated, false);
+      } else if (m.mode == TherapyMode::active_assisted &&
+                 trial_t_s_ >= std::min(m.initiation_timeout_s, m.has_ball
+                                                                    ? m.intercept_s - 0.3
+                                                                    : m.initiation_timeout_s)) {
+        start_moving(hand, 0, true);  // the robot starts the movement itself
+      }
+      break;
+    }
+    case Phase::moving:
+      if (m.mode != TherapyMode::active && phase_t_s_ >= path_.duration_s() && !m.has_ball) {
+        phase_ = Phase::settling;
+        phase_t_s_ = 0.0;
+      }
+      break;
+    case Phase::settling:
+      break;
+  }
+
+  g.trial_index = m.index;
+  const Eigen::Vector3d target = m.option(static_cast<std::size_t>(selected_));
+  if (phase_ == Phase::waiting) {
+    g.bead = resting_at(origin_);
+    g.force_n = m.mode == TherapyMode::active
+                    ? corridor_force(CorridorConfig{m.corridor_m, m.stiffness_n_per_m,
+                                                    m.damping_ns_per_m, m.assistance},
+                                     origin_, hand.position, hand.velocity)
+                    : bead_spring_force(spring_of(m), g.bead, hand);
+  } else if (phase_ == Phase::moving) {
+    guide_moving(hand, clock_rate, g);
+  } else {
+    g.bead = resting_at(path_.end());
+    g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
+  }
+  // The active mode pauses by holding the hand where it was when the pause began.
+  if (holding && m.mode == TherapyMode::active) {
+    if (!was_holding_) pause_hold_ = hand.position;
+    g.force_n = bead_spring_force(spring_of(m), resting_at(pause_hold_), hand);
+  }
+  was_holding_ = holding;
+
+  // Outcomes.
+  const double to_target = (hand.position - target).norm();
+  const double window =
+      m.mode == TherapyMode::active ? m.movement_timeout_s : m.initiation_timeout_s;
+  if (m.has_ball && tracking_) {
+    if (ball_.caught()) {
+      finish_trial(TrialOutcome::caught, hand.position, g);
+    } else if (trial_t_s_ >= m.ball_window_s) {
+      finish_trial(TrialOutcome::missed, hand.position, g);
+    }
+  } else if (phase_ == Phase::settling) {
+    const bool settled =
+        to_target <= m.target_radius_m && hand.velocity.norm() <= kSettleSpeedMPerS;
+    if (settled || phase_t_s_ >= MovementSchedule::kSettleS) {
+      finish_trial(to_target <= m.target_radius_m ? TrialOutcome::reached : TrialOutcome::timed_out,
+                   path_.end(), g);
+    }
+  } else if (phase_ == Phase::moving && m.mode == TherapyMode::active) {
+    if (to_target <= m.target_radius_m && progress_s_ >= 0.9 * path_.duration_s()) {
+      finish_trial(TrialOutcome::reached, hand.position, g);
+    } else if (trial_t_s_ >= m.movement_timeout_s) {
+      finish_trial(TrialOutcome::timed_out, hand.position, g);
+    }
+  } else if (phase_ == Phase::waiting && m.mode == TherapyMode::active && trial_t_s_ >= window) {
+    finish_trial(TrialOutcome::timed_out, hand.position, g);
+  }
+  return g;
+}
+
+void TrialRunner::record(const Sample& sample) {
+  if (tracking_ && sample.trial_index == tracker_.index()) tracker_.add(sample);
+}
+
+}  // namespace bead::engine
