@@ -76,7 +76,7 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig
     m.starts_where_previous_ended = !position_known;
     t += m.rest_s;
     m.start_s = t;
-    t += window_s + kSettleS;
+    t += window_s;  // a guided hand settles within a few ticks
     m.end_s = t;
     schedule.movements.push_back(std::move(m));
     position = end;

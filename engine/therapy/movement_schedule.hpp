@@ -20,7 +20,7 @@ struct Movement {
   TherapyMode mode = TherapyMode::passive;
   double rest_s = 0.5;   // before the movement
   double start_s = 0.0;  // nominal: the bead starts moving
-  double end_s = 0.0;    // nominal: the trial closes
+  double end_s = 0.0;    // nominal: the movement ends (settling not counted)
   // The planned path from the movement's planned start (a fork: to its first target).
   Trajectory path;
   // A fork's offered targets and the planned path to each (empty for every other kind).

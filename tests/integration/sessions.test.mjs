@@ -145,8 +145,9 @@ describe('sessions: patients and a fast passive session', () => {
     assert.ok(['running', 'completed'].includes(started.state),
               `start: expected state running (or completed, fast), got ${JSON.stringify(started.state)}`);
     assert.equal(finished.trials_completed, 8, `completed: expected trials_completed 8, got ${finished.trials_completed}`);
-    assert.ok(Math.abs(finished.t_s - session.duration_s) <= 0.01,
-              `completed: expected t_s ≈ duration_s ${session.duration_s}, got ${finished.t_s}`);
+    // duration_s is nominal: each trial also settles at its target, a few ticks with a limp arm.
+    assert.ok(finished.t_s >= session.duration_s - 0.01 && finished.t_s <= session.duration_s + 0.05,
+              `completed: expected t_s ≈ duration_s ${session.duration_s} (+ settling ≤ 50 ms), got ${finished.t_s}`);
   });
 
   test('the 200 reply to start carries started_at', () => {
@@ -200,8 +201,8 @@ describe('sessions: patients and a fast passive session', () => {
       assert.ok(t.end_s > t.start_s, `${w}: expected end_s > start_s, got ${t.start_s}..${t.end_s}`);
       assert.ok(t.start_s >= prevEnd - 1e-9, `${w}: expected it to start after trial ${i - 1} ended (${prevEnd}), got ${t.start_s}`);
       const m = session.movements[i];
-      assert.ok(Math.abs(t.start_s - m.start_s) <= 0.002,
-                `${w}: expected start_s ≈ the movement's start ${m.start_s}, got ${t.start_s}`);
+      assert.ok(t.start_s >= m.start_s - 0.002 && t.start_s <= m.start_s + 0.002 + 0.005 * i,
+                `${w}: expected start_s ≈ the movement's nominal start ${m.start_s} (+ the settling of earlier trials), got ${t.start_s}`);
       assert.ok(t.endpoint_error_m >= 0 && t.endpoint_error_m < 0.01,
                 `${w}: expected endpoint_error_m < 0.01 m, got ${t.endpoint_error_m}`);
       // Minimum jerk: peak speed = 1.875 · distance / duration; the hand tracks the bead.
@@ -239,7 +240,7 @@ describe('sessions: patients and a fast passive session', () => {
     }
     const tFirst = Number(csv.rows[0][iT]);
     assert.ok(tFirst >= 0 && tFirst <= 0.001 + 1e-9, `telemetry: expected the first t_s in 0..0.001, got ${tFirst}`);
-    assert.ok(Math.abs(prev - finished.duration_s) <= 0.02, `telemetry: expected the last t_s ≈ ${finished.duration_s}, got ${prev}`);
+    assert.ok(prev >= finished.duration_s - 0.02 && prev <= finished.duration_s + 0.05, `telemetry: expected the last t_s ≈ ${finished.duration_s} (+ settling), got ${prev}`);
 
     const rowAt = (t) => csv.rows[Math.min(csv.rows.length - 1, Math.max(0, Math.round((t - tFirst) / 0.001)))];
     const vec = (row, a, b, c) => [Number(row[csv.col(a)]), Number(row[csv.col(b)]), Number(row[csv.col(c)])];
@@ -249,9 +250,12 @@ describe('sessions: patients and a fast passive session', () => {
     }
     assert.ok(maxHandBead < 0.015, `telemetry: expected the hand within 15 mm of the bead throughout, got max ${maxHandBead.toFixed(4)} m`);
 
+    const trials = expectJson(await server.get(`/api/sessions/${session.id}/trials`), 200, 'GET trials').trials;
     session.movements.forEach((m, i) => {
-      const mid = rowAt(m.start_s + m.duration_s / 2);
-      const end = rowAt(m.start_s + m.duration_s);
+      // The trial's own start: the nominal one plus the settling of the trials before it.
+      const start = trials[i].start_s;
+      const mid = rowAt(start + m.duration_s / 2);
+      const end = rowAt(start + m.duration_s);
       const midpoint = m.from.map((f, k) => (f + m.to[k]) / 2);
       assertVec(vec(mid, 'bead_x_m', 'bead_y_m', 'bead_z_m'), midpoint, 1e-3, `telemetry: the bead halfway through movement ${i} (min jerk is symmetric)`);
       assertVec(vec(end, 'bead_x_m', 'bead_y_m', 'bead_z_m'), m.to, 1e-3, `telemetry: the bead at the end of movement ${i}`);
@@ -273,8 +277,8 @@ describe('sessions: patients and a fast passive session', () => {
     assert.ok(running, `events: expected a state_changed to "running", got ${JSON.stringify(body.events)}`);
     assert.ok(completed, `events: expected a state_changed to "completed", got ${JSON.stringify(body.events)}`);
     assert.ok(running.t_s <= 0.001 + 1e-9, `events: expected "running" at t_s ≈ 0, got ${running.t_s}`);
-    assert.ok(Math.abs(completed.t_s - finished.duration_s) <= 0.01,
-              `events: expected "completed" at t_s ≈ ${finished.duration_s}, got ${completed.t_s}`);
+    assert.ok(completed.t_s >= finished.duration_s - 0.01 && completed.t_s <= finished.duration_s + 0.05,
+              `events: expected "completed" at t_s ≈ ${finished.duration_s} (+ settling ≤ 50 ms), got ${completed.t_s}`);
     assert.ok(states.indexOf(running) < states.indexOf(completed), 'events: expected "running" before "completed"');
     for (let i = 1; i < body.events.length; i++) {
       assert.ok(body.events[i].t_s >= body.events[i - 1].t_s, `events: expected them in time order, got ${JSON.stringify(body.events)}`);

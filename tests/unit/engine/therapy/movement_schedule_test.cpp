@@ -18,12 +18,11 @@ TEST(MovementSchedule, ExpandsTargetsReturnsAndRepetitions) {
   EXPECT_EQ(s.movements[2].path.start(), Eigen::Vector3d::Zero());
   EXPECT_EQ(s.movements[2].path.end(), Eigen::Vector3d(0, 0.1, 0.05));
   EXPECT_EQ(s.movements[4].repetition, 1);
-  // Nominally each movement is its rest, the movement and at most kSettleS of settling.
-  const double settle = MovementSchedule::kSettleS;
+  // Nominally each movement is its rest and the movement (settling takes a few ticks).
   EXPECT_DOUBLE_EQ(s.movements[0].start_s, 0.5);
-  EXPECT_DOUBLE_EQ(s.movements[0].end_s, 0.5 + 1.5 + settle);
+  EXPECT_DOUBLE_EQ(s.movements[0].end_s, 0.5 + 1.5);
   EXPECT_DOUBLE_EQ(s.movements[1].start_s, s.movements[0].end_s + 0.5);
-  EXPECT_DOUBLE_EQ(s.duration_s, 8 * (2.0 + settle));
+  EXPECT_DOUBLE_EQ(s.duration_s, 8 * 2.0);
   EXPECT_DOUBLE_EQ(s.movements.back().end_s, s.duration_s);
   EXPECT_EQ(s.movements[0].option_count(), 1u);
   EXPECT_FALSE(s.movements[1].starts_where_previous_ended);
