@@ -17,7 +17,8 @@ TrajectorySpec reach_spec(const Exercise& e, const Eigen::Vector3d& from,
   spec.from.p = from;
   spec.to.p = to;
   spec.duration_s = e.duration_s;
-  spec.time_map = e.time_map;
+  // The active bead follows the patient along the path; its nominal pace is the linear map's.
+  if (e.time_map.kind != TimeMapKind::progress) spec.time_map = e.time_map;
   return spec;
 }
 

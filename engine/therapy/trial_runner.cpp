@@ -275,7 +275,7 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
                                                     m.damping_ns_per_m, m.assistance},
                                      origin_, hand.position, hand.velocity)
                     : bead_spring_force(spring_of(m), g.bead, hand);
-  } else if (phase_ == Phase::moving) {
+  } else if (phase_ == Phase::moving || m.mode == TherapyMode::active) {
     guide_moving(hand, clock_rate, g);
   } else {
     g.bead = resting_at(path_.end());
@@ -302,12 +302,16 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
     const bool settled =
         to_target <= m.target_radius_m && hand.velocity.norm() <= kSettleSpeedMPerS;
     if (settled || phase_t_s_ >= MovementSchedule::kSettleS) {
+      const Eigen::Vector3d hold = m.mode == TherapyMode::active ? hand.position : path_.end();
       finish_trial(to_target <= m.target_radius_m ? TrialOutcome::reached : TrialOutcome::timed_out,
-                   path_.end(), g);
+                   hold, g);
     }
   } else if (phase_ == Phase::moving && m.mode == TherapyMode::active) {
-    if (to_target <= m.target_radius_m && progress_s_ >= 0.9 * path_.duration_s()) {
-      finish_trial(TrialOutcome::reached, hand.position, g);
+    // Reached when the hand is at the target and its nearest path point too (not at a point of
+    // the path that passes close to the target earlier on).
+    if (to_target <= m.target_radius_m && (g.bead.position - target).norm() <= m.target_radius_m) {
+      phase_ = Phase::settling;  // the patient comes to rest on the target, still unguided
+      phase_t_s_ = 0.0;
     } else if (trial_t_s_ >= m.movement_timeout_s) {
       finish_trial(TrialOutcome::timed_out, hand.position, g);
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "session_recording.hpp"
 
 // The therapy modes and exercise kinds, run through whole sessions with simulated patients.
@@ -287,6 +288,106 @@ TEST(TherapyModes, PauseInActiveModeHoldsTheHandAndResumesWithoutAJump) {
   EXPECT_LT(max_bead_step, 0.005);
   ASSERT_EQ(r.trials.size(), 1u);
   EXPECT_EQ(r.trials[0].outcome, TrialOutcome::reached);
+}
+
+}  // namespace
+}  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+// Every kind and mode in one plan, with a patient that trembles, tires and chooses at random.
+Plan mixed_plan() {
+  Exercise reach;
+  reach.targets = {Eigen::Vector3d(0.1, 0.05, 0.0)};
+  reach.return_to_start = true;
+  reach.duration_s = 1.0;
+  Exercise over;
+  over.kind = ExerciseKind::up_and_over;
+  over.targets = {Eigen::Vector3d(0.0, 0.12, 0.0)};
+  over.height_m = 0.08;
+  over.mode = TherapyMode::active_assisted;
+  Exercise fork = fork_exercise(TherapyMode::active_assisted, 2);
+  Exercise active_fork = fork_exercise(TherapyMode::active, 1);
+  active_fork.time_map.kind = TimeMapKind::progress;
+  Exercise shelf;
+  shelf.kind = ExerciseKind::superposition;
+  shelf.mode = TherapyMode::active;
+  shelf.time_map.kind = TimeMapKind::progress;
+  shelf.targets = {Eigen::Vector3d(0.1, 0.0, 0.0)};
+  shelf.parts = {SuperpositionPart{Eigen::Vector3d(0, 0, 0.08), 0.7, 1.2}};
+  shelf.return_to_start = true;
+  Exercise ball = intercept_exercise(TherapyMode::active_assisted);
+  return Plan{{reach, over, fork, active_fork, shelf, ball}};
+}
+
+PatientModel trembling_patient() {
+  PatientModel p = patient(0.6, 42);
+  p.intent.random = true;
+  p.tremor.amplitude_n = 1.5;
+  p.tremor.frequency_hz = 5.0;
+  p.tone_ns_per_m = 5.0;
+  p.fatigue_per_min = 0.1;
+  p.weight_support = 0.8;
+  return p;
+}
+
+std::uint64_t fnv1a(const std::vector<Sample>& samples) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  for (const Sample& s : samples) {
+    mix(&s.t_s, sizeof s.t_s);
+    mix(s.hand_position.data(), 3 * sizeof(double));
+    mix(s.interaction_force.data(), 3 * sizeof(double));
+    mix(s.bead_position.data(), 3 * sizeof(double));
+    mix(s.command_force.data(), 3 * sizeof(double));
+    mix(&s.trial_index, sizeof s.trial_index);
+  }
+  return h;
+}
+
+// Box2D-style golden test: a change that alters any sample of this run changes the hash. When a
+// change is meant to alter the simulation, update the constant and say so in the commit.
+TEST(TherapyModes, GoldenHashOfAMixedSession) {
+  const Recording r = run(mixed_plan(), trembling_patient());
+  EXPECT_EQ(r.samples.size(), 23264u);
+  EXPECT_EQ(fnv1a(r.samples), 2489025203714844094u);
+  int outcomes[5] = {};
+  for (const TrialRecord& t : r.trials) ++outcomes[static_cast<int>(t.outcome)];
+  // Everything reached but the ball (this patient, assisted, catches it too).
+  EXPECT_EQ(outcomes[static_cast<int>(TrialOutcome::reached)],
+            static_cast<int>(r.trials.size()) - 1)
+      << "timed out " << outcomes[1] << ", missed " << outcomes[3];
+  EXPECT_EQ(outcomes[static_cast<int>(TrialOutcome::caught)], 1);
+}
+
+TEST(TherapyModes, TicksOfEveryModeAllocateNothing) {
+  Session s(SessionConfig{}, MovementSchedule::from_plan(mixed_plan()), trembling_patient());
+  s.attach();
+  ASSERT_TRUE(s.request(SessionCommand::start).ok());
+  long allocations = 0;
+  Recording sink;
+  for (std::uint64_t tick = 0; !s.finished() && tick < kManyTicks; ++tick) {
+    if (tick == 5000) {
+      EXPECT_TRUE(s.request(SessionCommand::pause).ok());
+    }
+    if (tick == 6000) {
+      EXPECT_TRUE(s.request(SessionCommand::resume).ok());
+    }
+    {
+      const bead::testing::ScopedAllocationCount counted;
+      s.tick();
+      allocations += counted.count();
+    }
+    bead::testing::drain(s, sink);
+    sink.samples.clear();
+  }
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(sink.trials.size(), 10u);
 }
 
 }  // namespace
