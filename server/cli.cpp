@@ -4,9 +4,11 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "server/api_routes.hpp"
 #include "server/authenticator.hpp"
+#include "server/device_config_json.hpp"
 #include "server/http_server.hpp"
 #include "server/session_service.hpp"
 #include "server/simulate_command.hpp"
@@ -22,7 +24,8 @@ struct ServeOptions {
   std::string web_root = BEAD_WEB_ROOT;
   int io_threads = 4;
   unsigned control_workers = 0;
-  double control_rate_hz = 1000.0;
+  std::optional<double> control_rate_hz;  // overrides the device file's
+  std::string device_path;
 };
 
 int run_serve(const ServeOptions& options) {
@@ -46,7 +49,11 @@ int run_serve(const ServeOptions& options) {
   }
   ServiceConfig config;
   config.db_path = options.db_path;
-  config.session.control_rate_hz = options.control_rate_hz;
+  if (auto device = read_device_config(options.device_path, config.session); !device) {
+    std::cerr << "bead serve: " << device.error().message << "\n";
+    return 2;
+  }
+  if (options.control_rate_hz) config.session.control_rate_hz = *options.control_rate_hz;
   config.runner.realtime_workers = options.control_workers;
   auto service = SessionService::open(config);
   if (!service) {
@@ -105,9 +112,10 @@ int run_cli(int argc, char** argv) {
       ->add_option("--control-workers", serve.control_workers,
                    "Realtime control threads (0: one per core but one)")
       ->capture_default_str();
-  serve_cmd->add_option("--rate", serve.control_rate_hz, "Control rate in Hz")
-      ->check(CLI::Range(100.0, 2500.0))
-      ->capture_default_str();
+  serve_cmd->add_option("--rate", serve.control_rate_hz, "Control rate in Hz (default 1000)")
+      ->check(CLI::Range(100.0, 2500.0));
+  serve_cmd->add_option("--device", serve.device_path,
+                        "Device JSON file: virtual mass, caps, arm (docs/api.md \"Device\")");
 
   SimulateOptions simulate;
   CLI::App* simulate_cmd = app.add_subcommand(
@@ -118,9 +126,10 @@ int run_cli(int argc, char** argv) {
                            "Patient model JSON file (default: limp arm, seed 0)");
   simulate_cmd->add_option("--out", simulate.out_path, "Result JSON file ('-' for stdout)")
       ->capture_default_str();
-  simulate_cmd->add_option("--rate", simulate.control_rate_hz, "Control rate in Hz")
-      ->check(CLI::Range(100.0, 2500.0))
-      ->capture_default_str();
+  simulate_cmd->add_option("--rate", simulate.control_rate_hz, "Control rate in Hz (default 1000)")
+      ->check(CLI::Range(100.0, 2500.0));
+  simulate_cmd->add_option("--device", simulate.device_path,
+                           "Device JSON file: virtual mass, caps, arm (docs/api.md \"Device\")");
 
   TrajectoryOptions trajectory;
   CLI::App* trajectory_cmd = app.add_subcommand(

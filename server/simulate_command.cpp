@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "server/device_config_json.hpp"
 #include "server/http_types.hpp"
 #include "server/json_input.hpp"
 #include "server/plan_json.hpp"
@@ -47,6 +48,7 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
               {"wall_time_s", wall_s},
               {"mean_tick_us",
                1e6 * wall_s / static_cast<double>(std::max<std::uint64_t>(1, session.ticks()))},
+              {"device", device_config_to_json(config)},
               {"plan", plan_to_json(*plan)},
               {"patient_model", patient_model_to_json(*model)},
               {"trials", trials},
@@ -74,7 +76,11 @@ int run_simulate(const SimulateOptions& options) {
   if (options.patient_path.empty() && request && plan->contains("patient_model"))
     patient = (*plan)["patient_model"];
   engine::SessionConfig config;
-  config.control_rate_hz = options.control_rate_hz;
+  if (auto device = read_device_config(options.device_path, config); !device) {
+    std::cerr << "bead simulate: " << device.error().message << "\n";
+    return 2;
+  }
+  if (options.control_rate_hz) config.control_rate_hz = *options.control_rate_hz;
   auto result = simulate_session(plan_body, patient, config);
   if (!result) {
     const auto& e = result.error();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "engine/core/result.hpp"
@@ -11,8 +12,9 @@ namespace bead::server {
 struct SimulateOptions {
   std::string plan_path;
   std::string patient_path;
-  std::string out_path = "-";  // "-" for stdout
-  double control_rate_hz = 1000.0;
+  std::string out_path = "-";             // "-" for stdout
+  std::optional<double> control_rate_hz;  // overrides the device file's
+  std::string device_path;                // empty: the default device
 };
 
 // Runs a whole session in fast pacing on this thread, with no server and no database, and
