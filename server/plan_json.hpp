@@ -10,9 +10,11 @@
 
 namespace bead::server {
 
-// JSON mapping of session plans (docs/api.md "Plans").
-// Reading is strict: unknown fields, wrong types, out-of-range values and points outside the
-// robot's workspace are Errors naming the field under `path`.
+// JSON mapping of session plans (docs/api.md "Plans"): every exercise kind and therapy mode.
+// Reading is strict: fields not of the exercise's kind and mode, wrong types, out-of-range values,
+// points outside the robot's workspace and planned paths that leave it (sampled on the plan's
+// MovementSchedule) are Errors naming the field under `path`. Writing gives the normal form,
+// every field with its default, which reads back as the same plan.
 engine::Result<engine::Plan> plan_from_json(const nlohmann::json& j, const std::string& path,
                                             const engine::RobotConfig& robot);
 nlohmann::json plan_to_json(const engine::Plan& plan);

@@ -76,8 +76,11 @@ Eigen::Vector3d PatientMotor::force(double t_s, double dt_s, const Eigen::Vector
   } else if (sub_movement_ == 1 && t_s >= plan_start_s_ + plan_.duration_s()) {
     plan(t_s, hand_position, hand_velocity, cue);  // at the PMV: the corrective sub-movement
   }
-  const double local = std::clamp(t_s - plan_start_s_, 0.0, plan_.duration_s());
-  const TrajectoryPoint ref = plan_.at(local);  // holds the target after the plan's end
+  const double local = t_s - plan_start_s_;
+  // Both hold their end after it.
+  const TrajectoryPoint ref = shaped_ != nullptr
+                                  ? shaped_->at(local)
+                                  : plan_.at(std::clamp(local, 0.0, plan_.duration_s()));
   Eigen::Vector3d push = model_.tracking_stiffness_n_per_m * (ref.position - hand_position) +
                          model_.tracking_damping_ns_per_m * (ref.velocity - hand_velocity);
   const double limit = strength * model_.max_force_n;
@@ -113,6 +116,7 @@ void PatientMotor::plan(double t_s, const Eigen::Vector3d& hand_position,
     sub_movement_ = 2;
   }
   plan_ = Quintic(from, to, duration);
+  shaped_ = cue.has_ball ? nullptr : cue.path;
   plan_start_s_ = t_s;
   planned_ = true;
 }

@@ -6,6 +6,7 @@
 #include "engine/sim/ball.hpp"
 #include "engine/sim/patient_model.hpp"
 #include "engine/trajectory/quintic.hpp"
+#include "engine/trajectory/trajectory.hpp"
 
 namespace bead::engine {
 
@@ -15,6 +16,9 @@ struct PatientCue {
   double start_s = 0.0;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   double duration_s = 1.0;  // the pace the patient plans its own movement at
+  // A shaped movement (over an obstacle, to a shelf): the patient follows this path, seen as
+  // the therapist showed it, rather than planning a straight reach. Not owned.
+  const Trajectory* path = nullptr;
   // An intercept: the ball (launched at ball_launch_s, session time) is the target instead.
   bool has_ball = false;
   BallConfig ball;
@@ -60,6 +64,7 @@ class PatientMotor {
   double intercept_s_ = 0.0;
   double plan_start_s_ = 0.0;
   Quintic plan_;
+  const Trajectory* shaped_ = nullptr;  // followed instead of plan_ when set
   double pushing_s_ = 0.0;
   std::uint32_t choices_ = 0;
 };

@@ -81,6 +81,8 @@ void TrialRunner::begin_trial(double now_s, const DeviceState& hand, Guidance& g
   cue_.start_s = now_s;
   cue_.target = m.path.end();
   cue_.duration_s = m.has_ball ? m.intercept_s : m.path.duration_s();
+  const bool shaped = m.kind == ExerciseKind::up_and_over || m.kind == ExerciseKind::superposition;
+  if (shaped && !m.starts_where_previous_ended) cue_.path = &m.path;
   if (m.has_ball) {
     ball_ = Ball(m.ball);
     cue_.has_ball = true;
@@ -124,7 +126,10 @@ void TrialRunner::start_moving(const DeviceState& hand, std::int32_t target, boo
     }
     return;
   }
-  if (m.mode == TherapyMode::passive && !m.starts_where_previous_ended) {
+  // Shaped paths (over an obstacle, to a shelf) keep their shape when assisted: the robot held
+  // the hand at their start until the patient initiated.
+  const bool shaped = m.kind == ExerciseKind::up_and_over || m.kind == ExerciseKind::superposition;
+  if ((m.mode == TherapyMode::passive || shaped) && !m.starts_where_previous_ended) {
     path_.planned = &m.path;
     return;
   }
@@ -269,12 +274,10 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
   g.trial_index = m.index;
   const Eigen::Vector3d target = m.option(static_cast<std::size_t>(selected_));
   if (phase_ == Phase::waiting) {
+    // The robot holds the hand at the start: the force sensor reads the patient's push alone
+    // (an active fork too: only once the choice is made does the robot let go).
     g.bead = resting_at(origin_);
-    g.force_n = m.mode == TherapyMode::active
-                    ? corridor_force(CorridorConfig{m.corridor_m, m.stiffness_n_per_m,
-                                                    m.damping_ns_per_m, m.assistance},
-                                     origin_, hand.position, hand.velocity)
-                    : bead_spring_force(spring_of(m), g.bead, hand);
+    g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
   } else if (phase_ == Phase::moving || m.mode == TherapyMode::active) {
     guide_moving(hand, clock_rate, g);
   } else {

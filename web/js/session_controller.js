@@ -413,6 +413,13 @@ export class SessionController {
   }
 
   renderTrials() {
+    // How the trial ended (reached, timed out, caught, missed, aborted) and who started it.
+    const outcomeTag = (t) => {
+      const outcome = t.outcome || (t.completed === false ? 'aborted' : 'reached');
+      const good = outcome === 'reached' || outcome === 'caught';
+      const label = outcome.replace('_', ' ') + (t.robot_initiated ? ' (robot started)' : '');
+      return el('span', { class: `tag ${good ? 'tag-ok' : 'tag-warn'}`, dataset: { outcome } }, label);
+    };
     const body = $('#trials-body');
     const rows = [...this.trials.values()].sort((a, b) => a.index - b.index).map((t) => {
       const num = t.is_return ? null : this.targetNumber(t.target || []);
@@ -425,7 +432,7 @@ export class SessionController {
         el('td', { class: 'num' }, fmtNum(t.tracking_max_m, 1, 1000)),
         el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 2, 1000)),
         el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 3)),
-        el('td', {}, t.completed === false ? el('span', { class: 'tag tag-warn' }, 'incomplete') : el('span', { class: 'tag tag-ok' }, 'completed')));
+        el('td', {}, outcomeTag(t)));
     });
     body.replaceChildren(...rows);
     $('#trials-empty').hidden = rows.length > 0;

@@ -171,23 +171,31 @@ TEST(TherapyModes, ActiveRecordsAStallAndTimesOutWithALimpPatient) {
   EXPECT_EQ(stalls, 1);
 }
 
+// Passive, and assisted (the robot keeps the path's shape; a weak patient initiates).
 TEST(TherapyModes, UpAndOverClearsTheObstacle) {
-  Exercise e;
-  e.kind = ExerciseKind::up_and_over;
-  e.start = Eigen::Vector3d(0.0, -0.1, -0.05);
-  e.targets = {Eigen::Vector3d(0.0, 0.1, -0.05)};
-  e.height_m = 0.12;
-  e.duration_s = 2.0;
-  const Recording r = run(Plan{{e}}, patient(0.0, 2));
-  ASSERT_EQ(r.trials.size(), 1u);
-  EXPECT_EQ(r.trials[0].outcome, TrialOutcome::reached);
-  // Where the hand crosses the obstacle's line (y = 0) it is above the obstacle's top.
-  double crossing_z = -1.0;
-  for (std::size_t i = 1; i < r.samples.size(); ++i) {
-    if (r.samples[i - 1].hand_position.y() < 0.0 && r.samples[i].hand_position.y() >= 0.0)
-      crossing_z = r.samples[i].hand_position.z();
+  for (const TherapyMode mode : {TherapyMode::passive, TherapyMode::active_assisted}) {
+    Exercise e;
+    e.kind = ExerciseKind::up_and_over;
+    e.mode = mode;
+    e.start = Eigen::Vector3d(0.0, -0.1, -0.05);
+    e.targets = {Eigen::Vector3d(0.0, 0.1, -0.05)};
+    e.height_m = 0.12;
+    e.duration_s = 2.0;
+    const Recording r = run(Plan{{e}}, patient(mode == TherapyMode::passive ? 0.0 : 0.3, 2));
+    ASSERT_EQ(r.trials.size(), 1u);
+    EXPECT_EQ(r.trials[0].outcome, TrialOutcome::reached) << to_string(mode);
+    EXPECT_FALSE(r.trials[0].robot_initiated) << to_string(mode);
+    // Where the hand crosses the obstacle's line (y = 0) it is above the obstacle's top. An
+    // assisted robot starts its path when it detects the patient's push, some 0.3 s after the
+    // patient began: the patient, ahead on the path, pulls the hand down by a few mm more.
+    double crossing_z = -1.0;
+    for (std::size_t i = 1; i < r.samples.size(); ++i) {
+      if (r.samples[i - 1].hand_position.y() < 0.0 && r.samples[i].hand_position.y() >= 0.0)
+        crossing_z = r.samples[i].hand_position.z();
+    }
+    const double margin = mode == TherapyMode::passive ? 0.005 : 0.01;
+    EXPECT_GT(crossing_z, -0.05 + e.height_m - margin) << to_string(mode);
   }
-  EXPECT_GT(crossing_z, -0.05 + e.height_m - 0.005);
 }
 
 TEST(TherapyModes, TargetSwitchingReachesTheNewTarget) {
@@ -353,8 +361,8 @@ std::uint64_t fnv1a(const std::vector<Sample>& samples) {
 // change is meant to alter the simulation, update the constant and say so in the commit.
 TEST(TherapyModes, GoldenHashOfAMixedSession) {
   const Recording r = run(mixed_plan(), trembling_patient());
-  EXPECT_EQ(r.samples.size(), 23264u);
-  EXPECT_EQ(fnv1a(r.samples), 2489025203714844094u);
+  EXPECT_EQ(r.samples.size(), 23341u);
+  EXPECT_EQ(fnv1a(r.samples), 8119175725678841303u);
   int outcomes[5] = {};
   for (const TrialRecord& t : r.trials) ++outcomes[static_cast<int>(t.outcome)];
   // Everything reached but the ball (this patient, assisted, catches it too).
