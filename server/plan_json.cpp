@@ -596,10 +596,11 @@ nlohmann::json exercise_to_json(const Exercise& e) {
 engine::Result<engine::Plan> plan_from_json(const nlohmann::json& j, const std::string& path,
                                             const engine::RobotConfig& robot) {
   JsonReader r(j, path);
-  r.only({"exercises"});
+  r.only({"force_cap_n", "exercises"});
+  engine::Plan plan;
+  plan.force_cap_n = r.number("force_cap_n", kMaxFeasibleCapN, 1.0, kMaxFeasibleCapN);
   const nlohmann::json& exercises = r.array("exercises", 1, 20);
   if (!r.ok()) return *r.error();
-  engine::Plan plan;
   for (std::size_t i = 0; i < exercises.size(); ++i) {
     auto e = exercise_from_json(exercises[i], index_field(r.field("exercises"), i), robot);
     if (!e) return e.error();
@@ -620,7 +621,7 @@ engine::Result<engine::Plan> plan_from_json(const nlohmann::json& j, const std::
 nlohmann::json plan_to_json(const engine::Plan& plan) {
   nlohmann::json exercises = nlohmann::json::array();
   for (const Exercise& e : plan.exercises) exercises.push_back(exercise_to_json(e));
-  return {{"exercises", exercises}};
+  return {{"force_cap_n", plan.force_cap_n}, {"exercises", exercises}};
 }
 
 nlohmann::json demo_plan_json() {

@@ -1,5 +1,7 @@
 #include "engine/therapy/movement_schedule.hpp"
 
+#include <algorithm>
+
 #include "engine/therapy/intercept_plan.hpp"
 
 namespace bead::engine {
@@ -50,12 +52,12 @@ Trajectory outbound_path(const Exercise& e, const Eigen::Vector3d& from,
   return build_or_line(spec);
 }
 
-void copy_settings(const Exercise& e, Movement& m) {
+void copy_settings(const Plan& plan, const Exercise& e, Movement& m) {
   m.rest_s = e.rest_s;
   m.stiffness_n_per_m = e.stiffness_n_per_m;
   m.damping_ns_per_m = e.damping_ns_per_m;
   m.assistance = e.assistance;
-  m.force_cap_n = e.force_cap_n;
+  m.force_cap_n = std::min(e.force_cap_n, plan.force_cap_n);
   m.force_threshold_n = e.force_threshold_n;
   m.initiation_timeout_s = e.initiation_timeout_s;
   m.corridor_m = e.corridor_m;
@@ -90,7 +92,7 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig
     m.is_return = is_return;
     m.kind = e.kind;
     m.mode = e.mode;
-    copy_settings(e, m);
+    copy_settings(plan, e, m);
     return m;
   };
   auto go_back = [&](const Exercise& e, int exercise, int rep, TherapyMode mode) {

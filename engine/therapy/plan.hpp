@@ -73,6 +73,8 @@ struct Exercise {
 
 struct Plan {
   std::vector<Exercise> exercises;
+  // The session's own force cap: every exercise's force_cap_n is limited to it.
+  double force_cap_n = 100.0;
 };
 
 }  // namespace bead::engine

@@ -622,3 +622,22 @@ TEST(PlanJson, WritesOnlyTheFieldsOfTheKindAndMode) {
 
 }  // namespace
 }  // namespace bead::server
+
+namespace bead::server {
+namespace {
+
+TEST(PlanJson, ThePlansForceCapIsTheSessionsAndBoundedByTheDevice) {
+  auto plan = plan_from_json(json::parse(R"({"force_cap_n": 30, "exercises": [
+      {"kind": "point_to_point", "targets": [[0.1, 0, 0]]}]})"),
+                             "plan", engine::RobotConfig{});
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_DOUBLE_EQ(plan->force_cap_n, 30.0);
+  EXPECT_DOUBLE_EQ(plan_to_json(*plan)["force_cap_n"].get<double>(), 30.0);
+  EXPECT_EQ(plan_error(R"({"force_cap_n": 150, "exercises": [
+      {"kind": "point_to_point", "targets": [[0.1, 0, 0]]}]})")
+                .field,
+            "plan.force_cap_n");
+}
+
+}  // namespace
+}  // namespace bead::server

@@ -129,3 +129,21 @@ TEST(MovementSchedule, MovementsFollowTheExerciseTimeMap) {
 
 }  // namespace
 }  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+// The session's cap (the plan's force_cap_n) limits every exercise's.
+TEST(MovementSchedule, ThePlansForceCapLimitsEveryMovement) {
+  Plan plan = bead::testing::demo_plan();
+  plan.exercises[0].force_cap_n = 60.0;
+  plan.force_cap_n = 25.0;
+  for (const Movement& m : MovementSchedule::from_plan(plan).movements)
+    EXPECT_DOUBLE_EQ(m.force_cap_n, 25.0);
+  plan.force_cap_n = 80.0;
+  for (const Movement& m : MovementSchedule::from_plan(plan).movements)
+    EXPECT_DOUBLE_EQ(m.force_cap_n, 60.0);
+}
+
+}  // namespace
+}  // namespace bead::engine
