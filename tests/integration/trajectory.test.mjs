@@ -5,13 +5,12 @@
 // Environment: BEAD_BIN = the bead binary; BEAD_WEB = the web root (defaults to web/ here).
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-import { startServer, makeTempDir, requiredEnv } from './lib/server.mjs';
-import { expectJson, expectError } from './lib/bead.mjs';
+import { startServer, makeTempDir } from './lib/server.mjs';
+import { expectJson, expectError, runBead as bead } from './lib/bead.mjs';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 process.env.BEAD_WEB ??= path.resolve(HERE, '../../web');
@@ -27,15 +26,6 @@ const BAD_B = Object.freeze({
 });
 
 const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-
-// Runs the bead binary with `args`, `input` on stdin; resolves {status, stdout, stderr}.
-function bead(args, input = '') {
-  const bin = requiredEnv('BEAD_BIN');
-  assert.ok(fs.existsSync(bin), `BEAD_BIN=${bin} does not exist: build the bead target first`);
-  const r = spawnSync(bin, args, { input, encoding: 'utf8', timeout: 60_000, maxBuffer: 1 << 28 });
-  assert.equal(r.error, undefined, `running ${bin} ${args.join(' ')}: ${r.error}`);
-  return { status: r.status, signal: r.signal, stdout: r.stdout, stderr: r.stderr };
-}
 
 // Parses the trajectory CSV: asserts the header and that every row is 13 finite numbers.
 function parseTrajectoryCsv(text) {

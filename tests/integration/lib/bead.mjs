@@ -1,7 +1,11 @@
 // Shared fixtures and helpers for the integration suites: the demo plan, creating patients and
 // sessions, waiting for a state, parsing the telemetry CSV.
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import crypto from 'node:crypto';
+import fs from 'node:fs';
+
+import { requiredEnv } from './server.mjs';
 
 export const DEMO_PLAN = Object.freeze({
   exercises: [
@@ -155,4 +159,13 @@ export async function waitForSettled(server, id, timeoutMs = 15_000) {
     if (Date.now() > deadline) assert.fail(`session ${id}: expected its stored record to settle within ${timeoutMs} ms`);
     prev = cur;
   }
+}
+
+// Runs the bead binary (BEAD_BIN) with `args` and `input` on stdin: {status, signal, stdout, stderr}.
+export function runBead(args, input = '') {
+  const bin = requiredEnv('BEAD_BIN');
+  assert.ok(fs.existsSync(bin), `BEAD_BIN=${bin} does not exist: build the bead target first`);
+  const r = spawnSync(bin, args, { input, encoding: 'utf8', timeout: 120_000, maxBuffer: 1 << 28 });
+  assert.equal(r.error, undefined, `running ${bin} ${args.join(' ')}: ${r.error}`);
+  return { status: r.status, signal: r.signal, stdout: r.stdout, stderr: r.stderr };
 }
