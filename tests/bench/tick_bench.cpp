@@ -19,12 +19,23 @@ Plan demo_plan() {
   return Plan{{e}};
 }
 
-void BM_SessionTick(benchmark::State& state) {
+// The active mode's tick: the bead is the path point nearest the hand (58 path evaluations),
+// the corridor force, and a patient that moves by itself; forks selected by force in between.
+Plan active_plan() {
+  Exercise reach;
+  reach.mode = TherapyMode::active;
+  reach.time_map.kind = TimeMapKind::progress;
+  reach.targets = {Eigen::Vector3d(0.12, 0, 0), Eigen::Vector3d(0, 0.1, 0.05)};
+  reach.return_to_start = true;
+  reach.duration_s = 1.5;
+  reach.repetitions = 200;
+  return Plan{{reach}};
+}
+
+void run_ticks(benchmark::State& state, const Plan& plan, const PatientModel& patient) {
   SessionConfig config;
   config.pacing = Pacing::fast;
-  PatientModel limp;
-  limp.seed = 7;
-  Session session(config, MovementSchedule::from_plan(demo_plan()), limp);
+  Session session(config, MovementSchedule::from_plan(plan), patient);
   session.attach();
   (void)session.request(SessionCommand::start);
   Sample sample;
@@ -43,7 +54,21 @@ void BM_SessionTick(benchmark::State& state) {
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * session.dt_s(), benchmark::Counter::kIsRate);
 }
+
+void BM_SessionTick(benchmark::State& state) {
+  PatientModel limp;
+  limp.seed = 7;
+  run_ticks(state, demo_plan(), limp);
+}
 BENCHMARK(BM_SessionTick)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+void BM_ActiveSessionTick(benchmark::State& state) {
+  PatientModel healthy;
+  healthy.strength = 1.0;
+  healthy.seed = 7;
+  run_ticks(state, active_plan(), healthy);
+}
+BENCHMARK(BM_ActiveSessionTick)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
 // Baseline: the simulated device alone (ODE world of robot and limp arm, one dWorldStep) with no
 // commanded force, resting at the workspace centre; the tick's cost above this is Bead's own.
