@@ -54,6 +54,11 @@ class JsonReader {
   std::optional<engine::Error> error_;
 };
 
+// The path of element i of the list at `list`: "plan.exercises[2]".
+inline std::string index_field(const std::string& list, std::size_t i) {
+  return list + "[" + std::to_string(i) + "]";
+}
+
 // Reads an [x, y, z] array of finite numbers.
 std::optional<Eigen::Vector3d> point_from_json(const nlohmann::json& value);
 nlohmann::json point_to_json(const Eigen::Vector3d& p);
