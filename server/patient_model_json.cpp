@@ -34,7 +34,7 @@ void read_intent(JsonReader& parent, engine::IntentConfig& intent) {
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!v[i].is_number_integer() || v[i].get<long long>() < 0 ||
         v[i].get<long long>() > kMaxTargetIndex) {
-      parent.fail(field + "[" + std::to_string(i) + "]", "invalid_field",
+      parent.fail(index_field(field, i), "invalid_field",
                   "must be a target index from 0 to " + std::to_string(kMaxTargetIndex) + " (got " +
                       v[i].dump() + ")");
       return;

@@ -51,8 +51,8 @@ engine::Result<TrajectorySpec> spec_from_json(const json& j, const std::string& 
     const json& components = r.array("components", 1, engine::TrajectoryLimits::kMaxComponents);
     if (!r.ok()) return *r.error();
     for (std::size_t i = 0; i < components.size(); ++i) {
-      auto c = spec_from_json(components[i], r.field("components") + "[" + std::to_string(i) + "]",
-                              true, depth + 1);
+      auto c =
+          spec_from_json(components[i], index_field(r.field("components"), i), true, depth + 1);
       if (!c) return c.error();
       spec.components.push_back(std::move(*c));
     }
