@@ -18,23 +18,13 @@ const HERE = path.dirname(fileURLToPath(import.meta.url));
 process.env.BEAD_WEB ??= path.resolve(HERE, '../../web');
 
 const FORK_TARGETS = [[0.1, 0.1, 0], [0.12, -0.06, 0], [-0.08, 0.06, 0.05]];
-// Tossed up from below the workspace: it peaks inside it about 0.47 s after the launch.
-const LAUNCH = { position: [0.05, 0.35, -1.0], velocity: [0, -0.5, 4.65] };
 
-const EVERY_KIND = Object.freeze({
-  exercises: [
-    { kind: 'point_to_point', mode: 'passive', targets: [[0.1, 0.05, 0]], return_to_start: true, duration_s: 1 },
-    { kind: 'up_and_over', mode: 'active_assisted', from: [0, 0, 0], to: [0, 0.12, 0], height_m: 0.08, return_to_start: true },
-    { kind: 'fork', mode: 'active_assisted', targets: FORK_TARGETS, return_to_start: true, repetitions: 4, duration_s: 1, rest_s: 0.2 },
-    { kind: 'fork', mode: 'active', targets: FORK_TARGETS, return_to_start: true, repetitions: 2, duration_s: 1 },
-    { kind: 'superposition', mode: 'active', target: [0.1, 0, 0], parts: [{ displacement: [0, 0, 0.08], start_s: 0.7, duration_s: 1.2 }], return_to_start: true },
-    { kind: 'superposition', mode: 'passive', target: [0.12, 0.05, 0], switch_at_s: 0.6, new_target: [0.12, -0.08, 0], return_to_start: true },
-    { kind: 'intercept', mode: 'active_assisted', launch: LAUNCH, duration_s: 1.5, return_to_start: true },
-  ],
-});
+// Every kind in its modes, and a patient that can do them (tests/fixtures; README's example).
+const FIXTURES = path.resolve(HERE, '../fixtures');
+const EVERY_KIND = Object.freeze(JSON.parse(fs.readFileSync(path.join(FIXTURES, 'every_kind_plan.json'), 'utf8')));
+const PATIENT = Object.freeze(JSON.parse(fs.readFileSync(path.join(FIXTURES, 'healthy_patient.json'), 'utf8')));
 const TRIAL_KEYS = ['exercise', 'kind', 'mode', 'target', 'selected_target', 'intended_target', 'outcome',
   'movement_time_s', 'tracking_rms_m'];
-const PATIENT = Object.freeze({ strength: 0.7, seed: 21, intent: 'random', tremor: { amplitude_n: 1, frequency_hz: 5 } });
 
 const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 
@@ -69,10 +59,8 @@ describe('bead simulate: every kind and mode', () => {
   after(() => tmp?.cleanup());
 
   test('trials carry kind, mode, selection and outcome; forks select the intended target; the ball is caught', () => {
-    const plan = path.join(tmp.dir, 'plan.json');
-    const patient = path.join(tmp.dir, 'patient.json');
-    fs.writeFileSync(plan, JSON.stringify(EVERY_KIND));
-    fs.writeFileSync(patient, JSON.stringify(PATIENT));
+    const plan = path.join(FIXTURES, 'every_kind_plan.json');
+    const patient = path.join(FIXTURES, 'healthy_patient.json');
     const r = runBead(['simulate', '--plan', plan, '--patient', patient]);
     assert.equal(r.status, 0, `bead simulate: exit ${r.status}, stderr ${r.stderr}`);
     const out = JSON.parse(r.stdout);
