@@ -17,12 +17,12 @@ import {
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 process.env.BEAD_WEB ??= path.resolve(HERE, '../../web');
 
-const FORK_TARGETS = [[0.1, 0.1, 0], [0.12, -0.06, 0], [-0.08, 0.06, 0.05]];
 
 // Every kind in its modes, and a patient that can do them (tests/fixtures; README's example).
 const FIXTURES = path.resolve(HERE, '../fixtures');
 const EVERY_KIND = Object.freeze(JSON.parse(fs.readFileSync(path.join(FIXTURES, 'every_kind_plan.json'), 'utf8')));
 const PATIENT = Object.freeze(JSON.parse(fs.readFileSync(path.join(FIXTURES, 'healthy_patient.json'), 'utf8')));
+const FORK_TARGETS = EVERY_KIND.exercises.find((e) => e.kind === 'fork').targets;
 const TRIAL_KEYS = ['exercise', 'kind', 'mode', 'target', 'selected_target', 'intended_target', 'outcome',
   'movement_time_s', 'tracking_rms_m'];
 
