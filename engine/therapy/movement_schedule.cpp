@@ -1,6 +1,7 @@
 #include "engine/therapy/movement_schedule.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "engine/therapy/intercept_plan.hpp"
 
@@ -68,12 +69,15 @@ void copy_settings(const Plan& plan, const Exercise& e, Movement& m) {
 
 }  // namespace
 
-MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig& robot) {
+MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig& robot,
+                                             std::size_t max_movements) {
   MovementSchedule schedule;
   if (!plan.exercises.empty()) schedule.home = plan.exercises.front().start;
   double t = 0.0;
   Eigen::Vector3d position = schedule.home;
-  bool position_known = true;  // false after a fork or a catch: only the session knows
+  // False after a fork or a catch: only the session knows which target, or where. (An active
+  // movement ends within its target radius: the session blends that last offset out.)
+  bool position_known = true;
   auto add = [&](Movement m, const Eigen::Vector3d& end, bool end_known, double window_s) {
     m.index = static_cast<std::int32_t>(schedule.movements.size());
     m.starts_where_previous_ended = !position_known;
@@ -95,18 +99,34 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig
     copy_settings(plan, e, m);
     return m;
   };
-  auto go_back = [&](const Exercise& e, int exercise, int rep, TherapyMode mode) {
+  // Back to the exercise's start: over the obstacle again for an up-and-over.
+  auto go_back = [&](const Exercise& e, int exercise, int rep) {
     Movement m = movement(e, exercise, rep, true);
-    m.mode = mode;
-    if (e.kind != ExerciseKind::up_and_over) m.kind = ExerciseKind::point_to_point;
-    m.path = e.kind == ExerciseKind::up_and_over && position_known
-                 ? outbound_path(e, position, e.start)
-                 : build_or_line(reach_spec(e, position, e.start));
+    m.keeps_shape = e.kind == ExerciseKind::up_and_over;
+    if (!m.keeps_shape) m.kind = ExerciseKind::point_to_point;
+    m.path = m.keeps_shape ? outbound_path(e, position, e.start)
+                           : build_or_line(reach_spec(e, position, e.start));
     const double d = m.path.duration_s();
     add(std::move(m), e.start, true, d);
   };
+  // From the previous exercise's end to this one's start: the robot brings the arm there, in a
+  // straight passive reach with the default guidance (the exercise's own may be too weak).
+  auto transfer = [&](const Exercise& e, int exercise) {
+    Movement m;
+    m.exercise_index = exercise;
+    m.is_return = true;
+    m.rest_s = e.rest_s;
+    m.force_cap_n = std::min(e.force_cap_n, plan.force_cap_n);
+    TrajectorySpec spec;
+    spec.from.p = position;
+    spec.to.p = e.start;
+    spec.duration_s = e.duration_s;
+    m.path = build_or_line(spec);
+    add(std::move(m), e.start, true, e.duration_s);
+  };
   auto go_out = [&](const Exercise& e, int exercise, int rep, const Eigen::Vector3d& target) {
     Movement m = movement(e, exercise, rep, false);
+    m.keeps_shape = e.kind == ExerciseKind::up_and_over || e.kind == ExerciseKind::superposition;
     m.path = outbound_path(e, position, target);
     const Eigen::Vector3d end = m.path.end();
     const double d = m.path.duration_s();
@@ -116,11 +136,14 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig
   for (std::size_t i = 0; i < plan.exercises.size(); ++i) {
     const Exercise& e = plan.exercises[i];
     const int index = static_cast<int>(i);
-    // Moving from the previous exercise's end to this one's start is a passive movement of its
-    // own: the robot brings the arm there.
-    if (!position_known || (position - e.start).norm() > 1e-9)
-      go_back(e, index, 0, TherapyMode::passive);
-    for (int rep = 0; rep < e.repetitions; ++rep) {
+    if (!position_known || (position - e.start).norm() > 1e-9) transfer(e, index);
+    std::optional<InterceptPlan> meet;
+    if (e.kind == ExerciseKind::intercept) {
+      InterceptSearch search;
+      search.window_s = e.duration_s;
+      meet = plan_intercept(robot, e.start, e.launch, search);
+    }
+    for (int rep = 0; rep < e.repetitions && schedule.movements.size() <= max_movements; ++rep) {
       if (e.kind == ExerciseKind::fork) {
         Movement m = movement(e, index, rep, false);
         m.offered = e.targets;
@@ -128,27 +151,24 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig
           m.offered_paths.push_back(build_or_line(reach_spec(e, e.start, target)));
         m.path = m.offered_paths.front();
         add(std::move(m), e.targets.front(), false, e.duration_s);
-        if (e.return_to_start) go_back(e, index, rep, e.mode);
+        if (e.return_to_start) go_back(e, index, rep);
       } else if (e.kind == ExerciseKind::intercept) {
         Movement m = movement(e, index, rep, false);
         m.has_ball = true;
         m.ball = e.launch;
         m.ball_window_s = e.duration_s;
-        InterceptSearch search;
-        search.window_s = e.duration_s;
-        const auto meet = plan_intercept(robot, e.start, e.launch, search);
         m.intercept_s = meet ? meet->t_s : e.duration_s;
         m.path = Trajectory::min_jerk(e.start, meet ? meet->point : e.start, m.intercept_s);
         const Eigen::Vector3d end = m.path.end();
         add(std::move(m), end, false, e.duration_s);
-        if (e.return_to_start) go_back(e, index, rep, e.mode);
+        if (e.return_to_start) go_back(e, index, rep);
       } else {
         for (const Eigen::Vector3d& target : e.targets) {
           go_out(e, index, rep, target);
-          if (e.return_to_start) go_back(e, index, rep, e.mode);
+          if (e.return_to_start) go_back(e, index, rep);
         }
       }
-      if (!e.return_to_start && rep + 1 < e.repetitions) go_back(e, index, rep, e.mode);
+      if (!e.return_to_start && rep + 1 < e.repetitions) go_back(e, index, rep);
     }
   }
   schedule.duration_s = t;

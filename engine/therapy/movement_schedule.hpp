@@ -27,8 +27,12 @@ struct Movement {
   std::vector<Eigen::Vector3d> offered;
   std::vector<Trajectory> offered_paths;
   // The movement starts where the previous one ended, which only the session knows (after a
-  // fork or a catch): it is planned live, minimum jerk from there to path.end().
+  // fork or a catch). Every movement starts where the bead is: the session blends any offset
+  // from the planned start out over the movement.
   bool starts_where_previous_ended = false;
+  // A shaped path (over an obstacle, to a shelf) keeps its shape in every mode, and the patient
+  // follows it; other paths are straight reaches, replanned from the hand when assisted.
+  bool keeps_shape = false;
   // An intercept: the ball, launched when the movement starts, is in play for window_s; the
   // robot's plan meets it at intercept_s after the launch, at path.end().
   bool has_ball = false;
@@ -67,7 +71,9 @@ struct MovementSchedule {
   double duration_s = 0.0;                         // nominal
   Eigen::Vector3d home = Eigen::Vector3d::Zero();  // where the hand starts
 
-  static MovementSchedule from_plan(const Plan& plan, const RobotConfig& robot = {});
+  // Stops expanding once it has more than max_movements (for a caller that refuses such plans).
+  static MovementSchedule from_plan(const Plan& plan, const RobotConfig& robot = {},
+                                    std::size_t max_movements = SIZE_MAX);
 };
 
 }  // namespace bead::engine

@@ -71,6 +71,13 @@ struct Exercise {
   double target_radius_m = 0.02;
 };
 
+// Whether an exercise's movement waits for the patient to initiate (and so takes a force
+// threshold): every movement of active_assisted, and an active fork, whose path the choice makes.
+inline bool waits_for_initiation(ExerciseKind kind, TherapyMode mode) {
+  return mode == TherapyMode::active_assisted ||
+         (mode == TherapyMode::active && kind == ExerciseKind::fork);
+}
+
 struct Plan {
   std::vector<Exercise> exercises;
   // The session's own force cap: every exercise's force_cap_n is limited to it.

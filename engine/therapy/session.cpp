@@ -95,7 +95,7 @@ void Session::enter(SessionState next) {
     run_out_ticks_left_ = next == SessionState::completed
                               ? 0
                               : static_cast<std::uint64_t>(std::llround(config_.run_out_s / dt_s_));
-    if (runner_.abort(last_sample_)) push_trial(runner_.finished_trial());
+    if (runner_.abort()) push_trial(runner_.finished_trial());
   }
 }
 
@@ -188,7 +188,6 @@ void Session::tick() {
     if (overflow_run_ == 0) overflow_run_t_s_ = sample.t_s;
     ++overflow_run_;
   }
-  last_sample_ = sample;
   ticks_.fetch_add(1, std::memory_order_relaxed);
 
   if (!terminal) {

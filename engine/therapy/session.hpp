@@ -125,7 +125,6 @@ class Session {
   std::uint64_t run_out_ticks_left_ = 0;
   std::uint64_t overflow_run_ = 0;  // samples lost since the ring was last accepting
   double overflow_run_t_s_ = 0.0;
-  Sample last_sample_;
 
   // Shared with other threads.
   std::atomic<SessionState> state_{SessionState::created};

@@ -6,6 +6,7 @@
 #include "engine/control/bead_spring.hpp"
 #include "engine/control/corridor_force.hpp"
 #include "engine/therapy/fork_selection.hpp"
+#include "engine/therapy/intercept_plan.hpp"
 #include "engine/trajectory/nearest_point.hpp"
 
 namespace bead::engine {
@@ -31,17 +32,31 @@ BeadSpringConfig spring_of(const Movement& m) {
 }
 
 bool waits_for_patient(const Movement& m) {
-  return m.mode == TherapyMode::active_assisted ||
-         (m.mode == TherapyMode::active && m.option_count() > 1);
+  return waits_for_initiation(m.kind, m.mode);
 }
 
 }  // namespace
 
 TrajectoryPoint TrialRunner::LivePath::at(double t_s) const {
-  if (planned != nullptr) return planned->at(t_s);
-  const double d = quintic.duration_s();
-  if (t_s >= d) return resting_at(quintic.at(d).position);
-  return quintic.at(std::max(t_s, 0.0));
+  if (planned == nullptr) {
+    const double d = quintic.duration_s();
+    if (t_s >= d) return resting_at(quintic.at(d).position);
+    return quintic.at(std::max(t_s, 0.0));
+  }
+  TrajectoryPoint p = planned->at(t_s);
+  const double d = planned->duration_s();
+  if (offset.isZero(0.0) || t_s >= d || !(d > 0.0)) return p;
+  if (t_s <= 0.0) {
+    p.position += offset;
+    return p;
+  }
+  // The start offset fades out with a minimum-jerk profile (Fligge eq 3) over the movement.
+  const Derivatives s = min_jerk_in_e(t_s / d, 1.0 / d);
+  p.position += (1.0 - s.value) * offset;
+  p.velocity -= s.d1 * offset;
+  p.acceleration -= s.d2 * offset;
+  p.jerk -= s.d3 * offset;
+  return p;
 }
 
 double TrialRunner::LivePath::duration_s() const {
@@ -75,14 +90,16 @@ void TrialRunner::begin_trial(double now_s, const DeviceState& hand, Guidance& g
   const Movement& m = movement();
   tracker_.begin(m);
   tracking_ = true;
-  origin_ = m.starts_where_previous_ended ? hold_ : m.path.start();
+  origin_ = hold_;  // where the bead rests: the planned start, or where the last movement ended
+  selected_ = 0;
+  // A fork's choice is not made yet.
+  tracker_.record().selected_target = m.option_count() > 1 ? -1 : 0;
   cue_ = PatientCue{};
   cue_.id = m.index;
   cue_.start_s = now_s;
   cue_.target = m.path.end();
   cue_.duration_s = m.has_ball ? m.intercept_s : m.path.duration_s();
-  const bool shaped = m.kind == ExerciseKind::up_and_over || m.kind == ExerciseKind::superposition;
-  if (shaped && !m.starts_where_previous_ended) cue_.path = &m.path;
+  if (m.keeps_shape) cue_.path = &m.path;
   if (m.has_ball) {
     ball_ = Ball(m.ball);
     cue_.has_ball = true;
@@ -115,31 +132,17 @@ void TrialRunner::start_moving(const DeviceState& hand, std::int32_t target, boo
   phase_t_s_ = 0.0;
   progress_s_ = last_progress_s_ = last_progress_at_s_ = 0.0;
   stalled_ = false;
-  if (m.mode == TherapyMode::active) {
+  // The planned path, from where the bead is (passive, active, and shaped paths when assisted:
+  // the robot held the hand at their start until the patient initiated).
+  if (m.mode != TherapyMode::active_assisted || m.keeps_shape) {
     path_.planned = &m.option_path(static_cast<std::size_t>(target));
-    if (m.starts_where_previous_ended) {
-      path_.planned = nullptr;
-      path_.quintic =
-          Quintic(BoundaryState{origin_, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
-                  BoundaryState{r.target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
-                  m.path.duration_s());
-    }
-    return;
-  }
-  // Shaped paths (over an obstacle, to a shelf) keep their shape when assisted: the robot held
-  // the hand at their start until the patient initiated.
-  const bool shaped = m.kind == ExerciseKind::up_and_over || m.kind == ExerciseKind::superposition;
-  if ((m.mode == TherapyMode::passive || shaped) && !m.starts_where_previous_ended) {
-    path_.planned = &m.path;
+    path_.offset = origin_ - path_.planned->start();
     return;
   }
   // From the hand's state: a general quintic (Fligge eq 6) when it is already moving; to an
   // intercept, timed to meet the ball.
   path_.planned = nullptr;
-  const bool from_hand = m.mode == TherapyMode::active_assisted;
-  const BoundaryState from{from_hand ? hand.position : origin_,
-                           from_hand ? hand.velocity : Eigen::Vector3d::Zero(),
-                           Eigen::Vector3d::Zero()};
+  const BoundaryState from{hand.position, hand.velocity, Eigen::Vector3d::Zero()};
   double duration = m.path.duration_s();
   if (m.has_ball) duration = m.intercept_s - trial_t_s_;
   path_.quintic =
@@ -158,9 +161,8 @@ void TrialRunner::finish_trial(TrialOutcome outcome, const Eigen::Vector3d& hold
   ++index_;
 }
 
-bool TrialRunner::abort(const Sample& last) {
+bool TrialRunner::abort() {
   if (!tracking_) return false;
-  tracker_.add(last);
   // A trial whose movement had finished counts as reached; its settling was cut short.
   const bool moved = phase_ == Phase::settling;
   finished_ = tracker_.finish(moved ? TrialOutcome::reached : TrialOutcome::aborted);
@@ -227,36 +229,21 @@ void TrialRunner::guide_moving(const DeviceState& hand, double clock_rate, Guida
   g.force_n = bead_spring_force(spring_of(m), p, hand);
 }
 
-Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bool holding,
-                           const DeviceState& hand) {
-  Guidance g;
-  g.bead = resting_at(hold_);
-  if (done()) {
-    g.force_n = bead_spring_force(BeadSpringConfig{}, g.bead, hand);
-    return g;
-  }
+void TrialRunner::advance(double now_s, double plan_dt_s, const DeviceState& hand, Guidance& g) {
   const Movement& m = movement();
-  g.force_cap_n = m.force_cap_n;
-  phase_t_s_ += plan_dt_s;
-  if (tracking_) trial_t_s_ += plan_dt_s;
-  if (cue_.has_ball && tracking_) ball_.step(plan_dt_s, hand.position);
-
   switch (phase_) {
     case Phase::rest:
-      if (phase_t_s_ >= m.rest_s) {
-        begin_trial(now_s, hand, g);
-        break;
-      }
-      g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
-      return g;
+      if (phase_t_s_ >= m.rest_s) begin_trial(now_s, hand, g);
+      break;
     case Phase::waiting: {
       const std::int32_t initiated = detect_initiation(hand, plan_dt_s);
+      // An assisted intercept must start in time to meet the ball.
+      const double deadline = m.has_ball ? std::min(m.initiation_timeout_s,
+                                                    m.intercept_s - InterceptSearch{}.min_lead_s)
+                                         : m.initiation_timeout_s;
       if (initiated >= 0) {
         start_moving(hand, initiated, false);
-      } else if (m.mode == TherapyMode::active_assisted &&
-                 trial_t_s_ >= std::min(m.initiation_timeout_s, m.has_ball
-                                                                    ? m.intercept_s - 0.3
-                                                                    : m.initiation_timeout_s)) {
+      } else if (m.mode == TherapyMode::active_assisted && trial_t_s_ >= deadline) {
         start_moving(hand, 0, true);  // the robot starts the movement itself
       }
       break;
@@ -270,10 +257,13 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
     case Phase::settling:
       break;
   }
+}
 
-  g.trial_index = m.index;
-  const Eigen::Vector3d target = m.option(static_cast<std::size_t>(selected_));
-  if (phase_ == Phase::waiting) {
+void TrialRunner::guide(const DeviceState& hand, double clock_rate, bool holding, Guidance& g) {
+  const Movement& m = movement();
+  if (phase_ == Phase::rest) {
+    g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
+  } else if (phase_ == Phase::waiting) {
     // The robot holds the hand at the start: the force sensor reads the patient's push alone
     // (an active fork too: only once the choice is made does the robot let go).
     g.bead = resting_at(origin_);
@@ -284,17 +274,20 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
     g.bead = resting_at(path_.end());
     g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
   }
-  // The active mode pauses by holding the hand where it was when the pause began.
-  if (holding && m.mode == TherapyMode::active) {
-    if (!was_holding_) pause_hold_ = hand.position;
-    g.force_n = bead_spring_force(spring_of(m), resting_at(pause_hold_), hand);
+  // An active movement pauses by holding the hand where it was when the pause began, whatever
+  // the exercise's assistance (the others hold it at their bead, which stands still).
+  if (holding && m.mode == TherapyMode::active && phase_ != Phase::rest &&
+      phase_ != Phase::waiting) {
+    BeadSpringConfig hold = spring_of(m);
+    hold.assistance = 1.0;
+    g.force_n = bead_spring_force(hold, resting_at(pause_hold_), hand);
   }
-  was_holding_ = holding;
+}
 
-  // Outcomes.
+void TrialRunner::decide(const DeviceState& hand, Guidance& g) {
+  const Movement& m = movement();
+  const Eigen::Vector3d target = m.option(static_cast<std::size_t>(selected_));
   const double to_target = (hand.position - target).norm();
-  const double window =
-      m.mode == TherapyMode::active ? m.movement_timeout_s : m.initiation_timeout_s;
   if (m.has_ball && tracking_) {
     if (ball_.caught()) {
       finish_trial(TrialOutcome::caught, hand.position, g);
@@ -305,6 +298,7 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
     const bool settled =
         to_target <= m.target_radius_m && hand.velocity.norm() <= kSettleSpeedMPerS;
     if (settled || phase_t_s_ >= MovementSchedule::kSettleS) {
+      // An active movement ends where the patient stopped; the next one starts from there.
       const Eigen::Vector3d hold = m.mode == TherapyMode::active ? hand.position : path_.end();
       finish_trial(to_target <= m.target_radius_m ? TrialOutcome::reached : TrialOutcome::timed_out,
                    hold, g);
@@ -318,9 +312,31 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
     } else if (trial_t_s_ >= m.movement_timeout_s) {
       finish_trial(TrialOutcome::timed_out, hand.position, g);
     }
-  } else if (phase_ == Phase::waiting && m.mode == TherapyMode::active && trial_t_s_ >= window) {
-    finish_trial(TrialOutcome::timed_out, hand.position, g);
+  } else if (phase_ == Phase::waiting && m.mode == TherapyMode::active &&
+             trial_t_s_ >= m.movement_timeout_s) {
+    finish_trial(TrialOutcome::timed_out, origin_, g);  // no choice was made
   }
+}
+
+Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bool holding,
+                           const DeviceState& hand) {
+  Guidance g;
+  g.bead = resting_at(hold_);
+  if (holding && !was_holding_) pause_hold_ = hand.position;
+  was_holding_ = holding;
+  if (done()) {
+    g.force_n = bead_spring_force(BeadSpringConfig{}, g.bead, hand);
+    return g;
+  }
+  g.force_cap_n = movement().force_cap_n;
+  phase_t_s_ += plan_dt_s;
+  if (tracking_) trial_t_s_ += plan_dt_s;
+  if (cue_.has_ball && tracking_) ball_.step(plan_dt_s, hand.position);
+  // While paused nothing begins or ends: the phase's guidance holds the hand.
+  if (!holding) advance(now_s, plan_dt_s, hand, g);
+  if (tracking_) g.trial_index = movement().index;
+  guide(hand, clock_rate, holding, g);
+  if (!holding && tracking_) decide(hand, g);
   return g;
 }
 

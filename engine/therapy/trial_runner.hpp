@@ -30,7 +30,8 @@ struct Guidance {
 // each trial. Runs on the tick: allocates nothing after reserve().
 class TrialRunner {
  public:
-  explicit TrialRunner(const MovementSchedule& schedule);
+  explicit TrialRunner(const MovementSchedule& schedule);  // kept by reference
+  explicit TrialRunner(MovementSchedule&&) = delete;
 
   void reserve(double dt_s);
   // One tick. plan_dt_s is the plan clock's advance (0 while paused); clock_rate scales the
@@ -40,8 +41,9 @@ class TrialRunner {
   // This tick's telemetry, for the running trial's measurement.
   void record(const Sample& sample);
   // The session ended: the running trial (if any) ends as aborted, or as reached when its
-  // movement had finished. True when there was one (finished_trial() holds it).
-  bool abort(const Sample& last);
+  // movement had finished, at its last recorded sample. True when there was one
+  // (finished_trial() holds it).
+  bool abort();
 
   // The patient's intent for the trial that began this tick (forks: an offered target's index).
   void set_intended(std::int32_t target);
@@ -54,9 +56,11 @@ class TrialRunner {
  private:
   enum class Phase : std::uint8_t { rest, waiting, moving, settling };
 
-  // The movement's live path: the planned trajectory, or a quintic planned in the tick.
+  // The movement's live path: the planned trajectory (its start moved to where the bead is, the
+  // offset fading out over the movement), or a quintic planned in the tick.
   struct LivePath {
     const Trajectory* planned = nullptr;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
     Quintic quintic;
     TrajectoryPoint at(double t_s) const;
     double duration_s() const;
@@ -69,6 +73,10 @@ class TrialRunner {
   void finish_trial(TrialOutcome outcome, const Eigen::Vector3d& hold, Guidance& g);
   // The force-detected initiation of the waiting phase (eqs 19-22); -1 while none.
   std::int32_t detect_initiation(const DeviceState& hand, double plan_dt_s);
+  // One tick's parts: the phase's transitions, the robot's guidance, the trial's outcome.
+  void advance(double now_s, double plan_dt_s, const DeviceState& hand, Guidance& g);
+  void guide(const DeviceState& hand, double clock_rate, bool holding, Guidance& g);
+  void decide(const DeviceState& hand, Guidance& g);
   void guide_moving(const DeviceState& hand, double clock_rate, Guidance& g);
   void follow_progress(const DeviceState& hand, Guidance& g);
 

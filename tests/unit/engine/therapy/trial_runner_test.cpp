@@ -361,8 +361,8 @@ std::uint64_t fnv1a(const std::vector<Sample>& samples) {
 // change is meant to alter the simulation, update the constant and say so in the commit.
 TEST(TherapyModes, GoldenHashOfAMixedSession) {
   const Recording r = run(mixed_plan(), trembling_patient());
-  EXPECT_EQ(r.samples.size(), 23341u);
-  EXPECT_EQ(fnv1a(r.samples), 8119175725678841303u);
+  EXPECT_EQ(r.samples.size(), 23344u);
+  EXPECT_EQ(fnv1a(r.samples), 637195827613630955u);
   int outcomes[5] = {};
   for (const TrialRecord& t : r.trials) ++outcomes[static_cast<int>(t.outcome)];
   // Everything reached but the ball (this patient, assisted, catches it too).
@@ -396,6 +396,101 @@ TEST(TherapyModes, TicksOfEveryModeAllocateNothing) {
   EXPECT_TRUE(s.finished());
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(sink.trials.size(), 10u);
+}
+
+}  // namespace
+}  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+double max_bead_step_m(const Recording& r) {
+  double step = 0.0;
+  for (std::size_t i = 1; i < r.samples.size(); ++i) {
+    if (r.samples[i].state != SessionState::running) continue;
+    step = std::max(step, (r.samples[i].bead_position - r.samples[i - 1].bead_position).norm());
+  }
+  return step;
+}
+
+// A movement that ends off its planned end (an active timeout) is followed by one that starts
+// where the bead is: the bead never jumps, whatever the modes.
+TEST(TherapyModes, TheBeadNeverJumpsBetweenMovementsOfDifferentModes) {
+  Exercise active;
+  active.mode = TherapyMode::active;
+  active.time_map.kind = TimeMapKind::progress;
+  active.targets = {Eigen::Vector3d(0.12, 0.0, 0.0)};
+  active.movement_timeout_s = 2.0;
+  Exercise passive;
+  passive.start = Eigen::Vector3d(0.12, 0.0, 0.0);
+  passive.targets = {Eigen::Vector3d(0.0, 0.1, 0.0)};
+  const Recording r = run(Plan{{active, passive}}, patient(0.0, 3));
+  ASSERT_EQ(r.trials.size(), 2u);
+  EXPECT_EQ(r.trials[0].outcome, TrialOutcome::timed_out);
+  EXPECT_EQ(r.trials[1].outcome, TrialOutcome::reached);
+  // At 1 kHz a 0.12 m reach in 2 s moves the bead at most ~0.12 mm per tick.
+  EXPECT_LT(max_bead_step_m(r), 0.0003);
+  // The passive reach started from where the limp hand was left, not from the planned start.
+  EXPECT_GT((r.trials[1].from - passive.start).norm(), 0.05);
+}
+
+TEST(TherapyModes, AnActiveForkWithoutAChoiceRecordsNone) {
+  Exercise e = fork_exercise(TherapyMode::active, 1);
+  e.time_map.kind = TimeMapKind::progress;
+  e.movement_timeout_s = 2.0;
+  e.return_to_start = false;
+  const Recording r = run(Plan{{e}}, patient(0.0, 3));
+  ASSERT_EQ(r.trials.size(), 1u);
+  EXPECT_EQ(r.trials[0].outcome, TrialOutcome::timed_out);
+  EXPECT_EQ(r.trials[0].selected_target, -1);
+}
+
+// Paused, an active movement is held, even with no assistance, and nothing ends.
+TEST(TherapyModes, APausedActiveMovementIsHeldAndDoesNotEnd) {
+  Exercise e;
+  e.mode = TherapyMode::active;
+  e.time_map.kind = TimeMapKind::progress;
+  e.targets = {Eigen::Vector3d(0.12, 0.0, 0.0)};
+  e.assistance = 0.0;
+  // The simulated patient pushes on through the pause (10 N at most): the hold yields ~1 cm.
+  Session s(SessionConfig{}, MovementSchedule::from_plan(Plan{{e}}), patient(0.25, 4));
+  const Recording r = run_session(s, [](Session& session, std::uint64_t tick) {
+    if (tick == 900) {
+      EXPECT_TRUE(session.request(SessionCommand::pause).ok());
+    }
+    if (tick == 4900) {
+      EXPECT_TRUE(session.request(SessionCommand::resume).ok());
+    }
+  });
+  ASSERT_GT(r.samples.size(), 4900u);
+  EXPECT_TRUE(r.trials.empty() || r.trials[0].end_s > 4.9);
+  EXPECT_LT((r.samples[4899].hand_position - r.samples[1300].hand_position).norm(), 0.015);
+  EXPECT_EQ(r.samples[4899].state, SessionState::paused);
+  ASSERT_EQ(r.trials.size(), 1u);
+  EXPECT_EQ(r.trials[0].outcome, TrialOutcome::reached);
+}
+
+// The move into an up-and-over exercise is a straight passive reach: the obstacle is the
+// exercise's, not the transfer's.
+TEST(MovementSchedule, TheMoveIntoAnExerciseIsStraightWithDefaultGuidance) {
+  Exercise reach;
+  reach.targets = {Eigen::Vector3d(0.1, -0.05, 0.0)};
+  Exercise over;
+  over.kind = ExerciseKind::up_and_over;
+  over.mode = TherapyMode::active_assisted;
+  over.assistance = 0.0;
+  over.targets = {Eigen::Vector3d(0.0, 0.12, 0.0)};
+  over.height_m = 0.1;
+  const auto s = MovementSchedule::from_plan(Plan{{reach, over}});
+  ASSERT_EQ(s.movements.size(), 3u);
+  const Movement& move = s.movements[1];
+  EXPECT_TRUE(move.is_return);
+  EXPECT_EQ(move.kind, ExerciseKind::point_to_point);
+  EXPECT_EQ(move.mode, TherapyMode::passive);
+  EXPECT_DOUBLE_EQ(move.assistance, 1.0);
+  EXPECT_FALSE(move.keeps_shape);
+  EXPECT_NEAR(move.path.at(0.5 * move.path.duration_s()).position.z(), 0.0, 1e-12);
+  EXPECT_TRUE(s.movements[2].keeps_shape);
 }
 
 }  // namespace
