@@ -8,6 +8,7 @@ namespace {
 
 constexpr double kMinRateHz = 100.0;
 constexpr double kMaxRateHz = 2500.0;  // the HapticMaster's own loop rate
+constexpr double kMaxDeviceCapN = 100.0;
 
 void read_arm(JsonReader& parent, engine::PatientArmConfig& arm) {
   if (!parent.ok() || !parent.has("arm")) return;
@@ -35,8 +36,9 @@ engine::Status device_config_from_json(const nlohmann::json& j, const std::strin
   c.robot.virtual_mass_kg = r.number("virtual_mass_kg", c.robot.virtual_mass_kg, 0.5, 20.0);
   c.robot.virtual_damping_ns_per_m =
       r.number("virtual_damping_ns_per_m", c.robot.virtual_damping_ns_per_m, 0.0, 200.0);
-  c.robot.force_cap_n =
-      r.number("force_cap_n", c.robot.force_cap_n, 1.0, c.robot.hardware_force_cap_n);
+  // Therapy never asks for more than 100 N (plans cap there); the hardware's 250 N is a limit of
+  // the device itself, not a setting.
+  c.robot.force_cap_n = r.number("force_cap_n", c.robot.force_cap_n, 1.0, kMaxDeviceCapN);
   c.robot.speed_cap_m_per_s = r.number("speed_cap_m_per_s", c.robot.speed_cap_m_per_s, 0.05, 1.0);
   read_arm(r, c.arm);
   if (!r.ok()) return *r.error();
@@ -48,7 +50,7 @@ engine::Status device_config_from_json(const nlohmann::json& j, const std::strin
                                   nlohmann::json(c.robot.force_cap_n).dump() +
                                   " N: the orthosis would never break away from the robot");
   }
-  c.limits.force_cap_n = std::min(c.limits.force_cap_n, c.robot.force_cap_n);
+  c.limits.force_cap_n = c.robot.force_cap_n;
   c.limits.speed_cap_m_per_s = c.robot.speed_cap_m_per_s;
   config = c;
   return engine::Ok{};

@@ -39,8 +39,7 @@ constexpr double kMaxLaunchSpeedMPerS = 10.0;
 // Which mode fields an exercise takes. An intercept's time is the ball's flight (duration_s),
 // so it has no movement timeout.
 bool takes_threshold(ExerciseKind kind, TherapyMode mode) {
-  return mode == TherapyMode::active_assisted ||
-         (mode == TherapyMode::active && kind == ExerciseKind::fork);
+  return engine::waits_for_initiation(kind, mode);
 }
 bool takes_initiation_timeout(ExerciseKind, TherapyMode mode) {
   return mode == TherapyMode::active_assisted;
@@ -251,12 +250,25 @@ void read_launch(JsonReader& r, const engine::RobotConfig& robot, Exercise& e) {
   // The same search as MovementSchedule::from_plan.
   engine::InterceptSearch search;
   search.window_s = e.duration_s;
-  if (!engine::plan_intercept(robot, e.start, e.launch, search)) {
+  const auto meet = engine::plan_intercept(robot, e.start, e.launch, search);
+  if (!meet) {
     r.fail(field, "invalid_field",
            "does not reach the robot: the ball never enters the workspace within duration_s (" +
                number_text(e.duration_s) + " s) after its launch (looking from " +
                number_text(search.min_lead_s) + " s after the launch on, at least " +
                number_text(search.margin_m) + " m inside its limits)");
+    return;
+  }
+  // The planned reach to the meeting point (minimum jerk, peak speed 1.875 D / T) must be
+  // within the device's speed cap, or the robot could not take the hand there in time.
+  const double distance = (meet->point - e.start).norm();
+  const double peak = 1.875 * distance / meet->t_s;
+  if (peak > robot.speed_cap_m_per_s) {
+    r.fail(field, "invalid_field",
+           "is met " + fixed_text(distance, 3) + " m from start " + fixed_text(meet->t_s, 2) +
+               " s after its launch: the reach there would peak at " + fixed_text(peak, 2) +
+               " m/s, above the device's speed cap of " + number_text(robot.speed_cap_m_per_s) +
+               " m/s");
   }
 }
 
@@ -323,8 +335,9 @@ engine::Status read_time_map(const JsonReader& r, Exercise& e) {
   return engine::check_time_map(e.time_map, e.duration_s, r.field("time_map"));
 }
 
+// `plan_cap_n` is the plan's own force cap (its force_cap_n), which bounds the exercise's.
 engine::Result<Exercise> exercise_from_json(const nlohmann::json& j, const std::string& path,
-                                            const engine::RobotConfig& robot) {
+                                            const engine::RobotConfig& robot, double plan_cap_n) {
   JsonReader r(j, path);
   Exercise e;
   const std::string kind =
@@ -389,13 +402,15 @@ engine::Result<Exercise> exercise_from_json(const nlohmann::json& j, const std::
   if (auto st = read_time_map(r, e); !st) return st.error();
 
   if (takes_threshold(e.kind, e.mode)) {
-    const double cap = std::min(e.force_cap_n, robot.force_cap_n);
+    const double cap = std::min({e.force_cap_n, plan_cap_n, robot.force_cap_n});
     if (e.force_threshold_n >= cap) {
       const std::string f = r.field("force_threshold_n");
+      const char* which = cap == e.force_cap_n ? "force_cap_n"
+                          : cap == plan_cap_n  ? "the plan's force_cap_n"
+                                               : "the device's cap";
       return engine::invalid(
           f, f + ": " + number_text(e.force_threshold_n) + " N is at or above the force cap of " +
-                 number_text(cap) + " N (" +
-                 (e.force_cap_n <= robot.force_cap_n ? "force_cap_n" : "the device's cap") +
+                 number_text(cap) + " N (" + which +
                  "); the patient's initiating force must be below the force cap");
     }
   }
@@ -415,6 +430,20 @@ engine::Result<Exercise> exercise_from_json(const nlohmann::json& j, const std::
     }
   }
   if (e.kind == ExerciseKind::fork) check_fork_geometry(r, e);
+  // A single target at the start gives no direction to push toward: it would never initiate.
+  if (e.mode == TherapyMode::active_assisted && e.kind != ExerciseKind::fork &&
+      e.kind != ExerciseKind::intercept && r.ok()) {
+    const double d = (e.targets.front() - e.start).norm();
+    if (d <= e.target_radius_m) {
+      const std::string name = e.kind == ExerciseKind::up_and_over     ? "to"
+                               : e.kind == ExerciseKind::superposition ? "target"
+                                                                       : "targets[0]";
+      r.fail(r.field(name), "invalid_field",
+             "is " + fixed_text(d, 3) +
+                 " m from the start, within target_radius_m: an "
+                 "active_assisted movement needs a direction to push toward");
+    }
+  }
   if (e.kind == ExerciseKind::intercept) read_launch(r, robot, e);
   if (!r.ok()) return *r.error();
   return e;
@@ -487,17 +516,20 @@ engine::Result<engine::Plan> plan_from_json(const nlohmann::json& j, const std::
   const nlohmann::json& exercises = r.array("exercises", 1, 20);
   if (!r.ok()) return *r.error();
   for (std::size_t i = 0; i < exercises.size(); ++i) {
-    auto e = exercise_from_json(exercises[i], index_field(r.field("exercises"), i), robot);
+    auto e = exercise_from_json(exercises[i], index_field(r.field("exercises"), i), robot,
+                                plan.force_cap_n);
     if (!e) return e.error();
     plan.exercises.push_back(std::move(*e));
   }
-  const auto schedule = engine::MovementSchedule::from_plan(plan, robot);
-  const std::size_t movements = schedule.movements.size();
-  if (movements > kMaxMovements) {
-    return engine::invalid(r.field("exercises"), r.field("exercises") + " add up to " +
-                                                     std::to_string(movements) +
-                                                     " movements; a session may have at most " +
-                                                     std::to_string(kMaxMovements));
+  // Expanded no further than one movement too many.
+  const auto schedule = engine::MovementSchedule::from_plan(plan, robot, kMaxMovements);
+  if (schedule.movements.size() > kMaxMovements) {
+    return engine::invalid(r.field("exercises"),
+                           r.field("exercises") + " add up to more than " +
+                               std::to_string(kMaxMovements) +
+                               " movements (repetitions × targets, with returns); a session "
+                               "may have at most " +
+                               std::to_string(kMaxMovements));
   }
   if (auto st = check_plan_paths(plan, schedule, robot, kWallMarginM, r.field("exercises")); !st)
     return st.error();

@@ -38,6 +38,7 @@ TEST(DeviceConfigJson, OutOfRangeValuesAreRefusedNamingTheField) {
   EXPECT_EQ(device_error(R"({"virtual_mass_kg": -2})").field, "device.virtual_mass_kg");
   EXPECT_EQ(device_error(R"({"control_rate_hz": 10000})").field, "device.control_rate_hz");
   EXPECT_EQ(device_error(R"({"force_cap_n": 300})").field, "device.force_cap_n");
+  EXPECT_EQ(device_error(R"({"force_cap_n": 150})").field, "device.force_cap_n");
   EXPECT_EQ(device_error(R"({"arm": {"forearm_mass_kg": -1}})").field,
             "device.arm.forearm_mass_kg");
   EXPECT_EQ(device_error(R"({"mass": 2})").field, "device.mass");

@@ -641,3 +641,39 @@ TEST(PlanJson, ThePlansForceCapIsTheSessionsAndBoundedByTheDevice) {
 
 }  // namespace
 }  // namespace bead::server
+
+namespace bead::server {
+namespace {
+
+TEST(PlanJson, ReviewedGapsAreRefused) {
+  // The initiating threshold must be below the plan's own cap too.
+  const auto below_plan_cap = plan_error(R"({"force_cap_n": 2, "exercises": [{"kind":
+      "point_to_point", "mode": "active_assisted", "targets": [[0.1, 0, 0]]}]})");
+  EXPECT_EQ(below_plan_cap.field, "plan.exercises[0].force_threshold_n");
+  EXPECT_NE(below_plan_cap.message.find("the plan's force_cap_n"), std::string::npos)
+      << below_plan_cap.message;
+  // An assisted single target at its start gives no direction to push toward.
+  EXPECT_EQ(plan_error(R"({"exercises": [{"kind": "point_to_point", "mode": "active_assisted",
+      "start": [0.05, 0, 0], "targets": [[0.06, 0, 0]]}]})")
+                .field,
+            "plan.exercises[0].targets[0]");
+  // A ball met too soon for the robot to get there under its speed cap.
+  const auto fast = plan_error(R"({"exercises": [{"kind": "intercept", "start": [0, -0.15, -0.1],
+      "launch": {"position": [0, 0.45, -0.01], "velocity": [0, -1, 1.5]}, "duration_s": 2}]})");
+  EXPECT_EQ(fast.field, "plan.exercises[0].launch");
+  EXPECT_NE(fast.message.find("speed cap"), std::string::npos) << fast.message;
+  // Too many movements is refused without expanding them all.
+  std::string many = R"({"exercises": [)";
+  for (int i = 0; i < 20; ++i) {
+    many += std::string(i ? "," : "") + R"({"kind": "point_to_point", "targets": [)" +
+            std::string("[0.1, 0, 0],[0, 0.1, 0]") +
+            R"(], "return_to_start": true, "repetitions": 100})";
+  }
+  many += "]}";
+  const auto too_many = plan_error(many);
+  EXPECT_EQ(too_many.field, "plan.exercises");
+  EXPECT_NE(too_many.message.find("more than 2000"), std::string::npos) << too_many.message;
+}
+
+}  // namespace
+}  // namespace bead::server
