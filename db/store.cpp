@@ -35,16 +35,6 @@ Error corrupt_row(std::string message) {
   return Error{"db_corrupt", std::move(message), ""};
 }
 
-std::optional<SessionEventKind> event_kind_from_string(std::string_view name) {
-  // Every SessionEventKind, in declaration order; extend together with engine/therapy/sample.hpp.
-  constexpr auto kLast = static_cast<std::uint8_t>(engine::kLastSessionEventKind);
-  for (std::uint8_t i = 0; i <= kLast; ++i) {
-    const auto kind = static_cast<SessionEventKind>(i);
-    if (engine::to_string(kind) == name) return kind;
-  }
-  return std::nullopt;
-}
-
 // Binds the one parameter (an id) and returns whether the query yields a row.
 Result<bool> exists(Connection& connection, std::string_view sql, std::int64_t id) {
   auto stmt = connection.prepare(sql);
@@ -392,7 +382,7 @@ Result<std::vector<EventRow>> Store::list_events(std::int64_t session_id) {
     row.session_id = s.column_int64(1);
     row.t_s = s.column_double(2);
     const std::string kind = s.column_text(3);
-    const auto parsed_kind = event_kind_from_string(kind);
+    const auto parsed_kind = engine::session_event_kind_from_string(kind);
     if (!parsed_kind) {
       return corrupt_row("event " + std::to_string(row.id) + " has an unknown kind '" + kind + "'");
     }

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 #include "engine/therapy/plan.hpp"
 #include "engine/therapy/session_state.hpp"
@@ -72,7 +74,6 @@ enum class SessionEventKind : std::uint8_t {
   workspace_wall,  // value: how far into the soft wall's band (m)
   stall,           // active: no progress along the path for the exercise's stall_s (value)
 };
-inline constexpr SessionEventKind kLastSessionEventKind = SessionEventKind::stall;
 
 // A state change or safety event, carried to the database and the dashboard.
 struct SessionEvent {
@@ -83,5 +84,6 @@ struct SessionEvent {
 };
 
 std::string_view to_string(SessionEventKind kind);
+std::optional<SessionEventKind> session_event_kind_from_string(std::string_view text);
 
 }  // namespace bead::engine

@@ -1,35 +1,27 @@
 #include "engine/therapy/session_state.hpp"
 
-#include <array>
+#include "engine/core/enum_names.hpp"
 
 namespace bead::engine {
 namespace {
 
-constexpr std::array<std::string_view, 7> kStateNames = {
-    "created", "running", "paused", "completed", "stopped", "aborted", "interrupted"};
-constexpr std::array<std::string_view, 5> kCommandNames = {"start", "pause", "resume", "stop",
-                                                           "estop"};
+constexpr EnumNames<SessionState, 7> kStates{
+    {"created", "running", "paused", "completed", "stopped", "aborted", "interrupted"}};
+constexpr EnumNames<SessionCommand, 5> kCommands{{"start", "pause", "resume", "stop", "estop"}};
 
 }  // namespace
 
 std::string_view to_string(SessionState state) {
-  return kStateNames[static_cast<std::size_t>(state)];
+  return kStates.name(state);
 }
-
 std::optional<SessionState> session_state_from_string(std::string_view name) {
-  for (std::size_t i = 0; i < kStateNames.size(); ++i)
-    if (kStateNames[i] == name) return static_cast<SessionState>(i);
-  return std::nullopt;
+  return kStates.value(name);
 }
-
 std::string_view to_string(SessionCommand command) {
-  return kCommandNames[static_cast<std::size_t>(command)];
+  return kCommands.name(command);
 }
-
 std::optional<SessionCommand> session_command_from_string(std::string_view name) {
-  for (std::size_t i = 0; i < kCommandNames.size(); ++i)
-    if (kCommandNames[i] == name) return static_cast<SessionCommand>(i);
-  return std::nullopt;
+  return kCommands.value(name);
 }
 
 bool is_terminal(SessionState state) {
