@@ -85,6 +85,13 @@ describe('bead simulate: every kind and mode', () => {
       assert.ok(r.stderr.includes(field), `--device ${JSON.stringify(body)}: expected stderr to name ${field}, got ${r.stderr}`);
       assert.equal(r.stdout, '', 'nothing on stdout');
     }
+    // The server refuses to start with it, before it opens its database.
+    fs.writeFileSync(device, JSON.stringify({ virtual_mass_kg: -2 }));
+    const db = path.join(tmp.dir, 'never.db');
+    const serve = runBead(['serve', '--port', '0', '--db', db, '--device', device]);
+    assert.equal(serve.status, 2, `bead serve --device (negative mass): expected exit 2, got ${serve.status}: ${serve.stderr}`);
+    assert.ok(serve.stderr.includes('device.virtual_mass_kg'), `bead serve: expected stderr to name the field, got ${serve.stderr}`);
+    assert.ok(!fs.existsSync(db), 'bead serve: the database was not created');
   });
 });
 
