@@ -6,6 +6,7 @@
 #include <iostream>
 #include <optional>
 
+#include "server/analyze_command.hpp"
 #include "server/api_routes.hpp"
 #include "server/authenticator.hpp"
 #include "server/device_config_json.hpp"
@@ -139,6 +140,12 @@ int run_cli(int argc, char** argv) {
   trajectory_cmd->add_option("--rate", trajectory.rate_hz, "Samples per second")
       ->capture_default_str();
 
+  AnalyzeOptions analyze;
+  CLI::App* analyze_cmd = app.add_subcommand(
+      "analyze", "Movement metrics of a recorded movement (CSV t,x,y,z) as JSON or CSV");
+  analyze_cmd->add_option("--input", analyze.input_path, "CSV file ('-' for stdin)")->required();
+  analyze_cmd->add_option("--format", analyze.format, "json or csv")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -148,6 +155,7 @@ int run_cli(int argc, char** argv) {
   if (serve_cmd->parsed()) return run_serve(serve);
   if (simulate_cmd->parsed()) return run_simulate(simulate);
   if (trajectory_cmd->parsed()) return run_trajectory(trajectory);
+  if (analyze_cmd->parsed()) return run_analyze(analyze);
   return 2;
 }
 

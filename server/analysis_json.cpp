@@ -1,0 +1,70 @@
+#include "server/analysis_json.hpp"
+
+#include "engine/core/number_text.hpp"
+#include "server/json_reader.hpp"
+
+namespace bead::server {
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+// A JSON value's cells for the CSV row: nested objects flattened, arrays as x;y;z.
+void flatten(const std::string& prefix, const nlohmann::json& value, std::string& header,
+             std::string& row) {
+  if (value.is_object()) {
+    for (auto it = value.begin(); it != value.end(); ++it)
+      flatten(prefix + it.key() + "_", it.value(), header, row);
+    return;
+  }
+  std::string cell;
+  if (value.is_array()) {
+    for (const auto& v : value) cell += (cell.empty() ? "" : ";") + v.dump();
+  } else if (!value.is_null()) {
+    cell = value.is_number_float() ? engine::number_text(value.get<double>()) : value.dump();
+  }
+  if (!header.empty()) {
+    header += ',';
+    row += ',';
+  }
+  header += prefix.substr(0, prefix.size() - 1);
+  row += cell;
+}
+
+}  // namespace
+
+nlohmann::json metrics_to_json(const engine::MovementMetrics& m) {
+  return {{"onset_s", m.onset_s},
+          {"offset_s", m.offset_s},
+          {"movement_time_s", m.movement_time_s},
+          {"reaction_time_s", optional_number(m.reaction_time_s)},
+          {"peak_speed_m_per_s", m.peak_speed_m_per_s},
+          {"peak_speed_time_s", m.peak_speed_time_s},
+          {"mean_peak_speed_ratio", m.mean_peak_speed_ratio},
+          {"speed_peaks", m.speed_peaks},
+          {"pmv",
+           {{"time_s", m.pmv.time_s},
+            {"speed_m_per_s", m.pmv.speed_m_per_s},
+            {"position", point_to_json(m.pmv.position)}}},
+          {"path_length_m", m.path_length_m},
+          {"path_length_ratio", m.path_length_ratio},
+          {"max_deviation_m", optional_number(m.max_deviation_m)},
+          {"rms_deviation_m", optional_number(m.rms_deviation_m)},
+          {"endpoint_error_m", optional_number(m.endpoint_error_m)},
+          {"min_jerk_fit",
+           {{"residual_area_m2", m.min_jerk_fit.residual_area_m2},
+            {"max_distance_m", m.min_jerk_fit.max_distance_m},
+            {"adequate", m.min_jerk_fit.adequate}}},
+          {"sparc", m.sparc},
+          {"ldlj", m.ldlj},
+          {"analysis_version", engine::kAnalysisVersion}};
+}
+
+std::string metrics_to_csv(const engine::MovementMetrics& m) {
+  std::string header, row;
+  flatten("", metrics_to_json(m), header, row);
+  return header + "\n" + row + "\n";
+}
+
+}  // namespace bead::server

@@ -1,0 +1,16 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/analysis/movement_metrics.hpp"
+
+namespace bead::server {
+
+// The metrics as a JSON object with the names of docs/api.md ("onset_s", "pmv": {...},
+// "min_jerk_fit": {...}); unknown optional metrics are null.
+nlohmann::json metrics_to_json(const engine::MovementMetrics& metrics);
+// The same as one CSV header line and one row (nested names joined with '_': pmv_time_s).
+std::string metrics_to_csv(const engine::MovementMetrics& metrics);
+
+}  // namespace bead::server
