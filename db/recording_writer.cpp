@@ -39,6 +39,8 @@ struct SamplesItem {
 struct TrialItem {
   std::int64_t session_id;
   engine::TrialRecord trial;
+  std::string metrics_json;
+  int analysis_version;
 };
 struct EventItem {
   std::int64_t session_id;
@@ -130,9 +132,9 @@ struct RecordingWriter::Impl {
          "from_y, from_z, target_x, target_y, target_z, start_s, end_s, planned_duration_s, "
          "movement_time_s, rms_hand_bead_m, max_hand_bead_m, endpoint_error_m, "
          "peak_speed_m_per_s, completed, kind, mode, outcome, selected_target, intended_target, "
-         "robot_initiated, initiation_s, stalls, assist_impulse_ns) VALUES (?1, ?2, ?3, ?4, ?5, "
-         "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, "
-         "?24, ?25, ?26, ?27, ?28, ?29)"},
+         "robot_initiated, initiation_s, stalls, assist_impulse_ns, metrics_json, "
+         "analysis_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
+         "?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31)"},
         {&insert_event,
          "INSERT INTO events (session_id, t_s, kind, state, value, created_at) "
          "VALUES (?1, ?2, ?3, ?4, ?5, ?6)"},
@@ -280,6 +282,8 @@ struct RecordingWriter::Impl {
     s.bind_double(27, t.initiation_s);
     s.bind_int64(28, t.stalls);
     s.bind_double(29, t.assist_impulse_ns);
+    s.bind_text(30, item.metrics_json);
+    s.bind_int64(31, item.analysis_version);
     auto status = s.run();
     s.reset();
     if (status) {
@@ -567,11 +571,12 @@ bool RecordingWriter::submit_samples(std::int64_t session_id, std::span<const Sa
   return true;
 }
 
-void RecordingWriter::submit_trial(std::int64_t session_id, const engine::TrialRecord& trial) {
+void RecordingWriter::submit_trial(std::int64_t session_id, const engine::TrialRecord& trial,
+                                   std::string metrics_json, int analysis_version) {
   Impl& d = *impl_;
   if (d.open_error) return;
   std::lock_guard lock(d.mutex);
-  d.queue.push_back(TrialItem{session_id, trial});
+  d.queue.push_back(TrialItem{session_id, trial, std::move(metrics_json), analysis_version});
 }
 
 void RecordingWriter::submit_event(std::int64_t session_id, const SessionEvent& event) {

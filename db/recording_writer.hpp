@@ -89,7 +89,9 @@ class RecordingWriter {
   // queue (see above). Thread-safe; never blocks on the disk.
   bool submit_samples(std::int64_t session_id, std::span<const engine::Sample> samples);
   // Queues a finished trial (trials row with metrics_json '{}' and analysis_version 0).
-  void submit_trial(std::int64_t session_id, const engine::TrialRecord& trial);
+  // `metrics_json` (with `analysis_version`) is stored with it; "{}" and 0: not analysed.
+  void submit_trial(std::int64_t session_id, const engine::TrialRecord& trial,
+                    std::string metrics_json = "{}", int analysis_version = 0);
   // Queues an event (events row, created_at = now). A state_changed event also updates the
   // session row: state; started_at (= the event's created_at) when it enters running for the
   // first time; ended_at and end_t_s (= the event's t_s) when the new state is terminal.

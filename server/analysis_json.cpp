@@ -61,6 +61,18 @@ nlohmann::json metrics_to_json(const engine::MovementMetrics& m) {
           {"analysis_version", engine::kAnalysisVersion}};
 }
 
+nlohmann::json trial_metrics_to_json(const engine::TrialMetrics& t) {
+  nlohmann::json j = t.movement ? metrics_to_json(*t.movement)
+                                : nlohmann::json{{"error", t.movement.error().message},
+                                                 {"analysis_version", engine::kAnalysisVersion}};
+  j["robot_work_j"] = t.robot_work_j;
+  j["patient_work_j"] = t.patient_work_j;
+  j["assistance_ratio"] = t.assistance_ratio;
+  j["choice_correct"] = t.choice_correct ? nlohmann::json(*t.choice_correct) : nlohmann::json();
+  j["decision_time_s"] = optional_number(t.decision_time_s);
+  return j;
+}
+
 std::string metrics_to_csv(const engine::MovementMetrics& m) {
   std::string header, row;
   flatten("", metrics_to_json(m), header, row);

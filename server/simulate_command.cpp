@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "server/analysis_json.hpp"
 #include "server/device_config_json.hpp"
 #include "server/http_types.hpp"
 #include "server/json_input.hpp"
@@ -28,6 +29,7 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
 
   json trials = json::array();
   json events = json::array();
+  engine::TrialAnalyzer analyzer(session.schedule());
   engine::Sample sample;
   engine::TrialRecord trial;
   engine::SessionEvent event;
@@ -35,8 +37,15 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
   const auto wall_start = std::chrono::steady_clock::now();
   while (!session.finished()) {
     session.tick();
-    while (session.samples().pop(sample)) ++samples;
-    while (session.trials().pop(trial)) trials.push_back(trial_to_json(trial));
+    while (session.samples().pop(sample)) {
+      analyzer.add(sample);
+      ++samples;
+    }
+    while (session.trials().pop(trial)) {
+      json t = trial_to_json(trial);
+      t["metrics"] = trial_metrics_to_json(analyzer.analyze(trial));
+      trials.push_back(std::move(t));
+    }
     while (session.events().pop(event)) events.push_back(event_to_json(event));
   }
   const double wall_s =

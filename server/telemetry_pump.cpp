@@ -2,6 +2,7 @@
 
 #include <span>
 
+#include "server/analysis_json.hpp"
 #include "server/http_types.hpp"
 
 namespace bead::server {
@@ -20,7 +21,12 @@ TelemetryPump::~TelemetryPump() {
 void TelemetryPump::add(std::int64_t session_id, std::shared_ptr<engine::Session> session) {
   live_count_.fetch_add(1);
   std::lock_guard lock(inbox_mutex_);
-  inbox_.push_back(Live{session_id, std::move(session), TelemetryFrameBuilder(config_.frames)});
+  auto analyzer = std::make_unique<engine::TrialAnalyzer>(session->schedule());
+  inbox_.push_back(Live{session_id,
+                        std::move(session),
+                        TelemetryFrameBuilder(config_.frames),
+                        std::move(analyzer),
+                        {}});
 }
 
 bool TelemetryPump::wait_idle(std::chrono::milliseconds timeout) {
@@ -40,8 +46,13 @@ bool TelemetryPump::drain(Live& live) {
   const bool finished = s.finished();
   const bool watched = hub_.subscriber_count(live.id) > 0;
 
+  // Trial records first: a record is pushed after every sample of its trial, so once the samples
+  // are drained below, each record taken here has all of its samples.
+  engine::TrialRecord trial;
+  while (s.trials().pop(trial)) live.pending_trials.push_back(trial);
   std::size_t n = 0;
   while (n < buffer_.size() && s.samples().pop(buffer_[n])) ++n;
+  for (std::size_t i = 0; i < n; ++i) live.analyzer->add(buffer_[i]);
   if (n > 0) {
     writer_.submit_samples(live.id, std::span<const engine::Sample>(buffer_.data(), n));
     if (watched) {
@@ -49,17 +60,22 @@ bool TelemetryPump::drain(Live& live) {
         if (live.frames.add(buffer_[i])) publish_frame(live);
     }
   }
-  engine::TrialRecord trial;
-  while (s.trials().pop(trial)) {
-    writer_.submit_trial(live.id, trial);
+  const bool drained = n < buffer_.size();
+  for (std::size_t i = 0; drained && i < live.pending_trials.size(); ++i) {
+    const engine::TrialRecord& record = live.pending_trials[i];
+    nlohmann::json metrics = trial_metrics_to_json(live.analyzer->analyze(record));
+    writer_.submit_trial(live.id, record, dump_json(metrics), engine::kAnalysisVersion);
     if (watched) {
       publish_frame(live);
+      nlohmann::json t = trial_to_json(record);
+      t["metrics"] = std::move(metrics);
       hub_.publish(live.id,
                    std::make_shared<const std::string>(
-                       dump_json({{"type", "trial"}, {"trial", trial_to_json(trial)}})),
+                       dump_json({{"type", "trial"}, {"trial", std::move(t)}})),
                    false);
     }
   }
+  if (drained) live.pending_trials.clear();
   engine::SessionEvent event;
   while (s.events().pop(event)) {
     writer_.submit_event(live.id, event);

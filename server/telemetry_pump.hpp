@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "db/recording_writer.hpp"
+#include "engine/analysis/trial_analysis.hpp"
 #include "engine/therapy/session.hpp"
 #include "server/telemetry_frames.hpp"
 #include "server/ws_hub.hpp"
@@ -47,6 +48,10 @@ class TelemetryPump {
     std::int64_t id = 0;
     std::shared_ptr<engine::Session> session;
     TelemetryFrameBuilder frames;
+    // Every trial is analysed here as its record arrives (never on the control tick).
+    std::unique_ptr<engine::TrialAnalyzer> analyzer;
+    // Records taken before the samples drained after them: all their samples were pushed first.
+    std::vector<engine::TrialRecord> pending_trials;
   };
   void run();
   bool drain(Live& live);  // true when the session is finished and fully drained

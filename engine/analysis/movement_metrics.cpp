@@ -100,7 +100,7 @@ Result<MovementMetrics> analyze_movement(const SampledPath& path, const Movement
     m.max_deviation_m = max;
     m.rms_deviation_m = std::sqrt(sum_sq / static_cast<double>(span.offset - span.onset + 1));
   }
-  if (context.target) m.endpoint_error_m = (path.positions[span.offset] - *context.target).norm();
+  if (context.target) m.endpoint_error_m = (path.positions.back() - *context.target).norm();
 
   m.min_jerk_fit = fit_min_jerk(path, span.onset, pmv);
   const double rate = 1.0 / path.dt_s;

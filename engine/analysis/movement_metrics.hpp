@@ -43,7 +43,7 @@ struct MovementMetrics {
   double path_length_ratio = 0.0;         // path length / straight-line distance, onset to offset
   std::optional<double> max_deviation_m;  // from the planned path
   std::optional<double> rms_deviation_m;
-  std::optional<double> endpoint_error_m;  // offset position to the target
+  std::optional<double> endpoint_error_m;  // the last sample's position to the target
   MinJerkFit min_jerk_fit;
   double sparc = 0.0;
   double ldlj = 0.0;

@@ -180,8 +180,8 @@ Band zoom_band(const double* v, std::size_t n, std::size_t nfft, std::size_t k_m
   return band;
 }
 
-// Rough operation counts of the two ways (the zoom with a new plan: three FFTs of L); the zoom
-// wins by about 6x for 10 s at 1 kHz.
+// Rough operation counts of the two ways (the zoom with a new plan: three FFTs of L). For 10 s at
+// 1 kHz: L = 12800 against nfft = 262144.
 bool zoom_is_faster(std::size_t n, std::size_t nfft, std::size_t k_max) {
   const auto cost = [](double size) { return size * std::log2(std::max(size, 2.0)); };
   const double l = static_cast<double>(fft_size_at_least(n + k_max));
@@ -192,7 +192,7 @@ bool zoom_is_faster(std::size_t n, std::size_t nfft, std::size_t k_max) {
 
 namespace detail {
 
-// SPARC (JNER 2015 eq 4; TBME 2012 for the arc length itself):
+// SPARC (JNER 2015; the arc length itself from TBME 2012):
 //   SPARC = - integral_0^omega_c sqrt( (1 / omega_c)^2 + (d V-hat(omega) / d omega)^2 ) d omega,
 //   V-hat(omega) = V(omega) / V(0) the Fourier magnitude spectrum of the speed, normalised,
 //   omega_c = min{ omega_c^max, min{ omega : V-hat(r) < V-bar for all r > omega } }.
@@ -261,7 +261,7 @@ double sparc(const double* speed, std::size_t n, double sample_rate_hz, const Sp
   return detail::sparc(speed, n, sample_rate_hz, config, detail::SparcSpectrum::kAuto);
 }
 
-// LDLJ from speed (JNER 2015 eq 6, after Hogan and Sternad 2009):
+// LDLJ from speed (JNER 2015, after Hogan and Sternad 2009):
 //   DJ = - ((t2 - t1)^3 / v_peak^2) integral_t1^t2 |d^2 v / dt^2|^2 dt,   LDLJ = - ln |DJ|.
 // Discretised as in the reference code: dt = 1 / fs, duration T = N dt (N samples, not N - 1
 // intervals), v_peak = max |v|, jerk j_i = diff(diff(v))_i / dt^2 (N - 2 values), the integral a

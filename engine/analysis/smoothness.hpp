@@ -24,7 +24,8 @@ struct SparcConfig {
 // Spectral arc length SPARC of a speed profile v[0..n) sampled at sample_rate_hz. NaN also for a
 // negative padlevel or a spectrum without a bin at or above the threshold within [0, fc]; 0 when
 // exactly one bin is selected (the reference's empty arc). A negative sample is allowed (the
-// reference takes any signal) but takes a slower path; speeds are never negative.
+// reference takes any signal) but takes the slow path, a full FFT of nfft points (about 30 ms
+// for 10 s at 1 kHz instead of 0.5 ms); speeds are never negative.
 double sparc(const double* speed, std::size_t n, double sample_rate_hz,
              const SparcConfig& config = {});
 

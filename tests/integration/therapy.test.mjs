@@ -134,6 +134,13 @@ describe('server: plans of every kind', () => {
     const trials = expectJson(await server.get(`/api/sessions/${session.id}/trials`), 200, 'GET trials').trials;
     assert.equal(trials.length, finished.trials_total);
     checkTrials(trials, 'GET trials');
+    // Every trial was analysed as it ended.
+    for (const t of trials) {
+      assert.equal(t.analysis_version, 1, `trial ${t.index}: analysis_version`);
+      assert.ok(typeof t.metrics.movement_time_s === 'number' && typeof t.metrics.assistance_ratio === 'number',
+                `trial ${t.index}: metrics ${JSON.stringify(t.metrics).slice(0, 200)}`);
+      if (t.kind === 'fork') assert.equal(t.metrics.choice_correct, true, `fork trial ${t.index}: choice_correct`);
+    }
   });
 
   test('an invalid transition is a 409 that says the current state', async () => {

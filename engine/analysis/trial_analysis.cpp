@@ -1,0 +1,66 @@
+#include "engine/analysis/trial_analysis.hpp"
+
+#include <algorithm>
+
+namespace bead::engine {
+
+void TrialAnalyzer::add(const Sample& sample) {
+  if (sample.trial_index < 0 || sample.state != SessionState::running) return;
+  if (samples_.size() < kMaxSamples) samples_.push_back(sample);
+}
+
+TrialMetrics TrialAnalyzer::analyze(const TrialRecord& trial) {
+  TrialMetrics out;
+  // Samples of later trials may already be here (a fast session runs ahead of its records);
+  // those of this trial are the run with its index, and everything before it is done with.
+  const auto first = std::find_if(samples_.begin(), samples_.end(),
+                                  [&](const Sample& s) { return s.trial_index == trial.index; });
+  const auto last = std::find_if(first, samples_.end(),
+                                 [&](const Sample& s) { return s.trial_index != trial.index; });
+  const std::vector<Sample> mine(first, last);
+  samples_.erase(samples_.begin(), last);
+  if (mine.size() < 2) {
+    out.movement = Error{"no_movement", "no movement found: no samples of the trial", ""};
+    return out;
+  }
+  SampledPath path;
+  path.t0_s = mine.front().t_s;
+  path.dt_s = (mine.back().t_s - mine.front().t_s) / static_cast<double>(mine.size() - 1);
+  path.positions.reserve(mine.size());
+  double robot_positive = 0.0, patient_positive = 0.0;
+  for (const Sample& s : mine) {
+    path.positions.push_back(s.hand_position);
+    const double robot = s.command_force.dot(s.hand_velocity) * path.dt_s;
+    const double patient = s.interaction_force.dot(s.hand_velocity) * path.dt_s;
+    out.robot_work_j += robot;
+    out.patient_work_j += patient;
+    robot_positive += std::max(0.0, robot);
+    patient_positive += std::max(0.0, patient);
+  }
+  if (robot_positive + patient_positive > 0.0)
+    out.assistance_ratio = robot_positive / (robot_positive + patient_positive);
+
+  MovementContext context;
+  context.cue_s = trial.start_s;
+  context.target = trial.target;
+  const auto index = static_cast<std::size_t>(trial.index);
+  if (index < schedule_.movements.size()) {
+    const Movement& m = schedule_.movements[index];
+    const std::size_t option =
+        trial.selected_target >= 0
+            ? std::min<std::size_t>(static_cast<std::size_t>(trial.selected_target),
+                                    m.option_count() - 1)
+            : 0;
+    // A movement planned from where the last one ended has no fixed plan to deviate from.
+    if (!m.starts_where_previous_ended) context.planned = &m.option_path(option);
+    if (m.option_count() > 1) {
+      if (trial.intended_target >= 0 && trial.selected_target >= 0)
+        out.choice_correct = trial.selected_target == trial.intended_target;
+      if (trial.selected_target >= 0) out.decision_time_s = trial.initiation_s;
+    }
+  }
+  out.movement = analyze_movement(path, context);
+  return out;
+}
+
+}  // namespace bead::engine

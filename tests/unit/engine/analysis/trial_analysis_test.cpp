@@ -1,0 +1,73 @@
+#include "engine/analysis/trial_analysis.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bead::engine {
+namespace {
+
+// Samples of a reach along x at constant speed with the given forces, for trial `index`.
+void add_trial(TrialAnalyzer& analyzer, std::int32_t index, double t0,
+               const Eigen::Vector3d& command, const Eigen::Vector3d& interaction) {
+  const Trajectory reach = Trajectory::min_jerk(Eigen::Vector3d::Zero(), {0.1, 0, 0}, 1.0);
+  for (int k = 0; k <= 1200; ++k) {
+    Sample s;
+    s.t_s = t0 + k * 0.001;
+    const TrajectoryPoint p = reach.at(k * 0.001 - 0.1);
+    s.hand_position = p.position;
+    s.hand_velocity = p.velocity;
+    s.command_force = command;
+    s.interaction_force = interaction;
+    s.trial_index = index;
+    analyzer.add(s);
+  }
+}
+
+TEST(TrialAnalysis, TrialsAnalysedAfterLaterSamplesArrivedAndForkChoices) {
+  Exercise fork;
+  fork.kind = ExerciseKind::fork;
+  fork.mode = TherapyMode::active_assisted;
+  fork.targets = {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.1, 0)};
+  fork.return_to_start = true;
+  const MovementSchedule schedule = MovementSchedule::from_plan(Plan{{fork}});
+  TrialAnalyzer analyzer(schedule);
+  // Both trials' samples arrive before either record (a fast session runs ahead).
+  add_trial(analyzer, 0, 0.5, Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(-1, 0, 0));
+  add_trial(analyzer, 1, 2.5, Eigen::Vector3d::Zero(), Eigen::Vector3d(3, 0, 0));
+  TrialRecord first;
+  first.index = 0;
+  first.start_s = 0.5;
+  first.target = Eigen::Vector3d(0.1, 0, 0);
+  first.selected_target = 0;
+  first.intended_target = 1;
+  first.initiation_s = 0.42;
+  const TrialMetrics a = analyzer.analyze(first);
+  ASSERT_TRUE(a.movement.ok()) << a.movement.error().message;
+  EXPECT_EQ(a.movement->speed_peaks, 1);
+  EXPECT_NEAR(*a.movement->reaction_time_s, a.movement->onset_s - 0.5, 1e-12);
+  EXPECT_LT(*a.movement->endpoint_error_m, 1e-6);
+  EXPECT_LT(*a.movement->max_deviation_m, 1e-6);  // on the planned path to targets[0]
+  // W = F . displacement: the robot 2 N over 0.1 m, the patient against it.
+  EXPECT_NEAR(a.robot_work_j, 0.2, 2e-3);
+  EXPECT_NEAR(a.patient_work_j, -0.1, 1e-3);
+  EXPECT_DOUBLE_EQ(a.assistance_ratio, 1.0);
+  ASSERT_TRUE(a.choice_correct.has_value());
+  EXPECT_FALSE(*a.choice_correct);
+  EXPECT_DOUBLE_EQ(*a.decision_time_s, 0.42);
+
+  TrialRecord second;
+  second.index = 1;
+  second.start_s = 2.5;
+  second.target = Eigen::Vector3d::Zero();
+  const TrialMetrics b = analyzer.analyze(second);
+  ASSERT_TRUE(b.movement.ok()) << b.movement.error().message;
+  EXPECT_NEAR(b.patient_work_j, 0.3, 3e-3);
+  EXPECT_DOUBLE_EQ(b.assistance_ratio, 0.0);
+  EXPECT_FALSE(b.choice_correct.has_value());  // a return offers one target
+  // Nothing is left for a trial with no samples.
+  TrialRecord none;
+  none.index = 2;
+  EXPECT_EQ(analyzer.analyze(none).movement.error().code, "no_movement");
+}
+
+}  // namespace
+}  // namespace bead::engine
