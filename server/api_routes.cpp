@@ -159,6 +159,10 @@ void add_api_routes(Router& router, SessionService& service) {
              with_id([&service](const RequestContext&, std::int64_t id) {
                return reply(service.list_patient_sessions(id));
              }));
+  router.add(http::verb::get, "/api/patients/{id}/progress",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.patient_progress(id));
+             }));
 
   router.add(http::verb::post, "/api/sessions", [&service](const RequestContext& c) {
     auto body = body_json(c);

@@ -7,6 +7,7 @@
 #include "db/clock.hpp"
 #include "server/json_reader.hpp"
 #include "server/plan_json.hpp"
+#include "server/progress_json.hpp"
 #include "server/telemetry_frames.hpp"
 
 namespace bead::server {
@@ -170,6 +171,28 @@ Result<json> SessionService::list_patient_sessions(std::int64_t patient_id) {
   json list = json::array();
   for (const auto& s : records) list.push_back(session_json(s));
   return json{{"sessions", list}};
+}
+
+Result<json> SessionService::patient_progress(std::int64_t patient_id) {
+  std::vector<SessionTrials> sessions;
+  {
+    std::lock_guard lock(store_mutex_);
+    if (auto p = store_.get_patient(patient_id); !p) return p.error();
+    auto records = store_.list_sessions_for_patient(patient_id);
+    if (!records) return records.error();
+    for (auto it = records->rbegin(); it != records->rend(); ++it) {  // oldest first
+      auto trials = store_.list_trials(it->id);
+      if (!trials) return trials.error();
+      SessionTrials s{it->id, it->created_at, std::string(to_string(it->state)), {}};
+      for (const auto& row : *trials) {
+        if (row.trial.is_return || row.analysis_version == 0) continue;
+        json m = json::parse(row.metrics_json, nullptr, false);
+        if (m.is_object() && !m.contains("error")) s.metrics.push_back(std::move(m));
+      }
+      sessions.push_back(std::move(s));
+    }
+  }
+  return progress_json(patient_id, sessions);
 }
 
 json SessionService::session_json(const db::SessionRecord& s) {

@@ -40,6 +40,9 @@ class SessionService {
   engine::Result<nlohmann::json> list_patients();
   engine::Result<nlohmann::json> get_patient(std::int64_t id);
   engine::Result<nlohmann::json> list_patient_sessions(std::int64_t patient_id);
+  // Per session in date order, the median of each key metric over its analysed movements
+  // (returns to the start left out): the progress charts' data.
+  engine::Result<nlohmann::json> patient_progress(std::int64_t patient_id);
 
   engine::Result<nlohmann::json> create_session(const nlohmann::json& body);
   engine::Result<nlohmann::json> get_session(std::int64_t id);

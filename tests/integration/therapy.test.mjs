@@ -143,6 +143,22 @@ describe('server: plans of every kind', () => {
     }
   });
 
+  test('progress: per session in date order, the median of each metric over its movements', async () => {
+    const body = expectJson(await server.get(`/api/patients/${patient.id}/progress`), 200, 'GET progress');
+    assert.equal(body.patient_id, patient.id);
+    assert.ok(Array.isArray(body.metrics) && body.metrics.includes('sparc'), `metrics: ${JSON.stringify(body.metrics)}`);
+    const done = body.sessions.filter((s) => s.trials > 0);
+    assert.ok(done.length >= 1, `expected a session with analysed trials: ${JSON.stringify(body).slice(0, 300)}`);
+    for (let i = 1; i < body.sessions.length; i++) {
+      assert.ok(body.sessions[i].created_at >= body.sessions[i - 1].created_at, 'sessions in date order');
+    }
+    const m = done[done.length - 1].medians;
+    assert.ok(m.movement_time_s > 0.3 && m.movement_time_s < 5, `median movement time ${m.movement_time_s}`);
+    assert.ok(m.sparc < -1 && m.sparc > -5, `median SPARC ${m.sparc}`);
+    assert.equal(m.choice_correct, 1, 'every fork chosen right');
+    expectError(await server.get('/api/patients/987654/progress'), 404, 'not_found', undefined, 'progress of an unknown patient');
+  });
+
   test('an invalid transition is a 409 that says the current state', async () => {
     const session = await createSession(server, patient.id);
     const res = await server.request('POST', `/api/sessions/${session.id}/resume`);
