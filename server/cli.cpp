@@ -11,6 +11,7 @@
 #include "server/authenticator.hpp"
 #include "server/device_config_json.hpp"
 #include "server/http_server.hpp"
+#include "server/reanalyze_command.hpp"
 #include "server/session_service.hpp"
 #include "server/simulate_command.hpp"
 #include "server/trajectory_command.hpp"
@@ -146,6 +147,14 @@ int run_cli(int argc, char** argv) {
   analyze_cmd->add_option("--input", analyze.input_path, "CSV file ('-' for stdin)")->required();
   analyze_cmd->add_option("--format", analyze.format, "json or csv")->capture_default_str();
 
+  ReanalyzeOptions reanalyze;
+  CLI::App* reanalyze_cmd = app.add_subcommand(
+      "reanalyze", "Recompute stored trials' metrics with the current analysis version");
+  reanalyze_cmd->add_option("--db", reanalyze.db_path, "SQLite database file")
+      ->capture_default_str();
+  reanalyze_cmd->add_option("--session", reanalyze.session_id, "Only this session");
+  reanalyze_cmd->add_flag("--all", reanalyze.all, "Also trials already at the current version");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -156,6 +165,7 @@ int run_cli(int argc, char** argv) {
   if (simulate_cmd->parsed()) return run_simulate(simulate);
   if (trajectory_cmd->parsed()) return run_trajectory(trajectory);
   if (analyze_cmd->parsed()) return run_analyze(analyze);
+  if (reanalyze_cmd->parsed()) return run_reanalyze(reanalyze);
   return 2;
 }
 

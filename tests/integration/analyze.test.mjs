@@ -6,8 +6,8 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { makeTempDir } from './lib/server.mjs';
-import { runBead } from './lib/bead.mjs';
+import { makeTempDir, startServer } from './lib/server.mjs';
+import { runBead, createPatient, createSession, command, waitForState, expectJson } from './lib/bead.mjs';
 
 const SPEC = JSON.stringify({ kind: 'min_jerk', from: [0, 0, 0], to: [0.15, 0.05, 0], duration_s: 1.2 });
 
@@ -67,5 +67,46 @@ describe('bead analyze', () => {
     const format = runBead(['analyze', '--input', reach, '--format', 'xml']);
     assert.equal(format.status, 2);
     assert.ok(format.stderr.includes('--format must be json or csv'), format.stderr);
+  });
+});
+
+describe('bead reanalyze', () => {
+  let tmp;
+  before(() => { tmp = makeTempDir('bead-it-reanalyze-'); });
+  after(() => tmp?.cleanup());
+
+  test('recomputes stored trials from their telemetry, the same metrics again, only what is stale by default', async () => {
+    const dbPath = path.join(tmp.dir, 'bead.db');
+    let server = await startServer({ dbPath, dir: tmp.dir });
+    let before;
+    let id;
+    try {
+      const patient = await createPatient(server);
+      const session = await createSession(server, patient.id);
+      id = session.id;
+      await command(server, id, 'start');
+      await waitForState(server, id, 'completed', 30_000);
+      before = expectJson(await server.get(`/api/sessions/${id}/trials`), 200, 'GET trials').trials;
+    } finally {
+      await server.stop();
+    }
+    assert.ok(before.every((t) => t.analysis_version === 1), 'analysed as they ended');
+    const stale = runBead(['reanalyze', '--db', dbPath]);
+    assert.equal(stale.status, 0, stale.stderr);
+    assert.match(stale.stdout, /reanalysed 0 trial\(s\)/, 'nothing is stale');
+    const all = runBead(['reanalyze', '--db', dbPath, '--all']);
+    assert.equal(all.status, 0, all.stderr);
+    assert.match(all.stdout, new RegExp(`reanalysed ${before.length} trial\\(s\\) of 1 session`), all.stdout);
+    server = await startServer({ dbPath, dir: tmp.dir });
+    try {
+      const again = expectJson(await server.get(`/api/sessions/${id}/trials`), 200, 'GET trials again').trials;
+      assert.deepEqual(again.map((t) => t.metrics), before.map((t) => t.metrics),
+                       'the stored telemetry gives the metrics the live analysis gave');
+    } finally {
+      await server.stop();
+    }
+    const missing = runBead(['reanalyze', '--db', path.join(tmp.dir, 'none.db')]);
+    assert.equal(missing.status, 2);
+    assert.ok(missing.stderr.includes('cannot open'), missing.stderr);
   });
 });

@@ -1,0 +1,96 @@
+#include "server/reanalyze_command.hpp"
+
+#include <iostream>
+#include <vector>
+
+#include "engine/analysis/trial_analysis.hpp"
+#include "server/analysis_json.hpp"
+#include "server/http_types.hpp"
+#include "server/plan_json.hpp"
+
+namespace bead::server {
+namespace {
+
+engine::Result<int> reanalyze_session(db::Store& store, const db::SessionRecord& session,
+                                      bool all) {
+  auto rows = store.list_trials(session.id);
+  if (!rows) return rows.error();
+  std::vector<engine::TrialRecord> todo;
+  for (const auto& row : *rows)
+    if (all || row.analysis_version < engine::kAnalysisVersion) todo.push_back(row.trial);
+  if (todo.empty()) return 0;
+  auto plan = plan_from_json(nlohmann::json::parse(session.plan_json, nullptr, false), "plan",
+                             engine::RobotConfig{});
+  if (!plan) return plan.error();
+  const auto schedule = engine::MovementSchedule::from_plan(*plan);
+  engine::TrialAnalyzer analyzer(schedule);
+
+  std::vector<std::pair<std::int32_t, std::string>> results;
+  std::size_t next = 0;
+  // Analyse every trial before `limit` (the samples of later trials have begun).
+  auto flush = [&](std::int32_t limit) {
+    for (; next < todo.size() && todo[next].index < limit; ++next)
+      results.emplace_back(todo[next].index,
+                           dump_json(trial_metrics_to_json(analyzer.analyze(todo[next]))));
+  };
+  auto streamed = store.for_each_sample(session.id, [&](const engine::Sample& s) {
+    if (s.trial_index >= 0) flush(s.trial_index);
+    analyzer.add(s);
+  });
+  if (!streamed) return streamed.error();
+  flush(INT32_MAX);
+  for (const auto& [index, metrics] : results) {
+    if (auto st = store.set_trial_metrics(session.id, index, metrics, engine::kAnalysisVersion);
+        !st)
+      return st.error();
+  }
+  return static_cast<int>(results.size());
+}
+
+}  // namespace
+
+engine::Result<ReanalyzeCounts> reanalyze(db::Store& store, const ReanalyzeOptions& options) {
+  std::vector<db::SessionRecord> sessions;
+  if (options.session_id) {
+    auto s = store.get_session(*options.session_id);
+    if (!s) return s.error();
+    sessions.push_back(std::move(*s));
+  } else {
+    auto patients = store.list_patients();
+    if (!patients) return patients.error();
+    for (const auto& p : *patients) {
+      auto list = store.list_sessions_for_patient(p.id);
+      if (!list) return list.error();
+      for (auto& s : *list) sessions.push_back(std::move(s));
+    }
+  }
+  ReanalyzeCounts counts;
+  for (const auto& s : sessions) {
+    auto n = reanalyze_session(store, s, options.all);
+    if (!n) return n.error();
+    if (*n > 0) ++counts.sessions;
+    counts.trials += *n;
+  }
+  return counts;
+}
+
+int run_reanalyze(const ReanalyzeOptions& options) {
+  db::OpenOptions open;
+  open.create_if_missing = false;
+  auto store = db::Store::open(options.db_path, open);
+  if (!store) {
+    std::cerr << "bead reanalyze: cannot open " << options.db_path << ": " << store.error().message
+              << "\n";
+    return 2;
+  }
+  auto counts = reanalyze(*store, options);
+  if (!counts) {
+    std::cerr << "bead reanalyze: " << counts.error().message << "\n";
+    return 2;
+  }
+  std::cout << "reanalysed " << counts->trials << " trial(s) of " << counts->sessions
+            << " session(s) with analysis version " << engine::kAnalysisVersion << "\n";
+  return 0;
+}
+
+}  // namespace bead::server
