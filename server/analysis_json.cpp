@@ -1,5 +1,7 @@
 #include "server/analysis_json.hpp"
 
+#include <cmath>
+
 #include "engine/core/number_text.hpp"
 #include "server/json_reader.hpp"
 
@@ -23,6 +25,7 @@ void flatten(const std::string& prefix, const nlohmann::json& value, std::string
     for (const auto& v : value) cell += (cell.empty() ? "" : ";") + v.dump();
   } else if (!value.is_null()) {
     cell = value.is_number_float() ? engine::number_text(value.get<double>()) : value.dump();
+    if (value.is_number_float() && !std::isfinite(value.get<double>())) cell.clear();  // as null
   }
   if (!header.empty()) {
     header += ',';

@@ -43,6 +43,8 @@ engine::Result<engine::SampledPath> read_movement_csv(std::istream& in) {
   std::size_t line = 0;
   if (!std::getline(in, text)) return line_error(1, "the file is empty; expected a header t,x,y,z");
   ++line;
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 byte order mark
+  if (!text.empty() && text.back() == '\r') text.pop_back();
   const auto header = split(text);
   std::array<std::size_t, 4> column{};
   for (std::size_t c = 0; c < kColumns.size(); ++c) {
@@ -60,7 +62,7 @@ engine::Result<engine::SampledPath> read_movement_csv(std::istream& in) {
   std::vector<double> times;
   while (std::getline(in, text)) {
     ++line;
-    if (text.empty() || text == "\r") continue;
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;  // a blank line
     const auto cells = split(text);
     std::array<double, 4> v{};
     for (std::size_t c = 0; c < kColumns.size(); ++c) {

@@ -1,6 +1,7 @@
 #include "server/progress_json.hpp"
 
 #include <algorithm>
+#include <numeric>
 
 namespace bead::server {
 namespace {
@@ -58,13 +59,21 @@ nlohmann::json progress_json(std::int64_t patient_id, const std::vector<SessionT
     nlohmann::json medians = nlohmann::json::object();
     for (const std::string& name : progress_metric_names()) {
       std::vector<double> values;
+      bool boolean = false;
       for (const nlohmann::json& m : s.metrics) {
         const nlohmann::json* v = find(m, name);
         if (v == nullptr) continue;
         if (v->is_number()) values.push_back(v->get<double>());
-        if (v->is_boolean()) values.push_back(v->get<bool>() ? 1.0 : 0.0);
+        if (v->is_boolean()) {
+          boolean = true;
+          values.push_back(v->get<bool>() ? 1.0 : 0.0);
+        }
       }
-      if (!values.empty()) medians[name] = median(std::move(values));
+      if (values.empty()) continue;
+      // A yes/no metric as the share of yes.
+      medians[name] = boolean ? std::accumulate(values.begin(), values.end(), 0.0) /
+                                    static_cast<double>(values.size())
+                              : median(std::move(values));
     }
     list.push_back({{"session_id", s.session_id},
                     {"created_at", s.created_at},

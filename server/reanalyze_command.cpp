@@ -29,13 +29,17 @@ engine::Result<int> reanalyze_session(db::Store& store, const db::SessionRecord&
   std::size_t next = 0;
   // Analyse every trial before `limit` (the samples of later trials have begun).
   auto flush = [&](std::int32_t limit) {
-    for (; next < todo.size() && todo[next].index < limit; ++next)
-      results.emplace_back(todo[next].index,
-                           dump_json(trial_metrics_to_json(analyzer.analyze(todo[next]))));
+    for (; next < todo.size() && todo[next].index < limit; ++next) {
+      const engine::TrialMetrics metrics = analyzer.analyze(todo[next]);
+      // A trial without stored samples keeps what it has.
+      if (!metrics.movement && metrics.movement.error().code == "no_samples") continue;
+      results.emplace_back(todo[next].index, dump_json(trial_metrics_to_json(metrics)));
+    }
   };
   auto streamed = store.for_each_sample(session.id, [&](const engine::Sample& s) {
     if (s.trial_index >= 0) flush(s.trial_index);
-    analyzer.add(s);
+    // Only the samples of the trials to recompute are kept.
+    if (next < todo.size() && s.trial_index == todo[next].index) analyzer.add(s);
   });
   if (!streamed) return streamed.error();
   flush(INT32_MAX);
@@ -66,8 +70,14 @@ engine::Result<ReanalyzeCounts> reanalyze(db::Store& store, const ReanalyzeOptio
   }
   ReanalyzeCounts counts;
   for (const auto& s : sessions) {
+    if (!engine::is_terminal(s.state)) continue;  // still recording
     auto n = reanalyze_session(store, s, options.all);
-    if (!n) return n.error();
+    if (!n) {
+      // One session's problem (e.g. a plan this build refuses) does not stop the others.
+      std::cerr << "bead reanalyze: session " << s.id << ": " << n.error().message << "\n";
+      ++counts.failed;
+      continue;
+    }
     if (*n > 0) ++counts.sessions;
     counts.trials += *n;
   }
@@ -89,8 +99,10 @@ int run_reanalyze(const ReanalyzeOptions& options) {
     return 2;
   }
   std::cout << "reanalysed " << counts->trials << " trial(s) of " << counts->sessions
-            << " session(s) with analysis version " << engine::kAnalysisVersion << "\n";
-  return 0;
+            << " session(s) with analysis version " << engine::kAnalysisVersion;
+  if (counts->failed > 0) std::cout << "; " << counts->failed << " session(s) failed";
+  std::cout << "\n";
+  return counts->failed > 0 ? 1 : 0;
 }
 
 }  // namespace bead::server

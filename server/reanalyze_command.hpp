@@ -18,6 +18,7 @@ struct ReanalyzeOptions {
 struct ReanalyzeCounts {
   int sessions = 0;
   int trials = 0;  // recomputed and stored
+  int failed = 0;  // sessions that could not be reanalysed (reported on stderr)
 };
 
 // Recomputes the stored trials' metrics from their stored telemetry with the current analysis

@@ -1,11 +1,16 @@
 #include "engine/analysis/trial_analysis.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 namespace bead::engine {
 
 void TrialAnalyzer::add(const Sample& sample) {
-  if (sample.trial_index < 0 || sample.state != SessionState::running) return;
+  // Paused samples stay: the session ticks on while paused, and a hold is a real stop.
+  if (sample.trial_index < 0 ||
+      (sample.state != SessionState::running && sample.state != SessionState::paused))
+    return;
   if (samples_.size() < kMaxSamples) samples_.push_back(sample);
 }
 
@@ -18,14 +23,28 @@ TrialMetrics TrialAnalyzer::analyze(const TrialRecord& trial) {
   const auto last = std::find_if(first, samples_.end(),
                                  [&](const Sample& s) { return s.trial_index != trial.index; });
   const std::vector<Sample> mine(first, last);
-  samples_.erase(samples_.begin(), last);
+  if (first == samples_.end()) {
+    // None of its samples: keep those of later trials.
+    std::erase_if(samples_, [&](const Sample& s) { return s.trial_index < trial.index; });
+  } else {
+    samples_.erase(samples_.begin(), last);
+  }
   if (mine.size() < 2) {
-    out.movement = Error{"no_movement", "no movement found: no samples of the trial", ""};
+    out.movement = Error{"no_samples", "no movement found: no samples of the trial", ""};
     return out;
   }
   SampledPath path;
   path.t0_s = mine.front().t_s;
-  path.dt_s = (mine.back().t_s - mine.front().t_s) / static_cast<double>(mine.size() - 1);
+  path.dt_s = mine[1].t_s - mine[0].t_s;
+  for (std::size_t k = 1; k < mine.size(); ++k) {
+    if (std::abs(mine[k].t_s - mine[k - 1].t_s - path.dt_s) > 0.5 * path.dt_s) {
+      out.movement = Error{"telemetry_gap",
+                           "no analysis: the telemetry of the trial has a gap at t = " +
+                               std::to_string(mine[k - 1].t_s) + " s (samples were lost)",
+                           ""};
+      return out;
+    }
+  }
   path.positions.reserve(mine.size());
   double robot_positive = 0.0, patient_positive = 0.0;
   for (const Sample& s : mine) {
@@ -53,7 +72,8 @@ TrialMetrics TrialAnalyzer::analyze(const TrialRecord& trial) {
             : 0;
     // A movement planned from where the last one ended has no fixed plan to deviate from.
     if (!m.starts_where_previous_ended) context.planned = &m.option_path(option);
-    if (m.option_count() > 1) {
+    // A robot-initiated fork made no choice of the patient's.
+    if (m.option_count() > 1 && !trial.robot_initiated) {
       if (trial.intended_target >= 0 && trial.selected_target >= 0)
         out.choice_correct = trial.selected_target == trial.intended_target;
       if (trial.selected_target >= 0) out.decision_time_s = trial.initiation_s;

@@ -27,8 +27,8 @@ TEST(ProgressJson, MediansPerSessionInTheGivenOrder) {
                    0.002);
   // An even count: the mean of the middle two; a boolean as the share that is true.
   EXPECT_EQ(p["sessions"][1]["medians"]["movement_time_s"], 1.5);
-  EXPECT_EQ(p["sessions"][1]["medians"]["choice_correct"], 0.5);
-  EXPECT_FALSE(p["sessions"][1]["medians"].contains("sparc"));  // null in its only trial
+  EXPECT_EQ(p["sessions"][1]["medians"]["choice_correct"], 0.5);  // the share chosen right
+  EXPECT_FALSE(p["sessions"][1]["medians"].contains("sparc"));    // null in its only trial
   EXPECT_TRUE(p["sessions"][2]["medians"].empty());
   EXPECT_EQ(p["metrics"].size(), progress_metric_names().size());
 }

@@ -66,7 +66,47 @@ TEST(TrialAnalysis, TrialsAnalysedAfterLaterSamplesArrivedAndForkChoices) {
   // Nothing is left for a trial with no samples.
   TrialRecord none;
   none.index = 2;
-  EXPECT_EQ(analyzer.analyze(none).movement.error().code, "no_movement");
+  EXPECT_EQ(analyzer.analyze(none).movement.error().code, "no_samples");
+}
+
+}  // namespace
+}  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+TEST(TrialAnalysis, APauseKeepsTheTimeBaseAndAGapIsReported) {
+  const MovementSchedule schedule = MovementSchedule::from_plan(Plan{{Exercise{}}});
+  TrialAnalyzer analyzer(schedule);
+  add_trial(analyzer, 0, 0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  // Two seconds held still, paused, at the end of the reach: the samples stay 1 ms apart.
+  Sample held;
+  held.hand_position = Eigen::Vector3d(0.1, 0, 0);
+  held.trial_index = 0;
+  held.state = SessionState::paused;
+  for (int k = 1; k <= 2000; ++k) {
+    held.t_s = 1.2 + k * 0.001;
+    analyzer.add(held);
+  }
+  TrialRecord t;
+  t.index = 0;
+  t.target = Eigen::Vector3d(0.1, 0, 0);
+  t.robot_initiated = true;
+  const TrialMetrics m = analyzer.analyze(t);
+  ASSERT_TRUE(m.movement.ok()) << m.movement.error().message;
+  EXPECT_NEAR(m.movement->peak_speed_m_per_s, 1.875 * 0.1, 1e-4);  // not diluted by the pause
+  EXPECT_NEAR(m.movement->movement_time_s, 0.881, 0.002);
+  EXPECT_FALSE(m.choice_correct.has_value());
+
+  // Lost samples (a gap in the telemetry) are reported, not analysed on a wrong clock.
+  add_trial(analyzer, 1, 5.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  Sample late = held;
+  late.trial_index = 1;
+  late.state = SessionState::running;
+  late.t_s = 7.0;
+  analyzer.add(late);
+  t.index = 1;
+  EXPECT_EQ(analyzer.analyze(t).movement.error().code, "telemetry_gap");
 }
 
 }  // namespace
