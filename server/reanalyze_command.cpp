@@ -15,10 +15,10 @@ engine::Result<int> reanalyze_session(db::Store& store, const db::SessionRecord&
                                       bool all) {
   auto rows = store.list_trials(session.id);
   if (!rows) return rows.error();
-  std::vector<engine::TrialRecord> todo;
+  std::vector<engine::TrialRecord> stale;
   for (const auto& row : *rows)
-    if (all || row.analysis_version < engine::kAnalysisVersion) todo.push_back(row.trial);
-  if (todo.empty()) return 0;
+    if (all || row.analysis_version < engine::kAnalysisVersion) stale.push_back(row.trial);
+  if (stale.empty()) return 0;
   auto plan = plan_from_json(nlohmann::json::parse(session.plan_json, nullptr, false), "plan",
                              engine::RobotConfig{});
   if (!plan) return plan.error();
@@ -29,17 +29,17 @@ engine::Result<int> reanalyze_session(db::Store& store, const db::SessionRecord&
   std::size_t next = 0;
   // Analyse every trial before `limit` (the samples of later trials have begun).
   auto flush = [&](std::int32_t limit) {
-    for (; next < todo.size() && todo[next].index < limit; ++next) {
-      const engine::TrialMetrics metrics = analyzer.analyze(todo[next]);
+    for (; next < stale.size() && stale[next].index < limit; ++next) {
+      const engine::TrialMetrics metrics = analyzer.analyze(stale[next]);
       // A trial without stored samples keeps what it has.
       if (!metrics.movement && metrics.movement.error().code == "no_samples") continue;
-      results.emplace_back(todo[next].index, dump_json(trial_metrics_to_json(metrics)));
+      results.emplace_back(stale[next].index, dump_json(trial_metrics_to_json(metrics)));
     }
   };
   auto streamed = store.for_each_sample(session.id, [&](const engine::Sample& s) {
     if (s.trial_index >= 0) flush(s.trial_index);
     // Only the samples of the trials to recompute are kept.
-    if (next < todo.size() && s.trial_index == todo[next].index) analyzer.add(s);
+    if (next < stale.size() && s.trial_index == stale[next].index) analyzer.add(s);
   });
   if (!streamed) return streamed.error();
   flush(INT32_MAX);

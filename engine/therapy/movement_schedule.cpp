@@ -54,17 +54,8 @@ Trajectory outbound_path(const Exercise& e, const Eigen::Vector3d& from,
 }
 
 void copy_settings(const Plan& plan, const Exercise& e, Movement& m) {
-  m.rest_s = e.rest_s;
-  m.stiffness_n_per_m = e.stiffness_n_per_m;
-  m.damping_ns_per_m = e.damping_ns_per_m;
-  m.assistance = e.assistance;
+  static_cast<MovementSettings&>(m) = e;
   m.force_cap_n = std::min(e.force_cap_n, plan.force_cap_n);
-  m.force_threshold_n = e.force_threshold_n;
-  m.initiation_timeout_s = e.initiation_timeout_s;
-  m.corridor_m = e.corridor_m;
-  m.stall_s = e.stall_s;
-  m.movement_timeout_s = e.movement_timeout_s;
-  m.target_radius_m = e.target_radius_m;
 }
 
 }  // namespace

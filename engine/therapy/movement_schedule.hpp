@@ -11,14 +11,13 @@ namespace bead::engine {
 
 // One planned movement: a trial. The times are nominal (the plan run without waiting for the
 // patient): active modes wait for initiation and follow the patient, so the live times differ.
-struct Movement {
+struct Movement : MovementSettings {
   std::int32_t index = 0;
   std::int32_t exercise_index = 0;
   std::int32_t repetition = 0;
   bool is_return = false;
   ExerciseKind kind = ExerciseKind::point_to_point;
   TherapyMode mode = TherapyMode::passive;
-  double rest_s = 0.5;   // before the movement
   double start_s = 0.0;  // nominal: the bead starts moving
   double end_s = 0.0;    // nominal: the movement ends (settling not counted)
   // The planned path from the movement's planned start (a fork: to its first target).
@@ -39,17 +38,6 @@ struct Movement {
   BallConfig ball;
   double ball_window_s = 0.0;
   double intercept_s = 0.0;
-
-  double stiffness_n_per_m = 1000.0;
-  double damping_ns_per_m = 40.0;
-  double assistance = 1.0;
-  double force_cap_n = 100.0;
-  double force_threshold_n = 3.0;
-  double initiation_timeout_s = 10.0;
-  double corridor_m = 0.02;
-  double stall_s = 3.0;
-  double movement_timeout_s = 120.0;
-  double target_radius_m = 0.02;
 
   std::size_t option_count() const { return offered.empty() ? 1 : offered.size(); }
   const Eigen::Vector3d& option(std::size_t i) const {

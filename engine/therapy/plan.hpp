@@ -33,30 +33,14 @@ struct SuperpositionPart {
   double duration_s = 1.0;
 };
 
-// One exercise of a session plan, with the defaults docs/api.md lists. Plain configuration:
-// the live state of a running exercise is in Session.
-struct Exercise {
-  ExerciseKind kind = ExerciseKind::point_to_point;
-  TherapyMode mode = TherapyMode::passive;
-  // Where each movement starts ("from" of up_and_over).
-  Eigen::Vector3d start = Eigen::Vector3d::Zero();
-  // point_to_point: visited in order; up_and_over: its "to"; superposition: the first
-  // sub-movement's target; fork: the offered targets (two or more); intercept: none.
-  std::vector<Eigen::Vector3d> targets;
-  bool return_to_start = false;
-  double duration_s = 2.0;  // per movement; intercept: how long the ball is in play
-  TimeMapSpec time_map;     // of each movement (Amirabdollahian section VI)
-  int repetitions = 1;
+// How the robot guides each movement of an exercise, with the defaults docs/api.md lists; every
+// planned movement carries its exercise's (Movement).
+struct MovementSettings {
   double rest_s = 0.5;  // before each movement
   double stiffness_n_per_m = 1000.0;
   double damping_ns_per_m = 40.0;
   double assistance = 1.0;
   double force_cap_n = 100.0;
-
-  double height_m = 0.1;                 // up_and_over: the obstacle's height above the line
-  std::vector<SuperpositionPart> parts;  // superposition: later sub-movements
-  BallConfig launch;                     // intercept: the ball's launch position and velocity
-
   // active_assisted (and forks in active mode): the patient initiates with a force above
   // force_threshold_n toward a target (eqs 19-22); after initiation_timeout_s the robot starts
   // the movement itself (active_assisted only).
@@ -69,6 +53,26 @@ struct Exercise {
   double movement_timeout_s = 120.0;
   // A movement has reached its target when the hand is this close to it.
   double target_radius_m = 0.02;
+};
+
+// One exercise of a session plan, with the defaults docs/api.md lists. Plain configuration:
+// the live state of a running exercise is in Session.
+struct Exercise : MovementSettings {
+  ExerciseKind kind = ExerciseKind::point_to_point;
+  TherapyMode mode = TherapyMode::passive;
+  // Where each movement starts ("from" of up_and_over).
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  // point_to_point: visited in order; up_and_over: its "to"; superposition: the first
+  // sub-movement's target; fork: the offered targets (two or more); intercept: none.
+  std::vector<Eigen::Vector3d> targets;
+  bool return_to_start = false;
+  double duration_s = 2.0;  // per movement; intercept: how long the ball is in play
+  TimeMapSpec time_map;     // of each movement (Amirabdollahian section VI)
+  int repetitions = 1;
+
+  double height_m = 0.1;                 // up_and_over: the obstacle's height above the line
+  std::vector<SuperpositionPart> parts;  // superposition: later sub-movements
+  BallConfig launch;                     // intercept: the ball's launch position and velocity
 };
 
 // Whether an exercise's movement waits for the patient to initiate (and so takes a force

@@ -28,21 +28,6 @@ Recording run_demo(PatientModel patient = limp_patient()) {
   return run_session(s, [](Session&, std::uint64_t) {});
 }
 
-std::uint64_t fnv1a(const std::vector<Sample>& samples) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-  };
-  for (const Sample& s : samples) {
-    mix(&s.t_s, sizeof s.t_s);
-    mix(s.hand_position.data(), 3 * sizeof(double));
-    mix(s.interaction_force.data(), 3 * sizeof(double));
-    mix(s.command_force.data(), 3 * sizeof(double));
-  }
-  return h;
-}
-
 TEST(Session, PassiveDemoWithLimpPatientTracksTheBeadAndCompletes) {
   const Recording run = run_demo();
   ASSERT_FALSE(run.samples.empty());
@@ -86,7 +71,7 @@ TEST(Session, SamePlanPatientAndSeedGiveTheSameSamples) {
   const Recording a = run_demo();
   const Recording b = run_demo();
   ASSERT_EQ(a.samples.size(), b.samples.size());
-  EXPECT_EQ(fnv1a(a.samples), fnv1a(b.samples));
+  EXPECT_EQ(bead::testing::sample_hash(a.samples), bead::testing::sample_hash(b.samples));
   EXPECT_EQ(0, std::memcmp(a.samples.back().hand_position.data(),
                            b.samples.back().hand_position.data(), 3 * sizeof(double)));
 }

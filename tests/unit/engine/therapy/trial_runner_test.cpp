@@ -340,29 +340,12 @@ PatientModel trembling_patient() {
   return p;
 }
 
-std::uint64_t fnv1a(const std::vector<Sample>& samples) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-  };
-  for (const Sample& s : samples) {
-    mix(&s.t_s, sizeof s.t_s);
-    mix(s.hand_position.data(), 3 * sizeof(double));
-    mix(s.interaction_force.data(), 3 * sizeof(double));
-    mix(s.bead_position.data(), 3 * sizeof(double));
-    mix(s.command_force.data(), 3 * sizeof(double));
-    mix(&s.trial_index, sizeof s.trial_index);
-  }
-  return h;
-}
-
 // Box2D-style golden test: a change that alters any sample of this run changes the hash. When a
 // change is meant to alter the simulation, update the constant and say so in the commit.
 TEST(TherapyModes, GoldenHashOfAMixedSession) {
   const Recording r = run(mixed_plan(), trembling_patient());
   EXPECT_EQ(r.samples.size(), 23344u);
-  EXPECT_EQ(fnv1a(r.samples), 637195827613630955u);
+  EXPECT_EQ(bead::testing::sample_hash(r.samples), 637195827613630955u);
   int outcomes[5] = {};
   for (const TrialRecord& t : r.trials) ++outcomes[static_cast<int>(t.outcome)];
   // Everything reached but the ball (this patient, assisted, catches it too).
