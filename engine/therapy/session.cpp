@@ -138,7 +138,6 @@ void Session::tick() {
     guidance = runner_.step(now_s, clock_rate_ * dt_s_, clock_rate_,
                             current == SessionState::paused, before);
     bead_ = guidance.bead;
-    if (guidance.trial_finished) push_trial(runner_.finished_trial());
     if (guidance.new_cue) {
       const Movement& m = schedule_.movements[static_cast<std::size_t>(guidance.trial_index)];
       // The simulated patient's intent among a fork's targets; a single target is meant.
@@ -189,6 +188,9 @@ void Session::tick() {
     ++overflow_run_;
   }
   ticks_.fetch_add(1, std::memory_order_relaxed);
+  // After the sample: the tick that ends a trial still carries its index, and a reader that sees
+  // the record must already be able to see every sample of it.
+  if (guidance.trial_finished) push_trial(runner_.finished_trial());
 
   if (!terminal) {
     if (runner_.done()) {

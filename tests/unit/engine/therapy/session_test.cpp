@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <vector>
 
 #include "allocation_counter.hpp"
@@ -74,6 +75,37 @@ TEST(Session, SamePlanPatientAndSeedGiveTheSameSamples) {
   EXPECT_EQ(bead::testing::sample_hash(a.samples), bead::testing::sample_hash(b.samples));
   EXPECT_EQ(0, std::memcmp(a.samples.back().hand_position.data(),
                            b.samples.back().hand_position.data(), 3 * sizeof(double)));
+}
+
+TEST(Session, ATrialRecordFollowsEverySampleOfItsTrial) {
+  // As in the server: one thread ticks, another drains records and then samples. Once a record is
+  // taken, every sample of its trial must be in the ring, so none turns up in a later drain.
+  Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), limp_patient());
+  std::thread control([&s] {
+    s.attach();
+    if (!s.request(SessionCommand::start).ok()) return;
+    for (int tick = 0; !s.finished() && tick < 200'000; ++tick) s.tick();
+  });
+  std::int32_t last_recorded = -1;
+  std::size_t trials = 0;
+  bool late_sample = false;
+  bool finished = false;
+  while (!finished) {
+    finished = s.finished();
+    std::int32_t recorded_now = last_recorded;
+    TrialRecord trial;
+    while (s.trials().pop(trial)) {
+      recorded_now = trial.index;
+      ++trials;
+    }
+    Sample sample;
+    while (s.samples().pop(sample))
+      if (sample.trial_index >= 0 && sample.trial_index <= last_recorded) late_sample = true;
+    last_recorded = recorded_now;
+  }
+  control.join();
+  EXPECT_FALSE(late_sample) << "a sample of a trial came after the drain that took its record";
+  EXPECT_EQ(trials, 8u);
 }
 
 TEST(Session, EstopCommandsZeroForceAtTheNextTickAndAborts) {
