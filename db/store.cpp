@@ -403,6 +403,38 @@ Result<std::vector<EventRow>> Store::list_events(std::int64_t session_id) {
 
 // ---- telemetry --------------------------------------------------------------------------
 
+namespace {
+
+// Delivers the rows of `stmt` (seq, sample_count, data); the last seq delivered, or -1.
+Result<std::int64_t> deliver_blocks(Statement& stmt, std::int64_t session_id,
+                                    const std::function<void(const engine::Sample&)>& visit) {
+  std::int64_t last = -1;
+  for (;;) {
+    auto row = stmt.step();
+    if (!row) return row.error();
+    if (!*row) return last;
+    const std::int64_t seq = stmt.column_int64(0);
+    const auto blob = stmt.column_blob(2);
+    auto count = packed_sample_count(blob);
+    if (count && static_cast<std::int64_t>(*count) != stmt.column_int64(1)) {
+      count = Error{"telemetry_corrupt",
+                    "holds " + std::to_string(*count) + " samples, the row says " +
+                        std::to_string(stmt.column_int64(1)),
+                    ""};
+    }
+    Status delivered = count ? for_each_packed_sample(blob, visit) : Status(count.error());
+    if (!delivered) {
+      Error error = delivered.error();
+      error.message = "session " + std::to_string(session_id) + ", telemetry block " +
+                      std::to_string(seq) + ": " + error.message;
+      return error;
+    }
+    last = seq;
+  }
+}
+
+}  // namespace
+
 Status Store::for_each_sample(std::int64_t session_id,
                               const std::function<void(const engine::Sample&)>& visit) {
   auto& db = database_.connection();
@@ -413,28 +445,29 @@ Status Store::for_each_sample(std::int64_t session_id,
       "SELECT seq, sample_count, data FROM telemetry WHERE session_id = ?1 ORDER BY seq");
   if (!stmt) return stmt.error();
   stmt->bind_int64(1, session_id);
-  for (;;) {
-    auto row = stmt->step();
-    if (!row) return row.error();
-    if (!*row) break;
-    const std::int64_t seq = stmt->column_int64(0);
-    const auto blob = stmt->column_blob(2);
-    auto count = packed_sample_count(blob);
-    if (count && static_cast<std::int64_t>(*count) != stmt->column_int64(1)) {
-      count = Error{"telemetry_corrupt",
-                    "holds " + std::to_string(*count) + " samples, the row says " +
-                        std::to_string(stmt->column_int64(1)),
-                    ""};
-    }
-    Status delivered = count ? for_each_packed_sample(blob, visit) : Status(count.error());
-    if (!delivered) {
-      Error error = delivered.error();
-      error.message = "session " + std::to_string(session_id) + ", telemetry block " +
-                      std::to_string(seq) + ": " + error.message;
-      return error;
-    }
-  }
+  if (auto delivered = deliver_blocks(*stmt, session_id, visit); !delivered)
+    return delivered.error();
   return engine::Ok{};
+}
+
+Result<std::optional<std::int64_t>> Store::for_each_sample_after(
+    std::int64_t session_id, std::int64_t after_seq, int max_blocks,
+    const std::function<void(const engine::Sample&)>& visit) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
+  if (!tx) return tx.error();
+  if (auto known = require_session(db, session_id); !known) return known.error();
+  auto stmt = db.prepare(
+      "SELECT seq, sample_count, data FROM telemetry WHERE session_id = ?1 AND seq > ?2 "
+      "ORDER BY seq LIMIT ?3");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, session_id);
+  stmt->bind_int64(2, after_seq);
+  stmt->bind_int64(3, max_blocks);
+  auto last = deliver_blocks(*stmt, session_id, visit);
+  if (!last) return last.error();
+  if (*last < 0) return std::optional<std::int64_t>{};
+  return std::optional<std::int64_t>{*last};
 }
 
 Result<std::int64_t> Store::count_samples(std::int64_t session_id) {

@@ -128,6 +128,12 @@ class Store {
   // block cannot be decoded (the samples before it have been delivered).
   engine::Status for_each_sample(std::int64_t session_id,
                                  const std::function<void(const engine::Sample&)>& visit);
+  // One page of the above for exports that must not hold a read transaction for long: the
+  // samples of at most `max_blocks` blocks with seq > after_seq (start with -1), in order.
+  // Returns the last seq delivered (pass it back for the next page), nullopt when none is left.
+  engine::Result<std::optional<std::int64_t>> for_each_sample_after(
+      std::int64_t session_id, std::int64_t after_seq, int max_blocks,
+      const std::function<void(const engine::Sample&)>& visit);
   // The number of stored samples of a session (sum of the blocks' sample_count).
   engine::Result<std::int64_t> count_samples(std::int64_t session_id);
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/core/number_text.hpp"
+#include "server/json_csv.hpp"
 #include "server/json_reader.hpp"
 
 namespace bead::server {
@@ -10,29 +10,6 @@ namespace {
 
 nlohmann::json optional_number(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
-// A JSON value's cells for the CSV row: nested objects flattened, arrays as x;y;z.
-void flatten(const std::string& prefix, const nlohmann::json& value, std::string& header,
-             std::string& row) {
-  if (value.is_object()) {
-    for (auto it = value.begin(); it != value.end(); ++it)
-      flatten(prefix + it.key() + "_", it.value(), header, row);
-    return;
-  }
-  std::string cell;
-  if (value.is_array()) {
-    for (const auto& v : value) cell += (cell.empty() ? "" : ";") + v.dump();
-  } else if (!value.is_null()) {
-    cell = value.is_number_float() ? engine::number_text(value.get<double>()) : value.dump();
-    if (value.is_number_float() && !std::isfinite(value.get<double>())) cell.clear();  // as null
-  }
-  if (!header.empty()) {
-    header += ',';
-    row += ',';
-  }
-  header += prefix.substr(0, prefix.size() - 1);
-  row += cell;
 }
 
 }  // namespace
@@ -77,8 +54,17 @@ nlohmann::json trial_metrics_to_json(const engine::TrialMetrics& t) {
 }
 
 std::string metrics_to_csv(const engine::MovementMetrics& m) {
+  std::vector<CsvCell> cells;
+  flatten_json("", metrics_to_json(m), cells);
   std::string header, row;
-  flatten("", metrics_to_json(m), header, row);
+  for (const auto& [name, cell] : cells) {
+    if (!header.empty()) {
+      header += ',';
+      row += ',';
+    }
+    header += name;
+    row += csv_field(cell);
+  }
   return header + "\n" + row + "\n";
 }
 

@@ -2,8 +2,10 @@
 
 #include <charconv>
 
+#include "server/export_routes.hpp"
 #include "server/json_reader.hpp"
 #include "server/plan_json.hpp"
+#include "server/route_helpers.hpp"
 #include "server/trajectory_json.hpp"
 
 namespace bead::server {
@@ -13,39 +15,12 @@ using engine::Error;
 using engine::Result;
 using nlohmann::json;
 
-Response error_reply(const Error& e) {
-  return error_response(status_for(e), e.code, e.message, e.field);
-}
-
-Response reply(const Result<json>& result, http::status ok = http::status::ok) {
-  if (!result) return error_reply(result.error());
-  return json_response(ok, *result);
-}
-
-Result<std::int64_t> id_param(const RequestContext& c, std::string_view name = "id") {
-  const std::string_view text = c.params.path_param(name);
-  std::int64_t id = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
-  if (ec != std::errc() || end != text.data() + text.size() || id <= 0)
-    return Error{"not_found", "no resource with id '" + std::string(text) + "'", ""};
-  return id;
-}
-
 Result<json> body_json(const RequestContext& c) {
   json body = json::parse(c.request.body(), nullptr, false);
   if (body.is_discarded()) return Error{"malformed_json", "the request body is not valid JSON", ""};
   if (!body.is_object())
     return Error{"malformed_json", "the request body must be a JSON object", ""};
   return body;
-}
-
-template <class F>
-Handler with_id(F f) {
-  return [f](const RequestContext& c) -> Response {
-    auto id = id_param(c);
-    if (!id) return error_reply(id.error());
-    return f(c, *id);
-  };
 }
 
 void add_command(Router& router, SessionService& service, engine::SessionCommand command) {
@@ -119,16 +94,6 @@ void add_websocket(Router& router, SessionService& service) {
 
 }  // namespace
 
-http::status status_for(const Error& e) {
-  if (e.code == "not_found") return http::status::not_found;
-  if (e.code == "invalid_transition") return http::status::conflict;
-  if (e.code == "malformed_json") return http::status::bad_request;
-  if (e.code == "shutting_down") return http::status::service_unavailable;
-  if (e.code == "invalid_field" || e.code == "missing_field" || e.code == "unknown_field")
-    return http::status::unprocessable_entity;
-  return http::status::internal_server_error;
-}
-
 void add_api_routes(Router& router, SessionService& service) {
   router.add(http::verb::get, "/healthz", [](const RequestContext&) {
     return json_response(http::status::ok, {{"status", "ok"}});
@@ -185,21 +150,7 @@ void add_api_routes(Router& router, SessionService& service) {
              with_id([&service](const RequestContext&, std::int64_t id) {
                return reply(service.events(id));
              }));
-  router.add(http::verb::get, "/api/sessions/{id}/telemetry",
-             with_id([&service](const RequestContext& c, std::int64_t id) {
-               const auto format = c.params.query_param("format").value_or("csv");
-               if (format != "csv")
-                 return error_response(http::status::unprocessable_entity, "invalid_field",
-                                       "format must be \"csv\"", "format");
-               std::string csv;
-               if (auto done = service.telemetry_csv(id, csv); !done)
-                 return error_reply(done.error());
-               Response r =
-                   text_response(http::status::ok, std::move(csv), "text/csv; charset=utf-8");
-               r.set(http::field::content_disposition,
-                     "attachment; filename=\"session-" + std::to_string(id) + "-telemetry.csv\"");
-               return r;
-             }));
+  add_export_routes(router, service);
   add_websocket(router, service);
 }
 

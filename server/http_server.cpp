@@ -59,7 +59,7 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
   Dispatcher(Router& router, Authenticator& authenticator, std::string web_root)
       : router_(router), authenticator_(authenticator), static_files_(std::move(web_root)) {}
 
-  Response handle(const Request& request, const std::string& remote_address) override {
+  Reply handle(const Request& request, const std::string& remote_address) override {
     try {
       switch (area_of(request.target())) {
         case Area::malformed:

@@ -129,10 +129,74 @@ void HttpSession::handle_request() {
         ->run(request);
     return;
   }
-  Response res = dispatcher_.handle(request, remote_address_);
+  Reply reply = dispatcher_.handle(request, remote_address_);
   const bool keep_alive = request.keep_alive();
-  finalize_response(res, request.version(), keep_alive, request.method() == http::verb::head);
+  const bool head = request.method() == http::verb::head;
+  if (reply.stream && !head) return write_stream(std::move(reply), request.version(), keep_alive);
+  const bool streamed = reply.stream != nullptr;
+  reply.stream.reset();
+  Response res = std::move(reply);
+  finalize_response(res, request.version(), keep_alive, head);
+  // HEAD of a streamed body: its length is not known without producing it.
+  if (streamed) res.erase(http::field::content_length);
   write(std::move(res), !keep_alive);
+}
+
+void HttpSession::write_stream(Reply&& reply, unsigned version, bool keep_alive) {
+  body_stream_ = std::move(reply.stream);
+  chunked_.emplace(reply.result(), version);
+  for (const auto& field : reply.base()) chunked_->set(field.name_string(), field.value());
+  if (chunked_->find(http::field::server) == chunked_->end())
+    chunked_->set(http::field::server, "bead");
+  chunked_->keep_alive(keep_alive);
+  chunked_->chunked(true);
+  chunked_->body().data = nullptr;
+  chunked_->body().more = true;
+  serializer_.emplace(*chunked_);
+  close_after_stream_ = !keep_alive;
+  stream_.expires_after(config_.read_timeout);
+  http::async_write_header(
+      stream_, *serializer_,
+      beast::bind_front_handler(&HttpSession::on_stream_write, shared_from_this()));
+}
+
+void HttpSession::on_stream_write(beast::error_code ec, std::size_t) {
+  if (ec == http::error::need_buffer) ec = {};
+  if (ec) return;  // the client went away: the stream goes with this session
+  if (serializer_->is_done()) {
+    serializer_.reset();
+    chunked_.reset();
+    body_stream_.reset();
+    chunk_ = {};
+    if (close_after_stream_) return do_close();
+    return do_read();
+  }
+  do_next_chunk();
+}
+
+void HttpSession::do_next_chunk() {
+  chunk_.clear();
+  engine::Result<bool> more = engine::Error{"internal_error", "the export failed", ""};
+  try {
+    more = body_stream_->next(chunk_);
+  } catch (const std::exception& e) {
+    more = engine::Error{"internal_error", e.what(), ""};
+  }
+  if (!more) {
+    // Too late for an error status: cut the transfer so the download is seen as incomplete.
+    log_error("streamed response cut: " + more.error().message);
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+    stream_.socket().close(ignored);
+    return;
+  }
+  auto& body = chunked_->body();
+  body.data = chunk_.empty() ? nullptr : chunk_.data();
+  body.size = chunk_.size();
+  body.more = *more;
+  stream_.expires_after(config_.read_timeout);
+  http::async_write(stream_, *serializer_,
+                    beast::bind_front_handler(&HttpSession::on_stream_write, shared_from_this()));
 }
 
 void HttpSession::write(Response&& response, bool close) {

@@ -40,7 +40,7 @@ class RequestDispatcher {
   virtual ~RequestDispatcher() = default;
 
   // Answers a plain HTTP request. Must not throw.
-  virtual Response handle(const Request& request, const std::string& remote_address) = 0;
+  virtual Reply handle(const Request& request, const std::string& remote_address) = 0;
 
   struct Upgrade {
     std::optional<Response> refusal;       // set: answer this instead of upgrading
@@ -74,6 +74,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void fail_read(boost::beast::error_code ec);
   void handle_request();
   void write(Response&& response, bool close);
+  // A Reply with a body stream: the header, then one chunk per BodyStream::next().
+  void write_stream(Reply&& reply, unsigned version, bool keep_alive);
+  void on_stream_write(boost::beast::error_code ec, std::size_t bytes);
+  void do_next_chunk();
   void on_write(bool close, boost::beast::error_code ec, std::size_t bytes);
   void do_close();
   void do_drain();
@@ -83,6 +87,11 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   boost::beast::flat_buffer buffer_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
   Response response_;
+  std::shared_ptr<BodyStream> body_stream_;
+  std::optional<http::response<http::buffer_body>> chunked_;
+  std::optional<http::response_serializer<http::buffer_body>> serializer_;
+  std::string chunk_;
+  bool close_after_stream_ = false;
   RequestDispatcher& dispatcher_;
   const HttpSessionConfig config_;
   std::string remote_address_;

@@ -6,10 +6,13 @@
 #include <boost/beast/http.hpp>
 #include <functional>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "server/body_stream.hpp"
 
 namespace bead::server {
 
@@ -17,6 +20,17 @@ namespace http = boost::beast::http;
 
 using Request = http::request<http::string_body>;
 using Response = http::response<http::string_body>;
+
+// What a handler answers: a Response, or with `stream` set, the status and headers of a
+// response whose body is sent from the stream with chunked transfer encoding.
+struct Reply : Response {
+  std::shared_ptr<BodyStream> stream;
+
+  Reply() = default;
+  Reply(Response response) : Response(std::move(response)) {}  // NOLINT: implicit on purpose
+  Reply(Response head, std::shared_ptr<BodyStream> body)
+      : Response(std::move(head)), stream(std::move(body)) {}
+};
 
 // Parameters of a matched route.
 struct RouteParams {

@@ -214,8 +214,8 @@ Router::WsMatch Router::match_websocket(std::string_view target) const {
   return result;
 }
 
-Response Router::dispatch(const Request& request, std::optional<Principal> principal,
-                          std::string remote_address) const {
+Reply Router::dispatch(const Request& request, std::optional<Principal> principal,
+                       std::string remote_address) const {
   try {
     auto found = match(request.method(), request.target());
     switch (found.status) {
@@ -244,7 +244,7 @@ Response Router::dispatch(const Request& request, std::optional<Principal> princ
                         "internal server error");
 }
 
-Response run_handler(const Handler& handler, const RequestContext& context) noexcept {
+Reply run_handler(const Handler& handler, const RequestContext& context) noexcept {
   try {
     try {
       return handler(context);

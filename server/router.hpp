@@ -35,7 +35,7 @@ struct RequestContext {
 
 // An HTTP handler. Runs on an io thread; it may block only briefly (a DB read is fine, the
 // control tick is not its business). An exception becomes a logged 500 JSON error.
-using Handler = std::function<Response(const RequestContext&)>;
+using Handler = std::function<Reply(const RequestContext&)>;
 
 // Callbacks of a WebSocket endpoint; all run on the connection's io strand, one at a time
 // per connection, and may be empty. Exceptions are logged (and refuse or close the
@@ -79,8 +79,8 @@ class Router {
   // Matches and runs the handler. Unknown path: 404 not_found; known path with another
   // verb: 405 method_not_allowed with an Allow header; handler exception: 500
   // internal_error (logged to stderr in one line). Never throws.
-  Response dispatch(const Request& request, std::optional<Principal> principal,
-                    std::string remote_address) const;
+  Reply dispatch(const Request& request, std::optional<Principal> principal,
+                 std::string remote_address) const;
 
  private:
   struct Segment {
@@ -112,7 +112,7 @@ class Router {
 };
 
 // Runs a handler, turning an exception into a logged 500 JSON error. Never throws.
-Response run_handler(const Handler& handler, const RequestContext& context) noexcept;
+Reply run_handler(const Handler& handler, const RequestContext& context) noexcept;
 
 // Writes one line "bead: <what>" to stderr (newlines in `what` become spaces).
 void log_error(std::string_view what) noexcept;

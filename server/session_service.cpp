@@ -6,8 +6,11 @@
 
 #include "db/clock.hpp"
 #include "server/json_reader.hpp"
+#include "server/patient_report.hpp"
 #include "server/plan_json.hpp"
 #include "server/progress_json.hpp"
+#include "server/record_json.hpp"
+#include "server/session_report.hpp"
 #include "server/telemetry_frames.hpp"
 
 namespace bead::server {
@@ -20,16 +23,6 @@ using nlohmann::json;
 long long current_utc_year() {
   const auto days = std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now());
   return static_cast<int>(std::chrono::year_month_day(days).year());
-}
-
-json optional_json(const std::optional<std::string>& v) {
-  return v ? json(*v) : json(nullptr);
-}
-
-void append_number(std::string& out, double v) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  out.append(buffer, ec == std::errc() ? end : buffer);
 }
 
 }  // namespace
@@ -113,19 +106,6 @@ void SessionService::settle(std::int64_t id) {
   entry->settled_cv.wait_for(lock, std::chrono::seconds(2), [&] { return entry->settled.load(); });
 }
 
-namespace {
-
-json patient_json(const db::PatientRecord& p) {
-  return {{"id", p.id},
-          {"display_name", p.display_name},
-          {"birth_year", p.birth_year ? json(*p.birth_year) : json(nullptr)},
-          {"affected_side", p.affected_side},
-          {"notes", p.notes},
-          {"created_at", p.created_at}};
-}
-
-}  // namespace
-
 Result<json> SessionService::create_patient(const json& body) {
   JsonReader r(body, "");
   r.only({"display_name", "birth_year", "affected_side", "notes"});
@@ -196,44 +176,7 @@ Result<json> SessionService::patient_progress(std::int64_t patient_id) {
 }
 
 json SessionService::session_json(const db::SessionRecord& s) {
-  json plan = json::parse(s.plan_json, nullptr, false);
-  json model = json::parse(s.patient_model_json, nullptr, false);
-  json movements = json::array();
-  double duration = 0.0;
-  if (auto parsed = plan_from_json(plan, "plan", config_.session.robot)) {
-    const auto schedule = engine::MovementSchedule::from_plan(*parsed, config_.session.robot);
-    duration = schedule.duration_s;
-    for (const auto& m : schedule.movements) {
-      json offered = json::array();
-      for (std::size_t i = 0; i < m.option_count(); ++i)
-        offered.push_back(point_to_json(m.option(i)));
-      movements.push_back({{"index", m.index},
-                           {"exercise", m.exercise_index},
-                           {"kind", std::string(to_string(m.kind))},
-                           {"mode", std::string(to_string(m.mode))},
-                           {"from", point_to_json(m.path.start())},
-                           {"to", point_to_json(m.path.end())},
-                           {"targets", offered},
-                           {"start_s", m.start_s},
-                           {"duration_s", m.path.duration_s()},
-                           {"is_return", m.is_return}});
-    }
-  }
-  json j = {{"id", s.id},
-            {"patient_id", s.patient_id},
-            {"state", std::string(to_string(s.state))},
-            {"pacing", s.pacing},
-            {"plan", plan},
-            {"patient_model", model},
-            {"created_at", s.created_at},
-            {"started_at", optional_json(s.started_at)},
-            {"ended_at", optional_json(s.ended_at)},
-            {"t_s", s.end_t_s.value_or(0.0)},
-            {"trials_completed", s.trials_completed},
-            {"trials_total", s.trials_total},
-            {"duration_s", duration},
-            {"movements", movements}};
-  if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
+  json j = stored_session_json(s, config_.session.robot);
   if (auto entry = live_entry(s.id); entry && !entry->settled.load()) {
     const auto& session = entry->session;
     const engine::SessionState state = session->state();
@@ -368,12 +311,7 @@ Result<json> SessionService::trials(std::int64_t id) {
   auto rows = store_.list_trials(id);
   if (!rows) return rows.error();
   json list = json::array();
-  for (const auto& row : *rows) {
-    json t = trial_to_json(row.trial);
-    t["metrics"] = json::parse(row.metrics_json, nullptr, false);
-    t["analysis_version"] = row.analysis_version;
-    list.push_back(std::move(t));
-  }
+  for (const auto& row : *rows) list.push_back(trial_row_json(row));
   return json{{"trials", list}};
 }
 
@@ -383,36 +321,28 @@ Result<json> SessionService::events(std::int64_t id) {
   auto rows = store_.list_events(id);
   if (!rows) return rows.error();
   json list = json::array();
-  for (const auto& row : *rows) {
-    json e = event_to_json(engine::SessionEvent{
-        row.t_s, row.kind, row.state.value_or(engine::SessionState::created), row.value});
-    e["state"] = row.state ? json(std::string(to_string(*row.state))) : json(nullptr);
-    e["created_at"] = row.created_at;
-    list.push_back(std::move(e));
-  }
+  for (const auto& row : *rows) list.push_back(event_row_json(row));
   return json{{"events", list}};
 }
 
-engine::Status SessionService::telemetry_csv(std::int64_t id, std::string& out) {
+Result<std::unique_ptr<BodyStream>> SessionService::export_session(const ExportRequest& request) {
+  settle(request.session_id);
+  return open_session_export(config_.db_path, request, config_.session.robot);
+}
+
+Result<std::string> SessionService::session_report(std::int64_t id) {
   settle(id);
-  // Its own connection: a long export must not hold up the other requests.
-  auto store = db::Store::open(config_.db_path);
-  if (!store) return store.error();
-  out =
-      "t_s,x_m,y_m,z_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,fx_n,fy_n,fz_n,bead_x_m,bead_y_m,"
-      "bead_z_m,cmd_fx_n,cmd_fy_n,cmd_fz_n,trial_index,state,safety_flags\n";
-  return store->for_each_sample(id, [&out](const engine::Sample& s) {
-    append_number(out, s.t_s);
-    for (const Eigen::Vector3d* v : {&s.hand_position, &s.hand_velocity, &s.interaction_force,
-                                     &s.bead_position, &s.command_force}) {
-      for (int i = 0; i < 3; ++i) {
-        out.push_back(',');
-        append_number(out, (*v)[i]);
-      }
-    }
-    out += ',' + std::to_string(s.trial_index) + ',' + std::string(to_string(s.state)) + ',' +
-           std::to_string(s.safety_flags) + '\n';
-  });
+  return render_session_report(config_.db_path, id, config_.session.robot);
+}
+
+Result<std::string> SessionService::patient_report(std::int64_t patient_id) {
+  auto patient = get_patient(patient_id);
+  if (!patient) return patient.error();
+  auto sessions = list_patient_sessions(patient_id);
+  if (!sessions) return sessions.error();
+  auto progress = patient_progress(patient_id);
+  if (!progress) return progress.error();
+  return patient_report_html(*patient, sessions->at("sessions"), *progress);
 }
 
 }  // namespace bead::server

@@ -14,6 +14,7 @@
 #include "engine/core/result.hpp"
 #include "engine/therapy/session.hpp"
 #include "engine/therapy/session_runner.hpp"
+#include "server/session_export.hpp"
 #include "server/telemetry_pump.hpp"
 #include "server/ws_hub.hpp"
 
@@ -49,8 +50,11 @@ class SessionService {
   engine::Result<nlohmann::json> command(std::int64_t id, engine::SessionCommand command);
   engine::Result<nlohmann::json> trials(std::int64_t id);
   engine::Result<nlohmann::json> events(std::int64_t id);
-  // Streams the session's telemetry as CSV (docs/api.md) into `out`.
-  engine::Status telemetry_csv(std::int64_t id, std::string& out);
+  // An export of a stored session (server/session_export.hpp), once an ended one has settled.
+  engine::Result<std::unique_ptr<BodyStream>> export_session(const ExportRequest& request);
+  // The printable HTML reports (server/session_report.hpp, server/patient_report.hpp).
+  engine::Result<std::string> session_report(std::int64_t id);
+  engine::Result<std::string> patient_report(std::int64_t patient_id);
 
   WsHub& hub() { return hub_; }
   int interrupted_at_start() const { return interrupted_at_start_; }

@@ -337,6 +337,29 @@ TEST_F(StoreTest, ForEachSampleStreamsInOrder) {
   EXPECT_EQ(calls, 0);
 }
 
+TEST_F(StoreTest, ForEachSampleAfterPagesThroughTheBlocks) {
+  const auto s = session(patient().id);
+  insert_blocks(s.id, 5, 100);
+  std::int64_t k = 0, after = -1;
+  bool in_order = true;
+  std::vector<std::int64_t> pages;
+  for (;;) {
+    auto last = store().for_each_sample_after(s.id, after, 2, [&](const engine::Sample& sample) {
+      in_order = in_order && same_sample(sample, make_sample(k));
+      ++k;
+    });
+    ASSERT_TRUE(last.ok()) << last.error().message;
+    if (!*last) break;
+    after = **last;
+    pages.push_back(after);
+  }
+  EXPECT_EQ(pages, (std::vector<std::int64_t>{1, 3, 4}));
+  EXPECT_EQ(k, 500);
+  EXPECT_TRUE(in_order);
+  EXPECT_EQ(store().for_each_sample_after(999, -1, 2, [](const engine::Sample&) {}).error().code,
+            "not_found");
+}
+
 TEST_F(StoreTest, ForEachSampleReportsACorruptBlock) {
   const auto s = session(patient().id);
   insert_blocks(s.id, 2, 10);

@@ -86,6 +86,69 @@ TEST(HttpServer, HandlerExceptionIs500AndTheServerGoesOn) {
   EXPECT_EQ(client.request(http::verb::get, "/healthz").result(), http::status::ok);
 }
 
+// Pieces "0:...", "1:...", ...; with `fail_at`, an error instead of that piece.
+class CountingStream final : public BodyStream {
+ public:
+  CountingStream(int pieces, int fail_at = -1) : pieces_(pieces), fail_at_(fail_at) {}
+  engine::Result<bool> next(std::string& out) override {
+    if (i_ == fail_at_) return engine::Error{"internal_error", "the disk went away", ""};
+    out += std::to_string(i_) + ":" + std::string(10'000, static_cast<char>('a' + i_ % 26));
+    return ++i_ < pieces_;
+  }
+
+ private:
+  int pieces_, fail_at_, i_ = 0;
+};
+
+std::string counting_body(int pieces) {
+  std::string all;
+  for (int i = 0; i < pieces; ++i)
+    all += std::to_string(i) + ":" + std::string(10'000, static_cast<char>('a' + i % 26));
+  return all;
+}
+
+Router streaming_router() {
+  Router router;
+  router.add(http::verb::get, "/api/stream", [](const RequestContext& c) {
+    Response head{http::status::ok, 11};
+    head.set(http::field::content_type, "text/csv");
+    const int fail_at = c.params.query_param("fail") ? 3 : -1;
+    return Reply(std::move(head), std::make_shared<CountingStream>(50, fail_at));
+  });
+  router.add(http::verb::get, "/api/plain",
+             [](const RequestContext&) { return text_response(http::status::ok, "plain"); });
+  return router;
+}
+
+TEST(HttpServer, AStreamedReplyIsSentChunkedAndTheConnectionStaysUsable) {
+  Router router = streaming_router();
+  RunningServer server{router};
+  HttpClient client{server.port()};
+  const auto res = client.request(http::verb::get, "/api/stream");
+  EXPECT_EQ(res.result(), http::status::ok);
+  EXPECT_TRUE(res.chunked());
+  EXPECT_EQ(res.find(http::field::content_length), res.end());
+  EXPECT_EQ(res[http::field::content_type], "text/csv");
+  EXPECT_EQ(res.body(), counting_body(50));
+  EXPECT_TRUE(res.keep_alive());
+  EXPECT_EQ(client.request(http::verb::get, "/api/plain").body(), "plain");
+}
+
+TEST(HttpServer, AStreamThatFailsCutsTheTransferInsteadOfEndingItCleanly) {
+  Router router = streaming_router();
+  RunningServer server{router};
+  HttpClient client{server.port()};
+  ASSERT_FALSE(client.connect());
+  http::request<http::string_body> req{http::verb::get, "/api/stream?fail=1", 11};
+  req.set(http::field::host, "127.0.0.1");
+  ClientResponse res;
+  const auto ec = client.send(req, res);
+  EXPECT_TRUE(ec) << "the client must see an incomplete download, got a whole body of "
+                  << res.body().size() << " bytes";
+  HttpClient again{server.port()};
+  EXPECT_EQ(again.request(http::verb::get, "/api/plain").body(), "plain");
+}
+
 ServerConfig small_limits() {
   ServerConfig config;
   config.body_limit = 1024;

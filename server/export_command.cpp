@@ -1,0 +1,73 @@
+#include "server/export_command.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "engine/sim/robot_config.hpp"
+#include "server/session_export.hpp"
+
+namespace bead::server {
+namespace {
+
+int fail(const std::string& message) {
+  std::cerr << "bead export: " << message << "\n";
+  return 2;
+}
+
+// Writes every piece of `stream` to `out`; an error message, or "" when complete.
+std::string copy_stream(BodyStream& stream, std::ostream& out) {
+  std::string piece;
+  for (;;) {
+    piece.clear();
+    auto more = stream.next(piece);
+    if (!more) return more.error().message;
+    out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    if (!out) return "cannot write the output";
+    if (!*more) return "";
+  }
+}
+
+}  // namespace
+
+int run_export(const ExportOptions& options) {
+  std::optional<std::string_view> table;
+  if (options.table) table = *options.table;
+  auto request = parse_export_request(options.session_id, options.format, table);
+  if (!request) return fail("--" + request.error().field + ": " + request.error().message);
+  db::OpenOptions open;
+  open.create_if_missing = false;
+  auto stream = open_session_export(options.db_path, *request, engine::RobotConfig{}, open);
+  if (!stream) {
+    const auto& e = stream.error();
+    if (e.code == "not_found")
+      return fail("--session: no session " + std::to_string(options.session_id));
+    return fail("cannot export from " + options.db_path + ": " + e.message);
+  }
+  if (options.out_path == "-") {
+    std::ios::sync_with_stdio(false);
+    const std::string error = copy_stream(**stream, std::cout);
+    std::cout.flush();
+    return error.empty() ? 0 : fail(error);
+  }
+  const std::filesystem::path out(options.out_path);
+  const std::filesystem::path partial = out.string() + ".partial";
+  std::string error;
+  {
+    std::ofstream file(partial, std::ios::binary | std::ios::trunc);
+    if (!file) return fail("--out: cannot write " + partial.string());
+    error = copy_stream(**stream, file);
+    file.close();
+    if (error.empty() && !file) error = "cannot write " + partial.string();
+  }
+  std::error_code ec;
+  if (error.empty()) std::filesystem::rename(partial, out, ec);
+  if (!error.empty() || ec) {
+    std::filesystem::remove(partial, ec);
+    return fail(error.empty() ? "--out: cannot rename to " + out.string() : error);
+  }
+  return 0;
+}
+
+}  // namespace bead::server

@@ -1,0 +1,91 @@
+#include "server/export_routes.hpp"
+
+#include <atomic>
+#include <memory>
+
+#include "server/pdf_renderer.hpp"
+#include "server/route_helpers.hpp"
+#include "server/session_export.hpp"
+
+namespace bead::server {
+namespace {
+
+using engine::Error;
+using engine::Result;
+
+// PDFs rendered at once; each is a browser process of a few hundred MB for a second or two.
+constexpr int kMaxPdfRenders = 2;
+
+Response attachment(Response r, const std::string& file_name) {
+  r.set(http::field::content_disposition, "attachment; filename=\"" + file_name + "\"");
+  return r;
+}
+
+Reply export_reply(SessionService& service, std::int64_t id, std::string_view format,
+                   std::optional<std::string_view> table) {
+  auto request = parse_export_request(id, format, table);
+  if (!request) return error_reply(request.error());
+  auto stream = service.export_session(*request);
+  if (!stream) return error_reply(stream.error());
+  Response head{http::status::ok, 11};
+  head.set(http::field::content_type, export_content_type(*request));
+  return Reply(attachment(std::move(head), export_file_name(*request)),
+               std::shared_ptr<BodyStream>(std::move(*stream)));
+}
+
+// The report as HTML, or as a PDF printed by chromium; `name` for the file ("session-3").
+Reply report_reply(const Result<std::string>& html, std::string_view format,
+                   const std::string& name, std::atomic<int>& renders) {
+  if (format != "html" && format != "pdf")
+    return error_reply(Error{"invalid_field", "format must be \"html\" or \"pdf\"", "format"});
+  if (!html) return error_reply(html.error());
+  if (format == "html") return text_response(http::status::ok, *html, "text/html; charset=utf-8");
+  if (renders.fetch_add(1) >= kMaxPdfRenders) {
+    renders.fetch_sub(1);
+    Response busy =
+        error_reply(Error{"busy", "other PDFs are being rendered; try again in a few seconds", ""});
+    busy.set(http::field::retry_after, "5");
+    return busy;
+  }
+  auto pdf = html_to_pdf(*html);
+  renders.fetch_sub(1);
+  if (!pdf) return error_reply(pdf.error());
+  return attachment(text_response(http::status::ok, std::move(*pdf), "application/pdf"),
+                    name + "-report.pdf");
+}
+
+}  // namespace
+
+void add_export_routes(Router& router, SessionService& service) {
+  router.add(http::verb::get, "/api/sessions/{id}/export",
+             with_id([&service](const RequestContext& c, std::int64_t id) {
+               return export_reply(service, id, c.params.query_param("format").value_or("json"),
+                                   c.params.query_param("table"));
+             }));
+  router.add(
+      http::verb::get, "/api/sessions/{id}/telemetry",
+      with_id([&service](const RequestContext& c, std::int64_t id) {
+        if (c.params.query_param("format").value_or("csv") != "csv")
+          return Reply(error_reply(Error{"invalid_field", "format must be \"csv\"", "format"}));
+        return export_reply(service, id, "csv", "telemetry");
+      }));
+  auto renders = std::make_shared<std::atomic<int>>(0);
+  router.add(http::verb::get, "/api/sessions/{id}/report",
+             with_id([&service, renders](const RequestContext& c, std::int64_t id) {
+               const auto format = c.params.query_param("format").value_or("html");
+               if (format != "html" && format != "pdf")
+                 return report_reply(std::string(), format, "", *renders);
+               return report_reply(service.session_report(id), format,
+                                   "session-" + std::to_string(id), *renders);
+             }));
+  router.add(http::verb::get, "/api/patients/{id}/report",
+             with_id([&service, renders](const RequestContext& c, std::int64_t id) {
+               const auto format = c.params.query_param("format").value_or("html");
+               if (format != "html" && format != "pdf")
+                 return report_reply(std::string(), format, "", *renders);
+               return report_reply(service.patient_report(id), format,
+                                   "patient-" + std::to_string(id), *renders);
+             }));
+}
+
+}  // namespace bead::server

@@ -1,0 +1,88 @@
+#include "server/record_json.hpp"
+
+#include <string>
+
+#include "engine/therapy/movement_schedule.hpp"
+#include "server/json_reader.hpp"
+#include "server/plan_json.hpp"
+#include "server/telemetry_frames.hpp"
+
+namespace bead::server {
+
+using nlohmann::json;
+
+namespace {
+
+json optional_json(const std::optional<std::string>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+}  // namespace
+
+json patient_json(const db::PatientRecord& p) {
+  return {{"id", p.id},
+          {"display_name", p.display_name},
+          {"birth_year", p.birth_year ? json(*p.birth_year) : json(nullptr)},
+          {"affected_side", p.affected_side},
+          {"notes", p.notes},
+          {"created_at", p.created_at}};
+}
+
+json stored_session_json(const db::SessionRecord& s, const engine::RobotConfig& robot) {
+  json plan = json::parse(s.plan_json, nullptr, false);
+  json model = json::parse(s.patient_model_json, nullptr, false);
+  json movements = json::array();
+  double duration = 0.0;
+  if (auto parsed = plan_from_json(plan, "plan", robot)) {
+    const auto schedule = engine::MovementSchedule::from_plan(*parsed, robot);
+    duration = schedule.duration_s;
+    for (const auto& m : schedule.movements) {
+      json offered = json::array();
+      for (std::size_t i = 0; i < m.option_count(); ++i)
+        offered.push_back(point_to_json(m.option(i)));
+      movements.push_back({{"index", m.index},
+                           {"exercise", m.exercise_index},
+                           {"kind", std::string(to_string(m.kind))},
+                           {"mode", std::string(to_string(m.mode))},
+                           {"from", point_to_json(m.path.start())},
+                           {"to", point_to_json(m.path.end())},
+                           {"targets", offered},
+                           {"start_s", m.start_s},
+                           {"duration_s", m.path.duration_s()},
+                           {"is_return", m.is_return}});
+    }
+  }
+  json j = {{"id", s.id},
+            {"patient_id", s.patient_id},
+            {"state", std::string(to_string(s.state))},
+            {"pacing", s.pacing},
+            {"plan", plan},
+            {"patient_model", model},
+            {"created_at", s.created_at},
+            {"started_at", optional_json(s.started_at)},
+            {"ended_at", optional_json(s.ended_at)},
+            {"t_s", s.end_t_s.value_or(0.0)},
+            {"trials_completed", s.trials_completed},
+            {"trials_total", s.trials_total},
+            {"duration_s", duration},
+            {"movements", movements}};
+  if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
+  return j;
+}
+
+json trial_row_json(const db::TrialRow& row) {
+  json t = trial_to_json(row.trial);
+  t["metrics"] = json::parse(row.metrics_json, nullptr, false);
+  t["analysis_version"] = row.analysis_version;
+  return t;
+}
+
+json event_row_json(const db::EventRow& row) {
+  json e = event_to_json(engine::SessionEvent{
+      row.t_s, row.kind, row.state.value_or(engine::SessionState::created), row.value});
+  e["state"] = row.state ? json(std::string(to_string(*row.state))) : json(nullptr);
+  e["created_at"] = row.created_at;
+  return e;
+}
+
+}  // namespace bead::server

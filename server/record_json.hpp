@@ -1,0 +1,25 @@
+// JSON of stored records (patients, sessions, trials, events) as the API returns them. Shared by
+// the live API (server/session_service) and the exports, which read a database of their own.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "db/store.hpp"
+#include "engine/sim/robot_config.hpp"
+
+namespace bead::server {
+
+nlohmann::json patient_json(const db::PatientRecord& patient);
+
+// A session as stored: plan, patient model, state and times, and its movement list (the plan
+// laid out for `robot`). The live overlay of a session still running is SessionService's.
+nlohmann::json stored_session_json(const db::SessionRecord& session,
+                                   const engine::RobotConfig& robot);
+
+// A trial with its stored "metrics" object and "analysis_version".
+nlohmann::json trial_row_json(const db::TrialRow& row);
+
+// An event with "state" (null unless a state change) and "created_at".
+nlohmann::json event_row_json(const db::EventRow& row);
+
+}  // namespace bead::server

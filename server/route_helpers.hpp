@@ -1,0 +1,37 @@
+// What the route handlers of the API share: errors as JSON replies, and the {id} parameter.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "engine/core/result.hpp"
+#include "server/http_types.hpp"
+#include "server/router.hpp"
+
+namespace bead::server {
+
+// The HTTP status for an Error's code: not_found 404, invalid_transition 409, malformed_json
+// 400, field errors 422, shutting_down / busy / pdf_unavailable 503, anything else 500.
+http::status status_for(const engine::Error& error);
+
+// The error as a JSON reply with status_for's status.
+Response error_reply(const engine::Error& error);
+
+// A result as a JSON reply: the value with `ok`, or the error.
+Response reply(const engine::Result<nlohmann::json>& result, http::status ok = http::status::ok);
+
+// The path parameter `name` as a positive id; "not_found" otherwise.
+engine::Result<std::int64_t> id_param(const RequestContext& c, std::string_view name = "id");
+
+// A handler that parses {id} first and answers 404 for one that cannot exist.
+template <class F>
+Handler with_id(F f) {
+  return [f](const RequestContext& c) -> Reply {
+    auto id = id_param(c);
+    if (!id) return error_reply(id.error());
+    return f(c, *id);
+  };
+}
+
+}  // namespace bead::server
