@@ -250,6 +250,17 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     assert.equal(res.status(), 200, 'the telemetry CSV downloads');
     assert.match(res.headers()['content-type'] || '', /text\/csv/, 'the telemetry is text/csv');
     assert.match((await res.text()).split('\n')[0], /^t_s,x_m,y_m,z_m/, 'the CSV has its header row');
+    // Every export and report link of the ended session downloads what it says.
+    for (const [sel, type, start] of [['#trials-csv', /text\/csv/, /^index,exercise,/],
+      ['#export-json', /application\/json/, /^\{"format":"bead-session-export"/],
+      ['#report-html', /text\/html/, /^<!DOCTYPE html>/], ['#report-pdf', /application\/pdf/, /^%PDF-/]]) {
+      const link = page.locator(sel);
+      assert.equal(await link.isVisible(), true, `${sel} is shown after the end`);
+      const r = await page.request.get(new URL(await link.getAttribute('href'), baseUrl).href);
+      assert.equal(r.status(), 200, `${sel} downloads`);
+      assert.match(r.headers()['content-type'] || '', type, `${sel} content type`);
+      assert.match((await r.body()).subarray(0, 40).toString('latin1'), start, `${sel} content`);
+    }
     await waitFor(page, 'the trials table after the end', () => document.querySelectorAll('#trials-body tr').length >= 1);
     await page.waitForTimeout(300); // let the last frame draw
     await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard.png'), fullPage: true });
@@ -274,6 +285,11 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     await waitFor(page, 'three sessions in the patient\u2019s list', () => document.querySelectorAll('#sessions-body tr').length === 3);
     const states = await page.$$eval('#sessions-body .badge', (b) => b.map((x) => x.dataset.state));
     assert.deepEqual(states, ['aborted', 'aborted', 'aborted'], 'all sessions are listed as aborted');
+    const report = page.locator('#patient-report');
+    assert.equal(await report.isVisible(), true, 'the patient page links the progress report');
+    const reportRes = await page.request.get(new URL(await report.getAttribute('href'), baseUrl).href);
+    assert.equal(reportRes.status(), 200, 'the progress report opens');
+    assert.match(await reportRes.text(), /Progress report/, 'the progress report is the patient\u2019s');
 
     assert.deepEqual(failedRequests, [], 'no failed static requests or server errors');
     assert.deepEqual(pageErrors, [], 'no errors in the page');

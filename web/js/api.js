@@ -53,5 +53,9 @@ export const api = {
   /** command: start | pause | resume | stop | estop (empty body) → the session. */
   command: (id, command) => request('POST', `/api/sessions/${id}/${command}`),
   telemetryCsvUrl: (id) => `/api/sessions/${id}/telemetry?format=csv`,
+  /** format: json | csv; table (csv): telemetry | trials | events. */
+  exportUrl: (id, format, table) => `/api/sessions/${id}/export?format=${format}${table ? `&table=${table}` : ''}`,
+  /** kind: sessions | patients; format: html | pdf. */
+  reportUrl: (kind, id, format = 'html') => `/api/${kind}/${id}/report?format=${format}`,
   socketUrl: (id) => `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws/sessions/${id}`,
 };

@@ -171,6 +171,7 @@ async function showPatient(id) {
     $('#sessions-empty').hidden = true;
     $('#patient-notes').hidden = true;
     $('#new-session').hidden = true;
+    $('#patient-report').hidden = $('#patient-report-pdf').hidden = true;
     renderPatientList();
     return;
   }
@@ -184,6 +185,10 @@ async function showPatient(id) {
   notes.hidden = !p.notes;
   $('#new-session').href = `#/patients/${p.id}/new-session`;
   $('#new-session').hidden = false;
+  $('#patient-report').href = api.reportUrl('patients', p.id);
+  $('#patient-report-pdf').href = api.reportUrl('patients', p.id, 'pdf');
+  $('#patient-report-pdf').setAttribute('download', `patient-${p.id}-report.pdf`);
+  $('#patient-report').hidden = $('#patient-report-pdf').hidden = false;
   await loadSessions(p.id);
 }
 

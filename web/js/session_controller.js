@@ -61,7 +61,7 @@ export class SessionController {
       plotPoints: 0, hand: null, handDraws: 0, trials: 0, socket: 'closed', estopRequests: 0,
     });
     this.showError(null);
-    $('#telemetry-csv').hidden = true;
+    $('#exports').hidden = true;
     $('#events-box').hidden = true;
     $('#events-list').replaceChildren();
     this.updateBar();
@@ -222,10 +222,19 @@ export class SessionController {
     const id = this.id;
     // Let the last trial frames arrive, then close the socket; the REST answers are authoritative.
     this.closeTimer = setTimeout(() => { if (this.id === id && this.socket) { this.socket.close(); } }, 1500);
-    const csv = $('#telemetry-csv');
-    csv.href = api.telemetryCsvUrl(id);
-    csv.setAttribute('download', `bead-session-${id}-telemetry.csv`);
-    csv.hidden = false;
+    const links = {
+      '#telemetry-csv': [api.telemetryCsvUrl(id), `session-${id}-telemetry.csv`],
+      '#trials-csv': [api.exportUrl(id, 'csv', 'trials'), `session-${id}-trials.csv`],
+      '#export-json': [api.exportUrl(id, 'json'), `session-${id}.json`],
+      '#report-html': [api.reportUrl('sessions', id), null],
+      '#report-pdf': [api.reportUrl('sessions', id, 'pdf'), `session-${id}-report.pdf`],
+    };
+    for (const [sel, [href, file]] of Object.entries(links)) {
+      const a = $(sel);
+      a.href = href;
+      if (file) a.setAttribute('download', file);
+    }
+    $('#exports').hidden = false;
     await this.refreshAfterEnd(id);
     setTimeout(() => this.refreshAfterEnd(id), 1500); // trials written just after the end
   }
