@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <string_view>
 
 #include "db/clock.hpp"
@@ -437,16 +438,9 @@ Result<std::int64_t> deliver_blocks(Statement& stmt, std::int64_t session_id,
 
 Status Store::for_each_sample(std::int64_t session_id,
                               const std::function<void(const engine::Sample&)>& visit) {
-  auto& db = database_.connection();
-  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
-  if (!tx) return tx.error();
-  if (auto known = require_session(db, session_id); !known) return known.error();
-  auto stmt = db.prepare(
-      "SELECT seq, sample_count, data FROM telemetry WHERE session_id = ?1 ORDER BY seq");
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, session_id);
-  if (auto delivered = deliver_blocks(*stmt, session_id, visit); !delivered)
-    return delivered.error();
+  // One page of every block: a single read transaction, a consistent snapshot.
+  auto last = for_each_sample_after(session_id, -1, std::numeric_limits<int>::max(), visit);
+  if (!last) return last.error();
   return engine::Ok{};
 }
 

@@ -54,6 +54,19 @@ Reply report_reply(const Result<std::string>& html, std::string_view format,
                     name + "-report.pdf");
 }
 
+// GET `pattern`?format=html|pdf: the report `render` makes for the {id}.
+template <class Render>
+void add_report_route(Router& router, std::string_view pattern, std::string file_prefix,
+                      std::shared_ptr<std::atomic<int>> renders, Render render) {
+  router.add(http::verb::get, pattern, with_id([=](const RequestContext& c, std::int64_t id) {
+               const auto format = c.params.query_param("format").value_or("html");
+               // A bad format is refused before the report is made.
+               const Result<std::string> html =
+                   format == "html" || format == "pdf" ? render(id) : Result<std::string>("");
+               return report_reply(html, format, file_prefix + std::to_string(id), *renders);
+             }));
+}
+
 }  // namespace
 
 void add_export_routes(Router& router, SessionService& service) {
@@ -70,22 +83,10 @@ void add_export_routes(Router& router, SessionService& service) {
         return export_reply(service, id, "csv", "telemetry");
       }));
   auto renders = std::make_shared<std::atomic<int>>(0);
-  router.add(http::verb::get, "/api/sessions/{id}/report",
-             with_id([&service, renders](const RequestContext& c, std::int64_t id) {
-               const auto format = c.params.query_param("format").value_or("html");
-               if (format != "html" && format != "pdf")
-                 return report_reply(std::string(), format, "", *renders);
-               return report_reply(service.session_report(id), format,
-                                   "session-" + std::to_string(id), *renders);
-             }));
-  router.add(http::verb::get, "/api/patients/{id}/report",
-             with_id([&service, renders](const RequestContext& c, std::int64_t id) {
-               const auto format = c.params.query_param("format").value_or("html");
-               if (format != "html" && format != "pdf")
-                 return report_reply(std::string(), format, "", *renders);
-               return report_reply(service.patient_report(id), format,
-                                   "patient-" + std::to_string(id), *renders);
-             }));
+  add_report_route(router, "/api/sessions/{id}/report", "session-", renders,
+                   [&service](std::int64_t id) { return service.session_report(id); });
+  add_report_route(router, "/api/patients/{id}/report", "patient-", renders,
+                   [&service](std::int64_t id) { return service.patient_report(id); });
 }
 
 }  // namespace bead::server

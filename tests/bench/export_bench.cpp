@@ -14,24 +14,11 @@
 #include "db/store.hpp"
 #include "server/plan_json.hpp"
 #include "server/session_export.hpp"
+#include "tests/unit/db/test_support.hpp"
 
 using namespace bead;
 
 namespace {
-
-engine::Sample sample_at(std::int64_t k) {
-  const double t = static_cast<double>(k) * 1e-3;
-  engine::Sample s;
-  s.t_s = t;
-  s.hand_position = {0.1 * std::sin(t), 0.05 * std::cos(t), 0.01 * t};
-  s.hand_velocity = {0.1 * std::cos(t), -0.05 * std::sin(t), 0.01};
-  s.interaction_force = {1.0 + t, -2.0 * t, 0.5 / (1.0 + t)};
-  s.bead_position = {0.1 * std::sin(t + 0.01), 0.05 * std::cos(t + 0.01), 0.0125 * t};
-  s.command_force = {-3.0 * t, 4.5, 1e-9 * static_cast<double>(k)};
-  s.trial_index = static_cast<std::int32_t>(k / 2000);
-  s.state = engine::SessionState::running;
-  return s;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -61,7 +48,7 @@ int main(int argc, char** argv) {
     db::RecordingWriter writer(db_path);
     std::vector<engine::Sample> batch;
     for (std::int64_t k = 0; k < n; ++k) {
-      batch.push_back(sample_at(k));
+      batch.push_back(db::testing::make_sample(k));
       if (batch.size() == 1000 || k + 1 == n) {
         while (!writer.submit_samples(session_id, batch)) writer.flush();
         batch.clear();
