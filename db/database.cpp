@@ -1,5 +1,7 @@
 #include "db/database.hpp"
 
+#include <filesystem>
+#include <system_error>
 #include <utility>
 
 #include "db/migrations.hpp"
@@ -31,6 +33,13 @@ Status check_before_writing(Connection& connection, const std::string& path) {
                      "(check the permissions, or copy the file somewhere writable)",
                  ""};
   }
+  return check_bead_file(connection, path, true);
+}
+
+}  // namespace
+
+Status check_bead_file(Connection& connection, const std::string& path, bool allow_empty) {
+  const std::string instead = allow_empty ? ", or of a file that does not exist yet" : "";
   // The first read of the file: fails with SQLITE_NOTADB when it is not a database.
   auto tables = connection.query_int64("SELECT count(*) FROM sqlite_schema");
   if (!tables) {
@@ -38,7 +47,8 @@ Status check_before_writing(Connection& connection, const std::string& path) {
       return Error{"db_not_a_database",
                    "'" + path +
                        "' is not an SQLite database (it was left unchanged); pass the path of a "
-                       "Bead database, or of a file that does not exist yet",
+                       "Bead database" +
+                       instead,
                    ""};
     }
     return with_context(tables.error(), "reading database '" + path + "'");
@@ -50,12 +60,14 @@ Status check_before_writing(Connection& connection, const std::string& path) {
 
   const bool is_bead = *application_id == kBeadApplicationId;
   const bool is_empty = *application_id == 0 && *version == 0 && *tables == 0;
-  if (!is_bead && !is_empty) {
+  if (!is_bead && !(allow_empty && is_empty)) {
+    const std::string what = is_empty
+                                 ? "an empty SQLite database, not a Bead database"
+                                 : "an SQLite database of another application (application_id " +
+                                       std::to_string(*application_id) + ")";
     return Error{"db_not_bead",
-                 "'" + path + "' is an SQLite database of another application (application_id " +
-                     std::to_string(*application_id) +
-                     "); it was left unchanged. Pass the path of a Bead database, or of a file "
-                     "that does not exist yet",
+                 "'" + path + "' is " + what +
+                     "; it was left unchanged. Pass the path of a Bead database" + instead,
                  ""};
   }
   if (*version > latest_schema_version()) {
@@ -64,7 +76,29 @@ Status check_before_writing(Connection& connection, const std::string& path) {
   return engine::Ok{};
 }
 
-}  // namespace
+Result<Connection> open_read_only(const std::string& path, int busy_timeout_ms) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    return Error{"db_cannot_open",
+                 "database '" + path +
+                     "' does not exist; pass the path of a Bead database (the "
+                     "--db of bead serve)",
+                 ""};
+  }
+  auto opened = Connection::open(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+  if (!opened) {
+    Error error = opened.error();
+    error.message += " (is the file readable?)";
+    return error;
+  }
+  Connection connection = std::move(opened.value());
+  if (sqlite3_busy_timeout(connection.handle(), busy_timeout_ms) != SQLITE_OK) {
+    return Error{"db_error", "cannot set the busy timeout on '" + path + "'", ""};
+  }
+  auto checked = check_bead_file(connection, path, false);
+  if (!checked) return checked.error();
+  return connection;
+}
 
 Result<Database> Database::open(const std::string& path, const OpenOptions& options) {
   int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;

@@ -26,6 +26,20 @@ struct OpenOptions {
   bool create_if_missing = true;  // false: a missing file is "db_cannot_open"
 };
 
+// The checks open() makes before writing anything, which only read the file: that it is an
+// SQLite database ("db_not_a_database"), a Bead database ("db_not_bead"; an empty database,
+// with no tables, application_id and user_version 0, passes when `allow_empty`), and not of a
+// newer schema version ("db_newer_version"). `path` is for the messages. Used by open() and by
+// the read-only tools (db/backup.hpp, db/integrity.hpp).
+engine::Status check_bead_file(Connection& connection, const std::string& path, bool allow_empty);
+
+// Opens an existing Bead database read-only (SQLITE_OPEN_READONLY: nothing is ever written to
+// the file; SQLite may create its -wal and -shm files when they are missing) and makes the
+// checks of check_bead_file (an empty database is refused). A missing file is
+// "db_cannot_open". For tools that read a database a server may be writing (WAL: they hold
+// neither the server nor each other up).
+engine::Result<Connection> open_read_only(const std::string& path, int busy_timeout_ms = 5000);
+
 class Database {
  public:
   static engine::Result<Database> open(const std::string& path, const OpenOptions& options = {});

@@ -9,7 +9,10 @@
 #include "server/analyze_command.hpp"
 #include "server/api_routes.hpp"
 #include "server/authenticator.hpp"
+#include "server/backup_command.hpp"
+#include "server/check_command.hpp"
 #include "server/device_config_json.hpp"
+#include "server/export_command.hpp"
 #include "server/http_server.hpp"
 #include "server/reanalyze_command.hpp"
 #include "server/session_service.hpp"
@@ -155,6 +158,31 @@ int run_cli(int argc, char** argv) {
   reanalyze_cmd->add_option("--session", reanalyze.session_id, "Only this session");
   reanalyze_cmd->add_flag("--all", reanalyze.all, "Also trials already at the current version");
 
+  BackupOptions backup;
+  CLI::App* backup_cmd = app.add_subcommand(
+      "backup", "Copy the database to a file, safely while bead serve runs on it");
+  backup_cmd->add_option("--db", backup.db_path, "SQLite database file (only read)")
+      ->capture_default_str();
+  backup_cmd->add_option("--out", backup.out_path, "Backup file to write")->required();
+  backup_cmd->add_flag("--force", backup.force, "Replace --out if it exists");
+
+  CheckOptions check;
+  CLI::App* check_cmd =
+      app.add_subcommand("check", "Check the database's integrity and foreign keys (read-only)");
+  check_cmd->add_option("--db", check.db_path, "SQLite database file (only read)")
+      ->capture_default_str();
+
+  ExportOptions export_options;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export", "Write a stored session as JSON (everything) or CSV (one table), as the API does");
+  export_cmd->add_option("--db", export_options.db_path, "SQLite database file")
+      ->capture_default_str();
+  export_cmd->add_option("--session", export_options.session_id, "Session id")->required();
+  export_cmd->add_option("--format", export_options.format, "json or csv")->capture_default_str();
+  export_cmd->add_option("--table", export_options.table, "CSV: telemetry, trials or events");
+  export_cmd->add_option("--out", export_options.out_path, "Output file ('-': stdout)")
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -166,6 +194,9 @@ int run_cli(int argc, char** argv) {
   if (trajectory_cmd->parsed()) return run_trajectory(trajectory);
   if (analyze_cmd->parsed()) return run_analyze(analyze);
   if (reanalyze_cmd->parsed()) return run_reanalyze(reanalyze);
+  if (backup_cmd->parsed()) return run_backup(backup);
+  if (check_cmd->parsed()) return run_check(check);
+  if (export_cmd->parsed()) return run_export(export_options);
   return 2;
 }
 

@@ -1,6 +1,7 @@
 // Everything is in the SQLite file: restart the server on the same file and read it all back;
 // a session running when the server is killed (SIGKILL) is "interrupted" after the restart,
-// with its telemetry up to that point kept.
+// with its finished trials (and their metrics) and its telemetry up to about 0.25 s before the
+// kill kept, and `bead check` finds the file as the kill left it sound.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -9,7 +10,7 @@ import path from 'node:path';
 import { startServer, makeTempDir } from './lib/server.mjs';
 import {
   expectJson, createPatient, createSession, command, getSession, waitForState, getCsv, parseCsv,
-  sha256, sleep, waitForSettled,
+  sha256, sleep, waitForSettled, runBead,
 } from './lib/bead.mjs';
 
 async function snapshot(server, patientId, sessionId) {
@@ -74,36 +75,61 @@ describe('persistence: restart on the same SQLite file', () => {
     assert.equal(list.patients.length, 2, `after restart: expected 2 patients, got ${list.patients.length}`);
   });
 
-  test('a realtime session running at a SIGKILL is "interrupted" after the restart, its telemetry kept', async () => {
+  test('a realtime session killed (SIGKILL) after two trials is "interrupted" after the restart, with its trials, its telemetry to the kill and a sound file', async (t) => {
     assert.ok(server?.running, 'expected the server of the previous test to be running');
     const rt = await createSession(server, patient.id, { pacing: 'realtime' });
     await command(server, rt.id, 'start');
     let live;
-    const deadline = Date.now() + 10_000;
+    const deadline = Date.now() + 15_000;
     do {
-      await sleep(100);
+      await sleep(50);
       live = await getSession(server, rt.id);
       assert.equal(live.state, 'running', `realtime session: expected "running", got ${live.state}`);
-      assert.ok(Date.now() < deadline, `realtime session: expected t_s to pass 1.5 s within 10 s, got ${live.t_s}`);
-    } while (live.t_s < 1.5);
-    await sleep(300); // let at least one more DB batch (~100 ms) commit
-    const tBeforeKill = (await getSession(server, rt.id)).t_s;
+      assert.ok(Date.now() < deadline, `realtime session: expected 2 finished trials within 15 s, got ${live.trials_completed} at t_s ${live.t_s}`);
+    } while (live.trials_completed < 2);
+    await sleep(300); // into the third trial, and the second trial's commit (~100 ms batches)
+    const trialsBeforeKill = expectJson(await server.get(`/api/sessions/${rt.id}/trials`), 200, 'GET trials before the kill').trials;
+    const tBeforeKill = (await getSession(server, rt.id)).t_s; // the last session time reported
     const exit = await server.kill('SIGKILL');
     assert.equal(exit.signal, 'SIGKILL', `expected the server killed by SIGKILL, got ${JSON.stringify(exit)}`);
+
+    // The file as the kill left it (WAL not checkpointed) is sound; the check only reads it.
+    const check = runBead(['check', '--db', dbPath]);
+    assert.equal(check.status, 0, `bead check --db after the SIGKILL: expected exit 0, got ${check.status}\nstdout: ${check.stdout}\nstderr: ${check.stderr}`);
+    assert.equal(JSON.parse(check.stdout).integrity, 'ok', `bead check after the SIGKILL: ${check.stdout}`);
 
     server = await startServer({ dbPath, dir: tmp.dir });
     const s = await getSession(server, rt.id);
     assert.equal(s.state, 'interrupted', `after a SIGKILL during the session: expected state "interrupted", got ${JSON.stringify(s.state)}`);
 
+    // Every trial finished (and stored) before the kill is there, with its metrics.
+    const trials = expectJson(await server.get(`/api/sessions/${rt.id}/trials`), 200, 'GET trials after the restart').trials;
+    assert.ok(trialsBeforeKill.length >= 2, `before the kill: expected at least 2 stored trials, got ${trialsBeforeKill.length}`);
+    assert.deepEqual(trials.slice(0, trialsBeforeKill.length), trialsBeforeKill,
+                     'interrupted session: expected every trial stored before the kill, unchanged');
+    trials.forEach((tr, i) => {
+      assert.equal(tr.index, i, `interrupted session: expected trial indices 0, 1, 2, …; trial ${i} has index ${tr.index}`);
+      assert.ok(tr.metrics && Object.keys(tr.metrics).length > 0 && !tr.metrics.error,
+                `interrupted session trial ${i}: expected its movement metrics, got ${JSON.stringify(tr.metrics)}`);
+      assert.ok(tr.analysis_version >= 1, `interrupted session trial ${i}: expected analysis_version >= 1, got ${tr.analysis_version}`);
+    });
+
     const csv = parseCsv((await getCsv(server, rt.id)).text);
     assert.ok(csv.rows.length > 0, 'interrupted session: expected its telemetry up to the kill to be kept, got no rows');
-    // ~100 ms batches: all but the last batch or so must be there.
-    assert.ok(csv.rows.length >= (tBeforeKill - 0.5) * 1000,
-              `interrupted session: expected about ${Math.round(tBeforeKill * 1000)} rows (ran to t_s ${tBeforeKill}), at least ` +
-              `${Math.round((tBeforeKill - 0.5) * 1000)}, got ${csv.rows.length}`);
     const T = csv.col('t_s');
     const last = Number(csv.rows[csv.rows.length - 1][T]);
+    const lossMs = (tBeforeKill - last) * 1000;
+    const note = `SIGKILL at reported t_s ${tBeforeKill.toFixed(3)} s: telemetry kept to ${last.toFixed(3)} s, ` +
+                 `${Math.round(lossMs)} ms lost (${csv.rows.length} rows)`;
+    t.diagnostic(note);
+    // ~100 ms batches and 100-sample blocks: at most about two batch intervals are lost.
+    assert.ok(lossMs <= 250, `interrupted session: expected the telemetry to end at most 250 ms before the last ` +
+              `reported session time ${tBeforeKill}, it ends at ${last} (${Math.round(lossMs)} ms lost)`);
+    assert.ok(csv.rows.length >= (tBeforeKill - 0.25) * 1000,
+              `interrupted session: expected about ${Math.round(tBeforeKill * 1000)} rows (ran to t_s ${tBeforeKill}), at least ` +
+              `${Math.round((tBeforeKill - 0.25) * 1000)}, got ${csv.rows.length}`);
     assert.ok(last <= tBeforeKill + 0.5, `interrupted session: expected no samples past the kill (t_s ≈ ${tBeforeKill}), got ${last}`);
+    assert.ok(Math.abs(s.t_s - last) < 1e-9, `interrupted session: expected t_s = its last stored sample ${last}, got ${s.t_s}`);
     for (let i = 1; i < csv.rows.length; i++) {
       const d = Number(csv.rows[i][T]) - Number(csv.rows[i - 1][T]);
       if (Math.abs(d - 0.001) > 1e-6) assert.fail(`interrupted session telemetry row ${i + 1}: expected t_s steps of 0.001, got ${d}`);

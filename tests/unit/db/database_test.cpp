@@ -2,8 +2,6 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <linux/fs.h>
-#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -190,27 +188,6 @@ TEST(Database, CreateIfMissingFalseDoesNotCreate) {
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 
-// Makes `path` unwritable: chmod for ordinary users, the immutable attribute for root (who
-// ignores permission bits). False when neither works here.
-bool make_unwritable(const std::string& path, bool on) {
-  if (geteuid() != 0) {
-    std::filesystem::permissions(
-        path, on ? std::filesystem::perms::owner_read
-                 : std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
-    return true;
-  }
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) return false;
-  int flags = 0;
-  bool ok = ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0;
-  if (ok) {
-    flags = on ? (flags | FS_IMMUTABLE_FL) : (flags & ~FS_IMMUTABLE_FL);
-    ok = ioctl(fd, FS_IOC_SETFLAGS, &flags) == 0;
-  }
-  ::close(fd);
-  return ok;
-}
-
 TEST(Database, ReadOnlyFileIsAClearError) {
   TempDir dir;
   const auto path = dir.file("bead.db");
@@ -221,13 +198,44 @@ TEST(Database, ReadOnlyFileIsAClearError) {
   // Leave a rollback-journal file so that only the main file matters.
   { ASSERT_TRUE(raw(path).exec("PRAGMA journal_mode = DELETE").ok()); }
   const auto before = file_bytes(path);
-  if (!make_unwritable(path, true)) GTEST_SKIP() << "cannot make a file read-only here";
+  if (!testing::make_unwritable(path, true)) GTEST_SKIP() << "cannot make a file read-only here";
   auto db = Database::open(path);
-  make_unwritable(path, false);
+  testing::make_unwritable(path, false);
   ASSERT_FALSE(db.ok());
   EXPECT_EQ(db.error().code, "db_read_only") << db.error().message;
   EXPECT_NE(db.error().message.find("read-only"), std::string::npos);
   EXPECT_EQ(file_bytes(path), before);
+}
+
+// A new database cannot be created in a directory bead may not write to: a clear error naming
+// the file and the directory's permissions, and nothing is created there.
+TEST(Database, ReadOnlyDirectoryIsAClearError) {
+  TempDir dir;
+  const auto locked = dir.path() / "locked";
+  std::filesystem::create_directory(locked);
+  const auto path = (locked / "bead.db").string();
+  if (!testing::make_unwritable(locked.string(), true))
+    GTEST_SKIP() << "cannot make a directory read-only here";
+  // Root ignores permission bits: only the immutable attribute (set above for root) keeps it out.
+  {
+    const auto probe = (locked / "probe").string();
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT, 0600);
+    if (fd >= 0) {
+      ::close(fd);
+      std::filesystem::remove(probe);
+      testing::make_unwritable(locked.string(), false);
+      GTEST_SKIP() << "this user can write to a read-only directory";
+    }
+  }
+  auto db = Database::open(path);
+  const bool empty = std::filesystem::is_empty(locked);
+  testing::make_unwritable(locked.string(), false);
+  ASSERT_FALSE(db.ok());
+  EXPECT_TRUE(db.error().code == "db_cannot_open" || db.error().code == "db_read_only")
+      << db.error().code;
+  EXPECT_NE(db.error().message.find(path), std::string::npos) << db.error().message;
+  EXPECT_NE(db.error().message.find("writable"), std::string::npos) << db.error().message;
+  EXPECT_TRUE(empty) << "nothing may be created in the read-only directory";
 }
 
 TEST(Database, ForeignKeysAreEnforced) {

@@ -2,9 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "db/database.hpp"
+#include "db/integrity.hpp"
+#include "db/store.hpp"
+#include "db/telemetry_codec.hpp"
 #include "tests/unit/db/test_support.hpp"
 
 namespace bead::db {
@@ -228,6 +236,243 @@ TEST(Migrations, SchemaOneTrialsGainTheirOutcome) {
                            "mode = 'passive' AND intended_target = -1"),
             2);
   EXPECT_FALSE(c.exec("UPDATE trials SET outcome = 'won'").ok());
+}
+
+}  // namespace
+}  // namespace bead::db
+
+// Files written by earlier builds (tests/fixtures/schema_vN.sql, frozen): opened by this build,
+// they upgrade to the latest schema with every row kept and readable.
+namespace bead::db {
+namespace {
+
+std::string fixture_text(const std::string& name) {
+  std::ifstream in(std::string(BEAD_FIXTURES) + "/" + name, std::ios::binary);
+  EXPECT_TRUE(in.good()) << name;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Every row of every table, its columns as SQL literals (quote()), keyed by table; the columns
+// are those the table has in `c` (so the rows read before a migration can be read again after
+// it, ALTER TABLE ... ADD COLUMN or not).
+using TableRows = std::map<std::string, std::vector<std::string>>;
+using TableColumns = std::map<std::string, std::vector<std::string>>;
+
+TableColumns columns_of(Connection& c) {
+  TableColumns out;
+  for (const std::string& table : names(c, "table")) {
+    auto info = c.prepare("SELECT name FROM pragma_table_info(?1) ORDER BY cid");
+    info->bind_text(1, table);
+    while (*info->step()) out[table].push_back(info->column_text(0));
+  }
+  return out;
+}
+
+TableRows rows_of(Connection& c, const TableColumns& columns) {
+  TableRows out;
+  for (const auto& [table, cols] : columns) {
+    std::string select;
+    for (const auto& col : cols)
+      select += (select.empty() ? "" : " || '|' || ") + ("quote(" + col + ")");
+    auto stmt = c.prepare("SELECT " + select + " FROM " + table + " ORDER BY rowid");
+    EXPECT_TRUE(stmt.ok()) << table;
+    while (*stmt->step()) out[table].push_back(stmt->column_text(0));
+  }
+  return out;
+}
+
+std::vector<engine::Sample> raw_samples(Connection& c) {
+  std::vector<engine::Sample> out;
+  auto stmt = c.prepare("SELECT data FROM telemetry WHERE session_id = 1 ORDER BY seq");
+  while (*stmt->step()) EXPECT_TRUE(unpack_samples(stmt->column_blob(0), out).ok());
+  return out;
+}
+
+// FNV-1a over every field of every sample (the value the fixture generator printed).
+std::uint64_t full_hash(const std::vector<engine::Sample>& samples) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  for (const engine::Sample& s : samples) {
+    mix(&s.t_s, sizeof s.t_s);
+    mix(s.hand_position.data(), 3 * sizeof(double));
+    mix(s.hand_velocity.data(), 3 * sizeof(double));
+    mix(s.interaction_force.data(), 3 * sizeof(double));
+    mix(s.bead_position.data(), 3 * sizeof(double));
+    mix(s.command_force.data(), 3 * sizeof(double));
+    mix(&s.trial_index, sizeof s.trial_index);
+    const auto state = static_cast<std::uint8_t>(s.state);
+    mix(&state, 1);
+    mix(&s.safety_flags, 1);
+  }
+  return h;
+}
+
+// The session all fixtures hold: 304 samples at 100 Hz, 2 trials, 4 state events.
+constexpr std::uint64_t kFixtureSampleHash = 0x524dd1e9914c8a3dull;
+constexpr std::size_t kFixtureSamples = 304;
+
+struct Loaded {
+  TableColumns columns;
+  TableRows rows;
+  std::vector<engine::Sample> samples;
+};
+
+// Loads `fixture` into `path` with a plain connection and reads it all back as stored.
+Loaded load_fixture(const std::string& fixture, const std::string& path, int version) {
+  Connection c = raw(path);
+  auto loaded = c.exec(fixture_text(fixture), "loading " + fixture);
+  EXPECT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(*schema_version(c), version);
+  EXPECT_EQ(*c.query_int64("PRAGMA application_id"), kBeadApplicationId);
+  Loaded out;
+  out.columns = columns_of(c);
+  out.rows = rows_of(c, out.columns);
+  out.samples = raw_samples(c);
+  return out;
+}
+
+void expect_upgraded_with_every_row(const std::string& fixture, int version) {
+  TempDir dir;
+  const auto path = dir.file("old.db");
+  const Loaded before = load_fixture(fixture, path, version);
+  ASSERT_EQ(before.samples.size(), kFixtureSamples);
+  ASSERT_EQ(before.rows.at("trials").size(), 2u);
+
+  auto store = Store::open(path);
+  ASSERT_TRUE(store.ok()) << store.error().message;
+  Connection& c = store->database().connection();
+  EXPECT_EQ(*schema_version(c), latest_schema_version());
+  // Every row, every column it had, as it was.
+  EXPECT_EQ(rows_of(c, before.columns), before.rows);
+
+  // Readable through the Store.
+  auto patients = store->list_patients();
+  ASSERT_TRUE(patients.ok());
+  ASSERT_EQ(patients->size(), 1u);
+  const PatientRecord& p = patients->front();
+  EXPECT_EQ(p.display_name, "FIXTURE-V" + std::to_string(version) + " Jansen");
+  EXPECT_EQ(p.birth_year, 1958);
+  EXPECT_EQ(p.affected_side, "left");
+  EXPECT_EQ(p.created_at, "2026-01-12T09:30:00Z");
+
+  auto session = store->get_session(1);
+  ASSERT_TRUE(session.ok()) << session.error().message;
+  EXPECT_EQ(session->state, engine::SessionState::completed);
+  EXPECT_EQ(session->pacing, "fast");
+  EXPECT_EQ(session->trials_total, 2);
+  EXPECT_EQ(session->trials_completed, 2);
+  EXPECT_EQ(session->end_t_s, 3.04);
+  EXPECT_EQ(session->started_at, "2026-01-12T09:31:05Z");
+  const auto plan = nlohmann::json::parse(session->plan_json, nullptr, false);
+  ASSERT_TRUE(plan.is_object()) << session->plan_json;
+  EXPECT_EQ(plan["exercises"][0]["kind"], "point_to_point");
+  EXPECT_EQ(nlohmann::json::parse(session->patient_model_json)["seed"], 7);
+
+  auto trials = store->list_trials(1);
+  ASSERT_TRUE(trials.ok()) << trials.error().message;
+  ASSERT_EQ(trials->size(), 2u);
+  const double starts[] = {0.5, 2.22};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const TrialRow& row = (*trials)[i];
+    const engine::TrialRecord& t = row.trial;
+    EXPECT_EQ(t.index, static_cast<int>(i));
+    EXPECT_EQ(t.is_return, i == 1);
+    EXPECT_DOUBLE_EQ(t.start_s, starts[i]);
+    EXPECT_TRUE(t.completed);
+    EXPECT_GT(t.peak_speed_m_per_s, 0.1);
+    // The values of a passive reach: what migration 2's defaults give schema-1 trials.
+    EXPECT_EQ(t.kind, engine::ExerciseKind::point_to_point);
+    EXPECT_EQ(t.mode, engine::TherapyMode::passive);
+    EXPECT_EQ(t.outcome, engine::TrialOutcome::reached);
+    EXPECT_EQ(t.selected_target, 0);
+    // Migration 2's default: not known. A schema-2 build knows the one target was meant.
+    EXPECT_EQ(t.intended_target, version == 1 ? -1 : 0);
+    EXPECT_FALSE(t.robot_initiated);
+    EXPECT_EQ(t.initiation_s, 0.0);
+    EXPECT_EQ(t.stalls, 0);
+    if (version == 1) {
+      EXPECT_EQ(t.assist_impulse_ns, 0.0);  // not measured by schema-1 builds
+      EXPECT_EQ(row.metrics_json, "{}");
+      EXPECT_EQ(row.analysis_version, 0);
+    } else {
+      EXPECT_GT(t.assist_impulse_ns, 0.0);
+      const auto metrics = nlohmann::json::parse(row.metrics_json, nullptr, false);
+      ASSERT_TRUE(metrics.is_object()) << row.metrics_json;
+      EXPECT_EQ(metrics["analysis_version"], 1);
+      EXPECT_GT(metrics["peak_speed_m_per_s"].get<double>(), 0.1);
+      EXPECT_EQ(row.analysis_version, 1);
+    }
+  }
+
+  auto events = store->list_events(1);
+  ASSERT_TRUE(events.ok());
+  ASSERT_EQ(events->size(), 4u);
+  const engine::SessionState states[] = {
+      engine::SessionState::running, engine::SessionState::paused, engine::SessionState::running,
+      engine::SessionState::completed};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ((*events)[i].kind, engine::SessionEventKind::state_changed);
+    EXPECT_EQ((*events)[i].state, states[i]);
+  }
+  EXPECT_EQ(events->back().t_s, 3.04);
+
+  std::vector<engine::Sample> samples;
+  auto streamed = store->for_each_sample(1, [&](const engine::Sample& s) { samples.push_back(s); });
+  ASSERT_TRUE(streamed.ok()) << streamed.error().message;
+  ASSERT_EQ(samples.size(), before.samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    ASSERT_TRUE(testing::same_sample(samples[k], before.samples[k])) << "sample " << k;
+  EXPECT_EQ(full_hash(samples), kFixtureSampleHash);
+  EXPECT_EQ(samples.front().t_s, 0.0);
+  EXPECT_DOUBLE_EQ(samples.back().t_s, 3.03);
+  EXPECT_TRUE(std::any_of(samples.begin(), samples.end(), [](const engine::Sample& s) {
+    return s.state == engine::SessionState::paused;
+  }));
+  EXPECT_EQ(*store->count_samples(1), static_cast<std::int64_t>(kFixtureSamples));
+
+  auto report = check_integrity(c);
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  EXPECT_TRUE(report->ok()) << report->problems.front();
+
+  // The upgraded file takes new rows like a new one.
+  EXPECT_TRUE(
+      store->create_patient(NewPatient{"after the upgrade", std::nullopt, "right", ""}).ok());
+}
+
+TEST(Migrations, ASchemaOneFileUpgradesWithEveryRow) {
+  expect_upgraded_with_every_row("schema_v1.sql", 1);
+}
+
+TEST(Migrations, ASchemaTwoFileUpgradesWithEveryRow) {
+  expect_upgraded_with_every_row("schema_v2.sql", 2);
+}
+
+// The fixtures are what their version's migrations make: the same tables, columns and indexes.
+TEST(Migrations, FixturesHaveTheirVersionsSchema) {
+  for (int version = 1; version <= 2; ++version) {
+    TempDir dir;
+    Connection fixture = raw(dir.file("fixture.db"));
+    ASSERT_TRUE(fixture.exec(fixture_text("schema_v" + std::to_string(version) + ".sql")).ok());
+    Connection made = raw(dir.file("made.db"));
+    const std::vector<Migration> list(migrations().begin(), migrations().begin() + version);
+    ASSERT_TRUE(apply_migrations(made, list).ok());
+    const char* schema =
+        "SELECT type || ' ' || name || ': ' || coalesce(sql, '') FROM sqlite_schema "
+        "ORDER BY type, name";
+    auto schema_of = [&](Connection& c) {
+      std::vector<std::string> out;
+      auto stmt = c.prepare(schema);
+      while (*stmt->step()) out.push_back(stmt->column_text(0));
+      return out;
+    };
+    EXPECT_EQ(schema_of(fixture), schema_of(made)) << "version " << version;
+    EXPECT_EQ(*schema_version(fixture), version);
+  }
 }
 
 }  // namespace

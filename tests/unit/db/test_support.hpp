@@ -1,9 +1,13 @@
 #pragma once
 
 // Helpers shared by the db unit tests: a temporary directory removed at the end, file bytes,
-// and deterministic samples.
+// unwritable files and directories, and deterministic samples.
 
+#include <fcntl.h>
+#include <linux/fs.h>
 #include <stdlib.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -48,6 +52,29 @@ inline std::vector<char> file_bytes(const std::string& path) {
 inline void write_file(const std::string& path, const std::string& content) {
   std::ofstream out(path, std::ios::binary);
   out << content;
+}
+
+// Makes a file or directory unwritable (`on`) or writable again: chmod for ordinary users, the
+// immutable attribute for root (who ignores permission bits). False when neither works here.
+inline bool make_unwritable(const std::string& path, bool on) {
+  namespace fs = std::filesystem;
+  if (geteuid() != 0) {
+    using fs::perms;
+    const bool dir = fs::is_directory(path);
+    const perms readable = dir ? perms::owner_read | perms::owner_exec : perms::owner_read;
+    fs::permissions(path, on ? readable : readable | perms::owner_write);
+    return true;
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  int flags = 0;
+  bool ok = ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0;
+  if (ok) {
+    flags = on ? (flags | FS_IMMUTABLE_FL) : (flags & ~FS_IMMUTABLE_FL);
+    ok = ioctl(fd, FS_IOC_SETFLAGS, &flags) == 0;
+  }
+  ::close(fd);
+  return ok;
 }
 
 // Sample k of a 1 kHz recording: every field differs from sample to sample.
