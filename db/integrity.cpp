@@ -4,6 +4,7 @@
 
 #include "db/database.hpp"
 #include "db/migrations.hpp"
+#include "db/statement.hpp"
 #include "db/transaction.hpp"
 
 namespace bead::db {
@@ -14,10 +15,11 @@ using engine::Status;
 
 namespace {
 
-// Appends every row's first column of `sql` to `out` ("ok" excluded). A db_corrupt failure
-// part-way is itself a problem.
-Status collect_integrity(Connection& connection, const std::string& sql,
-                         std::vector<std::string>& out) {
+// Appends a line for every row of `sql` that `describe` reports (an empty line: none). A
+// db_corrupt failure part-way is itself a problem.
+template <class Describe>
+Status collect_problems(Connection& connection, const std::string& sql,
+                        std::vector<std::string>& out, Describe describe) {
   auto stmt = connection.prepare(sql);
   if (!stmt) return stmt.error();
   for (;;) {
@@ -28,28 +30,26 @@ Status collect_integrity(Connection& connection, const std::string& sql,
       return engine::Ok{};
     }
     if (!*row) return engine::Ok{};
-    std::string line = stmt->column_text(0);
-    if (line != "ok") out.push_back(std::move(line));
+    std::string line = describe(*stmt);
+    if (!line.empty()) out.push_back(std::move(line));
   }
+}
+
+Status collect_integrity(Connection& connection, const std::string& sql,
+                         std::vector<std::string>& out) {
+  return collect_problems(connection, sql, out, [](const Statement& stmt) {
+    std::string line = stmt.column_text(0);
+    return line == "ok" ? std::string() : line;
+  });
 }
 
 Status collect_foreign_keys(Connection& connection, std::vector<std::string>& out) {
   // Columns: table, rowid (NULL for a WITHOUT ROWID table), parent table, foreign key id.
-  auto stmt = connection.prepare("PRAGMA foreign_key_check");
-  if (!stmt) return stmt.error();
-  for (;;) {
-    auto row = stmt->step();
-    if (!row) {
-      if (row.error().code != "db_corrupt") return row.error();
-      out.push_back(row.error().message);
-      return engine::Ok{};
-    }
-    if (!*row) return engine::Ok{};
-    std::string line = "foreign key: " + stmt->column_text(0);
-    if (auto rowid = stmt->column_optional_int64(1)) line += " rowid " + std::to_string(*rowid);
-    line += " refers to a missing " + stmt->column_text(2) + " row";
-    out.push_back(std::move(line));
-  }
+  return collect_problems(connection, "PRAGMA foreign_key_check", out, [](const Statement& stmt) {
+    std::string line = "foreign key: " + stmt.column_text(0);
+    if (auto rowid = stmt.column_optional_int64(1)) line += " rowid " + std::to_string(*rowid);
+    return line + " refers to a missing " + stmt.column_text(2) + " row";
+  });
 }
 
 }  // namespace

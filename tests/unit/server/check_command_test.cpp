@@ -8,41 +8,21 @@
 
 #include "db/migrations.hpp"
 #include "db/store.hpp"
+#include "tests/unit/db/test_support.hpp"
+#include "tests/unit/server/command_run.hpp"
 
 namespace bead::server {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Dir {
-  Dir() {
-    std::string pattern = (fs::temp_directory_path() / "bead_check_cmd_XXXXXX").string();
-    path = mkdtemp(pattern.data());
-  }
-  ~Dir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  fs::path path;
-};
-
-struct CommandRun {
-  int status = 0;
-  std::string out;
-  std::string err;
-};
+using Dir = db::testing::TempDir;
+using testing::CommandRun;
 
 CommandRun run_captured(const std::string& db_path) {
   CheckOptions options;
   options.db_path = db_path;
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  CommandRun r;
-  r.status = run_check(options);
-  r.out = ::testing::internal::GetCapturedStdout();
-  r.err = ::testing::internal::GetCapturedStderr();
-  return r;
+  return testing::run_captured([&] { return run_check(options); });
 }
 
 TEST(CheckCommand, ASoundDatabaseIsOkWithExitStatusZero) {
