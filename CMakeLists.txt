@@ -33,11 +33,12 @@ add_library(bead_engine STATIC ${BEAD_ENGINE_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bead_engine PUBLIC Eigen3::Eigen Boost::headers PkgConfig::ODE Threads::Threads)
 
-# bead_db: SQLite schema, store, telemetry writer, exports.
+# bead_db: SQLite schema, store, telemetry writer, exports, accounts (libsodium).
 file(GLOB_RECURSE BEAD_DB_SOURCES CONFIGURE_DEPENDS db/*.cpp)
 add_library(bead_db STATIC ${BEAD_DB_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(bead_db PUBLIC bead_engine SQLite::SQLite3 nlohmann_json::nlohmann_json)
+target_link_libraries(bead_db PUBLIC bead_engine SQLite::SQLite3 nlohmann_json::nlohmann_json
+                                     PkgConfig::SODIUM)
 
 # bead_server: Beast HTTP + WebSocket, routes, JSON mapping, CLI (all but main.cpp).
 file(GLOB_RECURSE BEAD_SERVER_SOURCES CONFIGURE_DEPENDS server/*.cpp)

@@ -145,4 +145,10 @@ Result<Database> Database::open(const std::string& path, const OpenOptions& opti
   return Database(std::move(connection), path);
 }
 
+engine::Result<Database> Database::open_existing_read_only(const std::string& path) {
+  auto connection = open_read_only(path);
+  if (!connection) return connection.error();
+  return Database(std::move(*connection), path);
+}
+
 }  // namespace bead::db

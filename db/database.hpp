@@ -43,6 +43,8 @@ engine::Result<Connection> open_read_only(const std::string& path, int busy_time
 class Database {
  public:
   static engine::Result<Database> open(const std::string& path, const OpenOptions& options = {});
+  // An existing Bead database through open_read_only(): never migrated, never written.
+  static engine::Result<Database> open_existing_read_only(const std::string& path);
 
   Database(Database&&) noexcept = default;
   Database& operator=(Database&&) noexcept = default;

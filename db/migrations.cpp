@@ -128,6 +128,62 @@ ALTER TABLE trials ADD COLUMN stalls INTEGER NOT NULL DEFAULT 0 CHECK (stalls >=
 ALTER TABLE trials ADD COLUMN assist_impulse_ns REAL NOT NULL DEFAULT 0;
 )sql";
 
+// Accounts (issue 8): users, their login tokens and the audit log; patients gain an owner.
+// Usernames, roles and passwords are checked by db/accounts.cpp before they reach the table;
+// the CHECKs here are the last line. Tokens are stored only as the SHA-256 of the secret the
+// client holds. The audit log is append-only: its triggers refuse every UPDATE and DELETE.
+constexpr std::string_view kMigration3 = R"sql(
+CREATE TABLE users (
+  id                   INTEGER PRIMARY KEY,
+  username             TEXT NOT NULL UNIQUE CHECK (length(username) BETWEEN 1 AND 64),
+  role                 TEXT NOT NULL CHECK (role IN ('admin', 'therapist')),
+  password_hash        TEXT NOT NULL CHECK (password_hash LIKE '$argon2id$%'),
+  disabled             INTEGER NOT NULL DEFAULT 0 CHECK (disabled IN (0, 1)),
+  created_at           TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+  password_changed_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+
+-- A token is valid while revoked_at is NULL, the user is enabled, and both expiries (last use
+-- + idle, creation + absolute; the policy is the server's, db/accounts.hpp TokenPolicy) are
+-- ahead.
+CREATE TABLE auth_tokens (
+  token_hash    TEXT NOT NULL PRIMARY KEY CHECK (length(token_hash) = 64),  -- SHA-256, hex
+  user_id       INTEGER NOT NULL REFERENCES users (id),
+  created_at    TEXT NOT NULL,
+  last_used_at  TEXT NOT NULL,
+  revoked_at    TEXT
+) STRICT, WITHOUT ROWID;
+-- Revoking every token of a user (password change, disabling, purging expired ones).
+CREATE INDEX auth_tokens_by_user ON auth_tokens (user_id);
+
+-- Newest first by id (the rowid: no index needed). user_id is NULL when no known user acted
+-- (e.g. a failed login with an unknown username, which is kept in username as given).
+CREATE TABLE audit_log (
+  id              INTEGER PRIMARY KEY,
+  at              TEXT NOT NULL,
+  user_id         INTEGER REFERENCES users (id),
+  username        TEXT NOT NULL DEFAULT '',
+  action          TEXT NOT NULL CHECK (action <> ''),
+  resource        TEXT NOT NULL DEFAULT '',
+  remote_address  TEXT NOT NULL DEFAULT '',
+  status          INTEGER NOT NULL DEFAULT 0
+) STRICT;
+CREATE INDEX audit_log_by_user ON audit_log (user_id);
+CREATE TRIGGER audit_log_no_update BEFORE UPDATE ON audit_log
+BEGIN
+  SELECT RAISE(ABORT, 'audit_log is append-only');
+END;
+CREATE TRIGGER audit_log_no_delete BEFORE DELETE ON audit_log
+BEGIN
+  SELECT RAISE(ABORT, 'audit_log is append-only');
+END;
+
+-- The therapist a patient belongs to; NULL for patients created before accounts existed
+-- (only admins see those).
+ALTER TABLE patients ADD COLUMN owner_id INTEGER REFERENCES users (id);
+CREATE INDEX patients_by_owner ON patients (owner_id);
+)sql";
+
 static_assert(kBeadApplicationId == 1113940324);
 
 }  // namespace
@@ -136,6 +192,7 @@ const std::vector<Migration>& migrations() {
   static const std::vector<Migration> kMigrations = {
       {1, "patients, plans, sessions, trials, telemetry, events", kMigration1},
       {2, "trial kind, mode, outcome, selection and initiation", kMigration2},
+      {3, "users, auth_tokens, audit_log; patients.owner_id", kMigration3},
   };
   return kMigrations;
 }

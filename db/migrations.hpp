@@ -7,8 +7,10 @@
 //
 // Version history:
 //   1  patients, plans, sessions, trials, telemetry, events (+ application_id 'Bead').
-//      Users, auth_tokens and audit_log come in a later migration (patients will then gain an
-//      owner column through ALTER TABLE ... ADD COLUMN).
+//   2  trials: kind, mode, outcome, selected/intended target, robot_initiated, initiation_s,
+//      stalls, assist_impulse_ns (defaults: a passive point-to-point reach).
+//   3  users, auth_tokens (token hashes only), audit_log (append-only: triggers refuse UPDATE
+//      and DELETE); patients.owner_id (NULL for patients created before accounts existed).
 
 #include <cstdint>
 #include <string_view>

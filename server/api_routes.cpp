@@ -1,5 +1,6 @@
 #include "server/api_routes.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 #include "server/export_routes.hpp"
@@ -94,7 +95,7 @@ void add_websocket(Router& router, SessionService& service) {
 
 }  // namespace
 
-void add_api_routes(Router& router, SessionService& service) {
+void add_api_routes(Router& router, SessionService& service, const ApiRoutesConfig& config) {
   router.add(http::verb::get, "/healthz", [](const RequestContext&) {
     return json_response(http::status::ok, {{"status", "ok"}});
   });
@@ -150,7 +151,7 @@ void add_api_routes(Router& router, SessionService& service) {
              with_id([&service](const RequestContext&, std::int64_t id) {
                return reply(service.events(id));
              }));
-  add_export_routes(router, service);
+  add_export_routes(router, service, std::clamp(config.io_threads - 1, 0, 2));
   add_websocket(router, service);
 }
 

@@ -1,11 +1,14 @@
 #include "server/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <utility>
 
+#include "db/accounts.hpp"
 #include "server/analyze_command.hpp"
 #include "server/api_routes.hpp"
 #include "server/authenticator.hpp"
@@ -18,6 +21,7 @@
 #include "server/session_service.hpp"
 #include "server/simulate_command.hpp"
 #include "server/trajectory_command.hpp"
+#include "server/user_command.hpp"
 
 namespace bead::server {
 namespace {
@@ -70,8 +74,32 @@ int run_serve(const ServeOptions& options) {
     std::cerr << "bead serve: marked " << n
               << " session(s) interrupted (running at the last stop)\n";
 
+  // First start: the admin account, with a generated password shown once (before the
+  // "listening on" line, which scripts wait for).
+  const std::filesystem::path password_file = db_path.parent_path() / "initial-admin-password.txt";
+  {
+    auto accounts = db::AccountStore::open(options.db_path);
+    if (!accounts) {
+      std::cerr << "bead serve: cannot open the database " << options.db_path << ": "
+                << accounts.error().message << "\n";
+      return 1;
+    }
+    auto initial = accounts->ensure_initial_admin(password_file.string());
+    if (!initial) {
+      std::cerr << "bead serve: cannot create the first admin account: " << initial.error().message
+                << "\n";
+      return 1;
+    }
+    if (*initial) {
+      std::cout << "first start: created user \"admin\" with password " << **initial
+                << " (also written to " << password_file.string()
+                << ", mode 0600); change it with: bead user passwd --db " << options.db_path
+                << " --username admin --password-stdin" << std::endl;
+    }
+  }
+
   Router router;
-  add_api_routes(router, **service);
+  add_api_routes(router, **service, ApiRoutesConfig{options.io_threads});
   OpenAuthenticator authenticator;
   ServerConfig server_config;
   server_config.bind = options.bind;
@@ -183,6 +211,31 @@ int run_cli(int argc, char** argv) {
   export_cmd->add_option("--out", export_options.out_path, "Output file ('-': stdout)")
       ->capture_default_str();
 
+  UserOptions user;
+  CLI::App* user_cmd =
+      app.add_subcommand("user", "Manage the accounts of a database (add, passwd, list, disable)");
+  user_cmd->require_subcommand(1);
+  CLI::App* user_add = user_cmd->add_subcommand("add", "Create a user; the password from stdin");
+  CLI::App* user_passwd = user_cmd->add_subcommand(
+      "passwd", "Set a user's password from stdin (logs the user out everywhere)");
+  CLI::App* user_list = user_cmd->add_subcommand("list", "Print every user, one JSON line each");
+  CLI::App* user_disable = user_cmd->add_subcommand(
+      "disable", "Disable a user (no more logins; logs the user out everywhere)");
+  for (CLI::App* sub : {user_add, user_passwd, user_list, user_disable}) {
+    sub->add_option("--db", user.db_path, "SQLite database file (must exist)")
+        ->capture_default_str();
+  }
+  for (CLI::App* sub : {user_add, user_passwd, user_disable}) {
+    sub->add_option("--username", user.username, "User name: 1-64 of a-z 0-9 . _ -")->required();
+  }
+  user_add->add_option("--role", user.role, "admin or therapist")
+      ->required()
+      ->check(CLI::IsMember({"admin", "therapist"}));
+  for (CLI::App* sub : {user_add, user_passwd}) {
+    sub->add_flag("--password-stdin", user.password_stdin,
+                  "Read the password (12-1024 bytes) from the first line of stdin");
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -197,6 +250,17 @@ int run_cli(int argc, char** argv) {
   if (backup_cmd->parsed()) return run_backup(backup);
   if (check_cmd->parsed()) return run_check(check);
   if (export_cmd->parsed()) return run_export(export_options);
+  if (user_cmd->parsed()) {
+    const std::array<std::pair<CLI::App*, UserAction>, 4> actions = {{
+        {user_add, UserAction::add},
+        {user_passwd, UserAction::passwd},
+        {user_list, UserAction::list},
+        {user_disable, UserAction::disable},
+    }};
+    for (const auto& [sub, action] : actions) {
+      if (sub->parsed()) return run_user(action, user);
+    }
+  }
   return 2;
 }
 

@@ -1,5 +1,7 @@
 #include "server/export_command.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,9 +38,7 @@ int run_export(const ExportOptions& options) {
   if (options.table) table = *options.table;
   auto request = parse_export_request(options.session_id, options.format, table);
   if (!request) return fail("--" + request.error().field + ": " + request.error().message);
-  db::OpenOptions open;
-  open.create_if_missing = false;
-  auto stream = open_session_export(options.db_path, *request, engine::RobotConfig{}, open);
+  auto stream = open_session_export(options.db_path, *request, engine::RobotConfig{}, true);
   if (!stream) {
     const auto& e = stream.error();
     if (e.code == "not_found")
@@ -52,7 +52,7 @@ int run_export(const ExportOptions& options) {
     return error.empty() ? 0 : fail(error);
   }
   const std::filesystem::path out(options.out_path);
-  const std::filesystem::path partial = out.string() + ".partial";
+  const std::filesystem::path partial = out.string() + ".partial-" + std::to_string(::getpid());
   std::string error;
   {
     std::ofstream file(partial, std::ios::binary | std::ios::trunc);

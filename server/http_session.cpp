@@ -131,25 +131,24 @@ void HttpSession::handle_request() {
   }
   Reply reply = dispatcher_.handle(request, remote_address_);
   const bool keep_alive = request.keep_alive();
-  const bool head = request.method() == http::verb::head;
-  if (reply.stream && !head) return write_stream(std::move(reply), request.version(), keep_alive);
-  const bool streamed = reply.stream != nullptr;
-  reply.stream.reset();
+  // (Streams come from API routes, which take no HEAD.)
+  if (reply.stream) return write_stream(std::move(reply), request.version(), keep_alive);
   Response res = std::move(reply);
-  finalize_response(res, request.version(), keep_alive, head);
-  // HEAD of a streamed body: its length is not known without producing it.
-  if (streamed) res.erase(http::field::content_length);
+  finalize_response(res, request.version(), keep_alive, request.method() == http::verb::head);
   write(std::move(res), !keep_alive);
 }
 
 void HttpSession::write_stream(Reply&& reply, unsigned version, bool keep_alive) {
   body_stream_ = std::move(reply.stream);
   chunked_.emplace(reply.result(), version);
-  for (const auto& field : reply.base()) chunked_->set(field.name_string(), field.value());
+  for (const auto& field : reply.base()) chunked_->insert(field.name_string(), field.value());
   if (chunked_->find(http::field::server) == chunked_->end())
     chunked_->set(http::field::server, "bead");
+  // HTTP/1.0 knows no chunks: the body then ends where the connection does.
+  const bool chunks = version >= 11;
+  if (!chunks) keep_alive = false;
   chunked_->keep_alive(keep_alive);
-  chunked_->chunked(true);
+  chunked_->chunked(chunks);
   chunked_->body().data = nullptr;
   chunked_->body().more = true;
   serializer_.emplace(*chunked_);

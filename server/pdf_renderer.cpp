@@ -26,7 +26,10 @@ using engine::Error;
 class TempDir {
  public:
   TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "bead-pdf-XXXXXX").string();
+    std::error_code ec;
+    fs::path base = fs::temp_directory_path(ec);
+    if (ec) base = "/tmp";
+    std::string pattern = (base / "bead-pdf-XXXXXX").string();
     if (::mkdtemp(pattern.data()) != nullptr) path_ = pattern;
   }
   ~TempDir() {
@@ -88,6 +91,9 @@ engine::Result<std::string> html_to_pdf(const std::string& html, const PdfConfig
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  // Not the server's sockets (Asio opens them without CLOEXEC): a browser outliving a crashed
+  // server must not keep its port.
+  posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
   // Its own process group, so a timeout kills the browser's helper processes too.
@@ -109,7 +115,10 @@ engine::Result<std::string> html_to_pdf(const std::string& html, const PdfConfig
   for (;;) {
     const pid_t done = ::waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
-    if (done < 0 && errno != EINTR) return Error{"pdf_failed", "lost the chromium process", ""};
+    if (done < 0 && errno != EINTR) {
+      ::kill(-pid, SIGKILL);
+      return Error{"pdf_failed", "lost the chromium process", ""};
+    }
     if (std::chrono::steady_clock::now() > deadline) {
       ::kill(-pid, SIGKILL);
       ::waitpid(pid, &status, 0);

@@ -8,8 +8,9 @@
 
 namespace bead::server {
 
-// A complete HTML document (UTF-8, no script, every style inline) with `body_html` inside.
-std::string report_page(std::string_view title, const std::string& body_html);
+// A complete HTML document (UTF-8, no script, every style inline) with `body_html` inside;
+// `title_html` is escaped already, like the body.
+std::string report_page(std::string_view title_html, const std::string& body_html);
 
 // An HTML table: `header` cells and rows of cells, already escaped.
 std::string html_table(const std::vector<std::string>& header,

@@ -174,8 +174,15 @@ std::string export_content_type(const ExportRequest& r) {
 Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_path,
                                                         const ExportRequest& request,
                                                         const engine::RobotConfig& robot,
-                                                        const db::OpenOptions& open) {
-  auto store = db::Store::open(db_path, open);
+                                                        bool read_only) {
+  Result<db::Store> store = Error{"db_error", "not opened", ""};
+  if (read_only) {
+    auto database = db::Database::open_existing_read_only(db_path);
+    if (!database) return database.error();
+    store = db::Store(std::move(*database));
+  } else {
+    store = db::Store::open(db_path);
+  }
   if (!store) return store.error();
   const std::int64_t id = request.session_id;
   auto session = store->get_session(id);

@@ -14,7 +14,6 @@
 #include <string>
 #include <string_view>
 
-#include "db/database.hpp"
 #include "engine/core/result.hpp"
 #include "engine/sim/robot_config.hpp"
 #include "server/body_stream.hpp"
@@ -42,9 +41,10 @@ std::string export_content_type(const ExportRequest& request);
 
 // Opens `db_path` with a connection of its own and reads the session ("not_found", field "id",
 // when there is none) and what is small; the telemetry follows as the stream is read.
+// `read_only`: the file must exist and is never migrated or written (`bead export`).
 engine::Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_path,
                                                                 const ExportRequest& request,
                                                                 const engine::RobotConfig& robot,
-                                                                const db::OpenOptions& open = {});
+                                                                bool read_only = false);
 
 }  // namespace bead::server

@@ -18,10 +18,10 @@ struct Range {
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
-  bool empty() const { return !(lo <= hi); }
+  bool empty() const { return !(lo <= hi) || !std::isfinite(hi - lo); }
   // A margin of 4% on each side, so lines do not run along the frame.
   void pad() {
-    if (hi - lo < 1e-12) {
+    if (hi - lo <= 1e-9 * std::max(1.0, std::abs(lo))) {
       const double half = std::max(std::abs(lo) * 0.05, 1e-3);
       lo -= half;
       hi += half;
@@ -57,9 +57,15 @@ std::vector<double> nice_ticks(double lo, double hi, int count) {
     step = m * power;
     if (step >= raw) break;
   }
-  // Multiples of the step, so the ticks do not collect rounding errors.
-  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + step * 1e-9; k += 1.0)
-    ticks.push_back(k * step);
+  // Multiples of the step, so the ticks do not collect rounding errors; a bounded count, since
+  // a step too small for the magnitude (1e4 + 4e-12) would not advance.
+  const double first = std::ceil(lo / step - 1e-9);
+  for (int i = 0; i <= 4 * count + 4; ++i) {
+    const double t = (first + i) * step;
+    if (t > hi + step * 1e-9) break;
+    if (!ticks.empty() && t <= ticks.back()) break;
+    ticks.push_back(t);
+  }
   return ticks;
 }
 

@@ -123,7 +123,7 @@ describe('exports and reports of a 10-minute session', () => {
     const r = runBead(['export', '--db', server.dbPath, '--session', String(session.id), '--format', 'csv', '--out', out]);
     assert.equal(r.status, 0, `bead export: ${r.stderr}`);
     assert.equal(sha256(fs.readFileSync(out)), sha256(fs.readFileSync(path.join(tmp.dir, 'export.csv'))));
-    assert.ok(!fs.existsSync(`${out}.partial`));
+    assert.ok(fs.readdirSync(tmp.dir).every((f) => !f.startsWith('cli.csv.partial')), 'no partial file left');
     const trials = runBead(['export', '--db', server.dbPath, '--session', String(session.id), '--format', 'csv', '--table', 'trials']);
     assert.equal(trials.status, 0, trials.stderr);
     const header = trials.stdout.split('\n')[0].split(',');

@@ -108,7 +108,7 @@ TEST(Backup, WhileARecordingWriterCommits) {
   TempDir dir;
   const auto src = dir.file("bead.db");
   const auto out = dir.file("copy.db");
-  constexpr std::int64_t kPrefill = 100'000;  // ~13 MB of telemetry: a copy of many steps
+  constexpr std::int64_t kPrefill = 200'000;  // 17-27 MB of telemetry: a copy of many steps
   const auto session = make_source(src, kPrefill);
 
   RecorderConfig config;
@@ -131,7 +131,7 @@ TEST(Backup, WhileARecordingWriterCommits) {
   const std::uint64_t batches_before = (*writer)->stats().committed_batches;
 
   BackupOptions options;
-  options.pages_per_step = 32;
+  options.pages_per_step = 16;
   options.pause_ms = 3;
   auto summary = backup_database(src, out, options);
   const std::uint64_t batches_during = (*writer)->stats().committed_batches - batches_before;

@@ -58,18 +58,17 @@ TEST(Migrations, FreshFileGetsTheWholeSchema) {
   EXPECT_EQ(*version, latest_schema_version());
   EXPECT_EQ(*c.query_int64("PRAGMA application_id"), kBeadApplicationId);
 
-  const std::set<std::string> tables = {"patients", "plans",     "sessions",
-                                        "trials",   "telemetry", "events"};
+  const std::set<std::string> tables = {"patients", "plans", "sessions",    "trials",   "telemetry",
+                                        "events",   "users", "auth_tokens", "audit_log"};
   EXPECT_EQ(names(c, "table"), tables);
   const auto indexes = names(c, "index");
-  for (const char* index : {"plans_by_patient", "sessions_by_patient", "sessions_by_plan",
-                            "sessions_by_state", "events_by_session"}) {
+  for (const char* index :
+       {"plans_by_patient", "sessions_by_patient", "sessions_by_plan", "sessions_by_state",
+        "events_by_session", "auth_tokens_by_user", "audit_log_by_user", "patients_by_owner"}) {
     EXPECT_TRUE(indexes.count(index)) << index;
   }
-  // Not yet: they come with the security migration.
-  for (const char* later : {"users", "auth_tokens", "audit_log"}) {
-    EXPECT_FALSE(names(c, "table").count(later)) << later;
-  }
+  EXPECT_EQ(names(c, "trigger"),
+            (std::set<std::string>{"audit_log_no_update", "audit_log_no_delete"}));
 }
 
 TEST(Migrations, ApplyingTwiceChangesNothing) {
@@ -193,6 +192,15 @@ TEST(Migrations, ReadsUseIndexes) {
       "ORDER BY s.created_at DESC, s.id DESC",
       "SELECT id FROM sessions WHERE state IN ('running', 'paused')",
       "SELECT count(*) FROM trials t WHERE t.session_id = 1 AND t.completed = 1",
+      // db/accounts.cpp
+      "SELECT * FROM users WHERE username = 'alice'",
+      "SELECT * FROM auth_tokens t JOIN users u ON u.id = t.user_id "
+      "WHERE t.token_hash = 'ab' AND t.revoked_at IS NULL",
+      "UPDATE auth_tokens SET last_used_at = 'x' WHERE token_hash = 'ab' AND revoked_at IS NULL",
+      "UPDATE auth_tokens SET revoked_at = 'x' WHERE user_id = 1 AND revoked_at IS NULL",
+      "DELETE FROM auth_tokens WHERE user_id = 1 AND created_at <= 'x'",
+      "SELECT * FROM audit_log WHERE id < 100 ORDER BY id DESC LIMIT 50",
+      "SELECT * FROM patients WHERE owner_id = 1",
   };
   for (const char* query : queries) {
     auto plan = c.prepare(std::string("EXPLAIN QUERY PLAN ") + query);
@@ -439,9 +447,23 @@ void expect_upgraded_with_every_row(const std::string& fixture, int version) {
   ASSERT_TRUE(report.ok()) << report.error().message;
   EXPECT_TRUE(report->ok()) << report->problems.front();
 
+  // The accounts tables are there, empty, and the old patients have no owner (admins only).
+  for (const char* table : {"users", "auth_tokens", "audit_log"}) {
+    auto n = c.query_int64(std::string("SELECT count(*) FROM ") + table);
+    ASSERT_TRUE(n.ok()) << table << ": " << n.error().message;
+    EXPECT_EQ(*n, 0) << table;
+  }
+  EXPECT_EQ(*c.query_int64("SELECT count(*) FROM patients WHERE owner_id IS NULL"), 1);
+  EXPECT_EQ(*c.query_int64("SELECT count(*) FROM patients WHERE owner_id IS NOT NULL"), 0);
+
   // The upgraded file takes new rows like a new one.
   EXPECT_TRUE(
       store->create_patient(NewPatient{"after the upgrade", std::nullopt, "right", ""}).ok());
+  EXPECT_TRUE(c.exec("INSERT INTO users (username, role, password_hash) "
+                     "VALUES ('alice', 'therapist', '$argon2id$v=19$...')")
+                  .ok());
+  EXPECT_TRUE(
+      c.exec("UPDATE patients SET owner_id = 1 WHERE display_name = 'after the upgrade'").ok());
 }
 
 TEST(Migrations, ASchemaOneFileUpgradesWithEveryRow) {
@@ -472,6 +494,35 @@ TEST(Migrations, FixturesHaveTheirVersionsSchema) {
     };
     EXPECT_EQ(schema_of(fixture), schema_of(made)) << "version " << version;
     EXPECT_EQ(*schema_version(fixture), version);
+  }
+}
+
+std::vector<std::string> schema_of(Connection& c) {
+  std::vector<std::string> out;
+  auto stmt = c.prepare(
+      "SELECT type || ' ' || name || ': ' || coalesce(sql, '') FROM sqlite_schema "
+      "ORDER BY type, name");
+  while (*stmt->step()) out.push_back(stmt->column_text(0));
+  return out;
+}
+
+// An upgraded file has exactly the schema of a new one (the latest version has no fixture of
+// its own: a new file is its reference).
+TEST(Migrations, UpgradedFixturesHaveTheLatestSchema) {
+  TempDir dir;
+  Connection made = raw(dir.file("made.db"));
+  ASSERT_TRUE(apply_migrations(made).ok());
+  const auto latest = schema_of(made);
+  for (int version = 1; version <= 2; ++version) {
+    const std::string path = dir.file("v" + std::to_string(version) + ".db");
+    {
+      Connection fixture = raw(path);
+      ASSERT_TRUE(fixture.exec(fixture_text("schema_v" + std::to_string(version) + ".sql")).ok());
+    }
+    auto upgraded = Database::open(path);
+    ASSERT_TRUE(upgraded.ok()) << upgraded.error().message;
+    EXPECT_EQ(schema_of(upgraded->connection()), latest) << "from version " << version;
+    EXPECT_EQ(*schema_version(upgraded->connection()), latest_schema_version());
   }
 }
 

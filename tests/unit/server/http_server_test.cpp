@@ -134,6 +134,21 @@ TEST(HttpServer, AStreamedReplyIsSentChunkedAndTheConnectionStaysUsable) {
   EXPECT_EQ(client.request(http::verb::get, "/api/plain").body(), "plain");
 }
 
+TEST(HttpServer, AStreamedReplyToHttp10IsSentWholeUntilTheConnectionCloses) {
+  Router router = streaming_router();
+  RunningServer server{router};
+  HttpClient client{server.port()};
+  ASSERT_FALSE(client.connect());
+  ASSERT_FALSE(client.write_raw("GET /api/stream HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n"));
+  ClientResponse res;
+  ASSERT_FALSE(client.read(res));
+  EXPECT_EQ(res.version(), 10u);
+  EXPECT_FALSE(res.chunked()) << "HTTP/1.0 has no chunked transfer coding";
+  EXPECT_EQ(res.body(), counting_body(50));
+  EXPECT_FALSE(res.keep_alive());
+  EXPECT_EQ(res.find(http::field::content_length), res.end());
+}
+
 TEST(HttpServer, AStreamThatFailsCutsTheTransferInsteadOfEndingItCleanly) {
   Router router = streaming_router();
   RunningServer server{router};

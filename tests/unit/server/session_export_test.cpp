@@ -146,9 +146,7 @@ TEST(SessionExport, UnknownSessionAndMissingFileAreErrors) {
   auto missing = open_session_export(s.db_path, ExportRequest{s.session_id + 1}, {});
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().code, "not_found");
-  db::OpenOptions open;
-  open.create_if_missing = false;
-  EXPECT_FALSE(open_session_export(s.dir.file("none.db"), ExportRequest{1}, {}, open).ok());
+  EXPECT_FALSE(open_session_export(s.dir.file("none.db"), ExportRequest{1}, {}, true).ok());
   EXPECT_FALSE(std::filesystem::exists(s.dir.file("none.db")));
 }
 

@@ -37,6 +37,7 @@ TEST(SessionReport, EscapesWhatUsersTyped) {
   ASSERT_TRUE(html.ok());
   EXPECT_EQ(html->find("<script"), std::string::npos);
   EXPECT_NE(html->find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
+  EXPECT_EQ(html->find("&amp;lt;"), std::string::npos) << "escaped once, the title too";
   // The trial's error message, quotes and all.
   EXPECT_NE(html->find("no movement found, &quot;x&quot;"), std::string::npos);
 }

@@ -20,6 +20,20 @@ TEST(SvgPlot, NiceTicksAreRoundAndCoverTheRange) {
   EXPECT_TRUE(nice_ticks(1.0, 1.0, 5).empty());
 }
 
+TEST(SvgPlot, TicksEndForStepsTooSmallForTheMagnitude) {
+  // 1e4 + k * 1e-12 does not change for small k: the ticks must still end.
+  EXPECT_LE(nice_ticks(10000.0, 10000.0 + 4e-12, 5).size(), 24u);
+  PlotSeries close;
+  close.x = {0, 1};
+  close.y = {10000.0, 10000.000000000004};
+  EXPECT_NE(svg_line_plot({"t", "x", "y"}, {close}).find("<polyline"), std::string::npos);
+  PlotSeries huge;
+  huge.x = {0, 1};
+  huge.y = {-1e308, 1e308};
+  const std::string svg = svg_line_plot({"t", "x", "y"}, {huge});
+  EXPECT_EQ(svg.find("nan"), std::string::npos) << svg;
+}
+
 TEST(SvgPlot, DrawsEachSeriesAndEscapesText) {
   PlotSeries a;
   a.x = {0, 1, 2};
