@@ -68,10 +68,12 @@ struct SessionBuffer {
   std::int64_t next_seq = -1;       // -1: not yet read from the database
 };
 
-// Samples wait in buffers of this many (about 270 KB); emptied buffers are reused, so a
-// running recorder copies samples into memory it has touched before instead of fresh pages.
+// Samples wait in buffers of this many (about 270 KB), one open buffer per session at a time;
+// emptied buffers are reused, so a running recorder copies samples into memory it has touched
+// before instead of fresh pages (in this VM a page fault costs more than copying the page).
+// The pool holds up to 128 of them (~36 MB, ~260k samples: a batch at 1-2 M samples/s).
 constexpr std::size_t kSamplesPerBuffer = 2048;
-constexpr std::size_t kMaxPooledBuffers = 64;
+constexpr std::size_t kMaxPooledBuffers = 128;
 
 bool is_rejection(const Error& error) {
   return error.code == "db_constraint" || error.code == "db_foreign_key";
@@ -86,15 +88,23 @@ struct RecordingWriter::Impl {
 
   // ---- shared with the submitting threads (guarded by mutex) ----
   mutable std::mutex mutex;
-  std::condition_variable wake_cv;  // writer: flush requested or stopping
+  std::condition_variable wake_cv;  // writer: flush requested, a backlog, or stopping
   std::condition_variable done_cv;  // flush waiters
   std::deque<Item> queue;
   std::unordered_map<std::int64_t, DropRun> drops;
   bool stop = false;
   bool flush_requested = false;
+  std::size_t queue_samples = 0;  // samples in `queue`
+  // A batch starts before its interval is up once this many samples wait in `queue` (set by
+  // the constructor: max_queued_samples / 64, at least a block).
+  std::size_t backlog_samples = 0;
   RecorderStats stats;  // overflow_samples mirrored from `overflow`
   std::optional<Error> last_error;
   std::vector<std::vector<Sample>> free_buffers;
+  // The SamplesItem in `queue` that each session's next samples are appended to (so that the
+  // sessions' submissions, interleaved by the pump, fill whole buffers). Cleared with `queue`;
+  // a session's entry is dropped by finish_session and all of them by flush.
+  std::unordered_map<std::int64_t, SamplesItem*> open_items;
 
   std::atomic<std::size_t> queued{0};
   std::atomic<std::uint64_t> overflow{0};
@@ -457,9 +467,19 @@ struct RecordingWriter::Impl {
       bool stopping = false;
       {
         std::unique_lock lock(mutex);
-        wake_cv.wait_until(lock, next, [this] { return stop || flush_requested; });
-        for (auto& item : queue) pending.push_back(std::move(item));
-        queue.clear();
+        // A backlog does not shorten the wait after a failed batch (pending still holds it):
+        // that one is retried at the next interval.
+        wake_cv.wait_until(lock, next, [this] {
+          return stop || flush_requested || (pending.empty() && queue_samples >= backlog_samples);
+        });
+        queue_samples = 0;
+        if (pending.empty()) {
+          pending.swap(queue);
+        } else {
+          for (auto& item : queue) pending.push_back(std::move(item));
+          queue.clear();
+        }
+        open_items.clear();
         flush_requested = false;
         stopping = stop;
       }
@@ -488,6 +508,7 @@ RecordingWriter::RecordingWriter(const std::string& path, const RecorderConfig& 
   d.config = config;
   d.config.samples_per_chunk = std::max<std::size_t>(1, config.samples_per_chunk);
   d.config.batch_interval_ms = std::max(1, config.batch_interval_ms);
+  d.backlog_samples = std::max(d.config.samples_per_chunk, config.max_queued_samples / 64);
   auto database = Database::open(path, config.open_options);
   if (!database) {
     d.open_error = database.error();
@@ -549,10 +570,12 @@ bool RecordingWriter::submit_samples(std::int64_t session_id, std::span<const Sa
   }
   d.emit_drop_event_locked(session_id);
   d.queued.fetch_add(samples.size());
+  const bool below_backlog = d.queue_samples < d.backlog_samples;
+  d.queue_samples += samples.size();
+  if (below_backlog && d.queue_samples >= d.backlog_samples) d.wake_cv.notify_one();
+  SamplesItem*& open = d.open_items[session_id];
   while (!samples.empty()) {
-    auto* last = d.queue.empty() ? nullptr : std::get_if<SamplesItem>(&d.queue.back());
-    if (last == nullptr || last->session_id != session_id ||
-        last->samples.size() >= kSamplesPerBuffer) {
+    if (open == nullptr || open->samples.size() >= kSamplesPerBuffer) {
       std::vector<Sample> buffer;
       if (!d.free_buffers.empty()) {
         buffer = std::move(d.free_buffers.back());
@@ -561,10 +584,10 @@ bool RecordingWriter::submit_samples(std::int64_t session_id, std::span<const Sa
         buffer.reserve(kSamplesPerBuffer);
       }
       d.queue.push_back(SamplesItem{session_id, std::move(buffer)});
-      last = &std::get<SamplesItem>(d.queue.back());
+      open = &std::get<SamplesItem>(d.queue.back());  // deque: stays valid while it grows
     }
-    const std::size_t take = std::min(samples.size(), kSamplesPerBuffer - last->samples.size());
-    last->samples.insert(last->samples.end(), samples.begin(),
+    const std::size_t take = std::min(samples.size(), kSamplesPerBuffer - open->samples.size());
+    open->samples.insert(open->samples.end(), samples.begin(),
                          samples.begin() + static_cast<std::ptrdiff_t>(take));
     samples = samples.subspan(take);
   }
@@ -592,6 +615,7 @@ void RecordingWriter::finish_session(std::int64_t session_id) {
   if (d.open_error) return;
   std::lock_guard lock(d.mutex);
   d.emit_drop_event_locked(session_id);
+  d.open_items.erase(session_id);
   d.queue.push_back(FinishItem{session_id});
 }
 
@@ -603,6 +627,7 @@ Status RecordingWriter::flush() {
   std::vector<std::int64_t> dropped;
   for (const auto& [id, run] : d.drops) dropped.push_back(id);
   for (std::int64_t id : dropped) d.emit_drop_event_locked(id);
+  d.open_items.clear();
   d.queue.push_back(FlushItem{waiter});
   d.flush_requested = true;
   d.wake_cv.notify_one();

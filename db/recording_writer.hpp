@@ -2,14 +2,20 @@
 
 // The single database writer of recorded sessions (DESIGN.md "Runtime: threads and data
 // flow"): one thread with its own connection (WAL, synchronous=NORMAL, prepared statements)
-// that commits whatever was submitted in one transaction per batch (every batch_interval_ms).
+// that commits whatever was submitted in one transaction per batch (every batch_interval_ms, or
+// sooner once max_queued_samples / 64 samples wait, so that a burst does not sit out the
+// interval).
 //
 // The submit_* calls come from the telemetry pump (never from the control tick). They take a
 // mutex only to append to an in-memory queue and never wait on the disk: the writer thread
-// swaps the queue out under that mutex and does all SQLite work without holding it.
+// swaps the queue out under that mutex and does all SQLite work (encoding included) without
+// holding it. A session's samples go into that session's open buffer of 2048 samples, so a pump
+// that submits a few samples of each session in turn fills whole buffers (reused once committed).
 //
 // Telemetry: a session's samples are grouped into blocks of samples_per_chunk samples, one
-// telemetry row per block with seq increasing from 0 (or from the session's last stored seq + 1).
+// telemetry row per block with seq increasing from 0 (or from the session's last stored seq + 1),
+// packed by db/telemetry_codec.hpp (layout version 2, about 85 bytes per sample). Throughput:
+// tests/bench/ingest_bench and docs/benchmarks.md "Telemetry ingest".
 // A partial block is written by flush(), by finish_session(), and by the batch after the one in
 // which it was started if it has not filled by then, so no sample waits in memory for more than
 // about two batch intervals (e.g. while a session is paused).
@@ -48,7 +54,7 @@ namespace bead::db {
 
 struct RecorderConfig {
   std::size_t max_queued_samples = 2'000'000;  // ~290 MB of engine::Sample at most
-  int batch_interval_ms = 100;                 // one transaction per interval
+  int batch_interval_ms = 100;                 // batches this far apart (sooner on a backlog)
   std::size_t samples_per_chunk = 100;         // samples per telemetry row (100 ms at 1 kHz)
   int shutdown_attempts = 3;                   // final commit attempts in the destructor
   OpenOptions open_options;

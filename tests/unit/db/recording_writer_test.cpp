@@ -9,8 +9,10 @@
 #include <iostream>
 #include <thread>
 
+#include "allocation_counter.hpp"
 #include "db/statement.hpp"
 #include "db/store.hpp"
+#include "db/telemetry_codec.hpp"
 #include "tests/unit/db/test_support.hpp"
 
 namespace bead::db {
@@ -364,6 +366,140 @@ TEST_F(RecordingWriterTest, InterleavedSessions) {
   for (std::size_t i = 0; i < sessions.size(); ++i) {
     expect_samples(read_samples(sessions[i]), 100'000 * static_cast<int>(i), 3000);
   }
+}
+
+TEST_F(RecordingWriterTest, ABacklogStartsTheBatchBeforeTheInterval) {
+  const auto session = new_session();
+  RecorderConfig config;
+  config.batch_interval_ms = 60'000;
+  config.max_queued_samples = 64 * 200;  // a batch starts once 200 samples wait
+  RecordingWriter writer(path_, config);
+  std::vector<Sample> samples;
+  for (int k = 0; k < 300; ++k) samples.push_back(make_sample(k));
+  ASSERT_TRUE(writer.submit_samples(session, std::span(samples).first(150)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(writer.stats().committed_batches, 0u) << "150 samples are no backlog";
+  ASSERT_TRUE(writer.submit_samples(session, std::span(samples).subspan(150)));
+  for (int i = 0; i < 500 && writer.stats().committed_samples < 300; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // Three whole blocks without a flush; nothing waits for the minute-long interval.
+  EXPECT_EQ(writer.stats().committed_samples, 300u);
+  EXPECT_EQ(writer.stats().committed_batches, 1u);
+  expect_samples(read_samples(session), 0, 300);
+}
+
+TEST_F(RecordingWriterTest, AFailedBatchIsRetriedAtTheIntervalEvenWithABacklog) {
+  const auto session = new_session();
+  RecorderConfig config;
+  config.batch_interval_ms = 100;
+  config.max_queued_samples = 64 * 100;  // a backlog at 100 samples
+  config.open_options.busy_timeout_ms = 5;
+  RecordingWriter writer(path_, config);
+  auto blocker = Database::open(path_);
+  ASSERT_TRUE(blocker.ok());
+  ASSERT_TRUE(blocker->connection().exec("BEGIN IMMEDIATE").ok());
+  std::vector<Sample> samples;
+  for (int k = 0; k < 5000; ++k) samples.push_back(make_sample(k));
+  // A backlog builds up again and again while the database is locked for ~0.5 s.
+  for (int k = 0; k < 5000; k += 100) {
+    ASSERT_TRUE(writer.submit_samples(session, std::span(samples).subspan(k, 100)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const auto failed = writer.stats().failed_batches;
+  EXPECT_GE(failed, 1u);
+  EXPECT_LE(failed, 10u) << "retried on every backlog instead of once per interval";
+  ASSERT_TRUE(blocker->connection().exec("ROLLBACK").ok());
+  ASSERT_TRUE(writer.flush().ok());
+  expect_samples(read_samples(session), 0, 5000);
+}
+
+TEST_F(RecordingWriterTest, InterleavedPiecesShareOneBufferPerSession) {
+  // The pump submits a few samples of each session in turn; each session's pieces go into that
+  // session's buffer instead of a fresh buffer per piece.
+  std::vector<std::int64_t> sessions;
+  for (int i = 0; i < 8; ++i) sessions.push_back(new_session());
+  RecorderConfig config;
+  config.batch_interval_ms = 60'000;  // nothing is taken from the queue before the flush
+  RecordingWriter writer(path_, config);
+  std::vector<std::vector<Sample>> data(sessions.size());
+  for (std::size_t i = 0; i < sessions.size(); ++i) {
+    for (int k = 0; k < 1000; ++k) data[i].push_back(make_sample(k + 10'000 * static_cast<int>(i)));
+  }
+  long allocations = 0;
+  {
+    const bead::testing::ScopedAllocationCount count;
+    for (std::size_t first = 0; first < 1000; first += 10) {
+      for (std::size_t i = 0; i < sessions.size(); ++i) {
+        ASSERT_TRUE(writer.submit_samples(sessions[i], std::span(data[i]).subspan(first, 10)));
+      }
+    }
+    allocations = count.count();
+  }
+  // 800 submissions: a buffer, a queue slot and a map entry per session, not per submission.
+  EXPECT_LE(allocations, 64) << allocations << " allocations";
+  EXPECT_EQ(writer.queued_samples(), 8'000u);
+  ASSERT_TRUE(writer.flush().ok());
+  for (std::size_t i = 0; i < sessions.size(); ++i) {
+    expect_samples(read_samples(sessions[i]), 10'000 * static_cast<int>(i), 1000);
+    EXPECT_EQ(blocks(sessions[i]).size(), 10u);
+  }
+}
+
+TEST_F(RecordingWriterTest, PiecesAfterFinishAndFlushStartNewBlocks) {
+  const auto a = new_session();
+  const auto b = new_session();
+  RecorderConfig config;
+  config.batch_interval_ms = 60'000;
+  RecordingWriter writer(path_, config);
+  std::vector<Sample> samples;
+  for (int k = 0; k < 90; ++k) samples.push_back(make_sample(k));
+  ASSERT_TRUE(writer.submit_samples(a, std::span(samples).first(30)));
+  ASSERT_TRUE(writer.submit_samples(b, std::span(samples).first(30)));
+  writer.finish_session(a);  // a's block ends here, though later pieces arrive in this batch
+  ASSERT_TRUE(writer.submit_samples(a, std::span(samples).subspan(30, 30)));
+  ASSERT_TRUE(writer.submit_samples(b, std::span(samples).subspan(30, 30)));
+  ASSERT_TRUE(writer.flush().ok());
+  ASSERT_TRUE(writer.submit_samples(b, std::span(samples).subspan(60)));
+  ASSERT_TRUE(writer.flush().ok());
+  EXPECT_EQ(blocks(a), (std::vector<std::pair<std::int64_t, std::int64_t>>{{0, 30}, {1, 30}}));
+  EXPECT_EQ(blocks(b), (std::vector<std::pair<std::int64_t, std::int64_t>>{{0, 60}, {1, 30}}));
+  expect_samples(read_samples(a), 0, 60);
+  expect_samples(read_samples(b), 0, 90);
+}
+
+TEST_F(RecordingWriterTest, WritesTheCurrentLayoutAfterVersion1Blocks) {
+  // A database from before layout version 2: the writer appends version-2 blocks after the
+  // old ones and the session reads back whole.
+  const auto session = new_session();
+  std::vector<Sample> samples;
+  for (int k = 0; k < 400; ++k) samples.push_back(make_sample(k));
+  auto insert = store_->database().connection().prepare(
+      "INSERT INTO telemetry (session_id, seq, t0_s, sample_count, data) "
+      "VALUES (?1, ?2, ?3, ?4, ?5)");
+  ASSERT_TRUE(insert.ok());
+  for (int b = 0; b < 2; ++b) {
+    const auto block = std::span(samples).subspan(static_cast<std::size_t>(b) * 100, 100);
+    const auto blob = pack_samples(block, TelemetryLayout::v1);
+    insert->reset();
+    insert->bind_int64(1, session);
+    insert->bind_int64(2, b);
+    insert->bind_double(3, block.front().t_s);
+    insert->bind_int64(4, 100);
+    insert->bind_blob(5, blob);
+    ASSERT_TRUE(insert->run().ok());
+  }
+  {
+    RecordingWriter writer(path_);
+    ASSERT_TRUE(writer.submit_samples(session, std::span(samples).subspan(200)));
+  }
+  std::vector<int> versions;
+  auto stmt = store_->database().connection().prepare(
+      "SELECT data FROM telemetry WHERE session_id = ?1 ORDER BY seq");
+  stmt->bind_int64(1, session);
+  while (*stmt->step()) versions.push_back(stmt->column_blob(0)[2]);
+  EXPECT_EQ(versions, (std::vector<int>{1, 1, kTelemetryLayoutVersion, kTelemetryLayoutVersion}));
+  expect_samples(read_samples(session), 0, 400);
 }
 
 TEST_F(RecordingWriterTest, ReadersSeeAConsistentPrefixWhileRecording) {
