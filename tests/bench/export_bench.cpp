@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
 
   std::printf("# export of %lld stored samples\n", static_cast<long long>(n));
   std::printf("| %-30s | %12s | %10s | %10s |\n", "path", "samples/s", "MB/s", "vs bare");
-  std::printf("|%s|%s|%s|%s|\n", std::string(30, '-').c_str(), std::string(14, '-').c_str(),
+  std::printf("|%s|%s|%s|%s|\n", std::string(32, '-').c_str(), std::string(14, '-').c_str(),
               std::string(12, '-').c_str(), std::string(12, '-').c_str());
   double bare_rate = 0.0;
   {
