@@ -57,10 +57,13 @@ Reply export_reply(SessionService& service, std::int64_t id, std::string_view fo
 }
 
 // The report as HTML, or as a PDF printed by chromium; `name` for the file ("session-3").
-Reply report_reply(const Result<std::string>& html, std::string_view format,
-                   const std::string& name, PdfSlots& slots) {
+// `render` makes the HTML; it is not called for a bad format.
+template <class Render>
+Reply report_reply(Render render, std::string_view format, const std::string& name,
+                   PdfSlots& slots) {
   if (format != "html" && format != "pdf")
     return error_reply(Error{"invalid_field", "format must be \"html\" or \"pdf\"", "format"});
+  const Result<std::string> html = render();
   if (!html) return error_reply(html.error());
   if (format == "html") return text_response(http::status::ok, *html, "text/html; charset=utf-8");
   if (slots.max <= 0)
@@ -89,11 +92,9 @@ template <class Render>
 void add_report_route(Router& router, std::string_view pattern, std::string file_prefix,
                       std::shared_ptr<PdfSlots> slots, Render render) {
   router.add(http::verb::get, pattern, with_id([=](const RequestContext& c, std::int64_t id) {
-               const auto format = c.params.query_param("format").value_or("html");
-               // A bad format is refused before the report is made.
-               const Result<std::string> html =
-                   format == "html" || format == "pdf" ? render(id) : Result<std::string>("");
-               return report_reply(html, format, file_prefix + std::to_string(id), *slots);
+               return report_reply([&] { return render(id); },
+                                   c.params.query_param("format").value_or("html"),
+                                   file_prefix + std::to_string(id), *slots);
              }));
 }
 

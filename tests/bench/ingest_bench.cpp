@@ -38,6 +38,7 @@
 #include "db/telemetry_codec.hpp"
 #include "db/transaction.hpp"
 #include "engine/therapy/session.hpp"
+#include "tests/unit/db/test_support.hpp"
 
 using namespace bead;
 using Clock = std::chrono::steady_clock;
@@ -357,9 +358,9 @@ int main(int argc, char** argv) {
   const std::size_t simulated = std::min<std::size_t>(ticks, 60'000);
   const std::size_t chunk = db::RecorderConfig{}.samples_per_chunk;
 
-  std::string pattern = (std::filesystem::temp_directory_path() / "bead_ingest_XXXXXX").string();
-  if (mkdtemp(pattern.data()) == nullptr) fail("cannot create a temporary directory");
-  const std::filesystem::path dir(pattern);
+  const db::testing::TempDir temp;  // removed at the end
+  if (temp.path().empty()) fail("cannot create a temporary directory");
+  const std::filesystem::path& dir = temp.path();
 
   auto t = Clock::now();
   std::vector<std::vector<engine::Sample>> data;
@@ -432,8 +433,5 @@ int main(int argc, char** argv) {
       "\nwriter/bare %.2f (median of the repetitions' own ratios %.2f; goal >= 0.8), writer %.2f M "
       "samples/s (goal >= 1 M); load %s\n",
       writer_rate / bare_rate, median(paired), writer_rate / 1e6, load_average().c_str());
-
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
   return 0;
 }
