@@ -12,12 +12,25 @@ endif()
 # Warnings are errors, everywhere in the project.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
 
+# Fuzzing (tests/fuzz, docs/fuzzing.md): a clang build in which every library carries libFuzzer's
+# coverage instrumentation and AddressSanitizer + UndefinedBehaviorSanitizer (UB aborts).
+option(BEAD_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+if(BEAD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BEAD_FUZZ needs clang (scripts/fuzz sets CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS system)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
@@ -40,13 +53,15 @@ target_include_directories(bead_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bead_db PUBLIC bead_engine SQLite::SQLite3 nlohmann_json::nlohmann_json
                                      PkgConfig::SODIUM)
 
-# bead_server: Beast HTTP + WebSocket, routes, JSON mapping, CLI (all but main.cpp).
+# bead_server: Beast HTTP + WebSocket (plain or TLS over OpenSSL), routes, JSON mapping, CLI
+# (all but main.cpp).
 file(GLOB_RECURSE BEAD_SERVER_SOURCES CONFIGURE_DEPENDS server/*.cpp)
 list(FILTER BEAD_SERVER_SOURCES EXCLUDE REGEX ".*/server/main\\.cpp$")
 add_library(bead_server STATIC ${BEAD_SERVER_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohmann_json::nlohmann_json
-                                         PkgConfig::SODIUM CLI11::CLI11 Threads::Threads)
+                                         PkgConfig::SODIUM CLI11::CLI11 Threads::Threads
+                                         OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(bead_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW
                                               BEAD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
 
@@ -56,4 +71,7 @@ target_link_libraries(bead PRIVATE bead_server)
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(BEAD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -53,7 +53,7 @@ engine::Status require_session(Connection& connection, std::int64_t session_id) 
 }
 
 constexpr std::string_view kPatientColumns =
-    "SELECT id, display_name, birth_year, affected_side, notes, created_at FROM patients";
+    "SELECT id, display_name, birth_year, affected_side, notes, created_at, owner_id FROM patients";
 
 PatientRecord read_patient(const Statement& stmt) {
   PatientRecord p;
@@ -63,6 +63,7 @@ PatientRecord read_patient(const Statement& stmt) {
   p.affected_side = stmt.column_text(3);
   p.notes = stmt.column_text(4);
   p.created_at = stmt.column_text(5);
+  p.owner_id = stmt.column_optional_int64(6);
   return p;
 }
 
@@ -150,8 +151,8 @@ Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
   }
   auto& db = database_.connection();
   auto stmt = db.prepare(
-      "INSERT INTO patients (display_name, birth_year, affected_side, notes, created_at) "
-      "VALUES (?1, ?2, ?3, ?4, ?5)");
+      "INSERT INTO patients (display_name, birth_year, affected_side, notes, created_at, owner_id) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   if (!stmt) return stmt.error();
   PatientRecord record;
   record.display_name = patient.display_name;
@@ -159,6 +160,7 @@ Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
   record.affected_side = patient.affected_side;
   record.notes = patient.notes;
   record.created_at = utc_now_iso8601();
+  record.owner_id = patient.owner_id;
   stmt->bind_text(1, record.display_name);
   if (record.birth_year) {
     stmt->bind_int64(2, *record.birth_year);
@@ -168,6 +170,11 @@ Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
   stmt->bind_text(3, record.affected_side);
   stmt->bind_text(4, record.notes);
   stmt->bind_text(5, record.created_at);
+  if (record.owner_id) {
+    stmt->bind_int64(6, *record.owner_id);
+  } else {
+    stmt->bind_null(6);
+  }
   auto status = stmt->run();
   if (!status) return status.error();
   record.id = db.last_insert_rowid();
@@ -184,10 +191,12 @@ Result<PatientRecord> Store::get_patient(std::int64_t id) {
   return read_patient(*stmt);
 }
 
-Result<std::vector<PatientRecord>> Store::list_patients() {
+Result<std::vector<PatientRecord>> Store::list_patients(std::optional<std::int64_t> owner_id) {
   auto stmt = database_.connection().prepare(std::string(kPatientColumns) +
+                                             (owner_id ? " WHERE owner_id = ?1" : "") +
                                              " ORDER BY created_at DESC, id DESC");
   if (!stmt) return stmt.error();
+  if (owner_id) stmt->bind_int64(1, *owner_id);
   return collect<PatientRecord>(
       *stmt, [](const Statement& s) -> Result<PatientRecord> { return read_patient(s); });
 }

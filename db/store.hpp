@@ -27,6 +27,7 @@ struct NewPatient {
   std::optional<int> birth_year;
   std::string affected_side = "unknown";  // "left" | "right" | "both" | "unknown"
   std::string notes;
+  std::optional<std::int64_t> owner_id;  // users.id of the therapist; none: admins only
 };
 
 struct PatientRecord {
@@ -36,6 +37,7 @@ struct PatientRecord {
   std::string affected_side;
   std::string notes;
   std::string created_at;
+  std::optional<std::int64_t> owner_id;
 };
 
 struct NewSession {
@@ -97,10 +99,11 @@ class Store {
   Store(Store&&) noexcept = default;
   Store& operator=(Store&&) noexcept = default;
 
-  // Patients. list_patients: newest first.
+  // Patients. list_patients: newest first; with `owner_id`, only that user's patients.
   engine::Result<PatientRecord> create_patient(const NewPatient& patient);
   engine::Result<PatientRecord> get_patient(std::int64_t id);
-  engine::Result<std::vector<PatientRecord>> list_patients();
+  engine::Result<std::vector<PatientRecord>> list_patients(
+      std::optional<std::int64_t> owner_id = std::nullopt);
 
   // Sessions. create_session inserts the plan row and the session row (state "created") in one
   // transaction; an unknown patient is "not_found" (field "patient_id") and inserts nothing.

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <map>
+#include <mutex>
 
+#include "server/access_policy.hpp"
 #include "server/export_routes.hpp"
 #include "server/json_reader.hpp"
 #include "server/plan_json.hpp"
@@ -49,16 +52,71 @@ Result<json> trajectory_preview(const json& body) {
   return trajectory_preview_json(*trajectory, *times);
 }
 
-void add_websocket(Router& router, SessionService& service) {
+// Open WebSocket connections per user.
+class WsCounts {
+ public:
+  int of(const std::string& user) {
+    std::lock_guard lock(mutex_);
+    const auto it = counts_.find(user);
+    return it == counts_.end() ? 0 : it->second;
+  }
+  void add(const std::string& user, int delta) {
+    std::lock_guard lock(mutex_);
+    if ((counts_[user] += delta) <= 0) counts_.erase(user);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, int> counts_;
+};
+
+bool origin_allowed(const Request& request, const std::vector<std::string>& allowed) {
+  const auto origin = request.find(http::field::origin);
+  if (origin == request.end()) return true;
+  const std::string_view value = origin->value();
+  if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return true;
+  const auto host = request.find(http::field::host);
+  if (host == request.end()) return false;
+  const std::string own(host->value());
+  return value == "http://" + own || value == "https://" + own;
+}
+
+void add_websocket(Router& router, SessionService& service, const ApiRoutesConfig& config) {
+  auto counts = std::make_shared<WsCounts>();
   WsHandlers ws;
-  ws.accept = [&service](const RequestContext& c) -> std::optional<Response> {
+  ws.accept = [&service, config, counts](const RequestContext& c) -> std::optional<Response> {
+    const auto note = [&](int status) {
+      if (config.auth != nullptr)
+        config.auth->audit(c.principal, "WS /ws/sessions/{id}", std::string(c.request.target()),
+                           c.remote_address, status);
+    };
+    const auto refuse = [&](Response res) {
+      note(static_cast<int>(res.result_int()));
+      return res;
+    };
+    if (!origin_allowed(c.request, config.allowed_origins)) {
+      return refuse(error_response(http::status::forbidden, "forbidden",
+                                   "WebSocket connections from this Origin are not allowed (see "
+                                   "bead serve --allowed-origin)",
+                                   "Origin"));
+    }
     auto id = id_param(c);
-    if (!id) return error_reply(id.error());
-    auto session = service.get_session(*id);
-    if (!session) return error_reply(session.error());
+    if (!id) return refuse(error_reply(id.error()));
+    if (auto allowed = service.check_session_access(*id, *c.principal); !allowed)
+      return refuse(error_reply(allowed.error()));
+    if (counts->of(c.principal->user) >= config.max_websockets_per_user) {
+      Response busy = error_response(http::status::too_many_requests, "too_many_requests",
+                                     "at most " + std::to_string(config.max_websockets_per_user) +
+                                         " live views per user at once; close one first");
+      busy.set(http::field::retry_after, "5");
+      return refuse(std::move(busy));
+    }
+    note(101);  // the upgrade goes ahead
     return std::nullopt;
   };
-  ws.on_open = [&service](std::shared_ptr<WsConnection> connection, const RouteParams& params) {
+  ws.on_open = [&service, counts](std::shared_ptr<WsConnection> connection,
+                                  const RouteParams& params) {
+    if (connection->principal()) counts->add(connection->principal()->user, 1);
     std::int64_t id = 0;
     const auto text = params.path_param("id");
     std::from_chars(text.data(), text.data() + text.size(), id);
@@ -87,8 +145,9 @@ void add_websocket(Router& router, SessionService& service) {
     }
     connection->send_text(dump_json(result));
   };
-  ws.on_close = [&service](std::shared_ptr<WsConnection> connection) {
+  ws.on_close = [&service, counts](std::shared_ptr<WsConnection> connection) {
     service.hub().unsubscribe_all(*connection);
+    if (connection->principal()) counts->add(connection->principal()->user, -1);
   };
   router.add_websocket("/ws/sessions/{id}", std::move(ws));
 }
@@ -113,10 +172,11 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
   router.add(http::verb::post, "/api/patients", [&service](const RequestContext& c) {
     auto body = body_json(c);
     if (!body) return error_reply(body.error());
-    return reply(service.create_patient(*body), http::status::created);
+    return reply(service.create_patient(*body, *c.principal), http::status::created);
   });
-  router.add(http::verb::get, "/api/patients",
-             [&service](const RequestContext&) { return reply(service.list_patients()); });
+  router.add(http::verb::get, "/api/patients", [&service](const RequestContext& c) {
+    return reply(service.list_patients(*c.principal));
+  });
   router.add(http::verb::get, "/api/patients/{id}",
              with_id([&service](const RequestContext&, std::int64_t id) {
                return reply(service.get_patient(id));
@@ -133,7 +193,7 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
   router.add(http::verb::post, "/api/sessions", [&service](const RequestContext& c) {
     auto body = body_json(c);
     if (!body) return error_reply(body.error());
-    return reply(service.create_session(*body), http::status::created);
+    return reply(service.create_session(*body, *c.principal), http::status::created);
   });
   router.add(http::verb::get, "/api/sessions/{id}",
              with_id([&service](const RequestContext&, std::int64_t id) {
@@ -152,7 +212,9 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
                return reply(service.events(id));
              }));
   add_export_routes(router, service, std::clamp(config.io_threads - 1, 0, 2));
-  add_websocket(router, service);
+  add_websocket(router, service, config);
+  if (config.auth != nullptr) add_auth_routes(router, *config.auth, config.auth_routes);
+  guard_api_routes(router, service, config.auth);
 }
 
 }  // namespace bead::server

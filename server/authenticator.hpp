@@ -1,36 +1,40 @@
 // The authentication seam. The server asks the Authenticator about every request under /api
-// and every WebSocket upgrade under /ws (never about other routes such as /healthz, nor about
-// static files); when it returns nothing the request is answered 401 {"error": {"code":
-// "unauthorized", ...}} and no handler runs. The Principal it returns reaches handlers in
+// but the public routes (Router::add_public: the login) and every WebSocket upgrade under /ws
+// (never about other routes such as /healthz, nor about static files); when it refuses, the
+// request is answered with its error and no handler runs. The Principal it returns reaches handlers in
 // RequestContext::principal and WebSocket handlers through WsConnection::principal().
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
+#include "engine/core/result.hpp"
 #include "server/http_types.hpp"
 
 namespace bead::server {
 
 struct Principal {
-  std::string user;
-  std::string role;  // "admin" | "therapist"
+  std::string user;          // the username
+  std::string role;          // "admin" | "therapist"
+  std::int64_t user_id = 0;  // users.id; 0 for no stored user
 };
 
 class Authenticator {
  public:
   virtual ~Authenticator() = default;
-  // Called concurrently from every io thread: implementations must be thread-safe.
-  // Throwing is answered as a 500.
-  virtual std::optional<Principal> authenticate(const Request& request) = 0;
+  // Called concurrently from every io thread: implementations must be thread-safe. An Error
+  // refuses the request: "unauthorized" is answered 401 with WWW-Authenticate: Bearer,
+  // "forbidden" 403, other codes as status_for (server/route_helpers.hpp) maps them. Throwing
+  // is answered as a 500.
+  virtual engine::Result<Principal> authenticate(const Request& request) = 0;
 };
 
-// Everyone is {"local", "admin"}: the server is open (bound to loopback) until the security
-// issue brings real accounts and tokens.
+// Everyone is {"local", "admin"}: for tests of the HTTP layer that are not about accounts.
 class OpenAuthenticator final : public Authenticator {
  public:
-  std::optional<Principal> authenticate(const Request&) override {
-    return Principal{"local", "admin"};
+  engine::Result<Principal> authenticate(const Request&) override {
+    return Principal{"local", "admin", 0};
   }
 };
 

@@ -11,6 +11,7 @@
 #include "db/accounts.hpp"
 #include "server/analyze_command.hpp"
 #include "server/api_routes.hpp"
+#include "server/auth_service.hpp"
 #include "server/authenticator.hpp"
 #include "server/backup_command.hpp"
 #include "server/check_command.hpp"
@@ -20,6 +21,7 @@
 #include "server/reanalyze_command.hpp"
 #include "server/session_service.hpp"
 #include "server/simulate_command.hpp"
+#include "server/token_authenticator.hpp"
 #include "server/trajectory_command.hpp"
 #include "server/user_command.hpp"
 
@@ -35,6 +37,13 @@ struct ServeOptions {
   unsigned control_workers = 0;
   std::optional<double> control_rate_hz;  // overrides the device file's
   std::string device_path;
+  std::string tls_cert_file;  // both or neither: https:// and wss:// instead of http:// and ws://
+  std::string tls_key_file;
+  std::vector<std::string> allowed_origins;
+  int token_idle_s = db::TokenPolicy{}.idle_s;
+  int token_lifetime_s = db::TokenPolicy{}.absolute_s;
+  int read_timeout_s = 30;
+  int max_websockets_per_user = ApiRoutesConfig{}.max_websockets_per_user;
 };
 
 int run_serve(const ServeOptions& options) {
@@ -98,20 +107,41 @@ int run_serve(const ServeOptions& options) {
     }
   }
 
+  AuthConfig auth_config;
+  auth_config.db_path = options.db_path;
+  auth_config.tokens.idle_s = options.token_idle_s;
+  auth_config.tokens.absolute_s = options.token_lifetime_s;
+  auth_config.verify_slots = std::max(1, options.io_threads - 1);
+  auto auth = AuthService::open(auth_config);
+  if (!auth) {
+    std::cerr << "bead serve: cannot open the accounts in " << options.db_path << ": "
+              << auth.error().message << "\n";
+    return 1;
+  }
+
   Router router;
-  add_api_routes(router, **service, ApiRoutesConfig{options.io_threads});
-  OpenAuthenticator authenticator;
+  ApiRoutesConfig routes;
+  routes.io_threads = options.io_threads;
+  routes.auth = auth->get();
+  routes.allowed_origins = options.allowed_origins;
+  routes.max_websockets_per_user = options.max_websockets_per_user;
+  add_api_routes(router, **service, routes);
+  TokenAuthenticator authenticator(**auth);
   ServerConfig server_config;
   server_config.bind = options.bind;
   server_config.port = options.port;
   server_config.web_root = options.web_root;
   server_config.threads = options.io_threads;
+  server_config.tls_cert_file = options.tls_cert_file;
+  server_config.tls_key_file = options.tls_key_file;
+  server_config.read_timeout = std::chrono::seconds(options.read_timeout_s);
   HttpServer server(server_config, router, authenticator);
   if (auto started = server.start(); !started) {
     std::cerr << "bead serve: " << started.error().message << "\n";
     return 1;
   }
-  std::cout << "listening on http://" << options.bind << ":" << server.port() << std::endl;
+  std::cout << "listening on " << (server.tls() ? "https://" : "http://") << options.bind << ":"
+            << server.port() << std::endl;
   std::cout << "database " << options.db_path << ", dashboard from " << options.web_root
             << std::endl;
 
@@ -149,6 +179,37 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::Range(100.0, 2500.0));
   serve_cmd->add_option("--device", serve.device_path,
                         "Device JSON file: virtual mass, caps, arm (docs/api.md \"Device\")");
+  CLI::Option* tls_cert =
+      serve_cmd
+          ->add_option("--tls-cert", serve.tls_cert_file,
+                       "PEM certificate chain: serve https:// and wss:// only (needs --tls-key)")
+          ->check(CLI::ExistingFile);
+  CLI::Option* tls_key =
+      serve_cmd
+          ->add_option("--tls-key", serve.tls_key_file,
+                       "PEM private key of --tls-cert, not encrypted (needs --tls-cert)")
+          ->check(CLI::ExistingFile);
+  tls_cert->needs(tls_key);
+  tls_key->needs(tls_cert);
+  serve_cmd->add_option("--allowed-origin", serve.allowed_origins,
+                        "Another origin whose pages may open the WebSocket (repeatable; the "
+                        "server's own origin always may)");
+  serve_cmd->add_option("--token-idle-seconds", serve.token_idle_s,
+                        "A login token expires after this long unused")
+      ->check(CLI::Range(10, 7 * 24 * 3600))
+      ->capture_default_str();
+  serve_cmd->add_option("--token-lifetime-seconds", serve.token_lifetime_s,
+                        "A login token expires this long after the login, however used")
+      ->check(CLI::Range(10, 30 * 24 * 3600))
+      ->capture_default_str();
+  serve_cmd->add_option("--read-timeout-seconds", serve.read_timeout_s,
+                        "Time to read a request, write a response, or wait idle on keep-alive")
+      ->check(CLI::Range(1, 3600))
+      ->capture_default_str();
+  serve_cmd->add_option("--max-websockets-per-user", serve.max_websockets_per_user,
+                        "Live views one user may have open at once")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
 
   SimulateOptions simulate;
   CLI::App* simulate_cmd = app.add_subcommand(

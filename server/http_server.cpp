@@ -4,6 +4,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/signal_set.hpp>
+#include <boost/asio/ssl/context.hpp>
 #include <csignal>
 #include <exception>
 #include <stdexcept>
@@ -11,7 +12,9 @@
 
 #include "server/http_session.hpp"
 #include "server/listener.hpp"
+#include "server/route_helpers.hpp"
 #include "server/static_files.hpp"
+#include "server/tls_context.hpp"
 
 namespace bead::server {
 
@@ -32,10 +35,15 @@ Area area_of(std::string_view target) {
   return Area::other;
 }
 
-Response unauthorized() {
-  auto res = error_response(http::status::unauthorized, "unauthorized", "authentication required");
-  res.set(http::field::www_authenticate, "Bearer");
-  return res;
+Response refusal(const engine::Error& error) {
+  if (error.code == "unauthorized") {
+    auto res = error_response(http::status::unauthorized, error.code, error.message);
+    res.set(http::field::www_authenticate, "Bearer");
+    return res;
+  }
+  if (error.code == "forbidden")
+    return error_response(http::status::forbidden, error.code, error.message, error.field);
+  return error_reply(error);
 }
 
 Response internal_error() {
@@ -65,9 +73,11 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
         case Area::malformed:
           return bad_path();
         case Area::api: {
+          if (router_.match(request.method(), request.target()).is_public)
+            return router_.dispatch(request, std::nullopt, remote_address);
           auto principal = authenticator_.authenticate(request);
-          if (!principal) return unauthorized();
-          return router_.dispatch(request, std::move(principal), remote_address);
+          if (!principal) return refusal(principal.error());
+          return router_.dispatch(request, *std::move(principal), remote_address);
         }
         case Area::ws: {
           if (router_.match_websocket(request.target()).handlers == nullptr) {
@@ -114,11 +124,11 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
       }
       auto principal = authenticator_.authenticate(request);
       if (!principal) {
-        result.refusal = unauthorized();
+        result.refusal = refusal(principal.error());
         return result;
       }
       if (match.handlers->accept) {
-        const RequestContext context{request, match.params, principal, remote_address};
+        const RequestContext context{request, match.params, *principal, remote_address};
         if (auto refusal = match.handlers->accept(context)) {
           result.refusal = std::move(refusal);
           return result;
@@ -126,7 +136,7 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
       }
       result.handlers = match.handlers;
       result.params = std::move(match.params);
-      result.principal = std::move(principal);
+      result.principal = *std::move(principal);
       return result;
     } catch (const std::exception& e) {
       log_error("WebSocket upgrade " + describe(request) + " failed: " + e.what());
@@ -161,6 +171,12 @@ HttpServer::~HttpServer() {
 engine::Status HttpServer::start() {
   std::lock_guard lock{mutex_};
   if (started_) return engine::Error{"already_started", "the server was already started", ""};
+  if (tls()) {
+    // Before listening: a bad certificate or key is a startup error.
+    auto context = make_tls_context(config_.tls_cert_file, config_.tls_key_file);
+    if (!context) return context.error();
+    tls_context_ = std::move(*context);
+  }
 
   tcp::endpoint endpoint;
   beast::error_code ec;
@@ -188,7 +204,8 @@ engine::Status HttpServer::start() {
   session.websocket.message_limit = config_.ws_message_limit;
 
   try {
-    listener_ = std::make_shared<Listener>(*ioc_, endpoint, *dispatcher_, session);
+    listener_ =
+        std::make_shared<Listener>(*ioc_, endpoint, *dispatcher_, session, tls_context_.get());
   } catch (const std::exception& e) {
     return engine::Error{"listen_failed", e.what(), ""};
   }

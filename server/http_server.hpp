@@ -7,6 +7,9 @@
 //                    from web_root (GET/HEAD), else 404
 //
 // The first path segment is compared after percent-decoding, so "/%61pi/..." is /api.
+//
+// TLS: with tls_cert_file and tls_key_file set, every connection is TLS (https://, wss://;
+// TLS 1.2 or later, no compression); with neither, every connection is plain.
 #pragma once
 
 #include <atomic>
@@ -25,7 +28,10 @@
 
 namespace boost::asio {
 class io_context;
+namespace ssl {
+class context;
 }
+}  // namespace boost::asio
 
 namespace bead::server {
 
@@ -41,6 +47,8 @@ struct ServerConfig {
   int threads = 2;                           // io threads (at least 1)
   std::size_t ws_send_queue_limit = 64;      // frames queued per WebSocket connection
   std::size_t ws_message_limit = 64 * 1024;  // largest message accepted from a client
+  std::string tls_cert_file;  // PEM certificate chain (the server's first); empty: no TLS
+  std::string tls_key_file;   // PEM private key of that certificate (not encrypted)
 };
 
 class HttpServer {
@@ -55,7 +63,9 @@ class HttpServer {
   // Binds, listens and starts the io threads; returns at once. An Error with code
   // "listen_failed" and a message naming the address when it cannot listen (e.g. "cannot
   // listen on 127.0.0.1:8080 (bind): Address already in use"); "already_started" when
-  // called twice (a stopped server cannot be restarted).
+  // called twice (a stopped server cannot be restarted); "tls_failed" and a message naming
+  // the file when the TLS certificate or key cannot be read or used, or naming the missing
+  // setting when only one of the two is set (then nothing listens).
   engine::Status start();
   // The bound port (the ephemeral one for port 0); 0 before start().
   std::uint16_t port() const;
@@ -69,6 +79,7 @@ class HttpServer {
   engine::Status run();
 
   const ServerConfig& config() const { return config_; }
+  bool tls() const { return !config_.tls_cert_file.empty() || !config_.tls_key_file.empty(); }
 
  private:
   class Dispatcher;
@@ -76,6 +87,7 @@ class HttpServer {
 
   ServerConfig config_;
   std::unique_ptr<Dispatcher> dispatcher_;
+  std::shared_ptr<boost::asio::ssl::context> tls_context_;  // set by start() for TLS
   std::unique_ptr<boost::asio::io_context> ioc_;
   std::shared_ptr<Listener> listener_;
   std::vector<std::thread> threads_;

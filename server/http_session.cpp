@@ -37,58 +37,85 @@ void finalize_response(Response& response, unsigned version, bool keep_alive, bo
   if (head) response.body().clear();  // Content-Length still tells the size of the GET
 }
 
-HttpSession::HttpSession(tcp::socket&& socket, RequestDispatcher& dispatcher,
-                         const HttpSessionConfig& config)
-    : stream_(std::move(socket)), dispatcher_(dispatcher), config_(config) {
+template <class Stream>
+HttpSession<Stream>::HttpSession(Stream&& stream, RequestDispatcher& dispatcher,
+                                 const HttpSessionConfig& config)
+    : stream_(std::move(stream)), dispatcher_(dispatcher), config_(config) {
   beast::error_code ec;
-  const auto endpoint = stream_.socket().remote_endpoint(ec);
+  const auto endpoint = tcp().socket().remote_endpoint(ec);
   if (!ec) remote_address_ = endpoint.address().to_string();
 }
 
-void HttpSession::run() {
+template <class Stream>
+void HttpSession<Stream>::run() {
   // Start on the connection's strand.
-  net::dispatch(stream_.get_executor(),
-                beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+  if constexpr (kTls) {
+    net::dispatch(stream_.get_executor(), [self = this->shared_from_this()] {
+      // A client that does not complete the handshake in time is dropped.
+      self->tcp().expires_after(self->config_.read_timeout);
+      self->stream_.async_handshake(net::ssl::stream_base::server,
+                                    beast::bind_front_handler(&HttpSession::on_handshake, self));
+    });
+  } else {
+    net::dispatch(stream_.get_executor(),
+                  beast::bind_front_handler(&HttpSession::do_read, this->shared_from_this()));
+  }
 }
 
-void HttpSession::do_read() {
+template <class Stream>
+void HttpSession<Stream>::on_handshake(beast::error_code ec) {
+  // A failed handshake (a timeout, a plain HTTP request, an unknown certificate authority on
+  // the client side) has nobody to answer: the connection ends with this session.
+  if (ec) return;
+  do_read();
+}
+
+template <class Stream>
+void HttpSession<Stream>::do_read() {
   parser_.emplace();
   parser_->body_limit(config_.body_limit);
   parser_->header_limit(config_.header_limit);
-  stream_.expires_after(config_.read_timeout);
-  http::async_read_header(stream_, buffer_, *parser_,
-                          beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
+  tcp().expires_after(config_.read_timeout);
+  http::async_read_header(
+      stream_, buffer_, *parser_,
+      beast::bind_front_handler(&HttpSession::on_header, this->shared_from_this()));
 }
 
-void HttpSession::on_header(beast::error_code ec, std::size_t) {
+template <class Stream>
+void HttpSession<Stream>::on_header(beast::error_code ec, std::size_t) {
   if (ec) return fail_read(ec);
   if (parser_->is_done()) return handle_request();
   if (expects_continue(parser_->get())) {
-    stream_.expires_after(config_.read_timeout);
-    net::async_write(stream_, net::buffer(kContinue.data(), kContinue.size()),
-                     beast::bind_front_handler(&HttpSession::on_continue_sent, shared_from_this()));
+    tcp().expires_after(config_.read_timeout);
+    net::async_write(
+        stream_, net::buffer(kContinue.data(), kContinue.size()),
+        beast::bind_front_handler(&HttpSession::on_continue_sent, this->shared_from_this()));
     return;
   }
   read_body();
 }
 
-void HttpSession::on_continue_sent(beast::error_code ec, std::size_t) {
+template <class Stream>
+void HttpSession<Stream>::on_continue_sent(beast::error_code ec, std::size_t) {
   if (ec) return;
   read_body();
 }
 
-void HttpSession::read_body() {
-  stream_.expires_after(config_.read_timeout);
+template <class Stream>
+void HttpSession<Stream>::read_body() {
+  tcp().expires_after(config_.read_timeout);
   http::async_read(stream_, buffer_, *parser_,
-                   beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+                   beast::bind_front_handler(&HttpSession::on_read, this->shared_from_this()));
 }
 
-void HttpSession::on_read(beast::error_code ec, std::size_t) {
+template <class Stream>
+void HttpSession<Stream>::on_read(beast::error_code ec, std::size_t) {
   if (ec) return fail_read(ec);
   handle_request();
 }
 
-void HttpSession::fail_read(beast::error_code ec) {
+template <class Stream>
+void HttpSession<Stream>::fail_read(beast::error_code ec) {
   if (ec == http::error::end_of_stream) return do_close();
   if (!is_http_error(ec)) return;  // timeout, reset, aborted: nobody to answer
   Response res;
@@ -110,7 +137,8 @@ void HttpSession::fail_read(beast::error_code ec) {
   write(std::move(res), true);
 }
 
-void HttpSession::handle_request() {
+template <class Stream>
+void HttpSession<Stream>::handle_request() {
   Request request = parser_->release();
   if (beast::websocket::is_upgrade(request)) {
     auto upgrade = dispatcher_.upgrade(request, remote_address_);
@@ -122,11 +150,19 @@ void HttpSession::handle_request() {
       write(std::move(res), true);
       return;
     }
-    // The WebSocket session takes over the socket (and the strand it runs on).
-    std::make_shared<WebSocketSession>(stream_.release_socket(), *upgrade.handlers,
-                                       std::move(upgrade.params), std::move(upgrade.principal),
-                                       remote_address_, config_.websocket)
-        ->run(request);
+    // The WebSocket session takes over the stream (and the strand it runs on).
+    auto ws = [&] {
+      if constexpr (kTls) {
+        return std::make_shared<WebSocketSession<Stream>>(
+            std::move(stream_), *upgrade.handlers, std::move(upgrade.params),
+            std::move(upgrade.principal), remote_address_, config_.websocket);
+      } else {
+        return std::make_shared<WebSocketSession<Stream>>(
+            PlainStream{stream_.release_socket()}, *upgrade.handlers, std::move(upgrade.params),
+            std::move(upgrade.principal), remote_address_, config_.websocket);
+      }
+    }();
+    ws->run(request);
     return;
   }
   Reply reply = dispatcher_.handle(request, remote_address_);
@@ -138,7 +174,8 @@ void HttpSession::handle_request() {
   write(std::move(res), !keep_alive);
 }
 
-void HttpSession::write_stream(Reply&& reply, unsigned version, bool keep_alive) {
+template <class Stream>
+void HttpSession<Stream>::write_stream(Reply&& reply, unsigned version, bool keep_alive) {
   body_stream_ = std::move(reply.stream);
   chunked_.emplace(reply.result(), version);
   for (const auto& field : reply.base()) chunked_->insert(field.name_string(), field.value());
@@ -153,13 +190,14 @@ void HttpSession::write_stream(Reply&& reply, unsigned version, bool keep_alive)
   chunked_->body().more = true;
   serializer_.emplace(*chunked_);
   close_after_stream_ = !keep_alive;
-  stream_.expires_after(config_.read_timeout);
+  tcp().expires_after(config_.read_timeout);
   http::async_write_header(
       stream_, *serializer_,
-      beast::bind_front_handler(&HttpSession::on_stream_write, shared_from_this()));
+      beast::bind_front_handler(&HttpSession::on_stream_write, this->shared_from_this()));
 }
 
-void HttpSession::on_stream_write(beast::error_code ec, std::size_t) {
+template <class Stream>
+void HttpSession<Stream>::on_stream_write(beast::error_code ec, std::size_t) {
   if (ec == http::error::need_buffer) ec = {};
   if (ec) return;  // the client went away: the stream goes with this session
   if (serializer_->is_done()) {
@@ -173,7 +211,8 @@ void HttpSession::on_stream_write(beast::error_code ec, std::size_t) {
   do_next_chunk();
 }
 
-void HttpSession::do_next_chunk() {
+template <class Stream>
+void HttpSession<Stream>::do_next_chunk() {
   chunk_.clear();
   engine::Result<bool> more = engine::Error{"internal_error", "the export failed", ""};
   try {
@@ -185,52 +224,77 @@ void HttpSession::do_next_chunk() {
     // Too late for an error status: cut the transfer so the download is seen as incomplete.
     log_error("streamed response cut: " + more.error().message);
     beast::error_code ignored;
-    stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
-    stream_.socket().close(ignored);
+    tcp().socket().shutdown(tcp::socket::shutdown_both, ignored);
+    tcp().socket().close(ignored);
     return;
   }
   auto& body = chunked_->body();
   body.data = chunk_.empty() ? nullptr : chunk_.data();
   body.size = chunk_.size();
   body.more = *more;
-  stream_.expires_after(config_.read_timeout);
-  http::async_write(stream_, *serializer_,
-                    beast::bind_front_handler(&HttpSession::on_stream_write, shared_from_this()));
+  tcp().expires_after(config_.read_timeout);
+  http::async_write(
+      stream_, *serializer_,
+      beast::bind_front_handler(&HttpSession::on_stream_write, this->shared_from_this()));
 }
 
-void HttpSession::write(Response&& response, bool close) {
+template <class Stream>
+void HttpSession<Stream>::write(Response&& response, bool close) {
   response_ = std::move(response);
-  stream_.expires_after(config_.read_timeout);
-  http::async_write(stream_, response_,
-                    beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
+  tcp().expires_after(config_.read_timeout);
+  http::async_write(
+      stream_, response_,
+      beast::bind_front_handler(&HttpSession::on_write, this->shared_from_this(), close));
 }
 
-void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
+template <class Stream>
+void HttpSession<Stream>::on_write(bool close, beast::error_code ec, std::size_t) {
   if (ec) return;
   response_ = {};
   if (close) return do_close();
   do_read();
 }
 
-void HttpSession::do_close() {
-  beast::error_code ec;
-  stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
-  if (ec) return;
-  // Read and discard what the client still sends (the rest of a refused body) until it
+template <class Stream>
+void HttpSession<Stream>::do_close() {
+  // One deadline for the whole ending (the TLS shutdown and the drain).
+  tcp().expires_after(kDrainTime);
+  if constexpr (kTls) {
+    // Send close_notify and wait for the client's (asio's async_shutdown reads until then).
+    stream_.async_shutdown(
+        beast::bind_front_handler(&HttpSession::on_shutdown, this->shared_from_this()));
+  } else {
+    on_shutdown({});
+  }
+}
+
+template <class Stream>
+void HttpSession<Stream>::on_shutdown(beast::error_code) {
+  // Whatever the TLS shutdown's outcome (a client that answers close_notify, or one that
+  // closes the socket, or one that keeps sending), end like a plain connection: half-close
+  // and read and discard what the client still sends (the rest of a refused body) until it
   // closes, so that closing our end does not reset the connection before it has read the
   // answer.
-  stream_.expires_after(kDrainTime);
-  do_drain();
-}
-
-void HttpSession::do_drain() {
-  stream_.async_read_some(net::buffer(drain_buffer_),
-                          beast::bind_front_handler(&HttpSession::on_drain, shared_from_this()));
-}
-
-void HttpSession::on_drain(beast::error_code ec, std::size_t) {
+  beast::error_code ec;
+  tcp().socket().shutdown(tcp::socket::shutdown_send, ec);
   if (ec) return;
   do_drain();
 }
+
+template <class Stream>
+void HttpSession<Stream>::do_drain() {
+  tcp().async_read_some(
+      net::buffer(drain_buffer_),
+      beast::bind_front_handler(&HttpSession::on_drain, this->shared_from_this()));
+}
+
+template <class Stream>
+void HttpSession<Stream>::on_drain(beast::error_code ec, std::size_t) {
+  if (ec) return;
+  do_drain();
+}
+
+template class HttpSession<PlainStream>;
+template class HttpSession<TlsStream>;
 
 }  // namespace bead::server

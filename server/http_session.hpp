@@ -1,8 +1,13 @@
-// One HTTP connection (modelled on Beast 1.74's example/advanced/server): reads one request
-// at a time through an http::request_parser with the body and header limits, answers it,
-// keeps the connection alive when the client wants it, and hands the socket to a
-// WebSocketSession on an upgrade. No pipelining: the next request is read after the answer
-// has been written.
+// One HTTP connection (modelled on Beast 1.74's example/advanced/server and, for the two
+// kinds of stream, example/advanced/server-flex): reads one request at a time through an
+// http::request_parser with the body and header limits, answers it, keeps the connection
+// alive when the client wants it, and hands the stream to a WebSocketSession on an upgrade.
+// No pipelining: the next request is read after the answer has been written.
+//
+// The session is a template on its stream: PlainHttpSession over a beast::tcp_stream, and
+// TlsHttpSession over a beast::ssl_stream<beast::tcp_stream>, which first performs the TLS
+// handshake (under the read_timeout: a client that never completes it is dropped) and ends
+// with a TLS shutdown (close_notify, under a timeout) instead of a TCP half-close.
 //
 // Limits: an over-limit body is answered 413 body_too_large and an over-limit header 431
 // header_too_large, a malformed request 400 bad_request (all JSON errors, then the
@@ -20,9 +25,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include "server/http_types.hpp"
 #include "server/router.hpp"
+#include "server/streams.hpp"
 #include "server/websocket_session.hpp"
 
 namespace bead::server {
@@ -56,15 +63,20 @@ class RequestDispatcher {
 // header and Content-Length; for HEAD the body is removed after Content-Length was set.
 void finalize_response(Response& response, unsigned version, bool keep_alive, bool head);
 
-class HttpSession : public std::enable_shared_from_this<HttpSession> {
+// Stream is PlainStream or TlsStream (the two are instantiated in http_session.cpp).
+template <class Stream>
+class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
  public:
   // `dispatcher` must outlive every session (HttpServer destroys its io_context first).
-  HttpSession(boost::asio::ip::tcp::socket&& socket, RequestDispatcher& dispatcher,
-              const HttpSessionConfig& config);
+  // The stream's executor must be the connection's strand.
+  HttpSession(Stream&& stream, RequestDispatcher& dispatcher, const HttpSessionConfig& config);
 
   void run();
 
  private:
+  static constexpr bool kTls = std::is_same_v<Stream, TlsStream>;
+
+  void on_handshake(boost::beast::error_code ec);
   void do_read();
   void on_header(boost::beast::error_code ec, std::size_t bytes);
   void on_continue_sent(boost::beast::error_code ec, std::size_t bytes);
@@ -82,8 +94,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void do_close();
   void do_drain();
   void on_drain(boost::beast::error_code ec, std::size_t bytes);
+  void on_shutdown(boost::beast::error_code ec);
+  boost::beast::tcp_stream& tcp() { return boost::beast::get_lowest_layer(stream_); }
 
-  boost::beast::tcp_stream stream_;
+  Stream stream_;
   boost::beast::flat_buffer buffer_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
   Response response_;
@@ -97,5 +111,11 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::string remote_address_;
   std::array<char, 4096> drain_buffer_{};
 };
+
+using PlainHttpSession = HttpSession<PlainStream>;
+using TlsHttpSession = HttpSession<TlsStream>;
+
+extern template class HttpSession<PlainStream>;
+extern template class HttpSession<TlsStream>;
 
 }  // namespace bead::server

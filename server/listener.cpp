@@ -23,12 +23,13 @@ std::string describe(const tcp::endpoint& endpoint) {
 }  // namespace
 
 Listener::Listener(net::io_context& ioc, const tcp::endpoint& endpoint,
-                   RequestDispatcher& dispatcher, HttpSessionConfig config)
+                   RequestDispatcher& dispatcher, HttpSessionConfig config, net::ssl::context* tls)
     : ioc_(ioc),
       acceptor_(net::make_strand(ioc)),
       retry_timer_(acceptor_.get_executor()),
       dispatcher_(dispatcher),
-      config_(config) {
+      config_(config),
+      tls_(tls) {
   beast::error_code ec;
   const auto check = [&](const char* step) {
     if (ec) {
@@ -87,7 +88,12 @@ void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
   }
   beast::error_code option_ec;
   socket.set_option(tcp::no_delay(true), option_ec);
-  std::make_shared<HttpSession>(std::move(socket), dispatcher_, config_)->run();
+  if (tls_ != nullptr) {
+    std::make_shared<TlsHttpSession>(TlsStream{std::move(socket), *tls_}, dispatcher_, config_)
+        ->run();
+  } else {
+    std::make_shared<PlainHttpSession>(PlainStream{std::move(socket)}, dispatcher_, config_)->run();
+  }
   do_accept();
 }
 

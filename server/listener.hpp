@@ -1,9 +1,11 @@
 // Accepts TCP connections (modelled on Beast 1.74's example/advanced/server listener): each
-// accepted socket gets its own strand, TCP_NODELAY and an HttpSession.
+// accepted socket gets its own strand, TCP_NODELAY and an HttpSession: a TlsHttpSession when
+// the listener has a TLS context (every connection is then TLS), else a PlainHttpSession.
 #pragma once
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl/context.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <cstdint>
@@ -16,9 +18,11 @@ namespace bead::server {
 class Listener : public std::enable_shared_from_this<Listener> {
  public:
   // Opens, binds and listens. Throws std::runtime_error naming the address when it cannot
-  // (e.g. "cannot listen on 127.0.0.1:8080: Address already in use").
+  // (e.g. "cannot listen on 127.0.0.1:8080: Address already in use"). `tls`, when set, must
+  // outlive every session (HttpServer destroys its io_context first).
   Listener(boost::asio::io_context& ioc, const boost::asio::ip::tcp::endpoint& endpoint,
-           RequestDispatcher& dispatcher, HttpSessionConfig config);
+           RequestDispatcher& dispatcher, HttpSessionConfig config,
+           boost::asio::ssl::context* tls = nullptr);
 
   void run();    // starts accepting
   void stop();   // closes the acceptor on its strand (thread-safe, while io threads run)
@@ -34,6 +38,7 @@ class Listener : public std::enable_shared_from_this<Listener> {
   boost::asio::steady_timer retry_timer_;  // back-off after an accept error (e.g. EMFILE)
   RequestDispatcher& dispatcher_;
   const HttpSessionConfig config_;
+  boost::asio::ssl::context* const tls_;
   std::uint16_t port_ = 0;
 };
 

@@ -25,7 +25,28 @@ json patient_json(const db::PatientRecord& p) {
           {"birth_year", p.birth_year ? json(*p.birth_year) : json(nullptr)},
           {"affected_side", p.affected_side},
           {"notes", p.notes},
-          {"created_at", p.created_at}};
+          {"created_at", p.created_at},
+          {"owner_id", p.owner_id ? json(*p.owner_id) : json(nullptr)}};
+}
+
+json user_json(const db::UserRecord& user) {
+  return {{"id", user.id},
+          {"username", user.username},
+          {"role", user.role},
+          {"disabled", user.disabled},
+          {"created_at", user.created_at},
+          {"password_changed_at", user.password_changed_at}};
+}
+
+json audit_entry_json(const db::AuditEntry& e) {
+  return {{"id", e.id},
+          {"at", e.at},
+          {"user_id", e.user_id ? json(*e.user_id) : json(nullptr)},
+          {"username", e.username},
+          {"action", e.action},
+          {"resource", e.resource},
+          {"remote_address", e.remote_address},
+          {"status", e.status}};
 }
 
 json stored_session_json(const db::SessionRecord& s, const engine::RobotConfig& robot) {

@@ -4,12 +4,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "db/accounts.hpp"
 #include "db/store.hpp"
 #include "engine/sim/robot_config.hpp"
 
 namespace bead::server {
 
 nlohmann::json patient_json(const db::PatientRecord& patient);
+// Users without their password hash; audit entries as GET /api/audit lists them.
+nlohmann::json user_json(const db::UserRecord& user);
+nlohmann::json audit_entry_json(const db::AuditEntry& entry);
 
 // A session as stored: plan, patient model, state and times, and its movement list (the plan
 // laid out for `robot`). The live overlay of a session still running is SessionService's.

@@ -9,7 +9,10 @@ using engine::Error;
 
 http::status status_for(const Error& e) {
   if (e.code == "not_found") return http::status::not_found;
-  if (e.code == "invalid_transition") return http::status::conflict;
+  if (e.code == "invalid_transition" || e.code == "conflict") return http::status::conflict;
+  if (e.code == "unauthorized") return http::status::unauthorized;
+  if (e.code == "forbidden") return http::status::forbidden;
+  if (e.code == "too_many_requests") return http::status::too_many_requests;
   if (e.code == "malformed_json") return http::status::bad_request;
   if (e.code == "shutting_down" || e.code == "pdf_unavailable" || e.code == "busy")
     return http::status::service_unavailable;

@@ -11,8 +11,9 @@
 
 namespace bead::server {
 
-// The HTTP status for an Error's code: not_found 404, invalid_transition 409, malformed_json
-// 400, field errors 422, shutting_down / busy / pdf_unavailable 503, anything else 500.
+// The HTTP status for an Error's code: not_found 404, invalid_transition / conflict 409,
+// malformed_json 400, unauthorized 401, forbidden 403, too_many_requests 429, field errors
+// 422, shutting_down / busy / pdf_unavailable 503, anything else 500.
 http::status status_for(const engine::Error& error);
 
 // The error as a JSON reply with status_for's status.

@@ -128,6 +128,14 @@ bool Router::more_specific(const std::vector<Segment>& a, const std::vector<Segm
 }
 
 void Router::add(http::verb verb, std::string_view pattern, Handler handler) {
+  add_route(verb, pattern, std::move(handler), false);
+}
+
+void Router::add_public(http::verb verb, std::string_view pattern, Handler handler) {
+  add_route(verb, pattern, std::move(handler), true);
+}
+
+void Router::add_route(http::verb verb, std::string_view pattern, Handler handler, bool is_public) {
   if (pattern == "/ws" || pattern.substr(0, 4) == "/ws/") {
     throw std::invalid_argument("HTTP routes may not live under /ws: " + std::string{pattern});
   }
@@ -139,7 +147,25 @@ void Router::add(http::verb verb, std::string_view pattern, Handler handler) {
                                   std::string{pattern} + " clashes with " + route.pattern);
     }
   }
-  routes_.push_back(Route{std::string{pattern}, std::move(segments), verb, std::move(handler)});
+  routes_.push_back(
+      Route{std::string{pattern}, std::move(segments), verb, std::move(handler), is_public});
+}
+
+void Router::wrap(
+    const std::function<Handler(const std::string&, http::verb, Handler)>& wrap_route) {
+  for (auto& route : routes_) {
+    route.handler = wrap_route(route.pattern, route.verb, std::move(route.handler));
+    if (!route.handler)
+      throw std::invalid_argument("wrap gave an empty handler for " + route.pattern);
+  }
+}
+
+std::vector<std::string> Router::describe_routes() const {
+  std::vector<std::string> out;
+  for (const auto& route : routes_)
+    out.push_back(std::string{http::to_string(route.verb)} + " " + route.pattern);
+  for (const auto& route : ws_routes_) out.push_back("WS " + route.pattern);
+  return out;
 }
 
 void Router::add_websocket(std::string_view pattern, WsHandlers handlers) {
@@ -179,6 +205,8 @@ Router::Match Router::match(http::verb verb, std::string_view target) const {
   if (best != nullptr) {
     result.status = MatchStatus::found;
     result.handler = &best->handler;
+    result.is_public = best->is_public;
+    result.pattern = best->pattern;
     result.params.query = parse_query(raw_query);
     return result;
   }

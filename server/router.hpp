@@ -27,8 +27,9 @@ namespace bead::server {
 struct RequestContext {
   const Request& request;  // method, target, headers, body (string)
   RouteParams params;      // path and query parameters
-  // Set (by the Authenticator) for /api routes and WebSocket upgrades; empty for routes
-  // outside /api, such as /healthz, which are not authenticated.
+  // Set (by the Authenticator) for /api routes and WebSocket upgrades; empty for public
+  // routes (the login) and routes outside /api, such as /healthz, which are not
+  // authenticated.
   std::optional<Principal> principal;
   std::string remote_address;  // the peer's IP address, e.g. "127.0.0.1"
 };
@@ -57,6 +58,14 @@ class Router {
   // Adds an HTTP route. Throws std::invalid_argument for a malformed pattern, a pattern
   // under /ws, or a route already registered for the same verb and path shape.
   void add(http::verb verb, std::string_view pattern, Handler handler);
+  // Adds a route under /api that needs no authentication (the login).
+  void add_public(http::verb verb, std::string_view pattern, Handler handler);
+  // Replaces the handler of every HTTP route added so far with wrap(pattern, verb, handler),
+  // e.g. to guard and audit a family of routes in one place. Call before start().
+  void wrap(const std::function<Handler(const std::string& pattern, http::verb verb,
+                                        Handler handler)>& wrap);
+  // Every HTTP route as "VERB /pattern", in the order added.
+  std::vector<std::string> describe_routes() const;
   // Adds a WebSocket endpoint; the pattern must start with "/ws/". Throws like add().
   void add_websocket(std::string_view pattern, WsHandlers handlers);
 
@@ -64,6 +73,8 @@ class Router {
   struct Match {
     MatchStatus status = MatchStatus::not_found;
     const Handler* handler = nullptr;  // set when found
+    bool is_public = false;            // added with add_public
+    std::string pattern;               // the matched route's pattern when found
     RouteParams params;                // path and query parameters when found
     std::string allow;                 // "GET, POST" when method_not_allowed
   };
@@ -92,6 +103,7 @@ class Router {
     std::vector<Segment> segments;
     http::verb verb = http::verb::unknown;
     Handler handler;
+    bool is_public = false;
   };
   struct WsRoute {
     std::string pattern;
@@ -99,6 +111,7 @@ class Router {
     WsHandlers handlers;
   };
 
+  void add_route(http::verb verb, std::string_view pattern, Handler handler, bool is_public);
   static std::vector<Segment> parse_pattern(std::string_view pattern);
   static bool same_shape(const std::vector<Segment>& a, const std::vector<Segment>& b);
   // Path params when `segments` matches the decoded path, nullopt otherwise.

@@ -106,7 +106,37 @@ void SessionService::settle(std::int64_t id) {
   entry->settled_cv.wait_for(lock, std::chrono::seconds(2), [&] { return entry->settled.load(); });
 }
 
-Result<json> SessionService::create_patient(const json& body) {
+engine::Status SessionService::check_patient_access(std::int64_t patient_id,
+                                                    const Principal& actor) {
+  std::lock_guard lock(store_mutex_);
+  auto patient = store_.get_patient(patient_id);
+  if (!patient) return patient.error();
+  return visible(*patient, actor, "id");
+}
+
+engine::Status SessionService::check_session_access(std::int64_t session_id,
+                                                    const Principal& actor) {
+  std::lock_guard lock(store_mutex_);
+  auto session = store_.get_session(session_id);
+  if (!session) return session.error();
+  if (actor.role == "admin") return engine::Ok{};
+  auto patient = store_.get_patient(session->patient_id);
+  if (!patient || !visible(*patient, actor, "id"))
+    return Error{"not_found", "session " + std::to_string(session_id) + " does not exist", "id"};
+  return engine::Ok{};
+}
+
+// Admins see every patient; a therapist only their own (others, and patients from before
+// accounts, which have no owner, look as if they did not exist).
+engine::Status SessionService::visible(const db::PatientRecord& patient, const Principal& actor,
+                                       const std::string& field) {
+  if (actor.role == "admin") return engine::Ok{};
+  if (patient.owner_id && *patient.owner_id == actor.user_id) return engine::Ok{};
+  // The same answer as for a patient that does not exist (db::Store's not_found).
+  return Error{"not_found", "patient " + std::to_string(patient.id) + " does not exist", field};
+}
+
+Result<json> SessionService::create_patient(const json& body, const Principal& actor) {
   JsonReader r(body, "");
   r.only({"display_name", "birth_year", "affected_side", "notes"});
   db::NewPatient p;
@@ -118,15 +148,17 @@ Result<json> SessionService::create_patient(const json& body) {
   p.affected_side = r.one_of("affected_side", "unknown", {"left", "right", "both", "unknown"});
   p.notes = r.string("notes", "", 2000);
   if (!r.ok()) return *r.error();
+  if (actor.user_id > 0) p.owner_id = actor.user_id;
   std::lock_guard lock(store_mutex_);
   auto created = store_.create_patient(p);
   if (!created) return created.error();
   return patient_json(*created);
 }
 
-Result<json> SessionService::list_patients() {
+Result<json> SessionService::list_patients(const Principal& actor) {
   std::lock_guard lock(store_mutex_);
-  auto patients = store_.list_patients();
+  auto patients =
+      actor.role == "admin" ? store_.list_patients() : store_.list_patients(actor.user_id);
   if (!patients) return patients.error();
   json list = json::array();
   for (const auto& p : *patients) list.push_back(patient_json(p));
@@ -193,7 +225,7 @@ json SessionService::session_json(const db::SessionRecord& s) {
   return j;
 }
 
-Result<json> SessionService::create_session(const json& body) {
+Result<json> SessionService::create_session(const json& body, const Principal& actor) {
   JsonReader r(body, "");
   r.only({"patient_id", "plan", "patient_model", "pacing"});
   const auto patient_id = r.integer("patient_id", std::nullopt, 1, (1LL << 62));
@@ -215,6 +247,9 @@ Result<json> SessionService::create_session(const json& body) {
   db::SessionRecord record;
   {
     std::lock_guard lock(store_mutex_);
+    auto patient = store_.get_patient(patient_id);
+    if (!patient) return Error{patient.error().code, patient.error().message, "patient_id"};
+    if (auto ok = visible(*patient, actor, "patient_id"); !ok) return ok.error();
     auto created = store_.create_session(n);
     if (!created) return created.error();
     record = std::move(*created);

@@ -14,6 +14,7 @@
 #include "engine/core/result.hpp"
 #include "engine/therapy/session.hpp"
 #include "engine/therapy/session_runner.hpp"
+#include "server/authenticator.hpp"
 #include "server/session_export.hpp"
 #include "server/telemetry_pump.hpp"
 #include "server/ws_hub.hpp"
@@ -37,15 +38,22 @@ class SessionService {
   static engine::Result<std::unique_ptr<SessionService>> open(ServiceConfig config);
   ~SessionService();
 
-  engine::Result<nlohmann::json> create_patient(const nlohmann::json& body);
-  engine::Result<nlohmann::json> list_patients();
+  // Who may see what: admins every patient and session, a therapist those of the patients
+  // they own. "not_found" (as for an id that does not exist) otherwise.
+  engine::Status check_patient_access(std::int64_t patient_id, const Principal& actor);
+  engine::Status check_session_access(std::int64_t session_id, const Principal& actor);
+
+  // The patient is owned by `actor` (none for user_id 0); the list holds what actor may see.
+  engine::Result<nlohmann::json> create_patient(const nlohmann::json& body, const Principal& actor);
+  engine::Result<nlohmann::json> list_patients(const Principal& actor);
   engine::Result<nlohmann::json> get_patient(std::int64_t id);
   engine::Result<nlohmann::json> list_patient_sessions(std::int64_t patient_id);
   // Per session in date order, the median of each key metric over its analysed movements
   // (returns to the start left out): the progress charts' data.
   engine::Result<nlohmann::json> patient_progress(std::int64_t patient_id);
 
-  engine::Result<nlohmann::json> create_session(const nlohmann::json& body);
+  // "not_found" (field patient_id) when the patient does not exist or actor may not see it.
+  engine::Result<nlohmann::json> create_session(const nlohmann::json& body, const Principal& actor);
   engine::Result<nlohmann::json> get_session(std::int64_t id);
   engine::Result<nlohmann::json> command(std::int64_t id, engine::SessionCommand command);
   engine::Result<nlohmann::json> trials(std::int64_t id);
@@ -65,6 +73,8 @@ class SessionService {
   explicit SessionService(ServiceConfig config, db::Store store, int interrupted);
   std::shared_ptr<engine::Session> live(std::int64_t id);
   nlohmann::json session_json(const db::SessionRecord& record);
+  static engine::Status visible(const db::PatientRecord& patient, const Principal& actor,
+                                const std::string& field);
   engine::Result<std::shared_ptr<engine::Session>> build_session(const db::SessionRecord& record);
 
   ServiceConfig config_;

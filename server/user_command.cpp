@@ -9,6 +9,8 @@
 #include <optional>
 #include <system_error>
 
+#include "server/record_json.hpp"
+
 namespace bead::server {
 namespace {
 
@@ -102,19 +104,10 @@ engine::Result<db::AccountStore> open_existing(const std::string& path) {
 }
 
 void print(const db::UserRecord& user) {
-  std::cout << user_to_json(user).dump() << std::endl;
+  std::cout << user_json(user).dump() << std::endl;
 }
 
 }  // namespace
-
-nlohmann::ordered_json user_to_json(const db::UserRecord& user) {
-  return nlohmann::ordered_json{{"id", user.id},
-                                {"username", user.username},
-                                {"role", user.role},
-                                {"disabled", user.disabled},
-                                {"created_at", user.created_at},
-                                {"password_changed_at", user.password_changed_at}};
-}
 
 engine::Result<std::string> read_password_line(std::istream& in) {
   std::string line;

@@ -17,10 +17,6 @@ struct UserOptions {
   bool password_stdin = false;  // add, passwd: required (the only way to give a password)
 };
 
-// One user as `bead user` prints it: {"id", "username", "role", "disabled", "created_at",
-// "password_changed_at"} (never the hash).
-nlohmann::ordered_json user_to_json(const db::UserRecord& user);
-
 // The password `bead user add|passwd --password-stdin` reads: the first line of `in` without
 // its line end ("\n" or "\r\n"). "invalid_field" (field "password") when `in` has no line.
 engine::Result<std::string> read_password_line(std::istream& in);

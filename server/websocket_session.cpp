@@ -30,11 +30,12 @@ void guarded(std::string_view what, F&& f) {
 
 }  // namespace
 
-WebSocketSession::WebSocketSession(net::ip::tcp::socket&& socket, const WsHandlers& handlers,
-                                   RouteParams params, std::optional<Principal> principal,
-                                   std::string remote_address, WsSessionConfig config)
-    : executor_(socket.get_executor()),
-      ws_(std::move(socket)),
+template <class Stream>
+WebSocketSession<Stream>::WebSocketSession(Stream&& stream, const WsHandlers& handlers,
+                                           RouteParams params, std::optional<Principal> principal,
+                                           std::string remote_address, WsSessionConfig config)
+    : executor_(stream.get_executor()),
+      ws_(std::move(stream)),
       handlers_(handlers),
       params_(std::move(params)),
       principal_(std::move(principal)),
@@ -43,11 +44,13 @@ WebSocketSession::WebSocketSession(net::ip::tcp::socket&& socket, const WsHandle
       queue_limit_(std::max<std::size_t>(1, config.send_queue_limit)),
       counters_(std::make_shared<WsFrameCounters>()) {}
 
-WebSocketSession::~WebSocketSession() {
+template <class Stream>
+WebSocketSession<Stream>::~WebSocketSession() {
   counters_->finished.store(true);
 }
 
-void WebSocketSession::run(const Request& upgrade_request) {
+template <class Stream>
+void WebSocketSession<Stream>::run(const Request& upgrade_request) {
   // The HTTP layer's timer is off for good; the websocket stream times out by itself.
   beast::get_lowest_layer(ws_).expires_never();
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
@@ -55,11 +58,12 @@ void WebSocketSession::run(const Request& upgrade_request) {
       [](websocket::response_type& res) { res.set(http::field::server, "bead"); }));
   ws_.read_message_max(config_.message_limit);
   ws_.text(true);
-  ws_.async_accept(upgrade_request,
-                   beast::bind_front_handler(&WebSocketSession::on_accept, shared_from_this()));
+  ws_.async_accept(upgrade_request, beast::bind_front_handler(&WebSocketSession::on_accept,
+                                                              this->shared_from_this()));
 }
 
-void WebSocketSession::on_accept(beast::error_code ec) {
+template <class Stream>
+void WebSocketSession<Stream>::on_accept(beast::error_code ec) {
   if (ec) {
     std::lock_guard lock{mutex_};
     state_ = State::ended;
@@ -78,7 +82,7 @@ void WebSocketSession::on_accept(beast::error_code ec) {
   opened_ = true;
   if (handlers_.on_open) {
     bool ok = false;
-    auto self = shared_from_this();
+    auto self = this->shared_from_this();
     guarded("WebSocket on_open", [&] {
       handlers_.on_open(self, params_);
       ok = true;
@@ -88,12 +92,14 @@ void WebSocketSession::on_accept(beast::error_code ec) {
   do_read();
 }
 
-void WebSocketSession::do_read() {
+template <class Stream>
+void WebSocketSession<Stream>::do_read() {
   ws_.async_read(buffer_,
-                 beast::bind_front_handler(&WebSocketSession::on_read, shared_from_this()));
+                 beast::bind_front_handler(&WebSocketSession::on_read, this->shared_from_this()));
 }
 
-void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
+template <class Stream>
+void WebSocketSession<Stream>::on_read(beast::error_code ec, std::size_t) {
   if (ec) {
     finish();
     return;
@@ -101,13 +107,14 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
   const std::string message = beast::buffers_to_string(buffer_.data());
   buffer_.consume(buffer_.size());
   if (handlers_.on_message) {
-    auto self = shared_from_this();
+    auto self = this->shared_from_this();
     guarded("WebSocket on_message", [&] { handlers_.on_message(self, message); });
   }
   do_read();
 }
 
-void WebSocketSession::finish() {
+template <class Stream>
+void WebSocketSession<Stream>::finish() {
   {
     std::lock_guard lock{mutex_};
     state_ = State::ended;
@@ -116,13 +123,14 @@ void WebSocketSession::finish() {
   if (opened_ && !close_notified_) {
     close_notified_ = true;
     if (handlers_.on_close) {
-      auto self = shared_from_this();
+      auto self = this->shared_from_this();
       guarded("WebSocket on_close", [&] { handlers_.on_close(self); });
     }
   }
 }
 
-void WebSocketSession::send(std::shared_ptr<const std::string> text, bool droppable) {
+template <class Stream>
+void WebSocketSession<Stream>::send(std::shared_ptr<const std::string> text, bool droppable) {
   if (!text) return;
   enum class Then { nothing, kick, abort } then = Then::nothing;
   {
@@ -159,15 +167,19 @@ void WebSocketSession::send(std::shared_ptr<const std::string> text, bool droppa
   }
 }
 
-void WebSocketSession::kick() {
-  net::post(executor_, [self = shared_from_this()] { self->do_write(); });
+template <class Stream>
+void WebSocketSession<Stream>::kick() {
+  net::post(executor_, [self = this->shared_from_this()] { self->do_write(); });
 }
 
-void WebSocketSession::abort() {
-  net::post(executor_, [self = shared_from_this()] { beast::get_lowest_layer(self->ws_).close(); });
+template <class Stream>
+void WebSocketSession<Stream>::abort() {
+  net::post(executor_,
+            [self = this->shared_from_this()] { beast::get_lowest_layer(self->ws_).close(); });
 }
 
-void WebSocketSession::close() {
+template <class Stream>
+void WebSocketSession<Stream>::close() {
   bool start = false;
   {
     std::lock_guard lock{mutex_};
@@ -181,7 +193,8 @@ void WebSocketSession::close() {
   if (start) kick();
 }
 
-void WebSocketSession::do_write() {
+template <class Stream>
+void WebSocketSession<Stream>::do_write() {
   std::unique_lock lock{mutex_};
   if (state_ != State::open) {
     write_active_ = false;
@@ -191,8 +204,9 @@ void WebSocketSession::do_write() {
     current_ = std::move(queue_.front());
     queue_.pop_front();
     lock.unlock();
-    ws_.async_write(net::buffer(*current_.text),
-                    beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
+    ws_.async_write(
+        net::buffer(*current_.text),
+        beast::bind_front_handler(&WebSocketSession::on_write, this->shared_from_this()));
     return;
   }
   if (close_requested_) {
@@ -200,13 +214,14 @@ void WebSocketSession::do_write() {
     lock.unlock();
     ws_.async_close(
         websocket::close_code::normal,
-        beast::bind_front_handler(&WebSocketSession::on_close_sent, shared_from_this()));
+        beast::bind_front_handler(&WebSocketSession::on_close_sent, this->shared_from_this()));
     return;
   }
   write_active_ = false;
 }
 
-void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
+template <class Stream>
+void WebSocketSession<Stream>::on_write(beast::error_code ec, std::size_t) {
   current_ = Frame{};
   if (ec) {
     {
@@ -223,21 +238,28 @@ void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
   do_write();
 }
 
-void WebSocketSession::on_close_sent(beast::error_code ec) {
+template <class Stream>
+void WebSocketSession<Stream>::on_close_sent(beast::error_code ec) {
   // The read loop ends when the peer answers the close frame (or on timeout).
   if (ec) beast::get_lowest_layer(ws_).close();
 }
 
-std::uint64_t WebSocketSession::sent_frames() const {
+template <class Stream>
+std::uint64_t WebSocketSession<Stream>::sent_frames() const {
   return counters_->sent.load();
 }
 
-std::uint64_t WebSocketSession::dropped_frames() const {
+template <class Stream>
+std::uint64_t WebSocketSession<Stream>::dropped_frames() const {
   return counters_->dropped.load();
 }
 
-std::shared_ptr<const WsFrameCounters> WebSocketSession::counters() const {
+template <class Stream>
+std::shared_ptr<const WsFrameCounters> WebSocketSession<Stream>::counters() const {
   return counters_;
 }
+
+template class WebSocketSession<PlainStream>;
+template class WebSocketSession<TlsStream>;
 
 }  // namespace bead::server

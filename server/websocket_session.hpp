@@ -3,6 +3,9 @@
 // HttpSession, a read loop that hands messages to WsHandlers::on_message, and a send queue
 // with exactly one async_write in flight (the policy is described in ws_connection.hpp).
 //
+// A template on the stream the HttpSession hands over: PlainStream (ws://) or TlsStream
+// (wss://, the TLS session already established; closing it also ends the TLS session).
+//
 // Timeouts: the tcp_stream's own timer is turned off and the stream uses
 // websocket::stream_base::timeout::suggested(role_type::server): 30 s handshake, 300 s
 // idle with keep-alive pings (a browser answers them, so a silent but healthy dashboard
@@ -21,6 +24,7 @@
 #include <string>
 
 #include "server/router.hpp"
+#include "server/streams.hpp"
 #include "server/ws_connection.hpp"
 
 namespace bead::server {
@@ -30,13 +34,16 @@ struct WsSessionConfig {
   std::size_t message_limit = 64 * 1024;  // largest message accepted from the client
 };
 
+// Stream is PlainStream or TlsStream (the two are instantiated in websocket_session.cpp).
+template <class Stream>
 class WebSocketSession final : public WsConnection,
-                               public std::enable_shared_from_this<WebSocketSession> {
+                               public std::enable_shared_from_this<WebSocketSession<Stream>> {
  public:
-  // `handlers` must outlive the session (they live in the Router).
-  WebSocketSession(boost::asio::ip::tcp::socket&& socket, const WsHandlers& handlers,
-                   RouteParams params, std::optional<Principal> principal,
-                   std::string remote_address, WsSessionConfig config);
+  // `handlers` must outlive the session (they live in the Router). The stream's executor is
+  // the connection's strand.
+  WebSocketSession(Stream&& stream, const WsHandlers& handlers, RouteParams params,
+                   std::optional<Principal> principal, std::string remote_address,
+                   WsSessionConfig config);
   ~WebSocketSession() override;
 
   // Accepts the upgrade request. Call on the socket's strand (the HttpSession does).
@@ -69,7 +76,7 @@ class WebSocketSession final : public WsConnection,
   void abort();  // posts a hard close of the socket to the strand
 
   boost::asio::any_io_executor executor_;  // the connection's strand
-  boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
+  boost::beast::websocket::stream<Stream> ws_;
   boost::beast::flat_buffer buffer_;
   const WsHandlers& handlers_;
   const RouteParams params_;
@@ -90,5 +97,8 @@ class WebSocketSession final : public WsConnection,
   bool opened_ = false;
   bool close_notified_ = false;
 };
+
+extern template class WebSocketSession<PlainStream>;
+extern template class WebSocketSession<TlsStream>;
 
 }  // namespace bead::server

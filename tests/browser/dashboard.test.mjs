@@ -38,6 +38,7 @@ let serverLog = '';
 let baseUrl;
 let browser;
 let tmpDir;
+let adminPassword;
 
 function logTail() {
   return serverLog.length > 4000 ? `…${serverLog.slice(-4000)}` : serverLog;
@@ -55,6 +56,8 @@ function startServer() {
     server.stdout.on('data', (d) => {
       append(d);
       buf += d.toString();
+      const pw = /first start: created user "admin" with password (\S+)/.exec(buf);
+      if (pw) adminPassword = pw[1];
       const m = /listening on (http:\/\/[\d.]+:(\d+))/.exec(buf);
       if (m) { clearTimeout(timer); resolve(m[1]); }
     });
@@ -105,6 +108,15 @@ const waitState = (page, state, timeout = 10_000) => waitFor(page, `session stat
 
 const hooks = (page) => page.evaluate(() => ({ ...window.__bead }));
 
+/** Logs in through the login form; the dashboard then loads. */
+async function logIn(page, username, password) {
+  await page.waitForSelector('#login-form', { state: 'visible' });
+  await page.fill('#login-username', username);
+  await page.fill('#login-password', password);
+  await page.click('#login-submit');
+  await waitFor(page, `the dashboard as ${username}`, (u) => window.__bead?.user === u && window.__bead?.route !== 'login', username);
+}
+
 async function createSessionFromDemo(page, patientUrl) {
   await page.goto(patientUrl);
   await page.click('#new-session');
@@ -130,6 +142,18 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
   try {
     await page.goto(`${baseUrl}/`);
     await waitFor(page, 'the dashboard to load (window.__bead.ready)', () => window.__bead?.ready === true);
+
+    // --- the login page first; a wrong password is refused with the server's message
+    assert.equal(await hooks(page).then((h) => h.route), 'login', 'not logged in: the login page');
+    assert.equal(await page.isVisible('#patient-list'), false, 'no patient list before the login');
+    await page.fill('#login-username', 'admin');
+    await page.fill('#login-password', 'not-the-password');
+    await page.click('#login-submit');
+    await waitFor(page, 'the login error', () => /wrong username or password/.test(document.querySelector('[data-testid="login-error"]')?.textContent || ''));
+    await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-login.png') });
+    await logIn(page, 'admin', adminPassword);
+    assert.equal(await page.textContent('#user-name'), 'admin', 'the user name is shown');
+    assert.equal(await page.textContent('#user-role'), 'admin', 'and the role');
 
     // --- a patient; the server's field error is shown next to its field first
     await page.click('#new-patient');

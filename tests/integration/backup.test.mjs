@@ -89,7 +89,7 @@ describe('bead backup and bead check against a running server', () => {
 
     // A second server on the copy: the completed session as it was; the realtime one, running
     // when the copy was taken, is interrupted there.
-    copyServer = await startServer({ dbPath: out, dir: tmp.dir });
+    copyServer = await startServer({ dbPath: out, dir: tmp.dir, adminPassword: server.adminPassword });
     const copied = await getSession(copyServer, fast.id);
     assert.equal(copied.state, 'completed', `the copy: expected the fast session completed, got ${copied.state}`);
     assert.equal(copied.trials_completed, done.trials_completed, 'the copy: expected the same trials_completed');

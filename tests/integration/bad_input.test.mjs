@@ -157,7 +157,7 @@ describe('bad input: errors name the field and change nothing', () => {
     for (const cmd of ['start', 'pause', 'resume', 'stop', 'estop']) {
       expectError(await server.request('POST', `/api/sessions/999999/${cmd}`), 404, 'not_found', undefined, `POST /api/sessions/999999/${cmd}`);
     }
-    await assert.rejects(openWs(`${server.wsUrl}/ws/sessions/999999`), (e) => {
+    await assert.rejects(server.openWs(`/ws/sessions/999999`), (e) => {
       assert.equal(e.statusCode, 404, `WS /ws/sessions/999999: expected the upgrade refused with 404, got ${e.statusCode ?? e.message}`);
       return true;
     });

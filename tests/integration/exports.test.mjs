@@ -25,7 +25,7 @@ const TEN_MINUTES = {
 // Streams a GET to a file: {status, headers, bytes}.
 function download(server, urlPath, file) {
   return new Promise((resolve, reject) => {
-    http.get(server.url + urlPath, (res) => {
+    http.get(server.url + urlPath, { headers: server.authHeaders() }, (res) => {
       const out = fs.createWriteStream(file);
       res.pipe(out);
       out.on('finish', () => resolve({ status: res.statusCode, headers: res.headers, bytes: fs.statSync(file).size }));

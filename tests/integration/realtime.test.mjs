@@ -61,7 +61,7 @@ describe('realtime: WebSocket telemetry, pause/resume, e-stop', () => {
   });
 
   test('a WebSocket on an unknown session is refused with 404', async () => {
-    await assert.rejects(openWs(`${server.wsUrl}/ws/sessions/999999`), (e) => {
+    await assert.rejects(server.openWs(`/ws/sessions/999999`), (e) => {
       assert.equal(e.statusCode, 404, `WS /ws/sessions/999999: expected the upgrade refused with 404, got ${e.statusCode ?? e.message}`);
       return true;
     });
@@ -72,7 +72,7 @@ describe('realtime: WebSocket telemetry, pause/resume, e-stop', () => {
     const got = await getSession(server, session.id);
     assert.ok(Number.isInteger(got.deadline_misses) && got.deadline_misses >= 0,
               `realtime session: expected deadline_misses (integer >= 0) in GET, got ${JSON.stringify(got.deadline_misses)}`);
-    ws = await openWs(`${server.wsUrl}/ws/sessions/${session.id}`);
+    ws = await server.openWs(`/ws/sessions/${session.id}`);
     const hello = await ws.waitFor(() => true, { what: 'the first frame' });
     assert.equal(hello.index, 0, 'expected hello to be the first frame');
     assert.equal(hello.data.type, 'hello', `first frame: expected type "hello", got ${JSON.stringify(hello.data).slice(0, 200)}`);

@@ -1,5 +1,12 @@
 // REST client for the Bead API (docs/api.md). Every error becomes an ApiError carrying the
 // server's {"error": {"code", "message", "field"}} so forms can show it next to the field.
+//
+// Authentication: the login sets the HttpOnly cookie bead_token, which the browser sends with
+// every request (and the WebSocket upgrade); the CSRF token of that login (from the login or
+// GET /api/auth/me) goes in X-CSRF-Token on every request but GET. A 401 on any request but
+// the login fires the window event "bead:unauthorized" (the login has expired).
+
+let csrfToken = null;
 
 export class ApiError extends Error {
   constructor(status, body, fallback) {
@@ -13,7 +20,8 @@ export class ApiError extends Error {
 }
 
 async function request(method, path, body) {
-  const init = { method, headers: { Accept: 'application/json' }, cache: 'no-store' };
+  const init = { method, headers: { Accept: 'application/json' }, cache: 'no-store', credentials: 'same-origin' };
+  if (method !== 'GET' && csrfToken) init.headers['X-CSRF-Token'] = csrfToken;
   if (body !== undefined) {
     init.headers['Content-Type'] = 'application/json';
     init.body = JSON.stringify(body);
@@ -30,6 +38,7 @@ async function request(method, path, body) {
     try { data = JSON.parse(text); } catch { data = null; }
   }
   if (!res.ok) {
+    if (res.status === 401 && path !== '/api/auth/login') window.dispatchEvent(new CustomEvent('bead:unauthorized'));
     const fallback = text && !data ? text.slice(0, 200) : `${res.status} ${res.statusText}`;
     throw new ApiError(res.status, data, fallback);
   }
@@ -38,6 +47,22 @@ async function request(method, path, body) {
 
 export const api = {
   get: (path) => request('GET', path),
+
+  /** → {token, expires_at, csrf_token, user}; the cookie is set by the answer. */
+  login: async (username, password) => {
+    const r = await request('POST', '/api/auth/login', { username, password });
+    csrfToken = r.csrf_token;
+    return r;
+  },
+  logout: async () => {
+    try { await request('POST', '/api/auth/logout'); } finally { csrfToken = null; }
+  },
+  /** → {user: {id, username, role}, csrf_token}; 401 when not logged in. */
+  me: async () => {
+    const r = await request('GET', '/api/auth/me');
+    csrfToken = r.csrf_token || null;
+    return r;
+  },
   post: (path, body) => request('POST', path, body),
 
   patients: () => request('GET', '/api/patients').then((r) => r.patients || []),

@@ -14,6 +14,7 @@ import { PlannedSpeedPlot } from './planned_speed_plot.js';
 const hooks = (window.__bead = {
   version: 1,
   ready: false,
+  user: null,            // the logged-in username
   route: null,
   sessionId: null,
   state: null,
@@ -95,6 +96,66 @@ function setServerStatus(text, bad) {
   const n = $('#server-status');
   n.textContent = text;
   n.classList.toggle('bad', !!bad);
+}
+
+// ---- login -----------------------------------------------------------------------------
+
+let user = null; // {id, username, role} once logged in
+
+function showLogin(reason) {
+  user = null;
+  hooks.user = null;
+  document.body.dataset.auth = 'out';
+  $('#user-area').hidden = true;
+  patients = []; currentPatient = null; renderPatientList();
+  showView('login');
+  const r = $('#login-reason');
+  r.hidden = !reason;
+  r.textContent = reason || '';
+  clearErrors($('#login-form'));
+  $('#login-username').focus();
+}
+
+function setUser(u) {
+  user = u;
+  hooks.user = u.username;
+  document.body.dataset.auth = 'in';
+  $('#user-name').textContent = u.username;
+  $('#user-role').textContent = u.role;
+  $('#user-area').hidden = false;
+}
+
+function setupLogin() {
+  const form = $('#login-form');
+  form.addEventListener('submit', async (e) => {
+    e.preventDefault();
+    clearErrors(form);
+    const submit = $('#login-submit');
+    submit.disabled = true;
+    try {
+      const r = await api.login($('#login-username').value.trim(), $('#login-password').value);
+      $('#login-password').value = '';
+      setUser(r.user);
+      await loadPatients();
+      await route();
+    } catch (err) {
+      showFieldError(form, err);
+    } finally {
+      submit.disabled = false;
+    }
+  });
+  $('#logout').addEventListener('click', async () => {
+    try { await api.logout(); } catch { /* logged out locally either way */ }
+    showLogin('You have logged out.');
+  });
+  // An expired login: ask again, and come back to the same page. The session bar (and its
+  // E-STOP) stays, and the live link keeps working.
+  window.addEventListener('bead:unauthorized', () => {
+    if (user) showLogin('Your login has expired. Log in again to go on where you were.');
+  });
+  // Keep the login alive while a session runs (its idle expiry would otherwise run out while the
+  // therapist only watches the live view).
+  setInterval(() => { if (user && ACTIVE_STATES.has(controller.state)) api.me().catch(() => {}); }, 5 * 60_000);
 }
 
 // ---- patients --------------------------------------------------------------------------
@@ -448,6 +509,7 @@ window.addEventListener('keyup', (e) => {
 // ---- routing ---------------------------------------------------------------------------
 
 async function route() {
+  if (!user) { showLogin($('#login-reason').textContent); return; }
   const h = location.hash.replace(/^#/, '') || '/';
   let m;
   if (h === '/patients/new') {
@@ -473,8 +535,14 @@ window.addEventListener('beforeunload', (e) => {
   if (ACTIVE_STATES.has(controller.state)) { e.preventDefault(); e.returnValue = ''; }
 });
 
+setupLogin();
 setupPatientForm();
 setupSessionForm();
-await loadPatients();
+try {
+  setUser((await api.me()).user);
+  await loadPatients();
+} catch (err) {
+  if (err.status !== 401) setServerStatus(`Server unreachable: ${err.message}`, true);
+}
 await route();
 hooks.ready = true;

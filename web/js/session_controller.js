@@ -301,6 +301,13 @@ export class SessionController {
             try { this.applySession(await api.session(id)); } catch { /* keep */ }
             return;
           }
+          if (err.status === 401 || err.status === 403) {
+            // The login has expired: the live link was authorised when it opened and still takes it.
+            const sent = this.socket && this.socket.send({ command: 'estop' });
+            this.showError(sent ? 'E-STOP sent over the live link (your login has expired: log in again).'
+              : `E-STOP failed: ${err.message} (${err.code}). Use the robot\u2019s hardware stop.`);
+            return;
+          }
           if (err.status) { this.showError(`E-STOP failed: ${err.message} (${err.code})`); return; }
           // no answer: also send it over the live link if there is one, and keep trying
           const sent = this.socket && this.socket.send({ command: 'estop' });

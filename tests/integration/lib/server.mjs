@@ -8,6 +8,8 @@ import os from 'node:os';
 import path from 'node:path';
 import http from 'node:http';
 
+import { openWs } from './ws_client.mjs';
+
 const STARTUP_TIMEOUT_MS = 15_000;
 const STOP_GRACE_MS = 5_000;
 const REQUEST_TIMEOUT_MS = 15_000;
@@ -98,8 +100,47 @@ export class BeadServer {
 
   // HTTP request. `json` is serialised as the body; `body` is sent as is (string or Buffer).
   // Resolves with {status, headers, text, json} (json undefined when the body is not JSON).
-  request(method, urlPath, { json, body, headers = {} } = {}) {
-    return httpRequest(this.url + urlPath, method, { json, body, headers });
+  // Sends `Authorization: Bearer <this.token>` (the admin's, after startServer) unless `auth`
+  // is false or `headers` names an Authorization of its own.
+  request(method, urlPath, { json, body, headers = {}, auth = true } = {}) {
+    return httpRequest(this.url + urlPath, method, { json, body, headers: this.authHeaders(headers, auth) });
+  }
+
+  authHeaders(headers = {}, auth = true) {
+    const named = Object.keys(headers).some((h) => h.toLowerCase() === 'authorization');
+    if (!auth || named || !this.token) return headers;
+    return { ...headers, Authorization: `Bearer ${this.token}` };
+  }
+
+  // A WebSocket to `urlPath` with this view's token (see request()).
+  openWs(urlPath, { headers = {}, auth = true, ...opts } = {}) {
+    return openWs(this.wsUrl + urlPath, { ...opts, headers: this.authHeaders(headers, auth) });
+  }
+
+  // POST /api/auth/login; resolves with the response (json: {token, expires_at, csrf_token, user}).
+  login(username, password) {
+    return this.request('POST', '/api/auth/login', { json: { username, password }, auth: false });
+  }
+
+  // This server seen as the holder of `token`: the same methods, sending that token.
+  as(token) {
+    return Object.create(this, { token: { value: token } });
+  }
+
+  // Logs in and returns this server as that user (throws when the login fails).
+  async loginAs(username, password) {
+    const res = await this.login(username, password);
+    if (res.status !== 200) {
+      throw new Error(`login of ${username} failed: HTTP ${res.status} ${res.text}`);
+    }
+    return this.as(res.json.token);
+  }
+
+  // Creates a user through the API (as this view, an admin) and returns that user's view.
+  async addUser(username, role = 'therapist', password = `pw-${username}-0123456789`) {
+    const res = await this.post('/api/users', { username, role, password });
+    if (res.status !== 201) throw new Error(`POST /api/users ${username}: HTTP ${res.status} ${res.text}`);
+    return this.loginAs(username, password);
   }
 
   get(urlPath, opts) {
@@ -178,9 +219,24 @@ export function httpRequest(url, method, { json, body, headers = {} } = {}) {
   });
 }
 
-// Starts `bead serve --bind 127.0.0.1 --port 0 --db FILE --web-root WEB` and waits for the line
-// `listening on http://127.0.0.1:PORT` on stdout.
-export async function startServer({ dbPath, dir } = {}) {
+// The admin password of a database: from the first-start line on stdout, else from the file the
+// first start wrote beside the database.
+function findAdminPassword(stdoutText, dbPath) {
+  const m = /first start: created user "admin" with password (\S+)/.exec(stdoutText);
+  if (m) return m[1];
+  try {
+    const text = fs.readFileSync(path.join(path.dirname(dbPath), 'initial-admin-password.txt'), 'utf8');
+    return /password: (\S+)/.exec(text)?.[1];
+  } catch {
+    return undefined;
+  }
+}
+
+// Starts `bead serve --bind 127.0.0.1 --port 0 --db FILE --web-root WEB [...args]`, waits for
+// the line `listening on http://127.0.0.1:PORT` on stdout and, unless `login` is false, logs in
+// as admin (server.token, server.adminPassword; requests then send the token). `adminPassword`:
+// the admin's password when this database is a copy of another one.
+export async function startServer({ dbPath, dir, args: extraArgs = [], login = true, adminPassword } = {}) {
   const bin = requiredEnv('BEAD_BIN');
   const web = requiredEnv('BEAD_WEB');
   if (!fs.existsSync(bin)) throw new Error(`BEAD_BIN=${bin} does not exist: build the bead target first`);
@@ -189,7 +245,7 @@ export async function startServer({ dbPath, dir } = {}) {
   const logPath = path.join(dir, `server-${Date.now()}-${Math.random().toString(16).slice(2, 8)}.log`);
   const log = fs.openSync(logPath, 'a');
 
-  const args = ['serve', '--bind', '127.0.0.1', '--port', '0', '--db', dbPath, '--web-root', web];
+  const args = ['serve', '--bind', '127.0.0.1', '--port', '0', '--db', dbPath, '--web-root', web, ...extraArgs];
   const child = spawn(bin, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   live.add(child);
   child.once('exit', () => live.delete(child));
@@ -241,5 +297,21 @@ export async function startServer({ dbPath, dir } = {}) {
     child.stdout.on('data', onData);
     child.once('exit', onExit);
   });
-  return new BeadServer(child, port, dbPath, logPath);
+  const server = new BeadServer(child, port, dbPath, logPath);
+  server.adminPassword = adminPassword ?? findAdminPassword(stdoutText, dbPath);
+  if (login) {
+    try {
+      if (!server.adminPassword) {
+        throw new Error(`cannot log in to ${server.url}: no first-start password on stdout and no ` +
+                        `initial-admin-password.txt beside ${dbPath}`);
+      }
+      const res = await server.login('admin', server.adminPassword);
+      if (res.status !== 200) throw new Error(`admin login failed: HTTP ${res.status} ${res.text}`);
+      server.token = res.json.token;
+    } catch (e) {
+      await server.kill(); // nobody else holds this server to stop it
+      throw e;
+    }
+  }
+  return server;
 }

@@ -108,10 +108,11 @@ export class WsClient {
 
 // Opens a WebSocket; resolves with a WsClient once open. If the server refuses the upgrade,
 // rejects with an Error carrying `statusCode` and `body`.
-export function openWs(url, { timeoutMs = 5000 } = {}) {
+// `headers`: sent with the upgrade request (Authorization, Origin, Cookie).
+export function openWs(url, { timeoutMs = 5000, headers = {} } = {}) {
   const WebSocket = loadWs();
   return new Promise((resolve, reject) => {
-    const socket = new WebSocket(url);
+    const socket = new WebSocket(url, { headers });
     const client = new WsClient(socket); // attach listeners before any message can arrive
     const timer = setTimeout(() => {
       socket.terminate();

@@ -458,7 +458,9 @@ void expect_upgraded_with_every_row(const std::string& fixture, int version) {
 
   // The upgraded file takes new rows like a new one.
   EXPECT_TRUE(
-      store->create_patient(NewPatient{"after the upgrade", std::nullopt, "right", ""}).ok());
+      store
+          ->create_patient(NewPatient{"after the upgrade", std::nullopt, "right", "", std::nullopt})
+          .ok());
   EXPECT_TRUE(c.exec("INSERT INTO users (username, role, password_hash) "
                      "VALUES ('alice', 'therapist', '$argon2id$v=19$...')")
                   .ok());

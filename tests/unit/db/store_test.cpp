@@ -192,7 +192,8 @@ TEST_F(StoreTest, SessionForUnknownPatientInsertsNothing) {
   EXPECT_EQ(count("sessions"), 0);
   // The connection is still usable (no transaction left open).
   EXPECT_TRUE(sqlite3_get_autocommit(sql().handle()));
-  EXPECT_TRUE(store().create_patient(NewPatient{"ok", std::nullopt, "unknown", ""}).ok());
+  EXPECT_TRUE(
+      store().create_patient(NewPatient{"ok", std::nullopt, "unknown", "", std::nullopt}).ok());
 }
 
 TEST_F(StoreTest, BadPacingIsAFieldError) {

@@ -209,7 +209,9 @@ class WsClient {
 // Refuses everyone.
 class DenyAuthenticator final : public Authenticator {
  public:
-  std::optional<Principal> authenticate(const Request&) override { return std::nullopt; }
+  engine::Result<Principal> authenticate(const Request&) override {
+    return engine::Error{"unauthorized", "authentication required", ""};
+  }
 };
 
 // A started server on 127.0.0.1, port 0, for a router filled in beforehand.

@@ -1,0 +1,215 @@
+#include "server/auth_service.hpp"
+
+#include <sodium.h>
+
+#include <algorithm>
+#include <utility>
+
+namespace bead::server {
+
+using engine::Error;
+using engine::Result;
+using engine::Status;
+
+namespace {
+
+Error throttled(int retry_after_s) {
+  return Error{"too_many_requests",
+               "too many failed logins; try again in " + std::to_string(retry_after_s) + " s", ""};
+}
+
+Principal principal_of(const db::UserRecord& user) {
+  return Principal{user.username, user.role, user.id};
+}
+
+}  // namespace
+
+std::string csrf_token_for(const std::string& token) {
+  const std::string input = "bead-csrf:" + token;
+  unsigned char digest[crypto_hash_sha256_BYTES];
+  crypto_hash_sha256(digest, reinterpret_cast<const unsigned char*>(input.data()), input.size());
+  char hex[2 * crypto_hash_sha256_BYTES + 1];
+  sodium_bin2hex(hex, sizeof hex, digest, sizeof digest);
+  return std::string(hex);
+}
+
+Result<std::unique_ptr<AuthService>> AuthService::open(AuthConfig config) {
+  if (sodium_init() < 0) return Error{"crypto_error", "libsodium cannot be initialised", ""};
+  auto store = db::AccountStore::open(config.db_path);
+  if (!store) return store.error();
+  std::vector<std::unique_ptr<db::AccountStore>> verifiers;
+  for (int i = 0; i < std::max(1, config.verify_slots); ++i) {
+    auto verifier = db::AccountStore::open(config.db_path);
+    if (!verifier) return verifier.error();
+    verifiers.push_back(std::make_unique<db::AccountStore>(std::move(*verifier)));
+  }
+  auto audit_store = db::AccountStore::open(config.db_path);
+  if (!audit_store) return audit_store.error();
+  auto audit = std::make_unique<AuditWriter>(std::move(*audit_store));
+  return std::unique_ptr<AuthService>(new AuthService(std::move(config), std::move(*store),
+                                                      std::move(verifiers), std::move(audit)));
+}
+
+AuthService::AuthService(AuthConfig config, db::AccountStore store,
+                         std::vector<std::unique_ptr<db::AccountStore>> verifiers,
+                         std::unique_ptr<AuditWriter> audit)
+    : config_(std::move(config)),
+      throttle_(config_.throttle),
+      store_(std::move(store)),
+      idle_verifiers_(std::move(verifiers)),
+      audit_(std::move(audit)) {}
+
+AuthService::~AuthService() = default;
+
+Result<db::UserRecord> AuthService::verify(const std::string& username, const std::string& password,
+                                           const std::string& remote_address, int& retry_after_s) {
+  retry_after_s = throttle_.retry_after_s(username, remote_address);
+  if (retry_after_s > 0) return throttled(retry_after_s);
+  std::unique_ptr<db::AccountStore> verifier;
+  {
+    std::lock_guard lock(verifiers_mutex_);
+    if (!idle_verifiers_.empty()) {
+      verifier = std::move(idle_verifiers_.back());
+      idle_verifiers_.pop_back();
+    }
+  }
+  if (!verifier) {
+    retry_after_s = 1;
+    return Error{"too_many_requests", "other logins are being checked; try again in 1 s", ""};
+  }
+  auto user = verifier->verify_password(username, password);
+  {
+    std::lock_guard lock(verifiers_mutex_);
+    idle_verifiers_.push_back(std::move(verifier));
+  }
+  if (!user) {
+    if (user.error().code == "unauthorized") throttle_.record_failure(username, remote_address);
+    return user.error();
+  }
+  throttle_.record_success(username);
+  return user;
+}
+
+Result<LoginGrant> AuthService::login(const std::string& username, const std::string& password,
+                                      const std::string& remote_address, int& retry_after_s) {
+  const std::string resource = "user:" + username;
+  auto user = verify(username, password, remote_address, retry_after_s);
+  if (!user) {
+    const int status = user.error().code == "too_many_requests" ? 429
+                       : user.error().code == "unauthorized"    ? 401
+                                                                : 500;
+    audit(Principal{username, "", 0}, "login_failed", resource, remote_address, status);
+    return user.error();
+  }
+  Result<db::IssuedToken> issued = Error{"internal_error", "", ""};
+  {
+    std::lock_guard lock(store_mutex_);
+    issued = store_.issue_token(user->id, config_.tokens);
+  }
+  if (!issued) {
+    audit(principal_of(*user), "login_failed", resource, remote_address, 500);
+    return issued.error();
+  }
+  audit(principal_of(*user), "login", resource, remote_address, 200);
+  LoginGrant grant{std::move(*issued), ""};
+  grant.csrf_token = csrf_token_for(grant.issued.token);
+  return grant;
+}
+
+Status AuthService::logout(const std::string& token, const Principal& who,
+                           const std::string& remote_address) {
+  Status revoked = engine::Ok{};
+  {
+    std::lock_guard lock(store_mutex_);
+    revoked = store_.revoke_token(token);
+  }
+  audit(who, "logout", "user:" + who.user, remote_address, revoked ? 200 : 500);
+  return revoked;
+}
+
+Result<Principal> AuthService::authenticate(const std::string& token) {
+  Result<std::optional<db::UserRecord>> user = std::optional<db::UserRecord>{};
+  {
+    std::lock_guard lock(store_mutex_);
+    user = store_.authenticate_token(token, config_.tokens);
+  }
+  if (!user) return user.error();
+  if (!*user)
+    return Error{"unauthorized", "the token is unknown, expired or revoked: log in again", ""};
+  return principal_of(**user);
+}
+
+Status AuthService::change_own_password(const Principal& who, const std::string& current_password,
+                                        const std::string& new_password,
+                                        const std::string& remote_address, int& retry_after_s) {
+  const std::string resource = "user:" + who.user;
+  auto user = verify(who.user, current_password, remote_address, retry_after_s);
+  if (!user) {
+    audit(who, "password_change_failed", resource, remote_address,
+          user.error().code == "too_many_requests" ? 429 : 403);
+    if (user.error().code == "unauthorized")
+      return Error{"forbidden", "current_password is wrong", "current_password"};
+    return user.error();
+  }
+  auto changed = set_password(who.user, new_password);
+  audit(who, "password_change", resource, remote_address, changed ? 200 : 422);
+  return changed;
+}
+
+Result<std::vector<db::UserRecord>> AuthService::list_users() {
+  std::lock_guard lock(store_mutex_);
+  return store_.list_users();
+}
+
+Result<db::UserRecord> AuthService::create_user(const std::string& username,
+                                                const std::string& role,
+                                                const std::string& password) {
+  std::lock_guard lock(store_mutex_);
+  return store_.create_user(username, role, password);
+}
+
+Status AuthService::set_password(const std::string& username, const std::string& password) {
+  std::lock_guard lock(store_mutex_);
+  return store_.set_password(username, password);
+}
+
+Status AuthService::disable_user(const std::string& username) {
+  std::lock_guard lock(store_mutex_);
+  auto users = store_.list_users();
+  if (!users) return users.error();
+  const auto target = std::find_if(users->begin(), users->end(),
+                                   [&](const db::UserRecord& u) { return u.username == username; });
+  if (target != users->end() && target->role == "admin" && !target->disabled) {
+    const auto admins = std::count_if(users->begin(), users->end(), [](const db::UserRecord& u) {
+      return u.role == "admin" && !u.disabled;
+    });
+    if (admins <= 1)
+      return Error{"conflict", "'" + username + "' is the last enabled admin; add another first",
+                   "username"};
+  }
+  return store_.disable_user(username);
+}
+
+void AuthService::audit(const std::optional<Principal>& who, const std::string& action,
+                        const std::string& resource, const std::string& remote_address,
+                        int status) {
+  db::AuditEntry entry;
+  if (who) {
+    if (who->user_id > 0) entry.user_id = who->user_id;
+    entry.username = who->user;
+  }
+  entry.action = action;
+  entry.resource = resource;
+  entry.remote_address = remote_address;
+  entry.status = status;
+  audit_->append(std::move(entry));
+}
+
+Result<std::vector<db::AuditEntry>> AuthService::list_audit(int limit,
+                                                            std::optional<std::int64_t> before_id) {
+  audit_->flush();
+  std::lock_guard lock(store_mutex_);
+  return store_.list_audit(limit, before_id);
+}
+
+}  // namespace bead::server

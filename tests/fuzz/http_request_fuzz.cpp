@@ -1,0 +1,218 @@
+// libFuzzer target: bytes from a client socket, through Beast's request parser with the server's
+// limits, to the routes of the REST API and the static files (docs/fuzzing.md).
+//
+// The input is read as up to kMaxRequests pipelined requests. Each one that parses goes where
+// HttpServer sends it (server/http_server.hpp): /api to Router::dispatch as an admin, /ws is
+// looked up and left (the WebSocket itself is not fuzzed here), anything else to a route such
+// as /healthz or to the files of web/. The response is then serialised, and a streamed body
+// (an export) read to its end. A 500 is a finding: it means a handler threw on client input.
+//
+// One SessionService is opened for the whole run, on a SQLite file in a temporary directory,
+// with a patient and a session in it; what the inputs create accumulates. Commands that would
+// run a session on the control workers (start, resume) are not dispatched: a running session
+// would make every later input's outcome depend on time.
+#include <boost/beast/http.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <unistd.h>
+
+#include "db/accounts.hpp"
+#include "server/api_routes.hpp"
+#include "server/authenticator.hpp"
+#include "server/http_server.hpp"
+#include "server/http_types.hpp"
+#include "server/plan_json.hpp"
+#include "server/router.hpp"
+#include "server/session_service.hpp"
+#include "server/static_files.hpp"
+
+namespace {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace server = bead::server;
+using nlohmann::json;
+
+// The server's limits (ServerConfig).
+const std::size_t kBodyLimit = server::ServerConfig{}.body_limit;
+const std::uint32_t kHeaderLimit = server::ServerConfig{}.header_limit;
+constexpr int kMaxRequests = 4;
+// Pieces of a streamed body read per response (an export of a session without telemetry has a
+// handful).
+constexpr int kMaxStreamPieces = 64;
+
+[[noreturn]] void finding(const std::string& what) {
+  std::fprintf(stderr, "http_request_fuzz: %s\n", what.c_str());
+  std::fflush(stderr);
+  std::abort();
+}
+
+std::string describe(const server::Request& request) {
+  return std::string(request.method_string()) + " " + std::string(request.target());
+}
+
+struct Fixture {
+  std::filesystem::path dir;
+  std::unique_ptr<server::SessionService> service;
+  server::Router router;
+  std::unique_ptr<server::StaticFiles> files;
+  server::Principal principal;
+};
+
+// Removes the temporary directory when the fuzzer exits normally (after -max_total_time or
+// -runs); after a crash it stays, with the database the crash saw.
+std::filesystem::path* g_dir_to_remove = nullptr;
+
+server::Reply dispatch(Fixture& f, const server::Request& request) {
+  return f.router.dispatch(request, f.principal, "127.0.0.1");
+}
+
+server::Request json_request(http::verb verb, std::string target, const json& body) {
+  server::Request request{verb, target, 11};
+  request.set(http::field::content_type, "application/json");
+  request.body() = server::dump_json(body);
+  request.prepare_payload();
+  return request;
+}
+
+Fixture& fixture() {
+  static Fixture* f = [] {
+    auto* made = new Fixture;  // never destroyed: its threads run until the process exits
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "bead-http-fuzz-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) finding("cannot create a temporary directory");
+    made->dir = pattern;
+    g_dir_to_remove = &made->dir;
+    std::atexit([] {
+      std::error_code ignored;
+      if (g_dir_to_remove) std::filesystem::remove_all(*g_dir_to_remove, ignored);
+    });
+
+    server::ServiceConfig config;
+    config.db_path = (made->dir / "fuzz.db").string();
+    auto service = server::SessionService::open(config);
+    if (!service) finding("cannot open the service: " + service.error().message);
+    made->service = std::move(*service);
+    // A stored user for the principal, as login would give (ids in audit and ownership rows).
+    auto accounts = bead::db::AccountStore::open(config.db_path);
+    if (!accounts) finding("cannot open the accounts: " + accounts.error().message);
+    auto user = accounts->create_user("fuzz", "admin", "fuzz-password-0123456789");
+    if (!user) finding("cannot create the fuzz user: " + user.error().message);
+    made->principal = server::Principal{"fuzz", "admin", user->id};
+
+    server::ApiRoutesConfig routes;
+    routes.io_threads = 1;  // no PDF renders: they start chromium
+    server::add_api_routes(made->router, *made->service, routes);
+    made->files = std::make_unique<server::StaticFiles>(BEAD_WEB_ROOT);
+
+    // Something for the ids to find: patient 1 with session 1.
+    const auto patient = dispatch(*made, json_request(http::verb::post, "/api/patients",
+                                                      {{"display_name", "P-fuzz"}}));
+    const auto session = dispatch(
+        *made, json_request(http::verb::post, "/api/sessions",
+                            {{"patient_id", 1},
+                             {"plan", server::demo_plan_json()},
+                             {"patient_model", server::demo_patient_model_json()},
+                             {"pacing", "fast"}}));
+    if (patient.result() != http::status::created || session.result() != http::status::created)
+      finding("cannot create the first patient and session: " + patient.body() + " " +
+              session.body());
+    return made;
+  }();
+  return *f;
+}
+
+enum class Area { api, ws, other, malformed };
+
+Area area_of(std::string_view target) {
+  const auto segments = server::split_path(server::split_target(target).first);
+  if (!segments) return Area::malformed;
+  if (segments->empty()) return Area::other;
+  if ((*segments)[0] == "api") return Area::api;
+  if ((*segments)[0] == "ws") return Area::ws;
+  return Area::other;
+}
+
+// POST /api/sessions/{id}/start and .../resume (after percent-decoding, as the router sees it).
+bool runs_a_session(const server::Request& request) {
+  if (request.method() != http::verb::post) return false;
+  const auto segments = server::split_path(server::split_target(request.target()).first);
+  return segments && segments->size() == 4 && (*segments)[0] == "api" &&
+         (*segments)[1] == "sessions" && ((*segments)[3] == "start" || (*segments)[3] == "resume");
+}
+
+// What HttpServer's dispatcher answers (without the authenticator: every /api request is the
+// fuzz admin's).
+server::Reply handle(Fixture& f, const server::Request& request) {
+  switch (area_of(request.target())) {
+    case Area::malformed:
+      return server::error_response(http::status::bad_request, "bad_request", "malformed path");
+    case Area::api:
+      return dispatch(f, request);
+    case Area::ws:
+      (void)f.router.match_websocket(request.target());
+      return server::error_response(http::status::upgrade_required, "upgrade_required", "");
+    case Area::other:
+      break;
+  }
+  if (f.router.match(request.method(), request.target()).status !=
+      server::Router::MatchStatus::not_found)
+    return f.router.dispatch(request, std::nullopt, "127.0.0.1");
+  return f.files->serve(request);
+}
+
+void respond(const server::Request& request, server::Reply reply) {
+  if (reply.result_int() >= 500 && reply.result() != http::status::service_unavailable)
+    finding(describe(request) + " was answered " + std::to_string(reply.result_int()) + ": " +
+            reply.body());
+  if (reply.stream) {
+    std::string piece;
+    for (int i = 0; i < kMaxStreamPieces; ++i) {
+      piece.clear();
+      auto more = reply.stream->next(piece);
+      if (!more || !*more) break;
+    }
+    return;
+  }
+  server::Response res = std::move(reply);
+  res.version(request.version());
+  res.keep_alive(request.keep_alive());
+  res.prepare_payload();
+  std::ostringstream out;
+  out << res;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Fixture& f = fixture();
+  beast::string_view rest(reinterpret_cast<const char*>(data), size);
+  for (int n = 0; n < kMaxRequests && !rest.empty(); ++n) {
+    http::request_parser<http::string_body> parser;
+    parser.body_limit(kBodyLimit);
+    parser.header_limit(kHeaderLimit);
+    parser.eager(true);
+    beast::error_code ec;
+    std::size_t used = 0;
+    while (!parser.is_done()) {
+      const std::size_t taken =
+          parser.put(boost::asio::buffer(rest.data() + used, rest.size() - used), ec);
+      used += taken;
+      if (ec || taken == 0) break;
+    }
+    if (!parser.is_done()) return 0;  // malformed, too large or incomplete: a 4xx or a wait
+    rest.remove_prefix(used);
+    server::Request request = parser.release();
+    if (runs_a_session(request)) continue;
+    respond(request, handle(f, request));
+  }
+  return 0;
+}
