@@ -8,6 +8,7 @@
 #include "server/access_policy.hpp"
 #include "server/export_routes.hpp"
 #include "server/json_reader.hpp"
+#include "server/live_view_registry.hpp"
 #include "server/plan_json.hpp"
 #include "server/route_helpers.hpp"
 #include "server/trajectory_json.hpp"
@@ -52,24 +53,6 @@ Result<json> trajectory_preview(const json& body) {
   return trajectory_preview_json(*trajectory, *times);
 }
 
-// Open WebSocket connections per user.
-class WsCounts {
- public:
-  int of(const std::string& user) {
-    std::lock_guard lock(mutex_);
-    const auto it = counts_.find(user);
-    return it == counts_.end() ? 0 : it->second;
-  }
-  void add(const std::string& user, int delta) {
-    std::lock_guard lock(mutex_);
-    if ((counts_[user] += delta) <= 0) counts_.erase(user);
-  }
-
- private:
-  std::mutex mutex_;
-  std::map<std::string, int> counts_;
-};
-
 bool origin_allowed(const Request& request, const std::vector<std::string>& allowed) {
   const auto origin = request.find(http::field::origin);
   if (origin == request.end()) return true;
@@ -82,9 +65,15 @@ bool origin_allowed(const Request& request, const std::vector<std::string>& allo
 }
 
 void add_websocket(Router& router, SessionService& service, const ApiRoutesConfig& config) {
-  auto counts = std::make_shared<WsCounts>();
+  auto views = std::make_shared<LiveViewRegistry>();
+  if (config.auth != nullptr) {
+    config.auth->set_revocation_listener(
+        [views](const std::string& user, const std::string& token_id) {
+          views->close_for(user, token_id);
+        });
+  }
   WsHandlers ws;
-  ws.accept = [&service, config, counts](const RequestContext& c) -> std::optional<Response> {
+  ws.accept = [&service, config, views](const RequestContext& c) -> std::optional<Response> {
     const auto note = [&](int status) {
       if (config.auth != nullptr)
         config.auth->audit(c.principal, "WS /ws/sessions/{id}", std::string(c.request.target()),
@@ -104,7 +93,7 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     if (!id) return refuse(error_reply(id.error()));
     if (auto allowed = service.check_session_access(*id, *c.principal); !allowed)
       return refuse(error_reply(allowed.error()));
-    if (counts->of(c.principal->user) >= config.max_websockets_per_user) {
+    if (!views->reserve(c.principal->user, config.max_websockets_per_user)) {
       Response busy = error_response(http::status::too_many_requests, "too_many_requests",
                                      "at most " + std::to_string(config.max_websockets_per_user) +
                                          " live views per user at once; close one first");
@@ -114,9 +103,13 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     note(101);  // the upgrade goes ahead
     return std::nullopt;
   };
-  ws.on_open = [&service, counts](std::shared_ptr<WsConnection> connection,
-                                  const RouteParams& params) {
-    if (connection->principal()) counts->add(connection->principal()->user, 1);
+  ws.on_open = [&service, views, max = config.max_websockets_per_user](
+                   std::shared_ptr<WsConnection> connection, const RouteParams& params) {
+    // Takes the place reserved in accept.
+    if (!views->add(connection, max)) {
+      connection->close();
+      return;
+    }
     std::int64_t id = 0;
     const auto text = params.path_param("id");
     std::from_chars(text.data(), text.data() + text.size(), id);
@@ -145,9 +138,9 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     }
     connection->send_text(dump_json(result));
   };
-  ws.on_close = [&service, counts](std::shared_ptr<WsConnection> connection) {
+  ws.on_close = [&service, views](std::shared_ptr<WsConnection> connection) {
     service.hub().unsubscribe_all(*connection);
-    if (connection->principal()) counts->add(connection->principal()->user, -1);
+    views->remove(*connection);
   };
   router.add_websocket("/ws/sessions/{id}", std::move(ws));
 }

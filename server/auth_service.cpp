@@ -19,18 +19,28 @@ Error throttled(int retry_after_s) {
 }
 
 Principal principal_of(const db::UserRecord& user) {
-  return Principal{user.username, user.role, user.id};
+  return Principal{user.username, user.role, user.id, ""};
 }
 
 }  // namespace
 
-std::string csrf_token_for(const std::string& token) {
-  const std::string input = "bead-csrf:" + token;
+namespace {
+std::string labelled_sha256(std::string_view label, const std::string& token) {
+  const std::string input = std::string(label) + token;
   unsigned char digest[crypto_hash_sha256_BYTES];
   crypto_hash_sha256(digest, reinterpret_cast<const unsigned char*>(input.data()), input.size());
   char hex[2 * crypto_hash_sha256_BYTES + 1];
   sodium_bin2hex(hex, sizeof hex, digest, sizeof digest);
   return std::string(hex);
+}
+}  // namespace
+
+std::string csrf_token_for(const std::string& token) {
+  return labelled_sha256("bead-csrf:", token);
+}
+
+std::string token_id_for(const std::string& token) {
+  return labelled_sha256("bead-token-id:", token);
 }
 
 Result<std::unique_ptr<AuthService>> AuthService::open(AuthConfig config) {
@@ -63,7 +73,7 @@ AuthService::~AuthService() = default;
 
 Result<db::UserRecord> AuthService::verify(const std::string& username, const std::string& password,
                                            const std::string& remote_address, int& retry_after_s) {
-  retry_after_s = throttle_.retry_after_s(username, remote_address);
+  retry_after_s = throttle_.begin_attempt(username, remote_address);
   if (retry_after_s > 0) return throttled(retry_after_s);
   std::unique_ptr<db::AccountStore> verifier;
   {
@@ -74,6 +84,7 @@ Result<db::UserRecord> AuthService::verify(const std::string& username, const st
     }
   }
   if (!verifier) {
+    throttle_.finish_attempt(username, remote_address, false);
     retry_after_s = 1;
     return Error{"too_many_requests", "other logins are being checked; try again in 1 s", ""};
   }
@@ -82,11 +93,7 @@ Result<db::UserRecord> AuthService::verify(const std::string& username, const st
     std::lock_guard lock(verifiers_mutex_);
     idle_verifiers_.push_back(std::move(verifier));
   }
-  if (!user) {
-    if (user.error().code == "unauthorized") throttle_.record_failure(username, remote_address);
-    return user.error();
-  }
-  throttle_.record_success(username);
+  throttle_.finish_attempt(username, remote_address, !user);
   return user;
 }
 
@@ -98,7 +105,7 @@ Result<LoginGrant> AuthService::login(const std::string& username, const std::st
     const int status = user.error().code == "too_many_requests" ? 429
                        : user.error().code == "unauthorized"    ? 401
                                                                 : 500;
-    audit(Principal{username, "", 0}, "login_failed", resource, remote_address, status);
+    audit(Principal{username, "", 0, ""}, "login_failed", resource, remote_address, status);
     return user.error();
   }
   Result<db::IssuedToken> issued = Error{"internal_error", "", ""};
@@ -124,6 +131,7 @@ Status AuthService::logout(const std::string& token, const Principal& who,
     revoked = store_.revoke_token(token);
   }
   audit(who, "logout", "user:" + who.user, remote_address, revoked ? 200 : 500);
+  if (revoked && on_revoked_) on_revoked_(who.user, token_id_for(token));
   return revoked;
 }
 
@@ -161,16 +169,21 @@ Result<std::vector<db::UserRecord>> AuthService::list_users() {
   return store_.list_users();
 }
 
+// Hashing a password takes 0.2 s: on a connection of its own, so token checks do not wait.
 Result<db::UserRecord> AuthService::create_user(const std::string& username,
                                                 const std::string& role,
                                                 const std::string& password) {
-  std::lock_guard lock(store_mutex_);
-  return store_.create_user(username, role, password);
+  auto store = db::AccountStore::open(config_.db_path);
+  if (!store) return store.error();
+  return store->create_user(username, role, password);
 }
 
 Status AuthService::set_password(const std::string& username, const std::string& password) {
-  std::lock_guard lock(store_mutex_);
-  return store_.set_password(username, password);
+  auto store = db::AccountStore::open(config_.db_path);
+  if (!store) return store.error();
+  auto changed = store->set_password(username, password);
+  if (changed && on_revoked_) on_revoked_(username, "");
+  return changed;
 }
 
 Status AuthService::disable_user(const std::string& username) {
@@ -187,7 +200,9 @@ Status AuthService::disable_user(const std::string& username) {
       return Error{"conflict", "'" + username + "' is the last enabled admin; add another first",
                    "username"};
   }
-  return store_.disable_user(username);
+  auto disabled = store_.disable_user(username);
+  if (disabled && on_revoked_) on_revoked_(username, "");
+  return disabled;
 }
 
 void AuthService::audit(const std::optional<Principal>& who, const std::string& action,

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -72,6 +73,11 @@ class AuthService {
 
   const db::TokenPolicy& token_policy() const { return config_.tokens; }
 
+  // Told after tokens are revoked: (user, token_id) after a logout, (user, "") when every token
+  // of the user goes (a password change, disabling). Set before the server starts.
+  using RevocationListener = std::function<void(const std::string& user, const std::string& id)>;
+  void set_revocation_listener(RevocationListener listener) { on_revoked_ = std::move(listener); }
+
  private:
   AuthService(AuthConfig config, db::AccountStore store,
               std::vector<std::unique_ptr<db::AccountStore>> verifiers,
@@ -87,11 +93,14 @@ class AuthService {
   std::mutex verifiers_mutex_;
   std::vector<std::unique_ptr<db::AccountStore>> idle_verifiers_;
   std::unique_ptr<AuditWriter> audit_;
+  RevocationListener on_revoked_;
 };
 
 // The CSRF token that goes with a login token: hex SHA-256 of a fixed label and the token.
 // Only someone who can read the login token (never a cross-site page: the cookie is HttpOnly)
 // can compute it.
 std::string csrf_token_for(const std::string& token);
+// A name for a login token that reveals nothing of it (Principal::token_id).
+std::string token_id_for(const std::string& token);
 
 }  // namespace bead::server

@@ -1,8 +1,8 @@
 // The authentication seam. The server asks the Authenticator about every request under /api
 // but the public routes (Router::add_public: the login) and every WebSocket upgrade under /ws
 // (never about other routes such as /healthz, nor about static files); when it refuses, the
-// request is answered with its error and no handler runs. The Principal it returns reaches handlers in
-// RequestContext::principal and WebSocket handlers through WsConnection::principal().
+// request is answered with its error and no handler runs. The Principal it returns reaches handlers
+// in RequestContext::principal and WebSocket handlers through WsConnection::principal().
 #pragma once
 
 #include <cstdint>
@@ -18,6 +18,7 @@ struct Principal {
   std::string user;          // the username
   std::string role;          // "admin" | "therapist"
   std::int64_t user_id = 0;  // users.id; 0 for no stored user
+  std::string token_id;      // names the login token (not the secret); "" when none
 };
 
 class Authenticator {
@@ -34,7 +35,7 @@ class Authenticator {
 class OpenAuthenticator final : public Authenticator {
  public:
   engine::Result<Principal> authenticate(const Request&) override {
-    return Principal{"local", "admin", 0};
+    return Principal{"local", "admin", 0, ""};
   }
 };
 

@@ -194,20 +194,24 @@ int run_cli(int argc, char** argv) {
   serve_cmd->add_option("--allowed-origin", serve.allowed_origins,
                         "Another origin whose pages may open the WebSocket (repeatable; the "
                         "server's own origin always may)");
-  serve_cmd->add_option("--token-idle-seconds", serve.token_idle_s,
-                        "A login token expires after this long unused")
+  serve_cmd
+      ->add_option("--token-idle-seconds", serve.token_idle_s,
+                   "A login token expires after this long unused")
       ->check(CLI::Range(10, 7 * 24 * 3600))
       ->capture_default_str();
-  serve_cmd->add_option("--token-lifetime-seconds", serve.token_lifetime_s,
-                        "A login token expires this long after the login, however used")
+  serve_cmd
+      ->add_option("--token-lifetime-seconds", serve.token_lifetime_s,
+                   "A login token expires this long after the login, however used")
       ->check(CLI::Range(10, 30 * 24 * 3600))
       ->capture_default_str();
-  serve_cmd->add_option("--read-timeout-seconds", serve.read_timeout_s,
-                        "Time to read a request, write a response, or wait idle on keep-alive")
+  serve_cmd
+      ->add_option("--read-timeout-seconds", serve.read_timeout_s,
+                   "Time to read a request, write a response, or wait idle on keep-alive")
       ->check(CLI::Range(1, 3600))
       ->capture_default_str();
-  serve_cmd->add_option("--max-websockets-per-user", serve.max_websockets_per_user,
-                        "Live views one user may have open at once")
+  serve_cmd
+      ->add_option("--max-websockets-per-user", serve.max_websockets_per_user,
+                   "Live views one user may have open at once")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
 

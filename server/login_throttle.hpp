@@ -35,13 +35,25 @@ class LoginThrottle {
                       Clock::time_point now = Clock::now());
   void record_success(const std::string& username, Clock::time_point now = Clock::now());
 
+  // An attempt checked against the limits and counted as in flight, atomically, so that
+  // concurrent attempts cannot all pass a limit that only one more may: 0 when it may go ahead
+  // (then call finish_attempt), else the seconds to wait (as retry_after_s; 1 when only
+  // attempts in flight fill the limit).
+  int begin_attempt(const std::string& username, const std::string& address,
+                    Clock::time_point now = Clock::now());
+  void finish_attempt(const std::string& username, const std::string& address, bool failed,
+                      Clock::time_point now = Clock::now());
+
   std::size_t tracked_keys() const;
 
  private:
   using Failures = std::deque<Clock::time_point>;
   void prune(Failures& failures, Clock::time_point now) const;
   int wait_s(std::map<std::string, Failures>& table, const std::string& key, std::size_t limit,
-             Clock::time_point now);
+             std::size_t in_flight, Clock::time_point now);
+  int wait_locked(const std::string& username, const std::string& address, Clock::time_point now);
+  void record_failure_locked(const std::string& username, const std::string& address,
+                             Clock::time_point now);
   void add(std::map<std::string, Failures>& table, const std::string& key, std::size_t limit,
            Clock::time_point now);
   void evict(Clock::time_point now);
@@ -50,6 +62,8 @@ class LoginThrottle {
   mutable std::mutex mutex_;
   std::map<std::string, Failures> by_user_;
   std::map<std::string, Failures> by_address_;
+  std::map<std::string, std::size_t> in_flight_user_;
+  std::map<std::string, std::size_t> in_flight_address_;
 };
 
 }  // namespace bead::server

@@ -103,10 +103,10 @@ engine::Result<std::shared_ptr<ssl::context>> make_tls_context(const std::string
   if (!cert_bio) return tls_error("out of memory reading " + cert_file, "tls_cert_file");
   Cert cert{PEM_read_bio_X509_AUX(cert_bio.get(), nullptr, no_passphrase, nullptr)};
   if (!cert) {
-    return tls_error(
-        "the " + cert_what + " " + cert_file +
-            " holds no PEM certificate (\"-----BEGIN CERTIFICATE-----\"): " + openssl_reason(),
-        "tls_cert_file");
+    return tls_error("the " + cert_what + " " + cert_file +
+                         " holds no PEM certificate (\"-----BEGIN CERTIFICATE-----\"; OpenSSL: " +
+                         openssl_reason() + ")",
+                     "tls_cert_file");
   }
   std::vector<Cert> chain;
   while (X509* next = PEM_read_bio_X509(cert_bio.get(), nullptr, no_passphrase, nullptr)) {
@@ -117,10 +117,19 @@ engine::Result<std::shared_ptr<ssl::context>> make_tls_context(const std::string
   Bio key_bio = memory_bio(*key_text);
   if (!key_bio) return tls_error("out of memory reading " + key_file, "tls_key_file");
   Pkey key{PEM_read_bio_PrivateKey(key_bio.get(), nullptr, no_passphrase, nullptr)};
+  if (!key && key_text->find("ENCRYPTED") != std::string::npos) {
+    ERR_clear_error();
+    return tls_error("the " + key_what + " " + key_file +
+                         " is encrypted: the server cannot ask for its passphrase (decrypt it "
+                         "with: openssl pkey -in " +
+                         key_file + " -out PLAIN.pem)",
+                     "tls_key_file");
+  }
   if (!key) {
     return tls_error("the " + key_what + " " + key_file +
-                         " holds no usable PEM private key (an encrypted key is not supported): " +
-                         openssl_reason(),
+                         " holds no usable private key (expected an unencrypted PEM key, such as "
+                         "\"-----BEGIN PRIVATE KEY-----\"; OpenSSL: " +
+                         openssl_reason() + ")",
                      "tls_key_file");
   }
 

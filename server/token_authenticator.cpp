@@ -71,6 +71,7 @@ Result<Principal> TokenAuthenticator::authenticate(const Request& request) {
   }
   auto principal = auth_.authenticate((*presented)->token);
   if (!principal) return principal.error();
+  principal->token_id = token_id_for((*presented)->token);
   if ((*presented)->from_cookie && !safe_method(request.method())) {
     const auto csrf = request.find(kCsrfHeader);
     if (csrf == request.end() ||

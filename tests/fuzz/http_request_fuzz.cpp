@@ -5,12 +5,14 @@
 // HttpServer sends it (server/http_server.hpp): /api to Router::dispatch as an admin, /ws is
 // looked up and left (the WebSocket itself is not fuzzed here), anything else to a route such
 // as /healthz or to the files of web/. The response is then serialised, and a streamed body
-// (an export) read to its end. A 500 is a finding: it means a handler threw on client input.
+// (an export) read to its end. A 5xx other than 503 is a finding: a handler threw on client
+// input.
 //
-// One SessionService is opened for the whole run, on a SQLite file in a temporary directory,
-// with a patient and a session in it; what the inputs create accumulates. Commands that would
-// run a session on the control workers (start, resume) are not dispatched: a running session
-// would make every later input's outcome depend on time.
+// The SessionService runs on a SQLite file in a temporary directory, a copy of a template with a
+// user, a patient and a session in it; what inputs create accumulates for kInputsPerDatabase
+// inputs, then the service is opened again on a fresh copy. Commands that would run a session
+// on the control workers (start, resume) are not dispatched: a running session would make
+// every later input's outcome depend on time.
 #include <boost/beast/http.hpp>
 #include <cstddef>
 #include <cstdint>
@@ -22,7 +24,6 @@
 #include <string>
 #include <string_view>
 #include <system_error>
-#include <unistd.h>
 
 #include "db/accounts.hpp"
 #include "server/api_routes.hpp"
@@ -45,6 +46,10 @@ using nlohmann::json;
 const std::size_t kBodyLimit = server::ServerConfig{}.body_limit;
 const std::uint32_t kHeaderLimit = server::ServerConfig{}.header_limit;
 constexpr int kMaxRequests = 4;
+// The database starts again from the template after this many inputs, so that what inputs
+// create (sessions listed and re-read by later requests) does not slow the run down without
+// bound, and a finding depends on a bounded history.
+constexpr int kInputsPerDatabase = 1000;
 // Pieces of a streamed body read per response (an export of a session without telemetry has a
 // handful).
 constexpr int kMaxStreamPieces = 64;
@@ -61,10 +66,11 @@ std::string describe(const server::Request& request) {
 
 struct Fixture {
   std::filesystem::path dir;
-  std::unique_ptr<server::SessionService> service;
-  server::Router router;
-  std::unique_ptr<server::StaticFiles> files;
   server::Principal principal;
+  std::unique_ptr<server::SessionService> service;
+  std::unique_ptr<server::Router> router;  // its handlers hold on to the service
+  std::unique_ptr<server::StaticFiles> files;
+  int inputs = 0;  // run on the current database
 };
 
 // Removes the temporary directory when the fuzzer exits normally (after -max_total_time or
@@ -72,7 +78,7 @@ struct Fixture {
 std::filesystem::path* g_dir_to_remove = nullptr;
 
 server::Reply dispatch(Fixture& f, const server::Request& request) {
-  return f.router.dispatch(request, f.principal, "127.0.0.1");
+  return f.router->dispatch(request, f.principal, "127.0.0.1");
 }
 
 server::Request json_request(http::verb verb, std::string target, const json& body) {
@@ -81,6 +87,63 @@ server::Request json_request(http::verb verb, std::string target, const json& bo
   request.body() = server::dump_json(body);
   request.prepare_payload();
   return request;
+}
+
+void open_service(Fixture& f, const std::filesystem::path& db) {
+  server::ServiceConfig config;
+  config.db_path = db.string();
+  auto service = server::SessionService::open(config);
+  if (!service) finding("cannot open the service: " + service.error().message);
+  f.service = std::move(*service);
+  f.router = std::make_unique<server::Router>();
+  server::ApiRoutesConfig routes;
+  routes.io_threads = 1;  // no PDF renders: they start chromium
+  server::add_api_routes(*f.router, *f.service, routes);
+}
+
+void close_service(Fixture& f) {
+  f.router.reset();
+  f.service.reset();
+}
+
+// The database every run starts from: the user of the principal (as a login would give, for
+// the ids in audit and ownership rows), patient 1 and its session 1.
+void make_template(Fixture& f) {
+  const std::filesystem::path db = f.dir / "template.db";
+  open_service(f, db);
+  {
+    auto accounts = bead::db::AccountStore::open(db.string());
+    if (!accounts) finding("cannot open the accounts: " + accounts.error().message);
+    auto user = accounts->create_user("fuzz", "admin", "fuzz-password-0123456789");
+    if (!user) finding("cannot create the fuzz user: " + user.error().message);
+    f.principal = server::Principal{"fuzz", "admin", user->id, ""};
+  }
+  const auto patient =
+      dispatch(f, json_request(http::verb::post, "/api/patients", {{"display_name", "P-fuzz"}}));
+  const auto session =
+      dispatch(f, json_request(http::verb::post, "/api/sessions",
+                               {{"patient_id", 1},
+                                {"plan", server::demo_plan_json()},
+                                {"patient_model", server::demo_patient_model_json()},
+                                {"pacing", "fast"}}));
+  if (patient.result() != http::status::created || session.result() != http::status::created)
+    finding("cannot create the first patient and session: " + patient.body() + " " +
+            session.body());
+  close_service(f);
+}
+
+// A copy of the template for the next kInputsPerDatabase inputs.
+void fresh_database(Fixture& f) {
+  close_service(f);
+  std::error_code ignored;
+  for (const char* suffix : {"", "-wal", "-shm"}) {
+    std::filesystem::remove(f.dir / ("fuzz.db" + std::string(suffix)), ignored);
+    const std::filesystem::path from = f.dir / ("template.db" + std::string(suffix));
+    if (std::filesystem::exists(from))
+      std::filesystem::copy_file(from, f.dir / ("fuzz.db" + std::string(suffix)));
+  }
+  open_service(f, f.dir / "fuzz.db");
+  f.inputs = 0;
 }
 
 Fixture& fixture() {
@@ -95,36 +158,9 @@ Fixture& fixture() {
       std::error_code ignored;
       if (g_dir_to_remove) std::filesystem::remove_all(*g_dir_to_remove, ignored);
     });
-
-    server::ServiceConfig config;
-    config.db_path = (made->dir / "fuzz.db").string();
-    auto service = server::SessionService::open(config);
-    if (!service) finding("cannot open the service: " + service.error().message);
-    made->service = std::move(*service);
-    // A stored user for the principal, as login would give (ids in audit and ownership rows).
-    auto accounts = bead::db::AccountStore::open(config.db_path);
-    if (!accounts) finding("cannot open the accounts: " + accounts.error().message);
-    auto user = accounts->create_user("fuzz", "admin", "fuzz-password-0123456789");
-    if (!user) finding("cannot create the fuzz user: " + user.error().message);
-    made->principal = server::Principal{"fuzz", "admin", user->id};
-
-    server::ApiRoutesConfig routes;
-    routes.io_threads = 1;  // no PDF renders: they start chromium
-    server::add_api_routes(made->router, *made->service, routes);
     made->files = std::make_unique<server::StaticFiles>(BEAD_WEB_ROOT);
-
-    // Something for the ids to find: patient 1 with session 1.
-    const auto patient = dispatch(*made, json_request(http::verb::post, "/api/patients",
-                                                      {{"display_name", "P-fuzz"}}));
-    const auto session = dispatch(
-        *made, json_request(http::verb::post, "/api/sessions",
-                            {{"patient_id", 1},
-                             {"plan", server::demo_plan_json()},
-                             {"patient_model", server::demo_patient_model_json()},
-                             {"pacing", "fast"}}));
-    if (patient.result() != http::status::created || session.result() != http::status::created)
-      finding("cannot create the first patient and session: " + patient.body() + " " +
-              session.body());
+    make_template(*made);
+    fresh_database(*made);
     return made;
   }();
   return *f;
@@ -158,14 +194,14 @@ server::Reply handle(Fixture& f, const server::Request& request) {
     case Area::api:
       return dispatch(f, request);
     case Area::ws:
-      (void)f.router.match_websocket(request.target());
+      (void)f.router->match_websocket(request.target());
       return server::error_response(http::status::upgrade_required, "upgrade_required", "");
     case Area::other:
       break;
   }
-  if (f.router.match(request.method(), request.target()).status !=
+  if (f.router->match(request.method(), request.target()).status !=
       server::Router::MatchStatus::not_found)
-    return f.router.dispatch(request, std::nullopt, "127.0.0.1");
+    return f.router->dispatch(request, std::nullopt, "127.0.0.1");
   return f.files->serve(request);
 }
 
@@ -194,6 +230,7 @@ void respond(const server::Request& request, server::Reply reply) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Fixture& f = fixture();
+  if (++f.inputs > kInputsPerDatabase) fresh_database(f);
   beast::string_view rest(reinterpret_cast<const char*>(data), size);
   for (int n = 0; n < kMaxRequests && !rest.empty(); ++n) {
     http::request_parser<http::string_body> parser;

@@ -1,6 +1,7 @@
 // libFuzzer target: the JSON readers behind POST /api/sessions and POST /api/trajectories/preview
 // (docs/fuzzing.md). The first byte picks the reader, the rest is parsed as JSON:
-//   'p' a session plan     plan_from_json, MovementSchedule::from_plan, the normal form's round trip
+//   'p' a session plan     plan_from_json, MovementSchedule::from_plan, the round trip of the
+//                          normal form (plan_to_json)
 //   'm' a patient model    patient_model_from_json and its round trip
 //   't' a trajectory spec  trajectory_from_json, then sampled as a preview
 // (any other byte picks by its value modulo 3). A validation error is a fine outcome; a crash,
@@ -40,8 +41,8 @@ constexpr std::size_t kMaxSamples = 1000;
 // Errors are values a user acts on: they always have a code and a message.
 void check_error(const engine::Error& e, const char* reader) {
   if (e.code.empty() || e.message.empty())
-    finding(std::string(reader) + " returned an error without code or message (field \"" +
-            e.field + "\")");
+    finding(std::string(reader) + " returned an error without code or message (field \"" + e.field +
+            "\")");
   // The error body is serialised as the routes do it.
   (void)server::dump_json(server::error_object(e.code, e.message, e.field));
 }
@@ -68,8 +69,8 @@ void fuzz_patient_model(const json& j) {
   const json normal = server::patient_model_to_json(*model);
   auto again = server::patient_model_from_json(normal, "patient_model");
   if (!again)
-    finding("the normal form of an accepted patient model is refused: " +
-            again.error().message + "\nnormal form: " + server::dump_json(normal));
+    finding("the normal form of an accepted patient model is refused: " + again.error().message +
+            "\nnormal form: " + server::dump_json(normal));
   if (server::patient_model_to_json(*again) != normal)
     finding("the patient model's normal form does not read back as itself: " +
             server::dump_json(normal));

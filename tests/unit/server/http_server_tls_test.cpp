@@ -504,8 +504,7 @@ TEST_F(HttpServerTls, StartRefusesAMissingOrGarbageKeyFileNamingIt) {
   const auto garbage = start_error(config);
   EXPECT_EQ(garbage.field, "tls_key_file");
   EXPECT_NE(garbage.message.find(pair_.cert), std::string::npos) << garbage.message;
-  EXPECT_NE(garbage.message.find("no usable PEM private key"), std::string::npos)
-      << garbage.message;
+  EXPECT_NE(garbage.message.find("no usable private key"), std::string::npos) << garbage.message;
 }
 
 TEST_F(HttpServerTls, StartRefusesAKeyThatDoesNotMatchTheCertificate) {
@@ -529,7 +528,7 @@ TEST_F(HttpServerTls, StartRefusesAnEncryptedKeyWithoutAskingForItsPassphrase) {
   const auto error = start_error(config);
   EXPECT_EQ(error.field, "tls_key_file");
   EXPECT_NE(error.message.find(locked.key), std::string::npos) << error.message;
-  EXPECT_NE(error.message.find("encrypted"), std::string::npos) << error.message;
+  EXPECT_NE(error.message.find("is encrypted"), std::string::npos) << error.message;
 }
 
 TEST_F(HttpServerTls, StartRefusesACertificateWithoutAKeyAndTheOtherWayRound) {

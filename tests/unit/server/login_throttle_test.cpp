@@ -65,3 +65,23 @@ TEST(LoginThrottle, ASprayOfUsernamesStaysBounded) {
 
 }  // namespace
 }  // namespace bead::server
+
+namespace bead::server {
+namespace {
+
+TEST(LoginThrottle, AttemptsInFlightCountTowardsTheLimit) {
+  LoginThrottle t(small());
+  const auto t0 = LoginThrottle::Clock::time_point{} + std::chrono::seconds(1000);
+  t.record_failure("ann", "10.0.0.1", t0);
+  t.record_failure("ann", "10.0.0.1", t0);
+  EXPECT_EQ(t.begin_attempt("ann", "10.0.0.1", t0), 0) << "the third may go ahead";
+  EXPECT_EQ(t.begin_attempt("ann", "10.0.0.2", t0), 1) << "but not a fourth at the same time";
+  t.finish_attempt("ann", "10.0.0.1", true, t0);
+  EXPECT_EQ(t.begin_attempt("ann", "10.0.0.2", t0), 60) << "three failures now";
+  EXPECT_EQ(t.begin_attempt("bob", "10.0.0.1", t0), 0);
+  t.finish_attempt("bob", "10.0.0.1", false, t0);
+  EXPECT_EQ(t.begin_attempt("bob", "10.0.0.1", t0), 0) << "a success is not a failure";
+}
+
+}  // namespace
+}  // namespace bead::server

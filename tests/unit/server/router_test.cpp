@@ -128,7 +128,7 @@ TEST(Router, PassesPrincipalAndRemoteAddress) {
                                             {"remote", c.remote_address}});
   });
   const auto res = router.dispatch(make_request(http::verb::get, "/api/me"),
-                                   Principal{"ann", "therapist"}, "10.0.0.2");
+                                   Principal{"ann", "therapist", 0, ""}, "10.0.0.2");
   EXPECT_EQ(body_of(res), (json{{"user", "ann"}, {"remote", "10.0.0.2"}}));
 }
 

@@ -1,0 +1,511 @@
+// The route matrix (issue 8): every route of the server × {no token, expired token, another
+// therapist, the owning therapist, admin} → the expected status, from ONE table (ROUTES below).
+//
+// So that a new route cannot be forgotten, the table is compared both ways with
+//   - the routes the server registers (parsed from server/*.cpp: Router::add / add_public /
+//     add_websocket and the helpers add_command and add_report_route), and
+//   - the routes docs/api.md documents (every "`VERB /path`" and "`/ws/...`" mention).
+// A route in either list but not in the table fails, and so does a table route in neither.
+//
+// Columns:
+//   none     no token at all
+//   expired  a token (the admin's, so no role can save it) unused for longer than
+//            --token-idle-seconds 10
+//   other    therapist B, who does not own the patient
+//   own      therapist A, who owns the patient (and so its sessions)
+//   admin    the admin, who sees everything
+// Destructive cells (commands, logout, password changes, disabling) get a fixture of their own
+// per cell (a fresh session in the right state, a fresh token, a fresh user), so the cells stay
+// independent of one another and of their order.
+import { describe, test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+import { startServer, makeTempDir } from './lib/server.mjs';
+import {
+  DEMO_PLAN, LIMP, TERMINAL_STATES, clone, expectJson, createPatient, createSession, command,
+  waitForState, waitForSettled, sleep,
+} from './lib/bead.mjs';
+
+const REPO = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const COLUMNS = ['none', 'expired', 'other', 'own', 'admin'];
+const IDLE_S = 10;
+
+// Expected statuses per column, for the kinds of route.
+const everyone = (s) => ({ none: s, expired: s, other: s, own: s, admin: s });
+const anyUser = (s) => ({ none: 401, expired: 401, other: s, own: s, admin: s });
+const owned = (s) => ({ none: 401, expired: 401, other: 404, own: s, admin: s });
+const adminOnly = (s) => ({ none: 401, expired: 401, other: 403, own: 403, admin: s });
+
+const UP_AND_OVER = { kind: 'up_and_over', from: [0.1, 0, 0.02], to: [-0.1, 0.1, 0.02], duration_s: 1, height_m: 0.05 };
+
+// The state a session must be in for a command to succeed.
+const COMMAND_FROM = { start: 'created', pause: 'running', resume: 'paused', stop: 'running', estop: 'running' };
+
+const commandRoute = (cmd) => ({
+  method: 'POST',
+  path: `/api/sessions/{id}/${cmd}`,
+  setup: async (fx) => {
+    const s = await fx.sessionIn(COMMAND_FROM[cmd]);
+    return { params: { id: s.id }, session: s, state: COMMAND_FROM[cmd] };
+  },
+  // A refused command changes nothing; then the session is stopped so nothing keeps running.
+  check: async (fx, col, ctx, status) => {
+    const now = expectJson(await fx.admin.get(`/api/sessions/${ctx.session.id}`), 200, 'GET session');
+    if (status !== 200 && now.state !== ctx.state) {
+      return `refused with ${status} but the session went from ${ctx.state} to ${now.state}`;
+    }
+    return undefined;
+  },
+  cleanup: async (fx, ctx) => fx.stopQuietly(ctx.session.id),
+  expect: owned(200),
+});
+
+// THE table: every route of the server. `params`: how {id}/{username} are filled (a fixture
+// name, see before()); `query`: appended to the path; `body(fx, col, ctx)`: the JSON body;
+// `setup(fx, col)` → {params?, view?, body?...}: a fixture of the cell's own; `check`: an extra
+// check after the cell (a message when it fails); `cleanup`: after the cell.
+export const ROUTES = [
+  { method: 'GET', path: '/healthz', expect: everyone(200) },
+
+  // Accounts
+  {
+    method: 'POST', path: '/api/auth/login',
+    body: (fx) => ({ username: fx.loginUser.username, password: fx.loginUser.password }),
+    expect: everyone(200),
+  },
+  {
+    method: 'POST', path: '/api/auth/logout',
+    // Logout revokes the token it came with: a fresh token of the column's user per cell.
+    setup: async (fx, col) => ({ view: await fx.freshTokenOf(col) }),
+    check: async (fx, col, ctx, status) => {
+      if (status !== 200 || !ctx.view) return undefined;
+      const again = await ctx.view.get('/api/auth/me');
+      return again.status === 401 ? undefined : `after the logout the token still works (HTTP ${again.status})`;
+    },
+    expect: anyUser(200),
+  },
+  { method: 'GET', path: '/api/auth/me', expect: anyUser(200) },
+  {
+    method: 'POST', path: '/api/auth/password',
+    // Changing one's password revokes all one's tokens: a fresh user of the column's role.
+    setup: async (fx, col) => {
+      if (col === 'none' || col === 'expired') return {};
+      const u = await fx.freshUser(col === 'admin' ? 'admin' : 'therapist', true);
+      return { view: u.view, user: u };
+    },
+    body: (fx, col, ctx) => ({
+      current_password: ctx.user?.password ?? 'not-the-password-at-all',
+      new_password: 'a brand new password 0123',
+    }),
+    expect: anyUser(200),
+  },
+  { method: 'GET', path: '/api/users', expect: adminOnly(200) },
+  {
+    method: 'POST', path: '/api/users',
+    body: (fx) => ({ username: fx.nextName('mx-new'), role: 'therapist', password: 'password of a new user' }),
+    expect: adminOnly(201),
+  },
+  {
+    method: 'POST', path: '/api/users/{username}/password',
+    setup: async (fx) => ({ params: { username: (await fx.freshUser('therapist', false)).username } }),
+    body: () => ({ password: 'set by the admin 0123' }),
+    expect: adminOnly(200),
+  },
+  {
+    method: 'POST', path: '/api/users/{username}/disable',
+    setup: async (fx) => ({ params: { username: (await fx.freshUser('therapist', false)).username } }),
+    check: async (fx, col, ctx, status) => {
+      const users = expectJson(await fx.admin.get('/api/users'), 200, 'GET /api/users').users;
+      const u = users.find((x) => x.username === ctx.params.username);
+      if (!u) return `user ${ctx.params.username} is not listed`;
+      if (status === 200 && !u.disabled) return 'answered 200 but the user is not disabled';
+      if (status !== 200 && u.disabled) return `refused with ${status} but the user was disabled`;
+      return undefined;
+    },
+    expect: adminOnly(200),
+  },
+  { method: 'GET', path: '/api/audit', expect: adminOnly(200) },
+
+  // Plans, trajectories
+  { method: 'GET', path: '/api/demo-plan', expect: anyUser(200) },
+  { method: 'POST', path: '/api/trajectories/preview', body: () => ({ spec: UP_AND_OVER, rate_hz: 10 }), expect: anyUser(200) },
+
+  // Patients
+  { method: 'POST', path: '/api/patients', body: (fx, col) => ({ display_name: `MX-${col}` }), expect: anyUser(201) },
+  { method: 'GET', path: '/api/patients', expect: anyUser(200) },
+  { method: 'GET', path: '/api/patients/{id}', params: { id: 'patient' }, expect: owned(200) },
+  { method: 'GET', path: '/api/patients/{id}/sessions', params: { id: 'patient' }, expect: owned(200) },
+  { method: 'GET', path: '/api/patients/{id}/progress', params: { id: 'patient' }, expect: owned(200) },
+  // format=html: a PDF may be 503 while chromium is busy.
+  { method: 'GET', path: '/api/patients/{id}/report', query: '?format=html', params: { id: 'patient' }, expect: owned(200) },
+
+  // Sessions
+  {
+    method: 'POST', path: '/api/sessions',
+    body: (fx) => ({ patient_id: fx.patient.id, plan: clone(DEMO_PLAN), patient_model: { ...LIMP }, pacing: 'fast' }),
+    expect: owned(201), // another therapist: 404 (field patient_id), as if the patient did not exist
+  },
+  { method: 'GET', path: '/api/sessions/{id}', params: { id: 'session' }, expect: owned(200) },
+  ...['start', 'pause', 'resume', 'stop', 'estop'].map(commandRoute),
+  { method: 'GET', path: '/api/sessions/{id}/trials', params: { id: 'session' }, expect: owned(200) },
+  { method: 'GET', path: '/api/sessions/{id}/events', params: { id: 'session' }, expect: owned(200) },
+  { method: 'GET', path: '/api/sessions/{id}/telemetry', query: '?format=csv', params: { id: 'session' }, expect: owned(200) },
+  { method: 'GET', path: '/api/sessions/{id}/export', query: '?format=json', params: { id: 'session' }, expect: owned(200) },
+  { method: 'GET', path: '/api/sessions/{id}/report', query: '?format=html', params: { id: 'session' }, expect: owned(200) },
+
+  // WebSocket: the upgrade refused (401/404) or accepted (101).
+  { method: 'WS', path: '/ws/sessions/{id}', params: { id: 'session' }, expect: { none: 401, expired: 401, other: 404, own: 101, admin: 101 } },
+];
+
+// Known server bugs: "METHOD /pattern" → why; that route's test is marked todo (see the report).
+const KNOWN_BUGS = {};
+
+const routeKey = (method, p) => `${method} ${p.replace(/\{[^}/]*\}/g, '{}')}`;
+
+// ---- The routes the server registers, read from its sources. ----
+function lineOf(text, offset) {
+  return text.slice(0, offset).split('\n').length;
+}
+
+// The body of the function `name` defined in `text`: [start, end) offsets, or null.
+function functionBody(text, name) {
+  const m = new RegExp(`\\n(?:template <[^>]*>\\s*)?[\\w:<>]+\\s+${name}\\s*\\(`).exec(text);
+  if (!m) return null;
+  const open = text.indexOf('{', m.index);
+  let depth = 0;
+  for (let i = open; i < text.length; i++) {
+    if (text[i] === '{') depth++;
+    else if (text[i] === '}' && --depth === 0) return [m.index, i + 1];
+  }
+  return null;
+}
+
+export function routesFromSources(serverDir = path.join(REPO, 'server')) {
+  const found = new Map(); // key → "file:line"
+  const problems = [];
+  const add = (method, pattern, where) => {
+    if (!found.has(routeKey(method, pattern))) found.set(routeKey(method, pattern), where);
+  };
+  for (const name of fs.readdirSync(serverDir).filter((f) => f.endsWith('.cpp')).sort()) {
+    const text = fs.readFileSync(path.join(serverDir, name), 'utf8');
+    const helpers = ['add_command', 'add_report_route'].map((f) => functionBody(text, f)).filter(Boolean);
+    const inHelper = (offset) => helpers.some(([a, b]) => offset >= a && offset < b);
+
+    // Router::add(verb, pattern, ...) and add_public(verb, pattern, ...), on any Router object.
+    for (const m of text.matchAll(/\.\s*(add|add_public)\s*\(\s*http::verb::(\w+)\s*,\s*("([^"]*)"|[^,]+)/g)) {
+      const where = `server/${name}:${lineOf(text, m.index)}`;
+      if (m[4] !== undefined) add(m[2].replace(/_$/, '').toUpperCase(), m[4], where); // verb::delete_
+      else if (!inHelper(m.index)) problems.push(`${where}: a route registered with a pattern that is not a string literal (${m[3].trim()}); teach routesFromSources in ${path.basename(fileURLToPath(import.meta.url))} how to read it`);
+    }
+    for (const m of text.matchAll(/\.\s*add_websocket\s*\(\s*("([^"]*)"|[^,]+)/g)) {
+      const where = `server/${name}:${lineOf(text, m.index)}`;
+      if (m[2] !== undefined) add('WS', m[2], where);
+      else problems.push(`${where}: a WebSocket route whose pattern is not a string literal (${m[1].trim()})`);
+    }
+    // add_report_route(router, "/api/...", ...): GET pattern.
+    for (const m of text.matchAll(/\badd_report_route\s*\(\s*\w+\s*,\s*"([^"]*)"/g)) {
+      add('GET', m[1], `server/${name}:${lineOf(text, m.index)}`);
+    }
+    // add_command: POST <prefix> + the command's name, for each command it is called with.
+    const cmdBody = functionBody(text, 'add_command');
+    if (cmdBody) {
+      const body = text.slice(...cmdBody);
+      const prefix = /"([^"]*)"\s*\+\s*std::string\s*\(\s*to_string\s*\(\s*command\s*\)\s*\)/.exec(body)?.[1];
+      const verb = /http::verb::(\w+)/.exec(body)?.[1];
+      if (!prefix || !verb) problems.push(`server/${name}: cannot read the pattern of add_command`);
+      const rest = text.slice(0, cmdBody[0]) + text.slice(cmdBody[1]);
+      const commands = [];
+      for (const m of rest.matchAll(/for\s*\(\s*auto\s+(\w+)\s*:\s*\{([^}]*)\}\s*\)\s*add_command\s*\([^;]*\b\1\s*\)/g)) {
+        for (const c of m[2].matchAll(/SessionCommand::(\w+)/g)) commands.push(c[1]);
+      }
+      for (const m of rest.matchAll(/\badd_command\s*\([^;]*SessionCommand::(\w+)\s*\)/g)) commands.push(m[1]);
+      const calls = [...rest.matchAll(/\badd_command\s*\(/g)].length;
+      if (calls > 0 && commands.length === 0) problems.push(`server/${name}: add_command is called but its commands cannot be read`);
+      for (const c of commands) if (prefix && verb) add(verb.toUpperCase(), prefix + c, `server/${name} (add_command ${c})`);
+    }
+  }
+  return { routes: found, problems };
+}
+
+// ---- The routes docs/api.md documents. ----
+export function routesFromDocs(file = path.join(REPO, 'docs', 'api.md')) {
+  const text = fs.readFileSync(file, 'utf8');
+  const found = new Map(); // key → "docs/api.md:line"
+  for (const m of text.matchAll(/`([^`\n]+)`/g)) {
+    const span = m[1].trim();
+    const where = `docs/api.md:${lineOf(text, m.index)}`;
+    let method;
+    let rest;
+    const verb = /^(GET|POST|PUT|PATCH|DELETE|HEAD|OPTIONS)\s+(\/\S.*)$/.exec(span);
+    if (verb) [, method, rest] = verb;
+    else if (/^\/ws\/\S+$/.test(span)) [method, rest] = ['WS', span];
+    else continue;
+    // "/api/x/{id}/report[?format=html|pdf]", "/api/x?format=csv", "/api/audit[?limit=..][&before=..]"
+    let p = rest.replace(/\[[^\]]*\]/g, '').split('?')[0].trim();
+    // "/api/sessions/{id}/start | pause | resume": one route per alternative.
+    const bar = p.indexOf('|');
+    const paths = [];
+    if (bar >= 0) {
+      const base = p.slice(0, p.lastIndexOf('/', bar) + 1);
+      for (const alt of p.slice(base.length).split('|')) paths.push(base + alt.trim());
+    } else {
+      paths.push(p.split(/\s/)[0]);
+    }
+    for (const one of paths) {
+      const key = routeKey(method, one.replace(/[….]+$/, ''));
+      if (!found.has(key)) found.set(key, where);
+    }
+  }
+  return found;
+}
+
+function compare(tableKeys, other, otherName) {
+  const missingFromTable = [...other.keys()].filter((k) => !tableKeys.has(k));
+  const notInOther = [...tableKeys].filter((k) => !other.has(k));
+  const lines = [];
+  if (missingFromTable.length) {
+    lines.push(`${otherName} has routes that the route matrix (ROUTES in route_matrix.test.mjs) lacks — add a row with the expected status per column:`);
+    for (const k of missingFromTable) lines.push(`  ${k}   (${other.get(k)})`);
+  }
+  if (notInOther.length) {
+    lines.push(`the route matrix has routes that ${otherName} lacks:`);
+    for (const k of notInOther) lines.push(`  ${k}`);
+  }
+  return lines;
+}
+
+describe('route matrix: the table lists every route, and only real ones', () => {
+  const tableKeys = new Set(ROUTES.map((r) => routeKey(r.method, r.path)));
+
+  test('the table has each route once', () => {
+    const seen = new Set();
+    const twice = ROUTES.map((r) => routeKey(r.method, r.path)).filter((k) => seen.has(k) || !seen.add(k));
+    assert.deepEqual(twice, [], 'routes listed twice in ROUTES');
+    for (const r of ROUTES) {
+      assert.deepEqual(Object.keys(r.expect).sort(), [...COLUMNS].sort(), `${r.method} ${r.path}: an expected status for every column`);
+    }
+  });
+
+  test('every route the server registers (server/*.cpp) is in the table, and every table route is registered', () => {
+    const { routes, problems } = routesFromSources();
+    assert.ok(routes.size >= 20, `expected to find the server's routes in server/*.cpp, found ${routes.size}: ${[...routes.keys()].join(', ')}`);
+    const lines = [...problems, ...compare(tableKeys, routes, 'server/*.cpp')];
+    assert.deepEqual(lines, [], lines.join('\n'));
+  });
+
+  test('the readers would notice a new route (self-check on altered copies of the sources and docs)', () => {
+    const tmp = makeTempDir('bead-it-matrix-src-');
+    try {
+      const dir = path.join(tmp.dir, 'server');
+      fs.mkdirSync(dir);
+      for (const f of fs.readdirSync(path.join(REPO, 'server')).filter((x) => x.endsWith('.cpp'))) {
+        fs.copyFileSync(path.join(REPO, 'server', f), path.join(dir, f));
+      }
+      fs.appendFileSync(path.join(dir, 'api_routes.cpp'), [
+        'void more(Router& router) {',
+        '  router.add(http::verb::delete_, "/api/patients/{id}", h);',
+        '  router.add_public(',
+        '      http::verb::get, "/api/public-thing", h);',
+        '  add_report_route(router, "/api/plans/{id}/report", "plan-", slots, r);',
+        '  router.add(http::verb::get, computed_pattern, h);',
+        '}',
+      ].join('\n'));
+      const { routes, problems } = routesFromSources(dir);
+      for (const k of ['DELETE /api/patients/{}', 'GET /api/public-thing', 'GET /api/plans/{}/report', 'POST /api/sessions/{}/estop']) {
+        assert.ok(routes.has(k), `the source reader should find ${k}; found ${[...routes.keys()].join(', ')}`);
+      }
+      assert.equal(problems.length, 1, `a registration it cannot read is reported: ${JSON.stringify(problems)}`);
+      assert.match(problems[0], /computed_pattern/);
+
+      const doc = path.join(tmp.dir, 'api.md');
+      fs.writeFileSync(doc, [
+        '`DELETE /api/patients/{id}` → 204; `GET /api/things/{thing}/report[?format=html|pdf]`',
+        'Commands `POST /api/robots/{id}/home | park`; `GET /api/audit[?limit=1..1000 (100)][&before=<id>]`',
+        '## WebSocket `/ws/robots/{id}`; `GET /api/x?format=csv` and `export?format=csv` (no verb: not a route)',
+      ].join('\n'));
+      assert.deepEqual([...routesFromDocs(doc).keys()].sort(), [
+        'DELETE /api/patients/{}', 'GET /api/audit', 'GET /api/things/{}/report', 'GET /api/x',
+        'POST /api/robots/{}/home', 'POST /api/robots/{}/park', 'WS /ws/robots/{}',
+      ]);
+    } finally {
+      tmp.cleanup();
+    }
+  });
+
+  test('every route docs/api.md documents is in the table, and every table route is documented', () => {
+    const routes = routesFromDocs();
+    assert.ok(routes.size >= 10, `expected to find routes in docs/api.md, found ${routes.size}`);
+    const lines = compare(tableKeys, routes, 'docs/api.md');
+    assert.deepEqual(lines, [], lines.join('\n'));
+  });
+});
+
+describe('route matrix: every route × {none, expired, other, own, admin}', () => {
+  let tmp;
+  let server;
+  const fx = {};
+  const results = new Map(); // route key → {col: status}
+  let keepAlive;
+
+  before(async () => {
+    tmp = makeTempDir('bead-it-matrix-');
+    server = await startServer({ dbPath: path.join(tmp.dir, 'bead.db'), dir: tmp.dir, args: ['--token-idle-seconds', String(IDLE_S)] });
+    fx.server = server;
+    fx.admin = server;
+
+    // The expired token: the admin's second login, used once now and then left unused.
+    const expiredLogin = await server.login('admin', server.adminPassword);
+    assert.equal(expiredLogin.status, 200, `second admin login: HTTP ${expiredLogin.status} ${expiredLogin.text}`);
+    const expiredAt = Date.now();
+    fx.expiredToken = expiredLogin.json.token;
+    expectJson(await server.as(fx.expiredToken).get('/api/auth/me'), 200, 'the token-to-expire works at first');
+
+    let n = 0;
+    fx.nextName = (prefix) => `${prefix}-${++n}`;
+    const passwords = new Map();
+    const addUser = async (username, role) => {
+      const password = `password of ${username} 0123`;
+      expectJson(await server.post('/api/users', { username, role, password }), 201, `POST /api/users ${username}`);
+      passwords.set(username, password);
+      return { username, password };
+    };
+    // A user of its own for a destructive cell; `login`: with a view (logged in).
+    fx.freshUser = async (role, login) => {
+      const u = await addUser(fx.nextName(`mx-${role}`), role);
+      if (login) u.view = await server.loginAs(u.username, u.password);
+      return u;
+    };
+    const A = await addUser('ann', 'therapist');
+    const B = await addUser('bob', 'therapist');
+    fx.loginUser = await addUser('mx-login', 'therapist');
+    fx.own = await server.loginAs(A.username, A.password);
+    fx.other = await server.loginAs(B.username, B.password);
+    const userOf = { other: B.username, own: A.username, admin: 'admin' };
+    fx.freshTokenOf = async (col) => {
+      if (col === 'none' || col === 'expired') return undefined;
+      const username = userOf[col];
+      return server.loginAs(username, username === 'admin' ? server.adminPassword : passwords.get(username));
+    };
+
+    // Tokens expire after IDLE_S unused: the fixture tokens are kept in use.
+    keepAlive = setInterval(() => {
+      for (const v of [fx.own, fx.other, server]) v.get('/api/auth/me').catch(() => {});
+    }, 1000);
+
+    fx.patient = await createPatient(fx.own, { display_name: 'MX-P', birth_year: 1960, affected_side: 'right' });
+    let s = await createSession(fx.own, fx.patient.id, { pacing: 'fast' });
+    await command(fx.own, s.id, 'start');
+    await waitForState(fx.own, s.id, 'completed', 30_000);
+    s = await waitForSettled(fx.own, s.id);
+    fx.session = s;
+
+    fx.sessionIn = async (state) => {
+      const created = await createSession(fx.own, fx.patient.id, { pacing: state === 'created' ? 'fast' : 'realtime' });
+      if (state === 'created') return created;
+      await command(fx.own, created.id, 'start');
+      await waitForState(fx.own, created.id, 'running', 10_000);
+      if (state === 'paused') {
+        await command(fx.own, created.id, 'pause');
+        await waitForState(fx.own, created.id, 'paused', 10_000);
+      }
+      return created;
+    };
+    fx.stopQuietly = async (id) => {
+      const now = expectJson(await server.get(`/api/sessions/${id}`), 200, `GET /api/sessions/${id}`);
+      if (!TERMINAL_STATES.includes(now.state) && now.state !== 'created') {
+        await server.request('POST', `/api/sessions/${id}/stop`);
+      }
+    };
+    fx.views = { none: server, expired: server.as(fx.expiredToken), other: fx.other, own: fx.own, admin: server };
+
+    // Let the expired token pass its idle expiry (whole seconds are stored: 2 s to spare).
+    const wait = expiredAt + (IDLE_S + 2) * 1000 - Date.now();
+    if (wait > 0) await sleep(wait);
+  });
+
+  after(async () => {
+    clearInterval(keepAlive);
+    if (server) {
+      const exit = await server.stop();
+      assert.equal(exit.killed, false, `bead serve had to be killed; log:\n${server.logTail()}`);
+    }
+    tmp?.cleanup();
+  });
+
+  async function runCell(route, col) {
+    const ctx = (route.setup ? await route.setup(fx, col) : {}) ?? {};
+    const params = {};
+    for (const [k, v] of Object.entries(route.params ?? {})) params[k] = fx[v].id;
+    Object.assign(params, ctx.params ?? {});
+    ctx.params = params;
+    const target = route.path.replace(/\{(\w+)\}/g, (_, k) => {
+      assert.ok(params[k] !== undefined, `${route.method} ${route.path}: no value for {${k}}`);
+      return encodeURIComponent(String(params[k]));
+    }) + (route.query ?? '');
+    const view = col === 'none' ? server : ctx.view ?? fx.views[col];
+    const auth = col !== 'none';
+    let status;
+    let detail = '';
+    try {
+      if (route.method === 'WS') {
+        try {
+          const ws = await view.openWs(target, { auth });
+          status = 101;
+          await ws.close();
+        } catch (e) {
+          if (e.statusCode === undefined) throw e;
+          status = e.statusCode;
+          detail = e.body ?? '';
+        }
+      } else {
+        const json = route.body ? route.body(fx, col, ctx) : undefined;
+        const res = await view.request(route.method, target, { json, auth });
+        status = res.status;
+        detail = res.text;
+      }
+      const problem = route.check ? await route.check(fx, col, ctx, status) : undefined;
+      return { status, detail, target, problem };
+    } finally {
+      if (route.cleanup) await route.cleanup(fx, ctx);
+    }
+  }
+
+  for (const route of ROUTES) {
+    const key = routeKey(route.method, route.path);
+    const bug = KNOWN_BUGS[key];
+    test(`${route.method} ${route.path}${route.query ?? ''}`, { todo: bug }, async (t) => {
+      const got = {};
+      const wrong = [];
+      for (const col of COLUMNS) {
+        const cell = await runCell(route, col);
+        got[col] = cell.status;
+        if (cell.status !== route.expect[col]) {
+          wrong.push(`${col}: ${route.method} ${cell.target} → expected ${route.expect[col]}, got ${cell.status} ${cell.detail.slice(0, 200)}`);
+        }
+        if (cell.problem) wrong.push(`${col}: ${route.method} ${cell.target}: ${cell.problem}`);
+      }
+      results.set(key, got);
+      t.diagnostic(`${COLUMNS.map((c) => `${c}=${got[c]}`).join(' ')}`);
+      assert.deepEqual(wrong, [], `${route.method} ${route.path}:\n${wrong.join('\n')}`);
+    });
+  }
+
+  test('the results, as a table', (t) => {
+    const width = Math.max(...ROUTES.map((r) => `${r.method} ${r.path}`.length));
+    const head = `${'route'.padEnd(width)}  ${COLUMNS.map((c) => c.padStart(7)).join(' ')}`;
+    t.diagnostic(head);
+    for (const r of ROUTES) {
+      const got = results.get(routeKey(r.method, r.path));
+      const cells = COLUMNS.map((c) => {
+        if (!got) return '-'.padStart(7);
+        const mark = got[c] === r.expect[c] ? '' : `!${r.expect[c]}`;
+        return `${got[c]}${mark}`.padStart(7);
+      });
+      t.diagnostic(`${`${r.method} ${r.path}`.padEnd(width)}  ${cells.join(' ')}`);
+    }
+    t.diagnostic('(!N: N was expected)');
+  });
+});
