@@ -20,14 +20,6 @@ using engine::Error;
 using engine::Result;
 using nlohmann::json;
 
-Result<json> body_json(const RequestContext& c) {
-  json body = json::parse(c.request.body(), nullptr, false);
-  if (body.is_discarded()) return Error{"malformed_json", "the request body is not valid JSON", ""};
-  if (!body.is_object())
-    return Error{"malformed_json", "the request body must be a JSON object", ""};
-  return body;
-}
-
 void add_command(Router& router, SessionService& service, engine::SessionCommand command) {
   const std::string path = "/api/sessions/{id}/" + std::string(to_string(command));
   router.add(http::verb::post, path,

@@ -17,13 +17,6 @@ using engine::Error;
 using engine::Result;
 using nlohmann::json;
 
-Result<json> body_object(const RequestContext& c) {
-  json body = json::parse(c.request.body(), nullptr, false);
-  if (body.is_discarded() || !body.is_object())
-    return Error{"malformed_json", "the request body must be a JSON object", ""};
-  return body;
-}
-
 Response too_many(const Error& e, int retry_after_s) {
   Response res = error_reply(e);
   res.set(http::field::retry_after, std::to_string(retry_after_s));
@@ -58,7 +51,7 @@ std::string password_field(JsonReader& r, std::string_view name) {
 
 void add_auth_routes(Router& router, AuthService& auth, const AuthRoutesConfig& config) {
   router.add_public(http::verb::post, "/api/auth/login", [&auth, config](const RequestContext& c) {
-    auto body = body_object(c);
+    auto body = body_json(c);
     if (!body) return error_reply(body.error());
     JsonReader r(*body, "");
     r.only({"username", "password"});
@@ -103,7 +96,7 @@ void add_auth_routes(Router& router, AuthService& auth, const AuthRoutesConfig& 
   });
 
   router.add(http::verb::post, "/api/auth/password", [&auth](const RequestContext& c) {
-    auto body = body_object(c);
+    auto body = body_json(c);
     if (!body) return error_reply(body.error());
     JsonReader r(*body, "");
     r.only({"current_password", "new_password"});
@@ -130,7 +123,7 @@ void add_auth_routes(Router& router, AuthService& auth, const AuthRoutesConfig& 
   });
 
   router.add(http::verb::post, "/api/users", [&auth](const RequestContext& c) {
-    auto body = body_object(c);
+    auto body = body_json(c);
     if (!body) return error_reply(body.error());
     JsonReader r(*body, "");
     r.only({"username", "role", "password"});
@@ -144,7 +137,7 @@ void add_auth_routes(Router& router, AuthService& auth, const AuthRoutesConfig& 
   });
 
   router.add(http::verb::post, "/api/users/{username}/password", [&auth](const RequestContext& c) {
-    auto body = body_object(c);
+    auto body = body_json(c);
     if (!body) return error_reply(body.error());
     JsonReader r(*body, "");
     r.only({"password"});

@@ -39,4 +39,12 @@ engine::Result<std::int64_t> id_param(const RequestContext& c, std::string_view 
   return id;
 }
 
+engine::Result<nlohmann::json> body_json(const RequestContext& c) {
+  nlohmann::json body = nlohmann::json::parse(c.request.body(), nullptr, false);
+  if (body.is_discarded()) return Error{"malformed_json", "the request body is not valid JSON", ""};
+  if (!body.is_object())
+    return Error{"malformed_json", "the request body must be a JSON object", ""};
+  return body;
+}
+
 }  // namespace bead::server

@@ -22,6 +22,9 @@ Response error_reply(const engine::Error& error);
 // A result as a JSON reply: the value with `ok`, or the error.
 Response reply(const engine::Result<nlohmann::json>& result, http::status ok = http::status::ok);
 
+// The request body as a JSON object; "malformed_json" when it is not JSON or not an object.
+engine::Result<nlohmann::json> body_json(const RequestContext& c);
+
 // The path parameter `name` as a positive id; "not_found" otherwise.
 engine::Result<std::int64_t> id_param(const RequestContext& c, std::string_view name = "id");
 

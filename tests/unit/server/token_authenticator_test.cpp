@@ -62,7 +62,9 @@ TEST_F(TokenAuthenticatorTest, CookieChangesNeedTheCsrfTokenBearerOnesDoNot) {
   TokenAuthenticator authenticator(*auth_);
   auto get = request(http::verb::get);
   get.insert(http::field::cookie, "bead_token=" + token_);
-  EXPECT_EQ(authenticator.authenticate(get)->user, "ann");
+  auto by_cookie = authenticator.authenticate(get);
+  ASSERT_TRUE(by_cookie.ok()) << by_cookie.error().code << ": " << by_cookie.error().message;
+  EXPECT_EQ(by_cookie->user, "ann");
 
   auto post = request(http::verb::post);
   post.insert(http::field::cookie, "bead_token=" + token_);
@@ -70,10 +72,13 @@ TEST_F(TokenAuthenticatorTest, CookieChangesNeedTheCsrfTokenBearerOnesDoNot) {
   ASSERT_FALSE(refused.ok());
   EXPECT_EQ(refused.error().code, "forbidden");
   EXPECT_EQ(refused.error().field, "X-CSRF-Token");
-  post.set(kCsrfHeader, csrf_.substr(0, 63) + "0");
+  std::string wrong = csrf_;
+  wrong.back() = wrong.back() == '0' ? '1' : '0';  // one hex digit off
+  post.set(kCsrfHeader, wrong);
   EXPECT_EQ(authenticator.authenticate(post).error().code, "forbidden");
   post.set(kCsrfHeader, csrf_);
-  EXPECT_TRUE(authenticator.authenticate(post).ok());
+  auto with_csrf = authenticator.authenticate(post);
+  EXPECT_TRUE(with_csrf.ok()) << with_csrf.error().message;
 
   auto bearer = request(http::verb::post);
   bearer.set(http::field::authorization, "Bearer " + token_);
