@@ -160,8 +160,6 @@ export const ROUTES = [
   { method: 'WS', path: '/ws/sessions/{id}', params: { id: 'session' }, expect: { none: 401, expired: 401, other: 404, own: 101, admin: 101 } },
 ];
 
-// Known server bugs: "METHOD /pattern" → why; that route's test is marked todo (see the report).
-const KNOWN_BUGS = {};
 
 const routeKey = (method, p) => `${method} ${p.replace(/\{[^}/]*\}/g, '{}')}`;
 
@@ -475,8 +473,7 @@ describe('route matrix: every route × {none, expired, other, own, admin}', () =
 
   for (const route of ROUTES) {
     const key = routeKey(route.method, route.path);
-    const bug = KNOWN_BUGS[key];
-    test(`${route.method} ${route.path}${route.query ?? ''}`, { todo: bug }, async (t) => {
+    test(`${route.method} ${route.path}${route.query ?? ''}`, async (t) => {
       const got = {};
       const wrong = [];
       for (const col of COLUMNS) {
