@@ -33,5 +33,7 @@ foreach(t ${browser_tests})
   set_tests_properties(browser.${n} PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
                        ENVIRONMENT "BEAD_BIN=$<TARGET_FILE:bead>;BEAD_WEB=${CMAKE_SOURCE_DIR}/web;BEAD_ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts")
 endforeach()
+# Ten minutes of a live session in the browser (BEAD_SOAK_SECONDS, default 600) plus its setup.
+set_tests_properties(browser.soak PROPERTIES TIMEOUT 1200)
 
 add_subdirectory(bench)

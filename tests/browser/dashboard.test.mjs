@@ -8,114 +8,24 @@
 // dashboard-failure.png when a step fails).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
-import { createRequire } from 'node:module';
-import fs from 'node:fs';
-import os from 'node:os';
-import path from 'node:path';
 
-const BIN = process.env.BEAD_BIN;
-const WEB = process.env.BEAD_WEB;
-const ARTIFACTS = process.env.BEAD_ARTIFACTS || path.join(os.tmpdir(), 'bead-artifacts');
-const CHROMIUM = process.env.BEAD_CHROMIUM || '/usr/bin/chromium';
-
-if (!BIN || !WEB) throw new Error('set BEAD_BIN (the bead binary) and BEAD_WEB (the web/ directory)');
-if (!fs.existsSync(BIN)) throw new Error(`BEAD_BIN=${BIN} does not exist; build it first (cmake --build build --target bead)`);
-if (!fs.existsSync(path.join(WEB, 'vendor', 'uPlot.esm.js'))) {
-  throw new Error(`${WEB}/vendor/uPlot.esm.js is missing; run scripts/setup (or node web/tools/vendor.mjs)`);
-}
-
-const require = createRequire(path.join(WEB, 'package.json'));
-let chromium;
-try {
-  ({ chromium } = require('playwright-core'));
-} catch (err) {
-  throw new Error(`playwright-core is not installed in ${WEB}/node_modules; run scripts/setup (${err.message})`);
-}
+import { startServer, launchBrowser, waitFor, waitState, hooks, logIn, watchPage, artifact } from './lib/harness.mjs';
 
 let server;
-let serverLog = '';
 let baseUrl;
-let browser;
-let tmpDir;
 let adminPassword;
-
-function logTail() {
-  return serverLog.length > 4000 ? `…${serverLog.slice(-4000)}` : serverLog;
-}
-
-function startServer() {
-  tmpDir = fs.mkdtempSync(path.join(os.tmpdir(), 'bead-browser-'));
-  const args = ['serve', '--bind', '127.0.0.1', '--port', '0', '--db', path.join(tmpDir, 'bead.db'), '--web-root', WEB];
-  server = spawn(BIN, args, { stdio: ['ignore', 'pipe', 'pipe'] });
-  const append = (d) => { serverLog += d.toString(); if (serverLog.length > 100_000) serverLog = serverLog.slice(-50_000); };
-  server.stderr.on('data', append);
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error(`bead serve printed no "listening on" line within 15 s:\n${logTail()}`)), 15_000);
-    let buf = '';
-    server.stdout.on('data', (d) => {
-      append(d);
-      buf += d.toString();
-      const pw = /first start: created user "admin" with password (\S+)/.exec(buf);
-      if (pw) adminPassword = pw[1];
-      const m = /listening on (http:\/\/[\d.]+:(\d+))/.exec(buf);
-      if (m) { clearTimeout(timer); resolve(m[1]); }
-    });
-    server.on('exit', (code, sig) => {
-      clearTimeout(timer);
-      reject(new Error(`bead serve exited (code ${code}, signal ${sig}) before listening:\n${logTail()}`));
-    });
-    server.on('error', (err) => { clearTimeout(timer); reject(new Error(`cannot start ${BIN}: ${err.message}`)); });
-  });
-}
+let browser;
 
 before(async () => {
-  baseUrl = await startServer();
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync'],
-  });
+  server = await startServer();
+  ({ baseUrl, adminPassword } = server);
+  browser = await launchBrowser();
 });
 
 after(async () => {
   if (browser) await browser.close().catch(() => {});
-  if (server && server.exitCode === null && server.signalCode === null) {
-    const exited = new Promise((r) => server.once('exit', r));
-    server.kill('SIGTERM');
-    const t = setTimeout(() => server.kill('SIGKILL'), 5000);
-    await exited;
-    clearTimeout(t);
-  }
-  if (tmpDir) fs.rmSync(tmpDir, { recursive: true, force: true });
+  if (server) await server.stop();
 });
-
-/** page.waitForFunction with a message that says what was awaited and what the page showed. */
-async function waitFor(page, what, fn, arg, timeout = 10_000) {
-  try {
-    await page.waitForFunction(fn, arg, { timeout, polling: 50 });
-  } catch (err) {
-    const hooks = await page.evaluate(() => JSON.stringify(window.__bead ?? null)).catch(() => 'unavailable');
-    const errText = await page.evaluate(() => document.querySelector('#command-error')?.textContent || '').catch(() => '');
-    throw new Error(`timed out after ${timeout / 1000} s waiting for ${what}\n  window.__bead = ${hooks}`
-      + (errText ? `\n  #command-error: ${errText}` : '') + `\n  (${err.message.split('\n')[0]})`);
-  }
-}
-
-const waitState = (page, state, timeout = 10_000) => waitFor(page, `session state "${state}" in #state`,
-  (s) => document.querySelector('#state')?.dataset.state === s, state, timeout);
-
-const hooks = (page) => page.evaluate(() => ({ ...window.__bead }));
-
-/** Logs in through the login form; the dashboard then loads. */
-async function logIn(page, username, password) {
-  await page.waitForSelector('#login-form', { state: 'visible' });
-  await page.fill('#login-username', username);
-  await page.fill('#login-password', password);
-  await page.click('#login-submit');
-  await waitFor(page, `the dashboard as ${username}`, (u) => window.__bead?.user === u && window.__bead?.route !== 'login', username);
-}
 
 async function createSessionFromDemo(page, patientUrl) {
   await page.goto(patientUrl);
@@ -127,17 +37,9 @@ async function createSessionFromDemo(page, patientUrl) {
 }
 
 test('dashboard: patient, session from the demo plan, live view, pause, resume, E-STOP', { timeout: 90_000 }, async () => {
-  fs.mkdirSync(ARTIFACTS, { recursive: true });
   const context = await browser.newContext({ viewport: { width: 1440, height: 900 } });
   const page = await context.newPage();
-  const pageErrors = [];
-  const failedRequests = [];
-  page.on('pageerror', (err) => pageErrors.push(err.message));
-  // 4xx answers the test provokes show up as "Failed to load resource" console errors: not page errors.
-  page.on('console', (msg) => {
-    if (msg.type() === 'error' && !/Failed to load resource/.test(msg.text())) pageErrors.push(`console: ${msg.text()}`);
-  });
-  page.on('response', (res) => { if (res.status() >= 500 || (res.status() === 404 && !res.url().includes('/api/'))) failedRequests.push(`${res.status()} ${res.url()}`); });
+  const { errors: pageErrors, failed: failedRequests } = watchPage(page);
 
   try {
     await page.goto(`${baseUrl}/`);
@@ -150,7 +52,7 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     await page.fill('#login-password', 'not-the-password');
     await page.click('#login-submit');
     await waitFor(page, 'the login error', () => /wrong username or password/.test(document.querySelector('[data-testid="login-error"]')?.textContent || ''));
-    await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-login.png') });
+    await page.screenshot({ path: artifact('dashboard-login.png') });
     await logIn(page, 'admin', adminPassword);
     assert.equal(await page.textContent('#user-name'), 'admin', 'the user name is shown');
     assert.equal(await page.textContent('#user-role'), 'admin', 'and the role');
@@ -181,20 +83,25 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     // The engine samples the planned movements: paths and the planned speed profile.
     await waitFor(page, 'the server preview of the demo plan', () => window.__bead.planPreviews >= 1
       && window.__bead.planSpeedPoints > 100 && window.__bead.planPreviewError === null);
+    // The plan as JSON (the builder's other face): a time map the mode cannot take is named by
+    // the server's preview, beside the builder's time-map field.
+    await page.click('#plan-json-box summary');
     const steep = structuredClone(demoPlan);
     steep.exercises[0].time_map = { kind: 'quadratic', b_per_s: 5 };
     await page.fill('#plan-json', JSON.stringify(steep, null, 2));
     await waitFor(page, 'the preview naming the time map field', () => {
       const s = document.querySelector('#plan-summary');
-      return /exercises\[0\]\.time_map\.b_per_s: 5 is outside \[0, 2\.66/.test(s?.textContent || '') && s.classList.contains('bad');
+      const slot = document.querySelector('[data-field="plan.exercises[0].time_map"] .field-error');
+      return /b_per_s: 5 is outside \[0, 2\.66/.test(s?.textContent || '') && s.classList.contains('bad')
+        && slot && !slot.hidden && /b_per_s/.test(slot.textContent);
     });
     const bad = structuredClone(demoPlan);
     bad.exercises[0].targets[1] = [0.9, 0, 0];
     await page.fill('#plan-json', JSON.stringify(bad, null, 2));
     await page.click('#create-session');
-    await waitFor(page, 'the 422 for the target outside the workspace, next to the plan', () => {
-      const e = document.querySelector('[data-error-for="plan"]');
-      return e && !e.hidden && /plan\.exercises\[0\]/.test(e.textContent);
+    await waitFor(page, 'the 422 for the target outside the workspace, beside that target', () => {
+      const e = document.querySelector('[data-field="plan.exercises[0].targets[1]"] .field-error');
+      return e && !e.hidden && e.textContent.length > 10;
     });
     assert.match(page.url(), /new-session$/, 'a rejected plan stays on the form');
     await page.click('#reset-plan');
@@ -239,7 +146,7 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     await waitFor(page, 'the first trial row from a trial frame', () => document.querySelectorAll('#trials-body tr').length >= 1, null, 8000);
     const row = await page.textContent('#trials-body tr');
     assert.match(row, /\d\.\d/, `the trial row shows numbers: ${row}`);
-    await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-running.png') });
+    await page.screenshot({ path: artifact('dashboard-running.png') });
 
     // --- pause: the state shows "paused" and, once the bead has eased to a standstill (0.3 s,
     // docs/api.md), the hand holds still
@@ -287,7 +194,7 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     }
     await waitFor(page, 'the trials table after the end', () => document.querySelectorAll('#trials-body tr').length >= 1);
     await page.waitForTimeout(300); // let the last frame draw
-    await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard.png'), fullPage: true });
+    await page.screenshot({ path: artifact('dashboard.png'), fullPage: true });
 
     // --- two more sessions, stopped with the keyboard shortcuts while the Pause button has focus:
     // the key must trigger the E-STOP and must not also press the focused button.
@@ -318,8 +225,8 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     assert.deepEqual(failedRequests, [], 'no failed static requests or server errors');
     assert.deepEqual(pageErrors, [], 'no errors in the page');
   } catch (err) {
-    await page.screenshot({ path: path.join(ARTIFACTS, 'dashboard-failure.png'), fullPage: true }).catch(() => {});
-    err.message += `\n  screenshot: ${path.join(ARTIFACTS, 'dashboard-failure.png')}\n  server log:\n${logTail()}`;
+    await page.screenshot({ path: artifact('dashboard-failure.png'), fullPage: true }).catch(() => {});
+    err.message += `\n  screenshot: ${artifact('dashboard-failure.png')}\n  server log:\n${server.log()}`;
     throw err;
   } finally {
     await context.close();

@@ -65,9 +65,24 @@ export const api = {
   },
   post: (path, body) => request('POST', path, body),
 
-  patients: () => request('GET', '/api/patients').then((r) => r.patients || []),
+  /** q: search text (display name or notes); includeDisabled: list disabled patients too. */
+  patients: (q = '', includeDisabled = false) => {
+    const params = new URLSearchParams();
+    if (q) params.set('q', q);
+    if (includeDisabled) params.set('include_disabled', 'true');
+    const query = params.toString();
+    return request('GET', `/api/patients${query ? `?${query}` : ''}`).then((r) => r.patients || []);
+  },
   patient: (id) => request('GET', `/api/patients/${id}`),
   createPatient: (body) => request('POST', '/api/patients', body),
+  updatePatient: (id, body) => request('PATCH', `/api/patients/${id}`, body),
+  /** enabled: false disables the patient (hidden from the list, no new sessions), true enables. */
+  setPatientEnabled: (id, enabled) => request('POST', `/api/patients/${id}/${enabled ? 'enable' : 'disable'}`),
+  progress: (id) => request('GET', `/api/patients/${id}/progress`),
+  patientPlans: (id) => request('GET', `/api/patients/${id}/plans`).then((r) => r.plans || []),
+  savePlan: (id, name, plan) => request('POST', `/api/patients/${id}/plans`, { name, plan }),
+  /** → {plan, duration_s, trials_total, home, workspace, movements: [{…, path: {t, position, speed}}]} */
+  previewPlan: (plan, rateHz = 50) => request('POST', '/api/plans/preview', { plan, rate_hz: rateHz }),
   patientSessions: (id) => request('GET', `/api/patients/${id}/sessions`).then((r) => r.sessions || []),
   demoPlan: () => request('GET', '/api/demo-plan'),
   /** spec: a trajectory spec (docs/api.md) → samples, duration_s, jerk_cost, path_length_m. */
@@ -75,6 +90,9 @@ export const api = {
   createSession: (body) => request('POST', '/api/sessions', body),
   session: (id) => request('GET', `/api/sessions/${id}`),
   trials: (id) => request('GET', `/api/sessions/${id}/trials`).then((r) => r.trials || []),
+  events: (id) => request('GET', `/api/sessions/${id}/events`).then((r) => r.events || []),
+  /** A trial's recorded path with its plan and minimum-jerk fit (the session review). */
+  trialPath: (id, index, rateHz = 100) => request('GET', `/api/sessions/${id}/trials/${index}/path?rate_hz=${rateHz}`),
   /** command: start | pause | resume | stop | estop (empty body) → the session. */
   command: (id, command) => request('POST', `/api/sessions/${id}/${command}`),
   telemetryCsvUrl: (id) => `/api/sessions/${id}/telemetry?format=csv`,

@@ -4,8 +4,10 @@
 import { api } from './api.js';
 import { $, el, ACTIVE_STATES, TERMINAL_STATES, STATE_LABELS, fmtClock, fmtNum, fmtPointCm } from './dom.js';
 import { LiveSocket } from './live_socket.js';
-import { SpeedPlot } from './speed_plot.js';
+import { SpeedPlot, ForcePlot } from './speed_plot.js';
 import { WorkspaceViews } from './workspace_views.js';
+import { Scene3D, webglAvailable } from './scene3d.js';
+import { TrialReview } from './trial_review.js';
 
 const TRAIL_S = 2.0;         // seconds of hand and bead trail
 const POLL_MS = 1000;        // REST polling of the session while the socket is down
@@ -24,7 +26,11 @@ export class SessionController {
     this.bar = $('#session-bar');
     this.views = new WorkspaceViews($('#top-view'), $('#side-view'));
     this.plot = new SpeedPlot($('#speed-plot'));
+    this.forcePlot = new ForcePlot($('#force-plot'));
+    this.scene3d = null; // made when first shown (WebGL)
+    this.review = new TrialReview(hooks);
     this.viewVisible = false;
+    this.frames = 0; this.frameWindowStart = performance.now(); this.renderMsMax = 0;
     this.reset(null);
 
     for (const c of COMMANDS) $(`#${c}`).addEventListener('click', () => this.command(c));
@@ -33,7 +39,14 @@ export class SessionController {
     estop.addEventListener('pointerdown', (e) => { if (e.button === 0) this.estop('button'); });
     estop.addEventListener('click', () => this.estop('button'));
 
-    const frame = () => { this.render(); requestAnimationFrame(frame); };
+    $('#trials-body').addEventListener('click', (e) => this.openTrialRow(e.target.closest('tr')));
+    $('#trials-body').addEventListener('keydown', (e) => { if (e.key === 'Enter') this.openTrialRow(e.target.closest('tr')); });
+    const frame = () => {
+      const t0 = performance.now();
+      this.render();
+      this.countFrame(t0, performance.now());
+      requestAnimationFrame(frame);
+    };
     requestAnimationFrame(frame);
   }
 
@@ -41,6 +54,8 @@ export class SessionController {
     if (this.socket) this.socket.close();
     clearInterval(this.pollTimer);
     clearTimeout(this.closeTimer);
+    clearTimeout(this.safetyTimer);
+    $('#safety-banner').hidden = true;
     this.id = id;
     this.session = null;
     this.patient = null;
@@ -48,6 +63,13 @@ export class SessionController {
     this.tS = null;
     this.hand = null; this.bead = null; this.force = null; this.trialIndex = null; this.lastTrialIndex = null;
     this.handTrail = []; this.beadTrail = []; this.trailT = [];
+    this.preview = null; // the plan's sampled movements (POST /api/plans/preview)
+    this.ball = null; this.ballTrial = null; this.ballElapsed = 0; this.ballLastT = null;
+    this.everLive = false;
+    this.scene3d?.clearTrail();
+    this.scene3d?.setPlan([]);
+    this.scene3d?.setLive({});
+    this.review?.hide();
     this.trials = new Map();
     this.events = [];
     this.busy = false;
@@ -56,10 +78,13 @@ export class SessionController {
     this.socket = null;
     this.dirty = true; this.textDirty = true; this.trialsDirty = true;
     this.plot.reset();
+    this.forcePlot.reset();
     Object.assign(this.hooks, {
       sessionId: id, state: null, t_s: null, framesReceived: 0, speedSamples: 0, plotUpdates: 0,
       plotPoints: 0, hand: null, handDraws: 0, trials: 0, socket: 'closed', estopRequests: 0,
+      ball: null, connectionLost: false, trailPoints: 0, sceneRenders: this.scene3d?.renders ?? 0,
     });
+    $('#connection-banner').hidden = true;
     this.showError(null);
     $('#exports').hidden = true;
     $('#events-box').hidden = true;
@@ -79,6 +104,7 @@ export class SessionController {
         if (this.id !== id) return;
         this.patient = this.patientLookup ? this.patientLookup(s.patient_id) || null : null;
         this.applySession(s);
+        this.loadPreview(s);
         this.loadPatient(s.patient_id);
         this.loadTrials();
         if (!TERMINAL_STATES.has(s.state)) this.connect();
@@ -92,6 +118,14 @@ export class SessionController {
 
   setViewVisible(visible) {
     this.viewVisible = visible;
+    if (visible && !this.scene3d && webglAvailable()) {
+      this.scene3d = new Scene3D($('#live-3d'));
+      if (this.preview) this.scene3d.setPlan(this.preview.movements);
+    } else if (visible && !this.scene3d && !$('#live-3d').dataset.fallback) {
+      $('#live-3d').dataset.fallback = 'no-webgl';
+      $('#live-3d').textContent = 'This browser cannot draw 3D (no WebGL); the top and side views show the arm.';
+    }
+    if (visible && this.review.shown) this.review.draw();
     this.dirty = true;
     this.updateBar();
   }
@@ -101,6 +135,18 @@ export class SessionController {
       const p = await api.patient(patientId);
       if (this.session && this.session.patient_id === patientId) { this.patient = p; this.updateBar(); }
     } catch { /* the bar just shows no name */ }
+  }
+
+  /** The plan's movements sampled by the server, for the 3D and 2D paths and an intercept's ball. */
+  async loadPreview(s) {
+    const id = this.id;
+    try {
+      const p = await api.previewPlan(s.plan, 50);
+      if (this.id !== id) return;
+      this.preview = p;
+      this.scene3d?.setPlan(p.movements);
+      this.dirty = true;
+    } catch { /* the views draw straight lines from the session's movements */ }
   }
 
   async loadTrials() {
@@ -126,6 +172,12 @@ export class SessionController {
         node.dataset.status = st;
         node.textContent = { live: 'Live', connecting: 'Connecting…', reconnecting: 'Reconnecting…',
           closed: this.finished ? 'Session ended' : 'Closed' }[st] || st;
+        if (st === 'live') this.everLive = true;
+        // Shown prominently: while the session may run, the therapist must know the view is stale.
+        const lost = this.everLive && !this.finished && st !== 'live' && !TERMINAL_STATES.has(this.state);
+        $('#connection-banner').hidden = !lost;
+        document.body.classList.toggle('connection-lost', lost);
+        this.hooks.connectionLost = lost;
       },
     });
     // While the socket is down, keep the state and time current over REST.
@@ -188,12 +240,43 @@ export class SessionController {
     }
     if (m.force_n?.[n - 1]) this.force = m.force_n[n - 1];
     if (m.trial_index) {
+      const was = this.trialIndex;
       this.trialIndex = m.trial_index[n - 1];
+      if (this.trialIndex !== was && this.trialIndex >= 0) this.scene3d?.clearTrail(); // the path so far: of this movement
       for (const k of m.trial_index) if (k >= 0 && k > (this.lastTrialIndex ?? -1)) this.lastTrialIndex = k;
     }
     if (tEnd > (this.tS ?? -Infinity)) this.tS = tEnd;
     this.plot.push(ts, m.speed_m_per_s, m.bead);
+    this.forcePlot.push(ts, m.force_n);
+    if (this.scene3d && m.hand && this.trialIndex >= 0) this.scene3d.addTrail(m.hand);
+    this.advanceBall(ts);
     this.dirty = true; this.textDirty = true;
+  }
+
+  /**
+   * An intercept's ball, from its planned flight (the preview's ball samples, from the launch at
+   * the trial's start): its clock runs while the session runs and stands still while paused, as
+   * the simulated ball does. Hidden between trials and after the trial ends.
+   */
+  advanceBall(ts) {
+    const mv = this.preview?.movements?.[this.trialIndex];
+    if (!mv?.ball?.position?.length || this.trialIndex < 0 || TERMINAL_STATES.has(this.state)) {
+      this.ball = null; this.ballTrial = null;
+      return;
+    }
+    const tEnd = ts[ts.length - 1];
+    if (this.ballTrial !== this.trialIndex) {
+      this.ballTrial = this.trialIndex; this.ballElapsed = 0; this.ballLastT = ts[0];
+    }
+    if (this.state === 'running') this.ballElapsed += Math.max(0, tEnd - this.ballLastT);
+    this.ballLastT = tEnd;
+    const { t, position } = mv.ball;
+    let k = 0;
+    while (k + 1 < t.length && t[k + 1] <= this.ballElapsed) k++;
+    if (this.ballElapsed > t[t.length - 1]) { this.ball = null; return; }
+    const k1 = Math.min(k + 1, t.length - 1);
+    const f = t[k1] > t[k] ? (this.ballElapsed - t[k]) / (t[k1] - t[k]) : 0;
+    this.ball = position[k].map((v, j) => v + f * (position[k1][j] - v));
   }
 
   applySession(s) {
@@ -206,6 +289,7 @@ export class SessionController {
 
   setState(state) {
     if (!state) return;
+    if (TERMINAL_STATES.has(state)) { this.ball = null; this.dirty = true; }
     const was = this.state;
     this.state = state;
     if (this.session) this.session.state = state;
@@ -256,10 +340,23 @@ export class SessionController {
 
   addEvent(ev) {
     this.events.push(ev);
+    if (ev.kind && ev.kind !== 'state_changed') this.flashSafetyEvent(ev);
     $('#events-box').hidden = false;
     const value = typeof ev.value === 'number' && ev.value !== 0 ? ` (${ev.value})` : '';
     $('#events-list').append(el('li', {}, el('span', { class: 'num' }, fmtClock(ev.t_s)), ' ', ev.kind || 'event',
       ev.state ? ` → ${ev.state}` : '', value));
+  }
+
+  /** A safety event as it happens, in the session bar for a few seconds (and in the list below). */
+  flashSafetyEvent(ev) {
+    const n = $('#safety-banner');
+    const what = SAFETY_LABELS[ev.kind] || ev.kind;
+    const value = typeof ev.value === 'number' ? ` (${fmtNum(ev.value, ev.kind === 'workspace_wall' ? 3 : 1)}${SAFETY_UNITS[ev.kind] || ''})` : '';
+    n.textContent = `${fmtClock(ev.t_s)} ${what}${value}`;
+    n.hidden = false;
+    this.hooks.safetyEvents = (this.hooks.safetyEvents || 0) + 1;
+    clearTimeout(this.safetyTimer);
+    this.safetyTimer = setTimeout(() => { n.hidden = true; }, 6000);
   }
 
   async command(name) {
@@ -403,6 +500,9 @@ export class SessionController {
       const num = cur.is_return ? null : this.targetNumber(cur.to);
       target = cur.is_return ? `Start ${fmtPointCm(cur.to)}` : `${num ? `Target ${num} ` : ''}${fmtPointCm(cur.to)}`;
     }
+    const exCount = s?.plan?.exercises?.length ?? 0;
+    $('#current-exercise').textContent = cur
+      ? `${cur.exercise + 1}/${exCount} ${cur.kind.replace(/_/g, ' ')} · ${cur.mode.replace('_', '-')}` : '—';
     $('#current-target').textContent = target;
     $('#current-target').title = target;
     $('#current-target-label').textContent = cur && !current.moving ? 'Next target' : 'Current target';
@@ -440,18 +540,25 @@ export class SessionController {
     const rows = [...this.trials.values()].sort((a, b) => a.index - b.index).map((t) => {
       const num = t.is_return ? null : this.targetNumber(t.target || []);
       const what = t.is_return ? `Back to start ${fmtPointCm(t.target)}` : `To target ${num ?? ''} ${fmtPointCm(t.target)}`;
-      return el('tr', { dataset: { trialIndex: t.index, testid: 'trial-row' } },
+      const fit = t.metrics?.min_jerk_fit;
+      const selected = this.review.shown?.index === t.index;
+      return el('tr', { tabindex: 0, class: selected ? 'selected' : '', title: 'Show this trial’s path and speed', dataset: { trialIndex: t.index, testid: 'trial-row' } },
         el('td', { class: 'num' }, t.index + 1),
         el('td', { class: 'movement' }, what),
+        el('td', {}, t.is_return ? '' : `${t.kind} · ${t.mode}`),
         el('td', { class: 'num' }, fmtNum(t.movement_time_s, 2)),
         el('td', { class: 'num' }, fmtNum(t.tracking_rms_m, 1, 1000)),
         el('td', { class: 'num' }, fmtNum(t.tracking_max_m, 1, 1000)),
         el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 2, 1000)),
         el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 3)),
+        el('td', { class: 'num' }, fmtNum(t.metrics?.sparc, 2)),
+        el('td', { class: 'num', title: fit ? (fit.adequate ? 'adequate fit' : 'not an adequate fit') : '' },
+          fit ? `${fmtNum(fit.residual_area_m2, 1, 1e4)}${fit.adequate ? '' : ' ✗'}` : '—'),
         el('td', {}, outcomeTag(t)));
     });
     body.replaceChildren(...rows);
     $('#trials-empty').hidden = rows.length > 0;
+    $('#trials-hint').hidden = rows.length === 0;
     this.hooks.trials = rows.length;
   }
 
@@ -463,14 +570,24 @@ export class SessionController {
       this.hooks.plotUpdates = this.plot.updates;
       this.hooks.plotPoints = this.plot.points;
     }
+    this.forcePlot.render();
     this.hooks.speedSamples = this.plot.samplesPushed;
+    if (this.scene3d?.render()) {
+      this.hooks.sceneRenders = this.scene3d.renders;
+      this.hooks.trailPoints = this.scene3d.trailPoints;
+    }
     if (!this.dirty) return;
     this.dirty = false;
+    const current = this.currentMovement()?.movement;
+    const sampled = this.preview?.movements;
+    this.scene3d?.highlight(current ? current.index : null);
+    this.scene3d?.setLive({ hand: this.hand, bead: this.bead, ball: this.ball });
+    this.hooks.ball = this.ball;
     const pos = this.views.draw({
       plan: this.session?.plan,
-      movements: this.session?.movements,
-      currentMovement: this.currentMovement()?.movement,
-      hand: this.hand, bead: this.bead,
+      movements: sampled ? sampled.map((m) => ({ ...m, points: m.path?.position })) : this.session?.movements,
+      currentMovement: current,
+      hand: this.hand, bead: this.bead, ball: this.ball,
       handTrail: this.handTrail, beadTrail: this.beadTrail,
     });
     if (this.hand) {
@@ -480,7 +597,32 @@ export class SessionController {
   }
 
   /** Redraw on resize. */
-  invalidate() { this.dirty = true; }
+  invalidate() { this.dirty = true; if (this.review.shown) this.review.draw(); }
+
+  /** Frames per second and the longest frame's drawing time, over each second (test hook). */
+  countFrame(t0, t1) {
+    this.frames++;
+    this.renderMsMax = Math.max(this.renderMsMax, t1 - t0);
+    if (t1 - this.frameWindowStart >= 1000) {
+      this.hooks.fps = Math.round((this.frames * 1000) / (t1 - this.frameWindowStart));
+      this.hooks.renderMsMax = Number(this.renderMsMax.toFixed(2));
+      this.frames = 0; this.renderMsMax = 0; this.frameWindowStart = t1;
+    }
+  }
+
+  openTrialRow(row) {
+    if (!row || !row.dataset.trialIndex) return;
+    const trial = this.trials.get(Number(row.dataset.trialIndex));
+    if (!trial) return;
+    for (const r of row.parentNode.children) r.classList.toggle('selected', r === row);
+    this.review.show(this.id, trial, this.session);
+  }
 }
+
+const SAFETY_LABELS = {
+  force_clamped: 'Force limited by the safety clamp', speed_limited: 'Speed limited', breakaway: 'Orthosis breakaway: coupling released',
+  telemetry_overflow: 'Telemetry samples lost', workspace_wall: 'Hand at the workspace wall', stall: 'Patient stalled',
+};
+const SAFETY_UNITS = { force_clamped: ' N', speed_limited: ' m/s', breakaway: ' N', workspace_wall: ' m', stall: ' s', telemetry_overflow: ' samples' };
 
 function capital(s) { return s.charAt(0).toUpperCase() + s.slice(1); }

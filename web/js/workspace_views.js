@@ -45,6 +45,7 @@ const COLORS = {
   hand: '#1d4ed8',
   handTrail: '29, 78, 216',
   bead: '#c05621',
+  ball: '#d97706',
   beadTrail: '192, 86, 33',
 };
 
@@ -165,8 +166,8 @@ function annularSector(view, W) {
 }
 
 /**
- * Draws both views from a scene: { plan, movements, currentMovement, hand, bead,
- * handTrail, beadTrail }. Returns the canvas positions of the hand (for the test hook).
+ * Draws both views from a scene: { plan, movements, currentMovement, hand, bead, ball,
+ * handTrail, beadTrail, paths: [{points, color, width, dash}] }. Returns the canvas positions of the hand (for the test hook).
  */
 export class WorkspaceViews {
   constructor(topCanvas, sideCanvas) {
@@ -183,6 +184,7 @@ export class WorkspaceViews {
       view.grid();
       if (name === 'top') this.drawTopWorkspace(view); else this.drawSideWorkspace(view);
       this.drawPlan(view, scene);
+      for (const p of scene.paths || []) view.polyline(p.points, p.color, p.width ?? 2, p.dash ?? []);
       view.trail(scene.beadTrail || [], COLORS.beadTrail, 1.5);
       view.trail(scene.handTrail || [], COLORS.handTrail, 2.5);
       if (scene.bead && scene.hand) view.polyline([scene.bead, scene.hand], '#9aa5b1', 1, [2, 2]);
@@ -242,38 +244,47 @@ export class WorkspaceViews {
     const movements = scene.movements || [];
     // every planned movement, faintly
     // (sampled by the server when it has previewed them: an up-and-over is not a line)
-    for (const m of movements) view.polyline(m.points || [m.from, m.to], COLORS.pathAll, 1);
+    for (const m of movements) view.polyline(m.points || m.path?.position || [m.from, m.to], COLORS.pathAll, 1);
     // the current (or next) movement, clearly
     const cur = scene.currentMovement;
     if (cur) view.arrow(cur.from, cur.to, COLORS.path);
-    // start points
+    // start points: where each exercise's movements begin
     const starts = new Map();
+    for (const m of movements.length ? movements.filter((mv) => !mv.is_return) : []) if (Array.isArray(m.from)) starts.set(m.from.join(','), m.from);
     for (const ex of scene.plan?.exercises || []) {
-      const s = ex.start || [0, 0, 0];
+      const s = ex.start || ex.from || [0, 0, 0];
       starts.set(s.join(','), s);
     }
     for (const s of starts.values()) {
       const [x, y] = view.px(s);
       ctx.fillStyle = COLORS.start; ctx.fillRect(x - 4, y - 4, 8, 8);
     }
-    // targets, numbered in plan order
-    let n = 0;
-    for (const ex of scene.plan?.exercises || []) {
-      for (const t of ex.targets || []) {
-        n++;
-        if (!Array.isArray(t) || t.length !== 3) continue;
-        const [x, y] = view.px(t);
-        const isCur = cur && !cur.is_return && sameP(cur.to, t);
-        const outside = !inWorkspace(t);
-        ctx.strokeStyle = outside ? COLORS.outside : isCur ? COLORS.target : COLORS.targetDone;
-        ctx.fillStyle = isCur ? 'rgba(11, 110, 121, 0.18)' : 'rgba(255,255,255,0.8)';
-        ctx.lineWidth = isCur ? 2.5 : 1.5;
-        const r = Math.max(7, 0.015 * view.scale);
-        ctx.beginPath(); ctx.arc(x, y, r, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
-        view.text(String(n), x + r + 3, y - r, 'left', outside ? COLORS.outside : isCur ? COLORS.target : COLORS.label,
-          '600 11px system-ui, sans-serif');
-      }
+    // an intercept's ball: its planned flight, and where it is now
+    for (const m of movements) if (m.ball?.position) view.polyline(m.ball.position, COLORS.ball, 1, [4, 3]);
+    if (scene.ball) {
+      const [x, y] = view.px(scene.ball);
+      ctx.fillStyle = COLORS.ball; ctx.beginPath(); ctx.arc(x, y, 7, 0, 2 * Math.PI); ctx.fill();
     }
+    // targets, numbered in the order the movements reach them (a fork's offered ones each)
+    const targets = [];
+    const seen = (t) => targets.some((u) => sameP(u, t));
+    for (const m of movements) {
+      if (m.is_return) continue;
+      for (const t of m.targets || [m.to]) if (Array.isArray(t) && t.length === 3 && !seen(t)) targets.push(t);
+    }
+    if (!movements.length) for (const ex of scene.plan?.exercises || []) for (const t of ex.targets || []) if (Array.isArray(t) && t.length === 3 && !seen(t)) targets.push(t);
+    targets.forEach((t, k) => {
+      const [x, y] = view.px(t);
+      const isCur = cur && !cur.is_return && ((cur.targets || [cur.to]).some((u) => sameP(u, t)));
+      const outside = !inWorkspace(t);
+      ctx.strokeStyle = outside ? COLORS.outside : isCur ? COLORS.target : COLORS.targetDone;
+      ctx.fillStyle = isCur ? 'rgba(11, 110, 121, 0.18)' : 'rgba(255,255,255,0.8)';
+      ctx.lineWidth = isCur ? 2.5 : 1.5;
+      const r = Math.max(7, 0.015 * view.scale);
+      ctx.beginPath(); ctx.arc(x, y, r, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+      view.text(String(k + 1), x + r + 3, y - r, 'left', outside ? COLORS.outside : isCur ? COLORS.target : COLORS.label,
+        '600 11px system-ui, sans-serif');
+    });
   }
 }
 

@@ -12,6 +12,13 @@ const vendor = path.join(web, 'vendor');
 const files = [
   ['uplot/dist/uPlot.esm.js', 'uPlot.esm.js'],
   ['uplot/dist/uPlot.min.css', 'uPlot.min.css'],
+  // three.js: the module build imports three.core.js beside it; OrbitControls imports the bare
+  // specifier 'three', which index.html's import map points at vendor/three/three.module.js.
+  ['three/build/three.module.js', 'three/three.module.js'],
+  ['three/build/three.core.js', 'three/three.core.js'],
+  ['three/examples/jsm/controls/OrbitControls.js', 'three/OrbitControls.js'],
+  ['three/LICENSE', 'three/LICENSE'],
+  ['uplot/LICENSE', 'uPlot.LICENSE'],
 ];
 
 mkdirSync(vendor, { recursive: true });
@@ -19,6 +26,7 @@ let copied = 0;
 for (const [from, to] of files) {
   const src = path.join(web, 'node_modules', from);
   const dst = path.join(vendor, to);
+  mkdirSync(path.dirname(dst), { recursive: true });
   if (!existsSync(src)) {
     console.error(`vendor: ${src} is missing; run "npm ci" in ${web} first`);
     process.exit(1);
