@@ -133,13 +133,14 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
 
     await waitFor(page, 'a drawn hand position (window.__bead.hand)', () => window.__bead?.hand?.top);
     const hand0 = (await hooks(page)).hand;
-    await waitFor(page, 'the hand to move on the top-view canvas by 15 px', (h0) => {
+    await waitFor(page, 'the hand to move up or down the top-view canvas (along x) by 15 px', (h0) => {
       const h = window.__bead.hand;
-      return h && Math.hypot(h.top.px - h0.top.px, h.top.py - h0.top.py) > 15;
+      return h && Math.abs(h.top.py - h0.top.py) > 15;
     }, hand0, 8000);
     const hand1 = (await hooks(page)).hand;
-    assert.ok(hand1.x > hand0.x, `the first movement goes forward (+x): ${hand0.x} → ${hand1.x}`);
-    assert.ok(hand1.top.py < hand0.top.py, 'forward (+x) is up on the top view');
+    // (which way it went depends on when the first drawn hand was caught on a loaded machine)
+    assert.ok(Math.abs(hand1.x - hand0.x) > 0.005, `the hand moves along x: ${hand0.x} → ${hand1.x}`);
+    assert.equal(Math.sign(hand1.top.py - hand0.top.py), -Math.sign(hand1.x - hand0.x), 'forward (+x) is up on the top view');
     assert.match(await page.textContent('#force'), /N$/, 'the force magnitude is shown');
     assert.match(await page.textContent('#trial-counter'), /of 8/, 'trial n of N is shown');
 

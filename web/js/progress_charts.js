@@ -55,7 +55,7 @@ export class ProgressCharts {
         scales: { x: { time: false, range: (u, lo, hi) => [0.5, Math.max(hi, 1) + 0.5] } },
         axes: [
           { ...axis, label: 'session', labelSize: 14, size: 28, incrs: [1, 2, 5, 10, 20, 50],
-            values: (u, vals) => vals.map((v) => (Number.isInteger(v) ? `#${withTrials[v - 1]?.session_id ?? ''}` : '')) },
+            values: (u, vals) => vals.map((v) => (Number.isInteger(v) && withTrials[v - 1] ? `#${withTrials[v - 1].session_id}` : '')) },
           { ...axis, size: 48, values: (u, vals) => vals.map((v) => fmtTick(v)) },
         ],
         series: [{}, { label: c.label, stroke: '#0b6e79', width: 2, spanGaps: false, points: { show: true, size: 6, fill: '#0b6e79' } }],

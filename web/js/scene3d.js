@@ -69,7 +69,8 @@ export class Scene3D {
   constructor(container, W = WORKSPACE) {
     this.container = container;
     this.W = W;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true });
+    // No MSAA: where WebGL runs on the CPU (SwiftShader) it costs more than the rest of a frame.
+    this.renderer = new THREE.WebGLRenderer({ antialias: false });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     this.renderer.domElement.className = 'scene3d-canvas';
     this.renderer.domElement.setAttribute('aria-label', '3D view of the workspace: drag to orbit, scroll to zoom');
@@ -78,7 +79,7 @@ export class Scene3D {
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(COLORS.background);
     this.camera = new THREE.PerspectiveCamera(40, 1, 0.01, 20);
-    this.camera.position.set(0.45, 0.55, 0.85);
+    this.camera.position.set(0.5, 0.62, 1.05);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.set(0, 0, -0.1);
     this.controls.minDistance = 0.2;

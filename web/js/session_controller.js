@@ -485,7 +485,7 @@ export class SessionController {
 
   renderText() {
     const s = this.session;
-    $('#t-s').textContent = this.tS === null ? '—' : `${fmtClock(this.tS)}${s?.duration_s ? ` / ${fmtClock(s.duration_s)}` : ''}`;
+    setText($('#t-s'), this.tS === null ? '—' : `${fmtClock(this.tS)}${s?.duration_s ? ` / ${fmtClock(s.duration_s)}` : ''}`);
     const total = s?.trials_total ?? s?.movements?.length ?? 0;
     const current = this.currentMovement();
     const cur = current?.movement;
@@ -494,26 +494,26 @@ export class SessionController {
     if (TERMINAL_STATES.has(this.state)) n = `${done} of ${total} done`;
     else if (this.state === 'created') n = `— of ${total}`;
     else n = `${cur ? cur.index + 1 : done} of ${total}`;
-    $('#trial-counter').textContent = s ? n : '—';
+    setText($('#trial-counter'), s ? n : '—');
     let target = '—';
     if (cur) {
       const num = cur.is_return ? null : this.targetNumber(cur.to);
       target = cur.is_return ? `Start ${fmtPointCm(cur.to)}` : `${num ? `Target ${num} ` : ''}${fmtPointCm(cur.to)}`;
     }
     const exCount = s?.plan?.exercises?.length ?? 0;
-    $('#current-exercise').textContent = cur
-      ? `${cur.exercise + 1}/${exCount} ${cur.kind.replace(/_/g, ' ')} · ${cur.mode.replace('_', '-')}` : '—';
-    $('#current-target').textContent = target;
+    setText($('#current-exercise'), cur
+      ? `${cur.exercise + 1}/${exCount} ${cur.kind.replace(/_/g, ' ')} · ${cur.mode.replace('_', '-')}` : '—');
+    setText($('#current-target'), target);
     $('#current-target').title = target;
-    $('#current-target-label').textContent = cur && !current.moving ? 'Next target' : 'Current target';
-    $('#force').textContent = this.force ? `${Math.hypot(...this.force).toFixed(1)} N` : '—';
+    setText($('#current-target-label'), cur && !current.moving ? 'Next target' : 'Current target');
+    setText($('#force'), this.force ? `${Math.hypot(...this.force).toFixed(1)} N` : '—');
     const summary = $('#session-summary');
     if (s) {
       const ex = s.plan?.exercises || [];
-      summary.textContent = `${ex.length} exercise${ex.length === 1 ? '' : 's'} (${[...new Set(ex.map((e) => `${e.kind} · ${e.mode}`))].join(', ')}) · `
+      setText(summary, `${ex.length} exercise${ex.length === 1 ? '' : 's'} (${[...new Set(ex.map((e) => `${e.kind} · ${e.mode}`))].join(', ')}) · `
         + `${total} movements · ${fmtNum(s.duration_s, 1)} s planned · ${s.pacing} pacing`
-        + (typeof s.deadline_misses === 'number' ? ` · realtime deadline misses: ${s.deadline_misses}` : '');
-    } else summary.textContent = '';
+        + (typeof s.deadline_misses === 'number' ? ` · realtime deadline misses: ${s.deadline_misses}` : ''));
+    } else setText(summary, '');
     const outcome = $('#session-outcome');
     const at = fmtClock(this.tS);
     const text = {
@@ -523,7 +523,7 @@ export class SessionController {
       interrupted: `Session interrupted at ${at}: the server stopped while it ran. The telemetry up to then is kept.`,
     }[this.state];
     outcome.hidden = !text;
-    outcome.textContent = text || '';
+    setText(outcome, text || '');
     outcome.dataset.state = this.state || '';
     this.hooks.t_s = this.tS;
   }
@@ -624,5 +624,10 @@ const SAFETY_LABELS = {
   telemetry_overflow: 'Telemetry samples lost', workspace_wall: 'Hand at the workspace wall', stall: 'Patient stalled',
 };
 const SAFETY_UNITS = { force_clamped: ' N', speed_limited: ' m/s', breakaway: ' N', workspace_wall: ' m', stall: ' s', telemetry_overflow: ' samples' };
+
+/** Sets a node's text only when it changed: the bar updates 50 times a second. */
+function setText(node, text) {
+  if (node.textContent !== text) node.textContent = text;
+}
 
 function capital(s) { return s.charAt(0).toUpperCase() + s.slice(1); }
