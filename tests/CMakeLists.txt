@@ -19,6 +19,13 @@ bead_unit_tests(bead_server_tests server bead_server)
 
 # Integration and browser suites: node:test against the real `bead` binary on a loopback port.
 find_program(NODE_EXECUTABLE node REQUIRED)
+# The dashboard's pure modules (web/js) have node:test unit tests under tests/unit/web.
+file(GLOB web_unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/web/*.test.mjs)
+foreach(t ${web_unit_tests})
+  get_filename_component(n ${t} NAME_WE)
+  add_test(NAME unit.web.${n} COMMAND ${NODE_EXECUTABLE} --test ${t})
+  set_tests_properties(unit.web.${n} PROPERTIES LABELS unit)
+endforeach()
 file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.test.mjs)
 foreach(t ${integration_tests})
   get_filename_component(n ${t} NAME_WE)
