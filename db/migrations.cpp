@@ -184,6 +184,18 @@ ALTER TABLE patients ADD COLUMN owner_id INTEGER REFERENCES users (id);
 CREATE INDEX patients_by_owner ON patients (owner_id);
 )sql";
 
+// The dashboard's clinical workflow (issue 9): a patient can be disabled (kept with every record,
+// hidden from the patient list by default, no new sessions) and a plan can be saved under a name
+// for the patient and reused by later sessions. A session's own plan, given inline, stays unnamed
+// (NULL); only named plans are listed as saved plans. The session review reads one trial's
+// telemetry at a time, by time.
+constexpr std::string_view kMigration4 = R"sql(
+ALTER TABLE patients ADD COLUMN disabled_at TEXT;
+ALTER TABLE plans ADD COLUMN name TEXT CHECK (name IS NULL OR length(name) BETWEEN 1 AND 100);
+-- One trial's samples of a long session (Store::for_each_sample_between): its blocks by time.
+CREATE INDEX telemetry_by_time ON telemetry (session_id, t0_s);
+)sql";
+
 static_assert(kBeadApplicationId == 1113940324);
 
 }  // namespace
@@ -193,6 +205,7 @@ const std::vector<Migration>& migrations() {
       {1, "patients, plans, sessions, trials, telemetry, events", kMigration1},
       {2, "trial kind, mode, outcome, selection and initiation", kMigration2},
       {3, "users, auth_tokens, audit_log; patients.owner_id", kMigration3},
+      {4, "patients.disabled_at; plans.name; telemetry_by_time", kMigration4},
   };
   return kMigrations;
 }

@@ -53,7 +53,8 @@ engine::Status require_session(Connection& connection, std::int64_t session_id) 
 }
 
 constexpr std::string_view kPatientColumns =
-    "SELECT id, display_name, birth_year, affected_side, notes, created_at, owner_id FROM patients";
+    "SELECT id, display_name, birth_year, affected_side, notes, created_at, owner_id, disabled_at "
+    "FROM patients";
 
 PatientRecord read_patient(const Statement& stmt) {
   PatientRecord p;
@@ -64,13 +65,38 @@ PatientRecord read_patient(const Statement& stmt) {
   p.notes = stmt.column_text(4);
   p.created_at = stmt.column_text(5);
   p.owner_id = stmt.column_optional_int64(6);
+  p.disabled_at = stmt.column_optional_text(7);
   return p;
+}
+
+constexpr std::string_view kPlanColumns =
+    "SELECT id, patient_id, name, spec_json, created_at FROM plans";
+
+PlanRecord read_plan(const Statement& stmt) {
+  PlanRecord p;
+  p.id = stmt.column_int64(0);
+  p.patient_id = stmt.column_int64(1);
+  p.name = stmt.column_optional_text(2);
+  p.spec_json = stmt.column_text(3);
+  p.created_at = stmt.column_text(4);
+  return p;
+}
+
+// A LIKE pattern matching `text` anywhere, with '%', '_' and '\' taken literally (ESCAPE '\').
+std::string contains_pattern(std::string_view text) {
+  std::string out = "%";
+  for (const char c : text) {
+    if (c == '%' || c == '_' || c == '\\') out.push_back('\\');
+    out.push_back(c);
+  }
+  out.push_back('%');
+  return out;
 }
 
 constexpr std::string_view kSessionColumns =
     "SELECT s.id, s.patient_id, s.plan_id, p.spec_json, s.patient_model_json, s.pacing, s.state, "
     "s.created_at, s.started_at, s.ended_at, s.end_t_s, s.trials_total, s.deadline_misses, "
-    "(SELECT count(*) FROM trials t WHERE t.session_id = s.id AND t.completed = 1) "
+    "(SELECT count(*) FROM trials t WHERE t.session_id = s.id AND t.completed = 1), p.name "
     "FROM sessions s JOIN plans p ON p.id = s.plan_id";
 
 Result<SessionRecord> read_session(const Statement& stmt) {
@@ -94,6 +120,7 @@ Result<SessionRecord> read_session(const Statement& stmt) {
   s.trials_total = static_cast<int>(stmt.column_int64(11));
   s.deadline_misses = static_cast<int>(stmt.column_int64(12));
   s.trials_completed = static_cast<int>(stmt.column_int64(13));
+  s.plan_name = stmt.column_optional_text(14);
   return s;
 }
 
@@ -191,14 +218,115 @@ Result<PatientRecord> Store::get_patient(std::int64_t id) {
   return read_patient(*stmt);
 }
 
-Result<std::vector<PatientRecord>> Store::list_patients(std::optional<std::int64_t> owner_id) {
-  auto stmt = database_.connection().prepare(std::string(kPatientColumns) +
-                                             (owner_id ? " WHERE owner_id = ?1" : "") +
+Result<std::vector<PatientRecord>> Store::list_patients(const PatientFilter& filter) {
+  std::string where;
+  const auto also = [&where](std::string_view condition) {
+    where += (where.empty() ? " WHERE " : " AND ") + std::string(condition);
+  };
+  if (filter.owner_id) also("owner_id = ?1");
+  if (!filter.include_disabled) also("disabled_at IS NULL");
+  if (!filter.text.empty()) also("(display_name LIKE ?2 ESCAPE '\\' OR notes LIKE ?2 ESCAPE '\\')");
+  auto stmt = database_.connection().prepare(std::string(kPatientColumns) + where +
                                              " ORDER BY created_at DESC, id DESC");
   if (!stmt) return stmt.error();
-  if (owner_id) stmt->bind_int64(1, *owner_id);
+  if (filter.owner_id) stmt->bind_int64(1, *filter.owner_id);
+  if (!filter.text.empty()) stmt->bind_text(2, contains_pattern(filter.text));
   return collect<PatientRecord>(
       *stmt, [](const Statement& s) -> Result<PatientRecord> { return read_patient(s); });
+}
+
+Result<PatientRecord> Store::update_patient(std::int64_t id, const PatientUpdate& update) {
+  if (update.affected_side && !one_of(kAffectedSides, *update.affected_side)) {
+    return engine::invalid("affected_side",
+                           "affected_side must be \"left\", \"right\", \"both\" or \"unknown\"");
+  }
+  auto& db = database_.connection();
+  // ?3 says whether birth_year is changed at all (its new value ?2 may be NULL: cleared).
+  auto stmt = db.prepare(
+      "UPDATE patients SET display_name = coalesce(?1, display_name), "
+      "birth_year = CASE WHEN ?3 THEN ?2 ELSE birth_year END, "
+      "affected_side = coalesce(?4, affected_side), notes = coalesce(?5, notes) WHERE id = ?6");
+  if (!stmt) return stmt.error();
+  stmt->bind_optional_text(1, update.display_name);
+  if (update.birth_year && *update.birth_year) {
+    stmt->bind_int64(2, **update.birth_year);
+  } else {
+    stmt->bind_null(2);
+  }
+  stmt->bind_bool(3, update.birth_year.has_value());
+  stmt->bind_optional_text(4, update.affected_side);
+  stmt->bind_optional_text(5, update.notes);
+  stmt->bind_int64(6, id);
+  auto status = stmt->run();
+  if (!status) return status.error();
+  if (db.changes() == 0) return not_found("patient", id, "id");
+  return get_patient(id);
+}
+
+Result<PatientRecord> Store::set_patient_disabled(std::int64_t id, bool disabled) {
+  auto& db = database_.connection();
+  auto stmt = db.prepare(disabled ? "UPDATE patients SET disabled_at = coalesce(disabled_at, ?2) "
+                                    "WHERE id = ?1"
+                                  : "UPDATE patients SET disabled_at = NULL WHERE id = ?1");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, id);
+  if (disabled) stmt->bind_text(2, utc_now_iso8601());
+  auto status = stmt->run();
+  if (!status) return status.error();
+  if (db.changes() == 0) return not_found("patient", id, "id");
+  return get_patient(id);
+}
+
+// ---- saved plans ------------------------------------------------------------------------
+
+Result<PlanRecord> Store::create_plan(const NewPlan& plan) {
+  auto& db = database_.connection();
+  auto stmt = db.prepare(
+      "INSERT INTO plans (patient_id, name, spec_json, created_at) VALUES (?1, ?2, ?3, ?4)");
+  if (!stmt) return stmt.error();
+  PlanRecord record;
+  record.patient_id = plan.patient_id;
+  record.name = plan.name;
+  record.spec_json = plan.spec_json;
+  record.created_at = utc_now_iso8601();
+  stmt->bind_int64(1, record.patient_id);
+  stmt->bind_text(2, plan.name);
+  stmt->bind_text(3, record.spec_json);
+  stmt->bind_text(4, record.created_at);
+  auto status = stmt->run();
+  if (!status) {
+    if (status.error().code == "db_foreign_key")
+      return not_found("patient", plan.patient_id, "patient_id");
+    return status.error();
+  }
+  record.id = db.last_insert_rowid();
+  return record;
+}
+
+Result<PlanRecord> Store::get_plan(std::int64_t id) {
+  auto stmt = database_.connection().prepare(std::string(kPlanColumns) + " WHERE id = ?1");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, id);
+  auto row = stmt->step();
+  if (!row) return row.error();
+  if (!*row) return not_found("plan", id, "id");
+  return read_plan(*stmt);
+}
+
+Result<std::vector<PlanRecord>> Store::list_plans(std::int64_t patient_id) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);  // one snapshot for both reads
+  if (!tx) return tx.error();
+  auto found = exists(db, "SELECT 1 FROM patients WHERE id = ?1", patient_id);
+  if (!found) return found.error();
+  if (!*found) return not_found("patient", patient_id, "patient_id");
+  // Newest first by id (plans_by_patient ends in the rowid: no sort).
+  auto stmt = db.prepare(std::string(kPlanColumns) +
+                         " WHERE patient_id = ?1 AND name IS NOT NULL ORDER BY id DESC");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, patient_id);
+  return collect<PlanRecord>(*stmt,
+                             [](const Statement& s) -> Result<PlanRecord> { return read_plan(s); });
 }
 
 // ---- sessions ---------------------------------------------------------------------------
@@ -213,20 +341,39 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
   if (!tx) return tx.error();
   const std::string now = utc_now_iso8601();
 
-  auto plan =
-      db.prepare("INSERT INTO plans (patient_id, spec_json, created_at) VALUES (?1, ?2, ?3)");
-  if (!plan) return plan.error();
-  plan->bind_int64(1, session.patient_id);
-  plan->bind_text(2, session.plan_json);
-  plan->bind_text(3, now);
-  auto status = plan->run();
-  if (!status) {
-    if (status.error().code == "db_foreign_key") {
-      return not_found("patient", session.patient_id, "patient_id");
+  std::int64_t plan_id = 0;
+  Status status = engine::Ok{};
+  if (session.plan_id) {
+    // A stored plan, of this patient.
+    auto owner = db.prepare("SELECT 1 FROM plans WHERE id = ?1 AND patient_id = ?2");
+    if (!owner) return owner.error();
+    owner->bind_int64(1, *session.plan_id);
+    owner->bind_int64(2, session.patient_id);
+    auto row = owner->step();
+    if (!row) return row.error();
+    if (!*row) {
+      return Error{"not_found",
+                   "plan " + std::to_string(*session.plan_id) + " does not exist for patient " +
+                       std::to_string(session.patient_id),
+                   "plan_id"};
     }
-    return status.error();
+    plan_id = *session.plan_id;
+  } else {
+    auto plan =
+        db.prepare("INSERT INTO plans (patient_id, spec_json, created_at) VALUES (?1, ?2, ?3)");
+    if (!plan) return plan.error();
+    plan->bind_int64(1, session.patient_id);
+    plan->bind_text(2, session.plan_json);
+    plan->bind_text(3, now);
+    status = plan->run();
+    if (!status) {
+      if (status.error().code == "db_foreign_key") {
+        return not_found("patient", session.patient_id, "patient_id");
+      }
+      return status.error();
+    }
+    plan_id = db.last_insert_rowid();
   }
-  const std::int64_t plan_id = db.last_insert_rowid();
 
   auto insert = db.prepare(
       "INSERT INTO sessions (patient_id, plan_id, patient_model_json, pacing, state, created_at, "
@@ -471,6 +618,42 @@ Result<std::optional<std::int64_t>> Store::for_each_sample_after(
   if (!last) return last.error();
   if (*last < 0) return std::optional<std::int64_t>{};
   return std::optional<std::int64_t>{*last};
+}
+
+Status Store::for_each_sample_between(std::int64_t session_id, double from_s, double to_s,
+                                      const std::function<void(const engine::Sample&)>& visit) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
+  if (!tx) return tx.error();
+  if (auto known = require_session(db, session_id); !known) return known.error();
+  // The block starting last at or before `t` (telemetry_by_time), or nullopt.
+  const auto block_at = [&](double t) -> Result<std::optional<std::int64_t>> {
+    auto stmt = db.prepare(
+        "SELECT seq FROM telemetry WHERE session_id = ?1 AND t0_s <= ?2 "
+        "ORDER BY t0_s DESC LIMIT 1");
+    if (!stmt) return stmt.error();
+    stmt->bind_int64(1, session_id);
+    stmt->bind_double(2, t);
+    auto row = stmt->step();
+    if (!row) return row.error();
+    if (!*row) return std::optional<std::int64_t>{};
+    return std::optional<std::int64_t>{stmt->column_int64(0)};
+  };
+  auto first = block_at(from_s);
+  if (!first) return first.error();
+  auto last = block_at(to_s);
+  if (!last) return last.error();
+  if (!*last) return engine::Ok{};  // every block starts after to_s
+  auto stmt = db.prepare(
+      "SELECT seq, sample_count, data FROM telemetry WHERE session_id = ?1 AND seq BETWEEN ?2 "
+      "AND ?3 ORDER BY seq");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, session_id);
+  stmt->bind_int64(2, first->value_or(0));
+  stmt->bind_int64(3, **last);
+  auto delivered = deliver_blocks(*stmt, session_id, visit);
+  if (!delivered) return delivered.error();
+  return engine::Ok{};
 }
 
 Result<std::int64_t> Store::count_samples(std::int64_t session_id) {

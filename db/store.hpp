@@ -38,11 +38,50 @@ struct PatientRecord {
   std::string notes;
   std::string created_at;
   std::optional<std::int64_t> owner_id;
+  std::optional<std::string> disabled_at;  // set while the patient is disabled
+};
+
+// The fields of a patient to change (Store::update_patient); unset ones are kept.
+struct PatientUpdate {
+  std::optional<std::string> display_name;
+  std::optional<std::optional<int>> birth_year;  // set to nullopt: cleared
+  std::optional<std::string> affected_side;
+  std::optional<std::string> notes;
+
+  bool empty() const { return !display_name && !birth_year && !affected_side && !notes; }
+};
+
+// Which patients Store::list_patients returns.
+struct PatientFilter {
+  std::optional<std::int64_t> owner_id;  // only this user's patients
+  // A case-insensitive substring (SQLite LIKE: ASCII letters fold) of display_name or notes;
+  // '%' and '_' are literal. Empty: every patient.
+  std::string text;
+  bool include_disabled = true;
+};
+
+// A plan saved under a name for a patient (Store::create_plan).
+struct NewPlan {
+  std::int64_t patient_id = 0;
+  std::string name;
+  std::string spec_json;  // the normalised plan
+};
+
+// A row of plans: a saved plan (named) or a session's own plan (unnamed).
+struct PlanRecord {
+  std::int64_t id = 0;
+  std::int64_t patient_id = 0;
+  std::optional<std::string> name;
+  std::string spec_json;
+  std::string created_at;
 };
 
 struct NewSession {
   std::int64_t patient_id = 0;
   std::string plan_json;  // the normalised plan, stored as plans.spec_json
+  // A stored plan of the same patient to run instead (plan_json is then ignored): the session
+  // refers to that row, nothing is copied.
+  std::optional<std::int64_t> plan_id;
   std::string patient_model_json = "{}";
   std::string pacing = "realtime";  // "realtime" | "fast"
   int trials_total = 0;
@@ -52,6 +91,7 @@ struct SessionRecord {
   std::int64_t id = 0;
   std::int64_t patient_id = 0;
   std::int64_t plan_id = 0;
+  std::optional<std::string> plan_name;  // set when the plan is a saved (named) one
   std::string plan_json;
   std::string patient_model_json;
   std::string pacing;
@@ -99,14 +139,27 @@ class Store {
   Store(Store&&) noexcept = default;
   Store& operator=(Store&&) noexcept = default;
 
-  // Patients. list_patients: newest first; with `owner_id`, only that user's patients.
+  // Patients. list_patients: newest first, those the filter lets through (by default all).
   engine::Result<PatientRecord> create_patient(const NewPatient& patient);
   engine::Result<PatientRecord> get_patient(std::int64_t id);
-  engine::Result<std::vector<PatientRecord>> list_patients(
-      std::optional<std::int64_t> owner_id = std::nullopt);
+  engine::Result<std::vector<PatientRecord>> list_patients(const PatientFilter& filter = {});
+  // Changes the given fields; "not_found" (field "id") for an unknown patient.
+  engine::Result<PatientRecord> update_patient(std::int64_t id, const PatientUpdate& update);
+  // Disabling stamps disabled_at with the current time (a disabled patient keeps the first
+  // stamp); enabling clears it. "not_found" (field "id") for an unknown patient.
+  engine::Result<PatientRecord> set_patient_disabled(std::int64_t id, bool disabled);
+
+  // Saved plans. create_plan: "not_found" (field "patient_id") for an unknown patient;
+  // get_plan: any plans row, "not_found" (field "id"); list_plans: the patient's named plans,
+  // newest first, "not_found" (field "patient_id") for an unknown patient.
+  engine::Result<PlanRecord> create_plan(const NewPlan& plan);
+  engine::Result<PlanRecord> get_plan(std::int64_t id);
+  engine::Result<std::vector<PlanRecord>> list_plans(std::int64_t patient_id);
 
   // Sessions. create_session inserts the plan row and the session row (state "created") in one
   // transaction; an unknown patient is "not_found" (field "patient_id") and inserts nothing.
+  // With NewSession::plan_id it inserts only the session, referring to that plan; a plan that
+  // does not exist or belongs to another patient is "not_found" (field "plan_id").
   engine::Result<SessionRecord> create_session(const NewSession& session);
   engine::Result<SessionRecord> get_session(std::int64_t id);
   // Newest first; "not_found" when the patient does not exist.
@@ -137,6 +190,12 @@ class Store {
   engine::Result<std::optional<std::int64_t>> for_each_sample_after(
       std::int64_t session_id, std::int64_t after_seq, int max_blocks,
       const std::function<void(const engine::Sample&)>& visit);
+  // The samples of the blocks that can hold samples with from_s <= t_s <= to_s (from the last
+  // block that starts at or before from_s to the last that starts at or before to_s), in order,
+  // in one read transaction; the visitor sees a few samples either side. For one trial of a
+  // long session without reading the rest. "not_found" for an unknown session.
+  engine::Status for_each_sample_between(std::int64_t session_id, double from_s, double to_s,
+                                         const std::function<void(const engine::Sample&)>& visit);
   // The number of stored samples of a session (sum of the blocks' sample_count).
   engine::Result<std::int64_t> count_samples(std::int64_t session_id);
 

@@ -154,17 +154,47 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
     return reply(trajectory_preview(*body));
   });
 
+  router.add(http::verb::post, "/api/plans/preview", [&service](const RequestContext& c) {
+    auto body = body_json(c);
+    if (!body) return error_reply(body.error());
+    return reply(service.preview_plan(*body));
+  });
+
   router.add(http::verb::post, "/api/patients", [&service](const RequestContext& c) {
     auto body = body_json(c);
     if (!body) return error_reply(body.error());
     return reply(service.create_patient(*body, *c.principal), http::status::created);
   });
   router.add(http::verb::get, "/api/patients", [&service](const RequestContext& c) {
-    return reply(service.list_patients(*c.principal));
+    return reply(service.list_patients(*c.principal, c.params));
   });
   router.add(http::verb::get, "/api/patients/{id}",
              with_id([&service](const RequestContext&, std::int64_t id) {
                return reply(service.get_patient(id));
+             }));
+  router.add(http::verb::patch, "/api/patients/{id}",
+             with_id([&service](const RequestContext& c, std::int64_t id) {
+               auto body = body_json(c);
+               if (!body) return error_reply(body.error());
+               return reply(service.update_patient(id, *body));
+             }));
+  router.add(http::verb::post, "/api/patients/{id}/disable",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.set_patient_disabled(id, true));
+             }));
+  router.add(http::verb::post, "/api/patients/{id}/enable",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.set_patient_disabled(id, false));
+             }));
+  router.add(http::verb::post, "/api/patients/{id}/plans",
+             with_id([&service](const RequestContext& c, std::int64_t id) {
+               auto body = body_json(c);
+               if (!body) return error_reply(body.error());
+               return reply(service.save_plan(id, *body), http::status::created);
+             }));
+  router.add(http::verb::get, "/api/patients/{id}/plans",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.list_plans(id));
              }));
   router.add(http::verb::get, "/api/patients/{id}/sessions",
              with_id([&service](const RequestContext&, std::int64_t id) {
@@ -191,6 +221,12 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
   router.add(http::verb::get, "/api/sessions/{id}/trials",
              with_id([&service](const RequestContext&, std::int64_t id) {
                return reply(service.trials(id));
+             }));
+  router.add(http::verb::get, "/api/sessions/{id}/trials/{index}/path",
+             with_id([&service](const RequestContext& c, std::int64_t id) {
+               auto index = index_param(c, "index");
+               if (!index) return error_reply(index.error());
+               return reply(service.trial_path(id, *index, c.params));
              }));
   router.add(http::verb::get, "/api/sessions/{id}/events",
              with_id([&service](const RequestContext&, std::int64_t id) {

@@ -542,6 +542,21 @@ nlohmann::json plan_to_json(const engine::Plan& plan) {
   return {{"force_cap_n", plan.force_cap_n}, {"exercises", exercises}};
 }
 
+nlohmann::json movement_to_json(const engine::Movement& m) {
+  nlohmann::json offered = nlohmann::json::array();
+  for (std::size_t i = 0; i < m.option_count(); ++i) offered.push_back(point_to_json(m.option(i)));
+  return {{"index", m.index},
+          {"exercise", m.exercise_index},
+          {"kind", std::string(engine::to_string(m.kind))},
+          {"mode", std::string(engine::to_string(m.mode))},
+          {"from", point_to_json(m.path.start())},
+          {"to", point_to_json(m.path.end())},
+          {"targets", offered},
+          {"start_s", m.start_s},
+          {"duration_s", m.path.duration_s()},
+          {"is_return", m.is_return}};
+}
+
 nlohmann::json demo_plan_json() {
   return nlohmann::json::parse(R"({"exercises": [{"kind": "point_to_point", "mode": "passive",
     "targets": [[0.12, 0, 0], [0, 0.1, 0.05]], "return_to_start": true, "duration_s": 1.5,

@@ -5,6 +5,7 @@
 
 #include "engine/core/result.hpp"
 #include "engine/sim/robot_config.hpp"
+#include "engine/therapy/movement_schedule.hpp"
 #include "engine/therapy/plan.hpp"
 #include "server/patient_model_json.hpp"
 
@@ -18,6 +19,11 @@ namespace bead::server {
 engine::Result<engine::Plan> plan_from_json(const nlohmann::json& j, const std::string& path,
                                             const engine::RobotConfig& robot);
 nlohmann::json plan_to_json(const engine::Plan& plan);
+
+// One movement of a plan's MovementSchedule as sessions list them (docs/api.md "Sessions":
+// index, exercise, kind, mode, from, to, targets offered, nominal start_s and duration_s,
+// is_return).
+nlohmann::json movement_to_json(const engine::Movement& movement);
 
 // The demo plan: a few passive point-to-point reaches, and a limp patient.
 nlohmann::json demo_plan_json();

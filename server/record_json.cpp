@@ -26,7 +26,9 @@ json patient_json(const db::PatientRecord& p) {
           {"affected_side", p.affected_side},
           {"notes", p.notes},
           {"created_at", p.created_at},
-          {"owner_id", p.owner_id ? json(*p.owner_id) : json(nullptr)}};
+          {"owner_id", p.owner_id ? json(*p.owner_id) : json(nullptr)},
+          {"disabled", p.disabled_at.has_value()},
+          {"disabled_at", optional_json(p.disabled_at)}};
 }
 
 json user_json(const db::UserRecord& user) {
@@ -57,24 +59,12 @@ json stored_session_json(const db::SessionRecord& s, const engine::RobotConfig& 
   if (auto parsed = plan_from_json(plan, "plan", robot)) {
     const auto schedule = engine::MovementSchedule::from_plan(*parsed, robot);
     duration = schedule.duration_s;
-    for (const auto& m : schedule.movements) {
-      json offered = json::array();
-      for (std::size_t i = 0; i < m.option_count(); ++i)
-        offered.push_back(point_to_json(m.option(i)));
-      movements.push_back({{"index", m.index},
-                           {"exercise", m.exercise_index},
-                           {"kind", std::string(to_string(m.kind))},
-                           {"mode", std::string(to_string(m.mode))},
-                           {"from", point_to_json(m.path.start())},
-                           {"to", point_to_json(m.path.end())},
-                           {"targets", offered},
-                           {"start_s", m.start_s},
-                           {"duration_s", m.path.duration_s()},
-                           {"is_return", m.is_return}});
-    }
+    for (const auto& m : schedule.movements) movements.push_back(movement_to_json(m));
   }
   json j = {{"id", s.id},
             {"patient_id", s.patient_id},
+            {"plan_id", s.plan_id},
+            {"plan_name", optional_json(s.plan_name)},
             {"state", std::string(to_string(s.state))},
             {"pacing", s.pacing},
             {"plan", plan},
@@ -89,6 +79,24 @@ json stored_session_json(const db::SessionRecord& s, const engine::RobotConfig& 
             {"movements", movements}};
   if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
   return j;
+}
+
+json saved_plan_json(const db::PlanRecord& p, const engine::RobotConfig& robot) {
+  json plan = json::parse(p.spec_json, nullptr, false);
+  std::size_t trials = 0;
+  double duration = 0.0;
+  if (auto parsed = plan_from_json(plan, "plan", robot)) {
+    const auto schedule = engine::MovementSchedule::from_plan(*parsed, robot);
+    trials = schedule.movements.size();
+    duration = schedule.duration_s;
+  }
+  return {{"id", p.id},
+          {"patient_id", p.patient_id},
+          {"name", optional_json(p.name)},
+          {"plan", plan},
+          {"created_at", p.created_at},
+          {"trials_total", trials},
+          {"duration_s", duration}};
 }
 
 json trial_row_json(const db::TrialRow& row) {

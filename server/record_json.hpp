@@ -20,6 +20,10 @@ nlohmann::json audit_entry_json(const db::AuditEntry& entry);
 nlohmann::json stored_session_json(const db::SessionRecord& session,
                                    const engine::RobotConfig& robot);
 
+// A saved plan: {"id", "patient_id", "name", "plan", "created_at", "trials_total",
+// "duration_s"} (the plan laid out for `robot`: its number of movements and nominal duration).
+nlohmann::json saved_plan_json(const db::PlanRecord& plan, const engine::RobotConfig& robot);
+
 // A trial with its stored "metrics" object and "analysis_version".
 nlohmann::json trial_row_json(const db::TrialRow& row);
 

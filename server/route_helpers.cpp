@@ -9,7 +9,8 @@ using engine::Error;
 
 http::status status_for(const Error& e) {
   if (e.code == "not_found") return http::status::not_found;
-  if (e.code == "invalid_transition" || e.code == "conflict") return http::status::conflict;
+  if (e.code == "invalid_transition" || e.code == "conflict" || e.code == "patient_disabled")
+    return http::status::conflict;
   if (e.code == "unauthorized") return http::status::unauthorized;
   if (e.code == "forbidden") return http::status::forbidden;
   if (e.code == "too_many_requests") return http::status::too_many_requests;
@@ -37,6 +38,16 @@ engine::Result<std::int64_t> id_param(const RequestContext& c, std::string_view 
   if (ec != std::errc() || end != text.data() + text.size() || id <= 0)
     return Error{"not_found", "no resource with id '" + std::string(text) + "'", ""};
   return id;
+}
+
+engine::Result<std::int64_t> index_param(const RequestContext& c, std::string_view name) {
+  const std::string_view text = c.params.path_param(name);
+  std::int64_t index = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), index);
+  if (ec != std::errc() || end != text.data() + text.size() || index < 0)
+    return Error{"not_found", "no " + std::string(name) + " '" + std::string(text) + "'",
+                 std::string(name)};
+  return index;
 }
 
 engine::Result<nlohmann::json> body_json(const RequestContext& c) {

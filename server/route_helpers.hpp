@@ -11,9 +11,9 @@
 
 namespace bead::server {
 
-// The HTTP status for an Error's code: not_found 404, invalid_transition / conflict 409,
-// malformed_json 400, unauthorized 401, forbidden 403, too_many_requests 429, field errors
-// 422, shutting_down / busy / pdf_unavailable 503, anything else 500.
+// The HTTP status for an Error's code: not_found 404, invalid_transition / conflict /
+// patient_disabled 409, malformed_json 400, unauthorized 401, forbidden 403, too_many_requests
+// 429, field errors 422, shutting_down / busy / pdf_unavailable 503, anything else 500.
 http::status status_for(const engine::Error& error);
 
 // The error as a JSON reply with status_for's status.
@@ -27,6 +27,9 @@ engine::Result<nlohmann::json> body_json(const RequestContext& c);
 
 // The path parameter `name` as a positive id; "not_found" otherwise.
 engine::Result<std::int64_t> id_param(const RequestContext& c, std::string_view name = "id");
+
+// The path parameter `name` as an index from 0; "not_found" (field `name`) otherwise.
+engine::Result<std::int64_t> index_param(const RequestContext& c, std::string_view name);
 
 // A handler that parses {id} first and answers 404 for one that cannot exist.
 template <class F>

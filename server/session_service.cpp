@@ -1,17 +1,21 @@
 #include "server/session_service.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <thread>
 
 #include "db/clock.hpp"
 #include "server/json_reader.hpp"
+#include "server/patient_input.hpp"
 #include "server/patient_report.hpp"
 #include "server/plan_json.hpp"
+#include "server/plan_preview.hpp"
 #include "server/progress_json.hpp"
 #include "server/record_json.hpp"
 #include "server/session_report.hpp"
 #include "server/telemetry_frames.hpp"
+#include "server/trial_path.hpp"
 
 namespace bead::server {
 namespace {
@@ -20,9 +24,18 @@ using engine::Error;
 using engine::Result;
 using nlohmann::json;
 
-long long current_utc_year() {
-  const auto days = std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now());
-  return static_cast<int>(std::chrono::year_month_day(days).year());
+// The plan of a session request or a saved plan, as in its stored normal form.
+struct CheckedPlan {
+  engine::Plan plan;
+  int trials_total = 0;
+};
+
+Result<CheckedPlan> check_plan(const json& j, const std::string& field,
+                               const engine::RobotConfig& robot) {
+  auto plan = plan_from_json(j, field, robot);
+  if (!plan) return plan.error();
+  const auto schedule = engine::MovementSchedule::from_plan(*plan, robot);
+  return CheckedPlan{std::move(*plan), static_cast<int>(schedule.movements.size())};
 }
 
 }  // namespace
@@ -137,28 +150,21 @@ engine::Status SessionService::visible(const db::PatientRecord& patient, const P
 }
 
 Result<json> SessionService::create_patient(const json& body, const Principal& actor) {
-  JsonReader r(body, "");
-  r.only({"display_name", "birth_year", "affected_side", "notes"});
-  db::NewPatient p;
-  p.display_name = r.string("display_name", std::nullopt, 100, true);
-  if (r.has("birth_year")) {
-    p.birth_year =
-        static_cast<int>(r.integer("birth_year", std::nullopt, 1900, current_utc_year()));
-  }
-  p.affected_side = r.one_of("affected_side", "unknown", {"left", "right", "both", "unknown"});
-  p.notes = r.string("notes", "", 2000);
-  if (!r.ok()) return *r.error();
-  if (actor.user_id > 0) p.owner_id = actor.user_id;
+  auto p = new_patient_from_json(body);
+  if (!p) return p.error();
+  if (actor.user_id > 0) p->owner_id = actor.user_id;
   std::lock_guard lock(store_mutex_);
-  auto created = store_.create_patient(p);
+  auto created = store_.create_patient(*p);
   if (!created) return created.error();
   return patient_json(*created);
 }
 
-Result<json> SessionService::list_patients(const Principal& actor) {
+Result<json> SessionService::list_patients(const Principal& actor, const RouteParams& query) {
+  auto filter = patient_filter_from_query(query);
+  if (!filter) return filter.error();
+  if (actor.role != "admin") filter->owner_id = actor.user_id;
   std::lock_guard lock(store_mutex_);
-  auto patients =
-      actor.role == "admin" ? store_.list_patients() : store_.list_patients(actor.user_id);
+  auto patients = store_.list_patients(*filter);
   if (!patients) return patients.error();
   json list = json::array();
   for (const auto& p : *patients) list.push_back(patient_json(p));
@@ -170,6 +176,56 @@ Result<json> SessionService::get_patient(std::int64_t id) {
   auto p = store_.get_patient(id);
   if (!p) return p.error();
   return patient_json(*p);
+}
+
+Result<json> SessionService::update_patient(std::int64_t id, const json& body) {
+  auto update = patient_update_from_json(body);
+  if (!update) return update.error();
+  std::lock_guard lock(store_mutex_);
+  auto p = store_.update_patient(id, *update);
+  if (!p) return p.error();
+  return patient_json(*p);
+}
+
+Result<json> SessionService::set_patient_disabled(std::int64_t id, bool disabled) {
+  std::lock_guard lock(store_mutex_);
+  auto p = store_.set_patient_disabled(id, disabled);
+  if (!p) return p.error();
+  return patient_json(*p);
+}
+
+Result<json> SessionService::save_plan(std::int64_t patient_id, const json& body) {
+  JsonReader r(body, "");
+  r.only({"name", "plan"});
+  db::NewPlan n;
+  n.patient_id = patient_id;
+  n.name = r.string("name", std::nullopt, 100, true);
+  if (!r.ok()) return *r.error();
+  if (!r.has("plan")) return Error{"missing_field", "plan is required", "plan"};
+  auto checked = check_plan(body.at("plan"), "plan", config_.session.robot);
+  if (!checked) return checked.error();
+  n.spec_json = dump_json(plan_to_json(checked->plan));
+  std::lock_guard lock(store_mutex_);
+  auto created = store_.create_plan(n);
+  if (!created) return created.error();
+  return saved_plan_json(*created, config_.session.robot);
+}
+
+Result<json> SessionService::list_plans(std::int64_t patient_id) {
+  std::vector<db::PlanRecord> records;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto plans = store_.list_plans(patient_id);
+    if (!plans) return plans.error();
+    records = std::move(*plans);
+  }
+  json list = json::array();
+  for (const auto& p : records) list.push_back(saved_plan_json(p, config_.session.robot));
+  return json{{"plans", list}};
+}
+
+Result<json> SessionService::preview_plan(const json& body) {
+  return plan_preview(body, config_.session.robot);
 }
 
 Result<json> SessionService::list_patient_sessions(std::int64_t patient_id) {
@@ -227,30 +283,73 @@ json SessionService::session_json(const db::SessionRecord& s) {
 
 Result<json> SessionService::create_session(const json& body, const Principal& actor) {
   JsonReader r(body, "");
-  r.only({"patient_id", "plan", "patient_model", "pacing"});
+  r.only({"patient_id", "plan", "plan_id", "patient_model", "pacing"});
   const auto patient_id = r.integer("patient_id", std::nullopt, 1, (1LL << 62));
+  std::optional<std::int64_t> plan_id;
+  if (r.has("plan_id")) plan_id = r.integer("plan_id", std::nullopt, 1, (1LL << 62));
   const std::string pacing = r.one_of("pacing", "realtime", {"realtime", "fast"});
   if (!r.ok()) return *r.error();
-  if (!body.contains("plan")) return Error{"missing_field", "plan is required", "plan"};
-  auto plan = plan_from_json(body["plan"], "plan", config_.session.robot);
-  if (!plan) return plan.error();
+  if (r.has("plan") == plan_id.has_value()) {
+    return Error{plan_id ? "invalid_field" : "missing_field",
+                 plan_id ? "give either plan or plan_id, not both"
+                         : "plan is required (or the plan_id of a saved plan)",
+                 "plan"};
+  }
+  db::NewSession n;
+  n.patient_id = patient_id;
+  n.plan_id = plan_id;
+  if (!plan_id) {
+    auto checked = check_plan(body.at("plan"), "plan", config_.session.robot);
+    if (!checked) return checked.error();
+    n.plan_json = dump_json(plan_to_json(checked->plan));
+    n.trials_total = checked->trials_total;
+  }
   auto model =
       patient_model_from_json(body.value("patient_model", json::object()), "patient_model");
   if (!model) return model.error();
-  const auto schedule = engine::MovementSchedule::from_plan(*plan, config_.session.robot);
-  db::NewSession n;
-  n.patient_id = patient_id;
-  n.plan_json = dump_json(plan_to_json(*plan));
   n.patient_model_json = dump_json(patient_model_to_json(*model));
   n.pacing = pacing;
-  n.trials_total = static_cast<int>(schedule.movements.size());
-  db::SessionRecord record;
-  {
-    std::lock_guard lock(store_mutex_);
+  // The patient may have a session (store_mutex_ held): it exists, actor may see it, and it is
+  // not disabled.
+  const auto patient_allows = [&]() -> engine::Status {
     auto patient = store_.get_patient(patient_id);
     if (!patient) return Error{patient.error().code, patient.error().message, "patient_id"};
     if (auto ok = visible(*patient, actor, "patient_id"); !ok) return ok.error();
-    auto created = store_.create_session(n);
+    if (patient->disabled_at) {
+      return Error{"patient_disabled",
+                   "patient " + std::to_string(patient_id) + " is disabled (since " +
+                       *patient->disabled_at + "); enable them first (POST /api/patients/" +
+                       std::to_string(patient_id) + "/enable) to start a session",
+                   "patient_id"};
+    }
+    return engine::Ok{};
+  };
+  if (plan_id) {
+    // A saved plan of this patient, checked again for this server's robot. The check samples
+    // every path, so it runs without the store lock (which commands, e-stop included, take).
+    std::string spec;
+    {
+      std::lock_guard lock(store_mutex_);
+      if (auto ok = patient_allows(); !ok) return ok.error();
+      auto stored = store_.get_plan(*plan_id);
+      if (!stored && stored.error().code != "not_found") return stored.error();
+      if (!stored || stored->patient_id != patient_id) {
+        return Error{"not_found",
+                     "plan " + std::to_string(*plan_id) + " does not exist for patient " +
+                         std::to_string(patient_id),
+                     "plan_id"};
+      }
+      spec = stored->spec_json;
+    }
+    auto checked = check_plan(json::parse(spec, nullptr, false), "plan", config_.session.robot);
+    if (!checked) return checked.error();
+    n.trials_total = checked->trials_total;
+  }
+  db::SessionRecord record;
+  {
+    std::lock_guard lock(store_mutex_);
+    if (auto ok = patient_allows(); !ok) return ok.error();
+    auto created = store_.create_session(n);  // checks again that the plan is the patient's
     if (!created) return created.error();
     record = std::move(*created);
   }
@@ -358,6 +457,39 @@ Result<json> SessionService::events(std::int64_t id) {
   json list = json::array();
   for (const auto& row : *rows) list.push_back(event_row_json(row));
   return json{{"events", list}};
+}
+
+Result<json> SessionService::trial_path(std::int64_t id, std::int64_t index,
+                                        const RouteParams& query) {
+  auto rate_hz = trial_path_rate_from_query(query);
+  if (!rate_hz) return rate_hz.error();
+  settle(id);
+  // A connection of its own: a long trial's samples do not hold up the other requests.
+  auto store = db::Store::open(config_.db_path);
+  if (!store) return store.error();
+  auto session = store->get_session(id);
+  if (!session) return session.error();
+  auto trials = store->list_trials(id);
+  if (!trials) return trials.error();
+  const auto row = std::find_if(trials->begin(), trials->end(),
+                                [&](const db::TrialRow& t) { return t.trial.index == index; });
+  if (row == trials->end()) {
+    return Error{"not_found",
+                 "session " + std::to_string(id) + " has no stored trial " + std::to_string(index) +
+                     " (" + std::to_string(trials->size()) + " stored so far)",
+                 "index"};
+  }
+  auto events = store->list_events(id);
+  if (!events) return events.error();
+  engine::MovementSchedule schedule;
+  if (auto plan = plan_from_json(json::parse(session->plan_json, nullptr, false), "plan",
+                                 config_.session.robot))
+    schedule = engine::MovementSchedule::from_plan(*plan, config_.session.robot);
+  TrialPathBuilder builder(schedule, row->trial, *rate_hz);
+  auto read = store->for_each_sample_between(id, row->trial.start_s, row->trial.end_s,
+                                             [&](const engine::Sample& s) { builder.add(s); });
+  if (!read) return read.error();
+  return builder.finish(id, *events);
 }
 
 Result<std::unique_ptr<BodyStream>> SessionService::export_session(const ExportRequest& request) {

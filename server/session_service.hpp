@@ -15,6 +15,7 @@
 #include "engine/therapy/session.hpp"
 #include "engine/therapy/session_runner.hpp"
 #include "server/authenticator.hpp"
+#include "server/http_types.hpp"
 #include "server/session_export.hpp"
 #include "server/telemetry_pump.hpp"
 #include "server/ws_hub.hpp"
@@ -43,21 +44,38 @@ class SessionService {
   engine::Status check_patient_access(std::int64_t patient_id, const Principal& actor);
   engine::Status check_session_access(std::int64_t session_id, const Principal& actor);
 
-  // The patient is owned by `actor` (none for user_id 0); the list holds what actor may see.
+  // The patient is owned by `actor` (none for user_id 0); the list holds what actor may see,
+  // filtered by the query (?q, ?include_disabled: server/patient_input.hpp).
   engine::Result<nlohmann::json> create_patient(const nlohmann::json& body, const Principal& actor);
-  engine::Result<nlohmann::json> list_patients(const Principal& actor);
+  engine::Result<nlohmann::json> list_patients(const Principal& actor, const RouteParams& query);
   engine::Result<nlohmann::json> get_patient(std::int64_t id);
+  // PATCH: any non-empty subset of the fields of create_patient, checked the same way.
+  engine::Result<nlohmann::json> update_patient(std::int64_t id, const nlohmann::json& body);
+  // A disabled patient keeps every record but is left out of the list by default and gets no
+  // new sessions ("patient_disabled").
+  engine::Result<nlohmann::json> set_patient_disabled(std::int64_t id, bool disabled);
+  // Saved plans of a patient: {"name", "plan"} checked as POST /api/sessions checks a plan.
+  engine::Result<nlohmann::json> save_plan(std::int64_t patient_id, const nlohmann::json& body);
+  engine::Result<nlohmann::json> list_plans(std::int64_t patient_id);
+  // POST /api/plans/preview (server/plan_preview.hpp) with this server's robot.
+  engine::Result<nlohmann::json> preview_plan(const nlohmann::json& body);
   engine::Result<nlohmann::json> list_patient_sessions(std::int64_t patient_id);
   // Per session in date order, the median of each key metric over its analysed movements
   // (returns to the start left out): the progress charts' data.
   engine::Result<nlohmann::json> patient_progress(std::int64_t patient_id);
 
-  // "not_found" (field patient_id) when the patient does not exist or actor may not see it.
+  // "not_found" (field patient_id) when the patient does not exist or actor may not see it;
+  // "patient_disabled" (field patient_id) for a disabled patient. The body has either a "plan"
+  // or the "plan_id" of one of the patient's stored plans ("not_found", field plan_id).
   engine::Result<nlohmann::json> create_session(const nlohmann::json& body, const Principal& actor);
   engine::Result<nlohmann::json> get_session(std::int64_t id);
   engine::Result<nlohmann::json> command(std::int64_t id, engine::SessionCommand command);
   engine::Result<nlohmann::json> trials(std::int64_t id);
   engine::Result<nlohmann::json> events(std::int64_t id);
+  // One stored trial's recorded path, planned path and min-jerk model (server/trial_path.hpp);
+  // "not_found" (field index) for a trial that is not stored (yet).
+  engine::Result<nlohmann::json> trial_path(std::int64_t id, std::int64_t index,
+                                            const RouteParams& query);
   // An export of a stored session (server/session_export.hpp), once an ended one has settled.
   engine::Result<std::unique_ptr<BodyStream>> export_session(const ExportRequest& request);
   // The printable HTML reports (server/session_report.hpp, server/patient_report.hpp).

@@ -36,7 +36,8 @@ MinJerkFit fit_min_jerk(const SampledPath& path, std::size_t from, std::size_t t
   if (to <= from || to >= path.positions.size()) return fit;
   const BoundaryState start = measured_state(path, from);
   const BoundaryState end = measured_state(path, to);
-  const Quintic model(start, end, static_cast<double>(to - from) * path.dt_s);
+  fit.model = Quintic(start, end, static_cast<double>(to - from) * path.dt_s);
+  const Quintic& model = fit.model;
   Eigen::Vector3d previous_model = model.at(0.0).position;
   double previous_distance = (path.positions[from] - previous_model).norm();
   for (std::size_t k = from + 1; k <= to; ++k) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "engine/analysis/kinematics.hpp"
+#include "engine/trajectory/quintic.hpp"
 
 namespace bead::engine {
 
@@ -18,6 +19,9 @@ struct MinJerkFit {
   double residual_area_m2 = 0.0;
   double max_distance_m = 0.0;
   bool adequate = false;
+  // The model itself, on t in [0, model.duration_s()] from sample `from` (path.time_at(from))
+  // to sample `to`: for drawing it beside the hand's path. Zero length when there is no fit.
+  Quintic model;
 };
 
 MinJerkFit fit_min_jerk(const SampledPath& path, std::size_t from, std::size_t to);

@@ -132,11 +132,46 @@ export const ROUTES = [
   // Plans, trajectories
   { method: 'GET', path: '/api/demo-plan', expect: anyUser(200) },
   { method: 'POST', path: '/api/trajectories/preview', body: () => ({ spec: UP_AND_OVER, rate_hz: 10 }), expect: anyUser(200) },
+  { method: 'POST', path: '/api/plans/preview', body: () => ({ plan: clone(DEMO_PLAN), rate_hz: 10 }), expect: anyUser(200) },
 
   // Patients
   { method: 'POST', path: '/api/patients', body: (fx, col) => ({ display_name: `MX-${col}` }), expect: anyUser(201) },
   { method: 'GET', path: '/api/patients', expect: anyUser(200) },
   { method: 'GET', path: '/api/patients/{id}', params: { id: 'patient' }, expect: owned(200) },
+  {
+    method: 'PATCH', path: '/api/patients/{id}', params: { id: 'patient' },
+    body: (fx, col) => ({ notes: `patched by ${col}` }),
+    check: async (fx, col, ctx, status) => {
+      const p = expectJson(await fx.admin.get(`/api/patients/${fx.patient.id}`), 200, 'GET patient');
+      if (status === 200 && p.notes !== `patched by ${col}`) return `answered 200 but notes are "${p.notes}"`;
+      if (status !== 200 && p.notes === `patched by ${col}`) return `refused with ${status} but the notes changed`;
+      return undefined;
+    },
+    expect: owned(200),
+  },
+  // Disabling and enabling: a patient of A's own per cell, so the shared one stays enabled.
+  ...['disable', 'enable'].map((cmd) => ({
+    method: 'POST', path: `/api/patients/{id}/${cmd}`,
+    setup: async (fx, col) => {
+      const p = await createPatient(fx.own, { display_name: `MX-${cmd}-${col}` });
+      if (cmd === 'enable') expectJson(await fx.own.post(`/api/patients/${p.id}/disable`), 200, 'disable first');
+      return { params: { id: p.id } };
+    },
+    check: async (fx, col, ctx, status) => {
+      const p = expectJson(await fx.admin.get(`/api/patients/${ctx.params.id}`), 200, 'GET patient');
+      const want = cmd === 'disable';
+      if (status === 200 && p.disabled !== want) return `answered 200 but disabled is ${p.disabled}`;
+      if (status !== 200 && p.disabled === want) return `refused with ${status} but disabled is ${p.disabled}`;
+      return undefined;
+    },
+    expect: owned(200),
+  })),
+  {
+    method: 'POST', path: '/api/patients/{id}/plans', params: { id: 'patient' },
+    body: (fx, col) => ({ name: `MX plan ${col}`, plan: clone(DEMO_PLAN) }),
+    expect: owned(201),
+  },
+  { method: 'GET', path: '/api/patients/{id}/plans', params: { id: 'patient' }, expect: owned(200) },
   { method: 'GET', path: '/api/patients/{id}/sessions', params: { id: 'patient' }, expect: owned(200) },
   { method: 'GET', path: '/api/patients/{id}/progress', params: { id: 'patient' }, expect: owned(200) },
   // format=html: a PDF may be 503 while chromium is busy.
@@ -151,6 +186,11 @@ export const ROUTES = [
   { method: 'GET', path: '/api/sessions/{id}', params: { id: 'session' }, expect: owned(200) },
   ...['start', 'pause', 'resume', 'stop', 'estop'].map(commandRoute),
   { method: 'GET', path: '/api/sessions/{id}/trials', params: { id: 'session' }, expect: owned(200) },
+  {
+    method: 'GET', path: '/api/sessions/{id}/trials/{index}/path', query: '?rate_hz=10',
+    setup: async (fx) => ({ params: { id: fx.session.id, index: 0 } }),
+    expect: owned(200),
+  },
   { method: 'GET', path: '/api/sessions/{id}/events', params: { id: 'session' }, expect: owned(200) },
   { method: 'GET', path: '/api/sessions/{id}/telemetry', query: '?format=csv', params: { id: 'session' }, expect: owned(200) },
   { method: 'GET', path: '/api/sessions/{id}/export', query: '?format=json', params: { id: 'session' }, expect: owned(200) },

@@ -62,9 +62,9 @@ TEST(Migrations, FreshFileGetsTheWholeSchema) {
                                         "events",   "users", "auth_tokens", "audit_log"};
   EXPECT_EQ(names(c, "table"), tables);
   const auto indexes = names(c, "index");
-  for (const char* index :
-       {"plans_by_patient", "sessions_by_patient", "sessions_by_plan", "sessions_by_state",
-        "events_by_session", "auth_tokens_by_user", "audit_log_by_user", "patients_by_owner"}) {
+  for (const char* index : {"plans_by_patient", "sessions_by_patient", "sessions_by_plan",
+                            "sessions_by_state", "events_by_session", "auth_tokens_by_user",
+                            "audit_log_by_user", "patients_by_owner", "telemetry_by_time"}) {
     EXPECT_TRUE(indexes.count(index)) << index;
   }
   EXPECT_EQ(names(c, "trigger"),
@@ -192,6 +192,11 @@ TEST(Migrations, ReadsUseIndexes) {
       "ORDER BY s.created_at DESC, s.id DESC",
       "SELECT id FROM sessions WHERE state IN ('running', 'paused')",
       "SELECT count(*) FROM trials t WHERE t.session_id = 1 AND t.completed = 1",
+      "SELECT seq FROM telemetry WHERE session_id = 1 AND t0_s <= 2.5 ORDER BY t0_s DESC LIMIT 1",
+      "SELECT seq, sample_count, data FROM telemetry WHERE session_id = 1 AND seq BETWEEN 3 AND 7 "
+      "ORDER BY seq",
+      "SELECT * FROM plans WHERE patient_id = 1 AND name IS NOT NULL ORDER BY id DESC",
+      "SELECT 1 FROM plans WHERE id = 3 AND patient_id = 1",
       // db/accounts.cpp
       "SELECT * FROM users WHERE username = 'alice'",
       "SELECT * FROM auth_tokens t JOIN users u ON u.id = t.user_id "

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 
 #include "db/statement.hpp"
@@ -418,6 +419,199 @@ TEST_F(StoreTest, TwoStoresSeeEachOther) {
   auto got = second->get_patient(p.id);
   ASSERT_TRUE(got.ok());
   EXPECT_EQ(got->display_name, p.display_name);
+}
+
+// ---- issue 9: editing, disabling and finding patients; saved plans; a trial's samples ------
+
+TEST_F(StoreTest, UpdatePatientChangesOnlyTheGivenFields) {
+  const auto p = patient();
+  PatientUpdate u;
+  u.notes = "new notes";
+  auto changed = store().update_patient(p.id, u);
+  ASSERT_TRUE(changed.ok()) << changed.error().message;
+  EXPECT_EQ(changed->notes, "new notes");
+  EXPECT_EQ(changed->display_name, "P-014");
+  EXPECT_EQ(changed->birth_year, 1958);
+  EXPECT_EQ(changed->affected_side, "left");
+  EXPECT_EQ(changed->created_at, p.created_at);
+
+  PatientUpdate v;
+  v.display_name = "P-015";
+  v.birth_year = std::optional<int>();  // cleared
+  v.affected_side = "both";
+  changed = store().update_patient(p.id, v);
+  ASSERT_TRUE(changed.ok());
+  EXPECT_EQ(changed->display_name, "P-015");
+  EXPECT_FALSE(changed->birth_year.has_value());
+  EXPECT_EQ(changed->affected_side, "both");
+  EXPECT_EQ(changed->notes, "new notes");
+  EXPECT_EQ(store().get_patient(p.id)->display_name, "P-015");
+
+  PatientUpdate year;
+  year.birth_year = 1960;
+  EXPECT_EQ(store().update_patient(p.id, year)->birth_year, 1960);
+}
+
+TEST_F(StoreTest, UpdatePatientRefusesABadSideAndAnUnknownPatient) {
+  const auto p = patient();
+  PatientUpdate bad;
+  bad.affected_side = "up";
+  auto refused = store().update_patient(p.id, bad);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().field, "affected_side");
+  EXPECT_EQ(store().get_patient(p.id)->affected_side, "left");
+  PatientUpdate u;
+  u.notes = "x";
+  auto missing = store().update_patient(999, u);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().code, "not_found");
+}
+
+TEST_F(StoreTest, DisableKeepsTheFirstStampAndEnableClearsIt) {
+  const auto p = patient();
+  EXPECT_FALSE(p.disabled_at.has_value());
+  auto disabled = store().set_patient_disabled(p.id, true);
+  ASSERT_TRUE(disabled.ok()) << disabled.error().message;
+  ASSERT_TRUE(disabled->disabled_at.has_value());
+  EXPECT_TRUE(is_iso8601_utc(*disabled->disabled_at));
+  ASSERT_TRUE(sql().exec("UPDATE patients SET disabled_at = '2026-01-01T00:00:00Z'").ok());
+  EXPECT_EQ(store().set_patient_disabled(p.id, true)->disabled_at, "2026-01-01T00:00:00Z");
+  auto enabled = store().set_patient_disabled(p.id, false);
+  ASSERT_TRUE(enabled.ok());
+  EXPECT_FALSE(enabled->disabled_at.has_value());
+  EXPECT_FALSE(store().get_patient(p.id)->disabled_at.has_value());
+  EXPECT_EQ(store().set_patient_disabled(999, true).error().code, "not_found");
+}
+
+TEST_F(StoreTest, ListPatientsFiltersByOwnerTextAndDisabled) {
+  ASSERT_TRUE(sql()
+                  .exec("INSERT INTO users (id, username, role, password_hash) VALUES "
+                        "(1, 'ann', 'therapist', '$argon2id$x'), "
+                        "(2, 'bob', 'therapist', '$argon2id$x')")
+                  .ok());
+  auto add = [&](const std::string& name, const std::string& notes, std::int64_t owner) {
+    NewPatient p;
+    p.display_name = name;
+    p.notes = notes;
+    p.owner_id = owner;
+    return store().create_patient(p)->id;
+  };
+  const auto jansen = add("Jansen", "left MCA", 1);
+  const auto percent = add("100% Smith", "", 1);
+  const auto under = add("a_b", "follow-up", 1);
+  const auto other = add("Jansen too", "", 2);
+  const auto disabled = add("Old jansen", "", 1);
+  ASSERT_TRUE(store().set_patient_disabled(disabled, true).ok());
+
+  auto ids = [&](const PatientFilter& f) {
+    std::vector<std::int64_t> out;
+    auto list = store().list_patients(f);
+    EXPECT_TRUE(list.ok()) << list.error().message;
+    if (list.ok())
+      for (const auto& p : *list) out.push_back(p.id);
+    return out;
+  };
+  using Ids = std::vector<std::int64_t>;
+  EXPECT_EQ(ids({}), (Ids{disabled, other, under, percent, jansen}));
+  EXPECT_EQ(ids({1, "", true}), (Ids{disabled, under, percent, jansen}));
+  EXPECT_EQ(ids({1, "", false}), (Ids{under, percent, jansen}));
+  // Case-insensitive, in the name or the notes; '%' and '_' are literal characters.
+  EXPECT_EQ(ids({1, "JANSEN", true}), (Ids{disabled, jansen}));
+  EXPECT_EQ(ids({1, "jansen", false}), (Ids{jansen}));
+  EXPECT_EQ(ids({std::nullopt, "jansen", false}), (Ids{other, jansen}));
+  EXPECT_EQ(ids({1, "mca", false}), (Ids{jansen}));
+  EXPECT_EQ(ids({1, "%", false}), (Ids{percent}));
+  EXPECT_EQ(ids({1, "_", false}), (Ids{under}));
+  EXPECT_EQ(ids({1, "a_b", false}), (Ids{under}));
+  EXPECT_EQ(ids({1, "\\", false}), Ids{});
+  EXPECT_EQ(ids({1, "nobody", false}), Ids{});
+}
+
+TEST_F(StoreTest, SavedPlansAreListedNewestFirstAndNamedOnly) {
+  const auto p = patient();
+  const auto q = patient("Q");
+  session(p.id);  // its plan is unnamed
+  auto first = store().create_plan(NewPlan{p.id, "Reach A", R"({"exercises":[1]})"});
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_EQ(first->name, "Reach A");
+  EXPECT_EQ(first->patient_id, p.id);
+  EXPECT_TRUE(is_iso8601_utc(first->created_at));
+  const auto second = store().create_plan(NewPlan{p.id, "Reach B", R"({"exercises":[2]})"});
+  ASSERT_TRUE(store().create_plan(NewPlan{q.id, "Q's", "{}"}).ok());
+
+  auto list = store().list_plans(p.id);
+  ASSERT_TRUE(list.ok()) << list.error().message;
+  ASSERT_EQ(list->size(), 2u);
+  EXPECT_EQ((*list)[0].id, second->id);
+  EXPECT_EQ((*list)[1].id, first->id);
+  EXPECT_EQ((*list)[1].spec_json, R"({"exercises":[1]})");
+
+  auto got = store().get_plan(first->id);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got->name, "Reach A");
+  EXPECT_EQ(store().get_plan(999).error().code, "not_found");
+  EXPECT_EQ(store().list_plans(999).error().field, "patient_id");
+  auto orphan = store().create_plan(NewPlan{999, "x", "{}"});
+  ASSERT_FALSE(orphan.ok());
+  EXPECT_EQ(orphan.error().field, "patient_id");
+  // The name is 1..100 characters (the last line: the API checks it first).
+  EXPECT_FALSE(store().create_plan(NewPlan{p.id, "", "{}"}).ok());
+  EXPECT_FALSE(store().create_plan(NewPlan{p.id, std::string(101, 'x'), "{}"}).ok());
+}
+
+TEST_F(StoreTest, ASessionRunsASavedPlanOfItsPatientWithoutCopyingIt) {
+  const auto p = patient();
+  const auto q = patient("Q");
+  const auto plan = store().create_plan(NewPlan{p.id, "Saved", R"({"exercises":["saved"]})"});
+  const std::int64_t plans_before = count("plans");
+  NewSession n;
+  n.patient_id = p.id;
+  n.plan_id = plan->id;
+  n.plan_json = "ignored";
+  n.pacing = "fast";
+  auto s = store().create_session(n);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->plan_id, plan->id);
+  EXPECT_EQ(s->plan_name, "Saved");
+  EXPECT_EQ(s->plan_json, R"({"exercises":["saved"]})");
+  EXPECT_EQ(count("plans"), plans_before);
+  EXPECT_FALSE(session(p.id).plan_name.has_value());  // an inline plan is unnamed
+
+  const std::int64_t sessions_before = count("sessions");
+  n.patient_id = q.id;  // another patient's plan
+  auto refused = store().create_session(n);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().code, "not_found");
+  EXPECT_EQ(refused.error().field, "plan_id");
+  n.plan_id = 999;
+  EXPECT_EQ(store().create_session(n).error().field, "plan_id");
+  EXPECT_EQ(count("sessions"), sessions_before);
+}
+
+TEST_F(StoreTest, ForEachSampleBetweenReadsOnlyTheBlocksOfTheSpan) {
+  const auto s = session(patient().id);
+  insert_blocks(s.id, 10, 100);  // t = 0 .. 0.999 s, blocks of 0.1 s
+  auto span = [&](double from, double to) {
+    std::vector<double> t;
+    auto status = store().for_each_sample_between(
+        s.id, from, to, [&](const engine::Sample& sample) { t.push_back(sample.t_s); });
+    EXPECT_TRUE(status.ok()) << status.error().message;
+    return t;
+  };
+  auto t = span(0.25, 0.45);  // blocks 2..4
+  ASSERT_EQ(t.size(), 300u);
+  EXPECT_DOUBLE_EQ(t.front(), 0.2);
+  EXPECT_DOUBLE_EQ(t.back(), 0.499);
+  EXPECT_TRUE(std::is_sorted(t.begin(), t.end()));
+  t = span(-1.0, 0.05);  // before the first block: from the first
+  ASSERT_EQ(t.size(), 100u);
+  EXPECT_EQ(t.front(), 0.0);
+  EXPECT_EQ(span(0.95, 5.0).size(), 100u);  // the last block
+  EXPECT_TRUE(span(-2.0, -1.0).empty());
+  EXPECT_EQ(span(0.0, 1.0).size(), 1000u);
+  EXPECT_EQ(
+      store().for_each_sample_between(999, 0.0, 1.0, [](const engine::Sample&) {}).error().code,
+      "not_found");
 }
 
 }  // namespace
