@@ -487,6 +487,20 @@ Result<std::int64_t> Store::count_samples(std::int64_t session_id) {
   return stmt->column_int64(0);
 }
 
+Result<std::vector<std::pair<std::string, std::int64_t>>> Store::count_sessions_by_state() {
+  auto stmt = database_.connection().prepare(
+      "SELECT state, count(*) FROM sessions GROUP BY state ORDER BY state");
+  if (!stmt) return stmt.error();
+  std::vector<std::pair<std::string, std::int64_t>> counts;
+  for (;;) {
+    auto row = stmt->step();
+    if (!row) return row.error();
+    if (!*row) break;
+    counts.emplace_back(stmt->column_text(0), stmt->column_int64(1));
+  }
+  return counts;
+}
+
 // ---- start-up recovery ------------------------------------------------------------------
 
 Result<int> Store::mark_running_sessions_interrupted() {

@@ -13,6 +13,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "db/database.hpp"
@@ -139,6 +140,9 @@ class Store {
       const std::function<void(const engine::Sample&)>& visit);
   // The number of stored samples of a session (sum of the blocks' sample_count).
   engine::Result<std::int64_t> count_samples(std::int64_t session_id);
+
+  // How many sessions the database holds in each state (states without any left out).
+  engine::Result<std::vector<std::pair<std::string, std::int64_t>>> count_sessions_by_state();
 
   // At start-up: every session in running or paused becomes interrupted, with ended_at = now,
   // end_t_s = the time of its last stored sample (0 when none) and a state_changed event at

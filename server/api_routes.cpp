@@ -23,8 +23,8 @@ using nlohmann::json;
 void add_command(Router& router, SessionService& service, engine::SessionCommand command) {
   const std::string path = "/api/sessions/{id}/" + std::string(to_string(command));
   router.add(http::verb::post, path,
-             with_id([&service, command](const RequestContext&, std::int64_t id) {
-               return reply(service.command(id, command));
+             with_id([&service, command](const RequestContext& c, std::int64_t id) {
+               return reply(service.command(id, command, c.received_at));
              }));
 }
 

@@ -67,7 +67,8 @@ AuthService::AuthService(AuthConfig config, db::AccountStore store,
       throttle_(config_.throttle),
       store_(std::move(store)),
       idle_verifiers_(std::move(verifiers)),
-      audit_(std::move(audit)) {}
+      audit_(std::move(audit)),
+      token_cache_(config_.token_cache_ttl) {}
 
 AuthService::~AuthService() = default;
 
@@ -130,12 +131,16 @@ Status AuthService::logout(const std::string& token, const Principal& who,
     std::lock_guard lock(store_mutex_);
     revoked = store_.revoke_token(token);
   }
+  token_cache_.forget_token(token);
   audit(who, "logout", "user:" + who.user, remote_address, revoked ? 200 : 500);
   if (revoked && on_revoked_) on_revoked_(who.user, token_id_for(token));
   return revoked;
 }
 
 Result<Principal> AuthService::authenticate(const std::string& token) {
+  const auto now = TokenCache::Clock::now();
+  if (auto known = token_cache_.find(token, now)) return *known;
+  const auto generation = token_cache_.generation();
   Result<std::optional<db::UserRecord>> user = std::optional<db::UserRecord>{};
   {
     std::lock_guard lock(store_mutex_);
@@ -144,7 +149,9 @@ Result<Principal> AuthService::authenticate(const std::string& token) {
   if (!user) return user.error();
   if (!*user)
     return Error{"unauthorized", "the token is unknown, expired or revoked: log in again", ""};
-  return principal_of(**user);
+  Principal principal = principal_of(**user);
+  token_cache_.put(token, principal, generation, now);
+  return principal;
 }
 
 Status AuthService::change_own_password(const Principal& who, const std::string& current_password,
@@ -182,6 +189,7 @@ Status AuthService::set_password(const std::string& username, const std::string&
   auto store = db::AccountStore::open(config_.db_path);
   if (!store) return store.error();
   auto changed = store->set_password(username, password);
+  token_cache_.forget_user(username);
   if (changed && on_revoked_) on_revoked_(username, "");
   return changed;
 }
@@ -201,6 +209,7 @@ Status AuthService::disable_user(const std::string& username) {
                    "username"};
   }
   auto disabled = store_.disable_user(username);
+  token_cache_.forget_user(username);
   if (disabled && on_revoked_) on_revoked_(username, "");
   return disabled;
 }

@@ -5,6 +5,7 @@
 // that a request with a token waits for; the audit log is written by an AuditWriter.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "server/audit_writer.hpp"
 #include "server/authenticator.hpp"
 #include "server/login_throttle.hpp"
+#include "server/token_cache.hpp"
 
 namespace bead::server {
 
@@ -28,6 +30,9 @@ struct AuthConfig {
   // Password checks at once (each about 0.2 s of CPU and 64 MiB); more are answered 429 at
   // once. Keep it below the io threads so one is always free for other requests.
   int verify_slots = 1;
+  // A token checked valid is accepted again for this long without a database read
+  // (server/token_cache.hpp); 0: every request reads the database.
+  std::chrono::milliseconds token_cache_ttl{1000};
 };
 
 struct LoginGrant {
@@ -93,6 +98,7 @@ class AuthService {
   std::mutex verifiers_mutex_;
   std::vector<std::unique_ptr<db::AccountStore>> idle_verifiers_;
   std::unique_ptr<AuditWriter> audit_;
+  TokenCache token_cache_;
   RevocationListener on_revoked_;
 };
 

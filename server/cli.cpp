@@ -2,7 +2,9 @@
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -17,7 +19,10 @@
 #include "server/check_command.hpp"
 #include "server/device_config_json.hpp"
 #include "server/export_command.hpp"
+#include "server/http_metrics.hpp"
 #include "server/http_server.hpp"
+#include "server/log.hpp"
+#include "server/metrics_route.hpp"
 #include "server/reanalyze_command.hpp"
 #include "server/session_service.hpp"
 #include "server/simulate_command.hpp"
@@ -35,6 +40,7 @@ struct ServeOptions {
   std::string web_root = BEAD_WEB_ROOT;
   int io_threads = 4;
   unsigned control_workers = 0;
+  int control_spin_us = engine::SessionRunnerConfig{}.spin_us;
   std::optional<double> control_rate_hz;  // overrides the device file's
   std::string device_path;
   std::string tls_cert_file;  // both or neither: https:// and wss:// instead of http:// and ws://
@@ -73,6 +79,7 @@ int run_serve(const ServeOptions& options) {
   }
   if (options.control_rate_hz) config.session.control_rate_hz = *options.control_rate_hz;
   config.runner.realtime_workers = options.control_workers;
+  config.runner.spin_us = options.control_spin_us;
   auto service = SessionService::open(config);
   if (!service) {
     std::cerr << "bead serve: cannot open the database " << options.db_path << ": "
@@ -80,8 +87,10 @@ int run_serve(const ServeOptions& options) {
     return 1;
   }
   if (int n = (*service)->interrupted_at_start(); n > 0)
-    std::cerr << "bead serve: marked " << n
-              << " session(s) interrupted (running at the last stop)\n";
+    log_event(LogLevel::warn, "sessions_interrupted",
+              {{"count", std::to_string(n)},
+               {"msg", "marked " + std::to_string(n) +
+                           " session(s) interrupted (running when the server last stopped)"}});
 
   // First start: the admin account, with a generated password shown once (before the
   // "listening on" line, which scripts wait for).
@@ -100,10 +109,14 @@ int run_serve(const ServeOptions& options) {
       return 1;
     }
     if (*initial) {
+      // Not a log event: a line for the person starting the server, shown once. The log line
+      // after it names the file but never the password, so log collectors do not keep it.
       std::cout << "first start: created user \"admin\" with password " << **initial
                 << " (also written to " << password_file.string()
                 << ", mode 0600); change it with: bead user passwd --db " << options.db_path
                 << " --username admin --password-stdin" << std::endl;
+      log_event(LogLevel::warn, "initial_admin_created",
+                {{"user", "admin"}, {"password_file", password_file.string()}});
     }
   }
 
@@ -120,12 +133,14 @@ int run_serve(const ServeOptions& options) {
   }
 
   Router router;
+  HttpMetrics http_metrics;
   ApiRoutesConfig routes;
   routes.io_threads = options.io_threads;
   routes.auth = auth->get();
   routes.allowed_origins = options.allowed_origins;
   routes.max_websockets_per_user = options.max_websockets_per_user;
   add_api_routes(router, **service, routes);
+  add_metrics_route(router, MetricsSources{service->get(), &http_metrics});
   TokenAuthenticator authenticator(**auth);
   ServerConfig server_config;
   server_config.bind = options.bind;
@@ -135,22 +150,38 @@ int run_serve(const ServeOptions& options) {
   server_config.tls_cert_file = options.tls_cert_file;
   server_config.tls_key_file = options.tls_key_file;
   server_config.read_timeout = std::chrono::seconds(options.read_timeout_s);
+  server_config.metrics = &http_metrics;
   HttpServer server(server_config, router, authenticator);
   if (auto started = server.start(); !started) {
     std::cerr << "bead serve: " << started.error().message << "\n";
     return 1;
   }
-  std::cout << "listening on " << (server.tls() ? "https://" : "http://") << options.bind << ":"
-            << server.port() << std::endl;
-  std::cout << "database " << options.db_path << ", dashboard from " << options.web_root
-            << std::endl;
+  const std::string url = std::string(server.tls() ? "https://" : "http://") + options.bind + ":" +
+                          std::to_string(server.port());
+  log_event(LogLevel::info, "listening",
+            {{"url", url},
+             {"db", options.db_path},
+             {"web_root", options.web_root},
+             {"io_threads", std::to_string(options.io_threads)},
+             {"control_workers", std::to_string((*service)->realtime_workers())},
+             {"msg", "listening on " + url}});
 
   int received = 0;
   sigwait(&signals, &received);
-  std::cerr << "bead serve: " << (received == SIGINT ? "SIGINT" : "SIGTERM")
-            << ", stopping sessions and flushing telemetry\n";
-  (*service)->shutdown();
+  const auto stopping_at = std::chrono::steady_clock::now();
+  const std::string signal_name = received == SIGINT ? "SIGINT" : "SIGTERM";
+  log_event(LogLevel::info, "shutdown",
+            {{"signal", signal_name}, {"msg", "stopping sessions and flushing telemetry"}});
+  const int stopped = (*service)->shutdown();
   server.stop();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - stopping_at).count();
+  char took[32];
+  std::snprintf(took, sizeof took, "%.3f", seconds);
+  log_event(LogLevel::info, "stopped",
+            {{"sessions_stopped", std::to_string(stopped)},
+             {"seconds", took},
+             {"msg", "every session stopped and its telemetry committed"}});
   return 0;
 }
 
@@ -173,7 +204,13 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   serve_cmd
       ->add_option("--control-workers", serve.control_workers,
-                   "Realtime control threads (0: one per core but one)")
+                   "Realtime control threads (0: one per core)")
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--control-spin-us", serve.control_spin_us,
+                   "Realtime workers sleep until this long before each tick, then spin to it "
+                   "(0: sleep to the tick; more: punctual ticks for CPU time)")
+      ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   serve_cmd->add_option("--rate", serve.control_rate_hz, "Control rate in Hz (default 1000)")
       ->check(CLI::Range(100.0, 2500.0));

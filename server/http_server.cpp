@@ -64,27 +64,46 @@ std::string describe(const Request& request) {
 
 class HttpServer::Dispatcher final : public RequestDispatcher {
  public:
-  Dispatcher(Router& router, Authenticator& authenticator, std::string web_root)
-      : router_(router), authenticator_(authenticator), static_files_(std::move(web_root)) {}
+  Dispatcher(Router& router, Authenticator& authenticator, std::string web_root,
+             HttpMetrics* metrics)
+      : router_(router),
+        authenticator_(authenticator),
+        static_files_(std::move(web_root)),
+        metrics_(metrics) {}
 
   Reply handle(const Request& request, const std::string& remote_address) override {
+    std::string route = "unmatched";  // the route pattern, for the metrics
+    Reply reply = answer(request, remote_address, route);
+    if (metrics_ != nullptr)
+      metrics_->record(request.method_string(), route, static_cast<int>(reply.result_int()));
+    return reply;
+  }
+
+  Reply answer(const Request& request, const std::string& remote_address, std::string& route) {
+    const auto received_at = std::chrono::steady_clock::now();
     try {
       switch (area_of(request.target())) {
         case Area::malformed:
           return bad_path();
         case Area::api: {
-          if (router_.match(request.method(), request.target()).is_public)
-            return router_.dispatch(request, std::nullopt, remote_address);
+          auto match = router_.match(request.method(), request.target());
+          if (match.status == Router::MatchStatus::found) route = match.pattern;
+          if (match.is_public)
+            return router_.dispatch(request, std::move(match), std::nullopt, remote_address,
+                                    received_at);
           auto principal = authenticator_.authenticate(request);
           if (!principal) return refusal(principal.error());
-          return router_.dispatch(request, *std::move(principal), remote_address);
+          return router_.dispatch(request, std::move(match), *std::move(principal), remote_address,
+                                  received_at);
         }
         case Area::ws: {
-          if (router_.match_websocket(request.target()).handlers == nullptr) {
+          const auto ws = router_.match_websocket(request.target());
+          if (ws.handlers == nullptr) {
             return error_response(
                 http::status::not_found, "not_found",
                 "no WebSocket endpoint at " + std::string{split_target(request.target()).first});
           }
+          route = ws.pattern;
           auto res = error_response(http::status::upgrade_required, "upgrade_required",
                                     "this endpoint takes a WebSocket upgrade");
           res.set(http::field::upgrade, "websocket");
@@ -94,10 +113,13 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
         case Area::other:
           break;
       }
-      if (router_.match(request.method(), request.target()).status !=
-          Router::MatchStatus::not_found) {
-        return router_.dispatch(request, std::nullopt, remote_address);
+      auto match = router_.match(request.method(), request.target());
+      if (match.status != Router::MatchStatus::not_found) {
+        if (match.status == Router::MatchStatus::found) route = match.pattern;
+        return router_.dispatch(request, std::move(match), std::nullopt, remote_address,
+                                received_at);
       }
+      route = "static";
       return static_files_.serve(request);
     } catch (const std::exception& e) {
       log_error("handling " + describe(request) + " failed: " + e.what());
@@ -108,6 +130,17 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
   }
 
   Upgrade upgrade(const Request& request, const std::string& remote_address) override {
+    std::string route = "unmatched";
+    Upgrade result = decide_upgrade(request, remote_address, route);
+    if (metrics_ != nullptr) {
+      const int status = result.refusal ? static_cast<int>(result.refusal->result_int()) : 101;
+      metrics_->record(request.method_string(), route, status);
+    }
+    return result;
+  }
+
+  Upgrade decide_upgrade(const Request& request, const std::string& remote_address,
+                         std::string& route) {
     Upgrade result;
     try {
       const auto area = area_of(request.target());
@@ -122,13 +155,15 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
             "no WebSocket endpoint at " + std::string{split_target(request.target()).first});
         return result;
       }
+      route = match.pattern;
       auto principal = authenticator_.authenticate(request);
       if (!principal) {
         result.refusal = refusal(principal.error());
         return result;
       }
       if (match.handlers->accept) {
-        const RequestContext context{request, match.params, *principal, remote_address};
+        const RequestContext context{request, match.params, *principal, remote_address,
+                                     std::chrono::steady_clock::now()};
         if (auto refusal = match.handlers->accept(context)) {
           result.refusal = std::move(refusal);
           return result;
@@ -152,11 +187,13 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
   Router& router_;
   Authenticator& authenticator_;
   StaticFiles static_files_;
+  HttpMetrics* metrics_;
 };
 
 HttpServer::HttpServer(ServerConfig config, Router& router, Authenticator& authenticator)
     : config_(std::move(config)),
-      dispatcher_(std::make_unique<Dispatcher>(router, authenticator, config_.web_root)),
+      dispatcher_(
+          std::make_unique<Dispatcher>(router, authenticator, config_.web_root, config_.metrics)),
       ioc_(std::make_unique<net::io_context>(std::max(1, config_.threads))) {}
 
 HttpServer::~HttpServer() {

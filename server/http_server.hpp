@@ -24,6 +24,7 @@
 
 #include "engine/core/result.hpp"
 #include "server/authenticator.hpp"
+#include "server/http_metrics.hpp"
 #include "server/router.hpp"
 
 namespace boost::asio {
@@ -49,6 +50,8 @@ struct ServerConfig {
   std::size_t ws_message_limit = 64 * 1024;  // largest message accepted from a client
   std::string tls_cert_file;  // PEM certificate chain (the server's first); empty: no TLS
   std::string tls_key_file;   // PEM private key of that certificate (not encrypted)
+  // Counts every answered request by route pattern and status (GET /metrics); null: none.
+  HttpMetrics* metrics = nullptr;
 };
 
 class HttpServer {

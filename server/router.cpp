@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "server/log.hpp"
+
 namespace bead::server {
 
 namespace {
@@ -30,13 +32,7 @@ std::string describe(const Request& request) {
 
 void log_error(std::string_view what) noexcept {
   try {
-    std::string line = "bead: ";
-    line += what;
-    std::replace(line.begin(), line.end(), '\n', ' ');
-    std::replace(line.begin(), line.end(), '\r', ' ');
-    line += '\n';
-    std::fwrite(line.data(), 1, line.size(), stderr);
-    std::fflush(stderr);
+    log_event(LogLevel::error, "error", {{"msg", std::string(what)}});
   } catch (...) {
     // Nothing sensible left to do.
   }
@@ -238,14 +234,30 @@ Router::WsMatch Router::match_websocket(std::string_view target) const {
   if (best != nullptr) {
     result.handlers = &best->handlers;
     result.params.query = parse_query(raw_query);
+    result.pattern = best->pattern;
   }
   return result;
 }
 
 Reply Router::dispatch(const Request& request, std::optional<Principal> principal,
                        std::string remote_address) const {
+  const auto received_at = std::chrono::steady_clock::now();
   try {
-    auto found = match(request.method(), request.target());
+    return dispatch(request, match(request.method(), request.target()), std::move(principal),
+                    std::move(remote_address), received_at);
+  } catch (const std::exception& e) {
+    log_error("routing " + describe(request) + " failed: " + e.what());
+  } catch (...) {
+    log_error("routing " + describe(request) + " failed");
+  }
+  return error_response(http::status::internal_server_error, "internal_error",
+                        "internal server error");
+}
+
+Reply Router::dispatch(const Request& request, Match found, std::optional<Principal> principal,
+                       std::string remote_address,
+                       std::chrono::steady_clock::time_point received_at) const {
+  try {
     switch (found.status) {
       case MatchStatus::not_found:
         return error_response(http::status::not_found, "not_found",
@@ -261,7 +273,7 @@ Reply Router::dispatch(const Request& request, std::optional<Principal> principa
         break;
     }
     const RequestContext context{request, std::move(found.params), std::move(principal),
-                                 std::move(remote_address)};
+                                 std::move(remote_address), received_at};
     return run_handler(*found.handler, context);
   } catch (const std::exception& e) {
     log_error("routing " + describe(request) + " failed: " + e.what());

@@ -10,6 +10,7 @@
 // by the io threads without locking.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -32,6 +33,9 @@ struct RequestContext {
   // authenticated.
   std::optional<Principal> principal;
   std::string remote_address;  // the peer's IP address, e.g. "127.0.0.1"
+  // When the server began handling the request (before authentication), e.g. for the e-stop
+  // latency; the time of dispatch when the caller gave none.
+  std::chrono::steady_clock::time_point received_at{};
 };
 
 // An HTTP handler. Runs on an io thread; it may block only briefly (a DB read is fine, the
@@ -84,6 +88,7 @@ class Router {
   struct WsMatch {
     const WsHandlers* handlers = nullptr;  // null when no endpoint matches
     RouteParams params;
+    std::string pattern;  // the matched endpoint's pattern
   };
   WsMatch match_websocket(std::string_view target) const;
 
@@ -92,6 +97,10 @@ class Router {
   // internal_error (logged to stderr in one line). Never throws.
   Reply dispatch(const Request& request, std::optional<Principal> principal,
                  std::string remote_address) const;
+  // The same for a match already made (of this request), received at `received_at`.
+  Reply dispatch(const Request& request, Match found, std::optional<Principal> principal,
+                 std::string remote_address,
+                 std::chrono::steady_clock::time_point received_at) const;
 
  private:
   struct Segment {
@@ -127,7 +136,7 @@ class Router {
 // Runs a handler, turning an exception into a logged 500 JSON error. Never throws.
 Reply run_handler(const Handler& handler, const RequestContext& context) noexcept;
 
-// Writes one line "bead: <what>" to stderr (newlines in `what` become spaces).
+// Logs `what` as an error event (server/log.hpp: level=error event=error msg="<what>").
 void log_error(std::string_view what) noexcept;
 
 // Splits a path into segments ("/a/b%2Fc" -> {"a", "b/c"}); nullopt on a malformed escape.

@@ -51,6 +51,7 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
     if (session.config().pacing == engine::Pacing::realtime)
       update.deadline_misses = static_cast<int>(session.deadline_misses());
     (void)s->pump_store_->set_session_state(id, session.state(), update);
+    if (const auto latency = session.estop_latency()) s->estop_latency_.record(latency->count());
     // Commit everything the session recorded before reads of it stop waiting (this blocks the
     // pump for at most one writer batch). A failed flush is retried by the writer; the reads
     // must not wait on it forever.
@@ -73,18 +74,35 @@ SessionService::~SessionService() {
   shutdown();
 }
 
-void SessionService::shutdown() {
+int SessionService::shutdown() {
+  int stopped = 0;
   {
     std::lock_guard lock(live_mutex_);
-    if (shutting_down_) return;
+    if (shutting_down_) return 0;
     shutting_down_ = true;  // from now on, start is refused
-    for (auto& [id, entry] : live_) (void)entry->session->request(engine::SessionCommand::stop);
+    for (auto& [id, entry] : live_)
+      if (entry->session->request(engine::SessionCommand::stop)) ++stopped;
   }
   pump_->wait_idle(std::chrono::seconds(10));
-  pump_.reset();    // drains what is left, then joins
-  runner_.reset();  // joins the control workers
-  if (writer_) writer_->flush();
-  writer_.reset();
+  // Taken out under the lock, so that metrics() never sees one half destroyed. The pump goes
+  // first: its last callbacks still use the writer.
+  std::unique_ptr<TelemetryPump> pump;
+  {
+    std::lock_guard lock(live_mutex_);
+    pump = std::move(pump_);
+  }
+  pump.reset();  // drains what is left, then joins
+  std::unique_ptr<engine::SessionRunner> runner;
+  std::unique_ptr<db::RecordingWriter> writer;
+  {
+    std::lock_guard lock(live_mutex_);
+    runner = std::move(runner_);
+    writer = std::move(writer_);
+  }
+  runner.reset();  // joins the control workers
+  if (writer) writer->flush();
+  writer.reset();
+  return stopped;
 }
 
 std::shared_ptr<SessionService::LiveSession> SessionService::live_entry(std::int64_t id) {
@@ -283,7 +301,8 @@ Result<std::shared_ptr<engine::Session>> SessionService::build_session(
       config, engine::MovementSchedule::from_plan(*plan, config.robot), *model);
 }
 
-Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command) {
+Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command,
+                                     std::chrono::steady_clock::time_point requested_at) {
   db::SessionRecord record;
   {
     std::lock_guard lock(store_mutex_);
@@ -325,11 +344,11 @@ Result<json> SessionService::command(std::int64_t id, engine::SessionCommand com
       session = *built;
     } else {
       session = live_[id]->session;
-      auto requested = session->request(command);
+      auto requested = session->request(command, requested_at);
       if (!requested) return requested.error();
     }
   } else {
-    auto requested = session->request(command);
+    auto requested = session->request(command, requested_at);
     if (!requested) return requested.error();
   }
   // The command is honoured at the next tick; wait for it briefly so the reply shows it.

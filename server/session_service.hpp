@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <map>
@@ -15,6 +16,7 @@
 #include "engine/therapy/session.hpp"
 #include "engine/therapy/session_runner.hpp"
 #include "server/authenticator.hpp"
+#include "server/service_metrics.hpp"
 #include "server/session_export.hpp"
 #include "server/telemetry_pump.hpp"
 #include "server/ws_hub.hpp"
@@ -55,7 +57,9 @@ class SessionService {
   // "not_found" (field patient_id) when the patient does not exist or actor may not see it.
   engine::Result<nlohmann::json> create_session(const nlohmann::json& body, const Principal& actor);
   engine::Result<nlohmann::json> get_session(std::int64_t id);
-  engine::Result<nlohmann::json> command(std::int64_t id, engine::SessionCommand command);
+  // `requested_at`: when the request arrived (for the e-stop latency); default now.
+  engine::Result<nlohmann::json> command(std::int64_t id, engine::SessionCommand command,
+                                         std::chrono::steady_clock::time_point requested_at = {});
   engine::Result<nlohmann::json> trials(std::int64_t id);
   engine::Result<nlohmann::json> events(std::int64_t id);
   // An export of a stored session (server/session_export.hpp), once an ended one has settled.
@@ -65,9 +69,13 @@ class SessionService {
   engine::Result<std::string> patient_report(std::int64_t patient_id);
 
   WsHub& hub() { return hub_; }
+  // For GET /metrics (server/service_metrics.cpp). Any thread.
+  ServiceMetrics metrics();
   int interrupted_at_start() const { return interrupted_at_start_; }
-  // Stops every running session safely and waits until its telemetry is committed.
-  void shutdown();
+  // Stops every running session safely (the robot braked, disabled) and waits until its
+  // telemetry is committed; afterwards starts are refused. Returns how many sessions it stopped.
+  int shutdown();
+  std::size_t realtime_workers() const;  // 0 after shutdown()
 
  private:
   explicit SessionService(ServiceConfig config, db::Store store, int interrupted);
@@ -102,7 +110,8 @@ class SessionService {
   std::mutex live_mutex_;
   bool shutting_down_ = false;  // guarded by live_mutex_
   std::map<std::int64_t, std::shared_ptr<LiveSession>> live_;
-  std::unique_ptr<db::Store> pump_store_;  // pump thread only: deadline-miss counts
+  std::unique_ptr<db::Store> pump_store_;   // pump thread only: deadline-miss counts
+  engine::LatencyHistogram estop_latency_;  // written by the pump thread only
 };
 
 }  // namespace bead::server

@@ -104,6 +104,12 @@ void WsHub::fold_locked() const {
   }
 }
 
+std::size_t WsHub::open_connections() const {
+  std::lock_guard lock{mutex_};
+  fold_locked();
+  return counters_.size();
+}
+
 std::uint64_t WsHub::frames_sent() const {
   std::lock_guard lock{mutex_};
   fold_locked();

@@ -31,6 +31,8 @@ class WsHub {
 
   // Live subscribers of the topic.
   std::size_t subscriber_count(std::int64_t topic);
+  // Connections subscribed to some topic at some time that have not ended yet.
+  std::size_t open_connections() const;
   // Frames sent / dropped, summed over every connection ever subscribed here (connections
   // that have ended included).
   std::uint64_t frames_sent() const;

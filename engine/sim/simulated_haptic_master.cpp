@@ -91,6 +91,10 @@ struct SimulatedHapticMaster::World {
   PatientArmConfig arm;
 
   dWorldID world = nullptr;
+  // The world's own threading implementation: worlds otherwise share ODE's global default
+  // one, whose job lists are not safe when control workers step different worlds at once
+  // ("ODE INTERNAL ERROR 1: assertion current_job->m_dependencies_count != 0").
+  dThreadingImplementationID threading = nullptr;
   dBodyID base = nullptr;
   dBodyID carriage = nullptr;
   dBodyID effector = nullptr;
@@ -116,7 +120,11 @@ struct SimulatedHapticMaster::World {
   World(const RobotConfig& robot_config, const PatientArmConfig& arm_config)
       : robot(robot_config), arm(arm_config) {}
   ~World() {
-    if (world != nullptr) dWorldDestroy(world);
+    if (world != nullptr) {
+      dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
+      dWorldDestroy(world);
+    }
+    if (threading != nullptr) dThreadingFreeImplementation(threading);
   }
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -295,6 +303,9 @@ SimulatedHapticMaster::SimulatedHapticMaster(const RobotConfig& robot, const Pat
   ode_thread_init();
   World& w = *world_;
   w.world = dWorldCreate();
+  w.threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(w.world, dThreadingImplementationGetFunctions(w.threading),
+                                       w.threading);
   dWorldSetGravity(w.world, 0.0, 0.0, -kGravity);
   // One thread, no island parallelism: bit-for-bit reproducible stepping.
   dWorldSetStepIslandsProcessingMaxThreadCount(w.world, 1);

@@ -59,26 +59,73 @@ void ControlWorker::make_realtime() {
                            pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0);
 }
 
+namespace {
+
+std::int64_t ns(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(d).count();
+}
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+}  // namespace
+
+void ControlWorker::tick_owned(std::chrono::steady_clock::time_point due_start,
+                               std::chrono::steady_clock::duration period) {
+  using clock = std::chrono::steady_clock;
+  const bool paced = config_.pacing == Pacing::realtime;
+  const auto deadline = due_start + period;
+  // One clock read per tick: a tick ends when the next one starts.
+  auto t = clock::now();
+  for (const auto& session : owned_) {
+    if (!paced && !session->has_ring_room()) continue;
+    const auto start = t;
+    session->tick();
+    t = clock::now();
+    const std::int64_t duration = ns(t - start);
+    if (paced) {
+      const std::int64_t lateness = ns(start - due_start);
+      const bool missed = t > deadline;
+      session->timing().record(lateness, duration, missed);
+      timing_.record(lateness, duration, missed);
+    } else {
+      session->timing().record_unpaced(duration);
+      timing_.record_unpaced(duration);
+    }
+  }
+}
+
+void ControlWorker::wait_until(std::chrono::steady_clock::time_point when) const {
+  using clock = std::chrono::steady_clock;
+  if (config_.spin_us <= 0) {
+    std::this_thread::sleep_until(when);
+    return;
+  }
+  const auto wake = when - std::chrono::microseconds(config_.spin_us);
+  if (clock::now() < wake) std::this_thread::sleep_until(wake);
+  while (clock::now() < when) cpu_relax();
+}
+
 void ControlWorker::run() {
   using clock = std::chrono::steady_clock;
   if (config_.pacing == Pacing::realtime) make_realtime();
   const auto period = std::chrono::duration_cast<clock::duration>(
       std::chrono::duration<double>(1.0 / config_.rate_hz));
-  auto deadline = clock::now();
+  auto due = clock::now();  // when the next period is due to start
   while (!stopping_.load(std::memory_order_relaxed)) {
     // Attaching new sessions took time that no tick was late for: start the deadlines afresh.
-    if (adopt()) deadline = clock::now();
+    if (adopt()) due = clock::now();
     if (owned_.empty()) {
       std::unique_lock lock(inbox_mutex_);
       inbox_ready_.wait_for(lock, std::chrono::milliseconds(50),
                             [this] { return stopping_.load() || !inbox_.empty(); });
-      deadline = clock::now();
+      due = clock::now();
       continue;
     }
-    for (const auto& session : owned_) {
-      if (config_.pacing == Pacing::fast && !session->has_ring_room()) continue;
-      session->tick();
-    }
+    tick_owned(due, period);
     periods_.fetch_add(1, std::memory_order_relaxed);
 
     // Finished sessions leave; the telemetry pump still holds them, so none is freed here.
@@ -93,16 +140,21 @@ void ControlWorker::run() {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       continue;
     }
-    deadline += period;
+    due += period;
     const auto now = clock::now();
-    if (now > deadline) {
-      misses_.fetch_add(1, std::memory_order_relaxed);
-      for (const auto& session : owned_) session->add_deadline_miss();
-      // Far behind (the machine stalled): start afresh rather than burst to catch up.
-      if (now - deadline > 20 * period) deadline = now;
+    if (now >= due) {
+      // Behind: the next period is due already, so it runs at once. Far behind (the machine
+      // stalled), the periods in between are skipped rather than burst through, and each is a
+      // miss of every session.
+      if (now - due > 20 * period) {
+        const auto skipped = static_cast<std::uint64_t>((now - due) / period);
+        for (const auto& session : owned_) session->timing().add_missed_periods(skipped);
+        timing_.add_missed_periods(skipped * owned_.size());
+        due += skipped * period;
+      }
       continue;
     }
-    std::this_thread::sleep_until(deadline);
+    wait_until(due);
   }
 }
 

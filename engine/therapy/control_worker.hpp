@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -19,12 +20,21 @@ struct ControlWorkerConfig {
   // SCHED_FIFO priority for realtime workers (0: leave the thread's policy alone). Taken only
   // where the process may (root or CAP_SYS_NICE); see realtime_priority().
   int realtime_priority = 50;
+  // Realtime: sleep until this long before each period's start, then spin (read the clock)
+  // until it. The sleep's wake-up on this VM is late by more than a period about 1% of the time
+  // (docs/benchmarks.md); spinning trades CPU time for punctual ticks. 0: sleep to the start.
+  int spin_us = 0;
 };
 
 // One control thread stepping every session it owns once per period. Realtime pacing keeps
-// absolute deadlines on steady_clock and counts a miss for each session whenever a period's
-// ticks end after its deadline; fast pacing never sleeps. Sessions arrive through an inbox that
-// the loop only try_locks between periods, so a caller of add() can never delay a tick.
+// absolute deadlines on steady_clock: period k is due to start at S + k * period and each of
+// its ticks must end by S + (k + 1) * period. Every tick's lateness (its start after the
+// period's due start) and duration are recorded in the session's TickTiming and the worker's,
+// and a tick that ends after its deadline is a deadline miss of its session. A worker that has
+// fallen behind ticks on without sleeping until it has caught up; more than 20 periods behind
+// (the machine stalled), it skips the periods in between, each a miss for every session. Fast
+// pacing never sleeps and records durations only. Sessions arrive through an inbox that the
+// loop only try_locks between periods, so a caller of add() can never delay a tick.
 class ControlWorker {
  public:
   explicit ControlWorker(ControlWorkerConfig config);
@@ -35,7 +45,9 @@ class ControlWorker {
   void add(std::shared_ptr<Session> session);
   std::size_t load() const { return load_.load(std::memory_order_relaxed); }
   std::uint64_t periods() const { return periods_.load(std::memory_order_relaxed); }
-  std::uint64_t deadline_misses() const { return misses_.load(std::memory_order_relaxed); }
+  // Over every session this worker has ticked (sessions that have left included).
+  std::uint64_t deadline_misses() const { return timing_.deadline_misses(); }
+  const TickTiming& timing() const { return timing_; }
   Pacing pacing() const { return config_.pacing; }
   // True once the thread runs with SCHED_FIFO.
   bool realtime_priority() const { return realtime_priority_.load(); }
@@ -44,6 +56,9 @@ class ControlWorker {
   void run();
   bool adopt();  // true when sessions were attached
   void make_realtime();
+  void tick_owned(std::chrono::steady_clock::time_point due_start,
+                  std::chrono::steady_clock::duration period);
+  void wait_until(std::chrono::steady_clock::time_point when) const;
 
   ControlWorkerConfig config_;
   std::vector<std::shared_ptr<Session>> owned_;  // touched by the worker thread only
@@ -53,7 +68,7 @@ class ControlWorker {
   std::vector<std::shared_ptr<Session>> adopting_;  // worker thread only
   std::atomic<std::size_t> load_{0};
   std::atomic<std::uint64_t> periods_{0};
-  std::atomic<std::uint64_t> misses_{0};
+  TickTiming timing_;  // written by the worker thread only
   std::atomic<bool> stopping_{false};
   std::atomic<bool> realtime_priority_{false};
   std::thread thread_;

@@ -35,7 +35,22 @@ void Session::attach() {
   runner_.reserve(dt_s_);
 }
 
-Status Session::request(SessionCommand command) {
+namespace {
+std::int64_t steady_ns(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+}  // namespace
+
+std::optional<std::chrono::nanoseconds> Session::estop_latency() const {
+  const auto honoured = estop_honoured_ns_.load(std::memory_order_acquire);
+  if (honoured == 0) return std::nullopt;
+  return std::chrono::nanoseconds(honoured - estop_requested_ns_.load(std::memory_order_relaxed));
+}
+
+Status Session::request(SessionCommand command,
+                        std::chrono::steady_clock::time_point requested_at) {
+  if (requested_at == std::chrono::steady_clock::time_point{})
+    requested_at = std::chrono::steady_clock::now();
   std::lock_guard lock(request_mutex_);
   const SessionState actual = state();
   const SessionState from = is_terminal(actual) ? actual : target_state();
@@ -46,6 +61,9 @@ Status Session::request(SessionCommand command) {
                      std::string(to_string(from)),
                  ""};
   }
+  if (command == SessionCommand::estop && estop_requested_ns_.load() == 0)
+    estop_requested_ns_.store(steady_ns(requested_at), std::memory_order_relaxed);
+  // Release: a tick that sees the new target sees the request time too.
   target_.store(*next, std::memory_order_release);
   return Ok{};
 }
@@ -126,9 +144,16 @@ void Session::report_safety(unsigned flags, double requested_n, double speed, do
 
 void Session::tick() {
   if (!device_ || finished()) return;
+  const bool was_terminal = is_terminal(state());
   apply_commands();
   const SessionState current = state();
   const bool terminal = is_terminal(current);
+  // The tick that honours an e-stop: from here on the robot commands no force. One clock read
+  // in the session's life.
+  if (terminal && !was_terminal && current == SessionState::aborted &&
+      estop_requested_ns_.load(std::memory_order_relaxed) != 0)
+    estop_honoured_ns_.store(steady_ns(std::chrono::steady_clock::now()),
+                             std::memory_order_release);
 
   const DeviceState before = device_->read();
   const double now_s = static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_;

@@ -1,9 +1,11 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "engine/control/bead_spring.hpp"
 #include "engine/control/safety_limits.hpp"
@@ -18,6 +20,7 @@
 #include "engine/therapy/plan.hpp"
 #include "engine/therapy/sample.hpp"
 #include "engine/therapy/session_state.hpp"
+#include "engine/therapy/tick_timing.hpp"
 #include "engine/therapy/trial_runner.hpp"
 
 namespace bead::engine {
@@ -68,7 +71,13 @@ class Session {
 
   // Validates the command against the state the session is heading for and queues it for the
   // next tick. An invalid transition is an Error with code "invalid_transition".
-  Status request(SessionCommand command);
+  // `requested_at`: when the command arrived (steady_clock; default now), for the e-stop
+  // latency below.
+  Status request(SessionCommand command, std::chrono::steady_clock::time_point requested_at = {});
+  // For a session ended by an e-stop: from the arrival of the (first accepted) e-stop to the
+  // start of the tick that honoured it, the first tick without a commanded force. nullopt
+  // before that tick.
+  std::optional<std::chrono::nanoseconds> estop_latency() const;
 
   SessionState state() const { return state_.load(std::memory_order_acquire); }
   // The state the accepted requests lead to; the next tick goes there.
@@ -79,8 +88,12 @@ class Session {
     return trials_completed_.load(std::memory_order_relaxed);
   }
   std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
-  std::uint64_t deadline_misses() const { return deadline_misses_.load(std::memory_order_relaxed); }
-  void add_deadline_miss() { deadline_misses_.fetch_add(1, std::memory_order_relaxed); }
+  // Realtime ticks that ended after their period (recorded by the control worker).
+  std::uint64_t deadline_misses() const { return timing_.deadline_misses(); }
+  // The lateness and duration of each tick, as its control worker measured them. Written by
+  // that worker's thread only (relaxed atomics); read by anyone.
+  TickTiming& timing() { return timing_; }
+  const TickTiming& timing() const { return timing_; }
   std::uint64_t sample_overflows() const {
     return sample_overflows_.load(std::memory_order_relaxed);
   }
@@ -133,9 +146,12 @@ class Session {
   std::atomic<std::uint64_t> ticks_{0};
   std::atomic<std::uint64_t> end_ticks_{0};  // ticks_ when the terminal state was entered
   std::atomic<std::int32_t> trials_completed_{0};
-  std::atomic<std::uint64_t> deadline_misses_{0};
+  TickTiming timing_;
   std::atomic<std::uint64_t> sample_overflows_{0};
   std::atomic<bool> finished_{false};
+  // steady_clock ns since its epoch; 0: not yet.
+  std::atomic<std::int64_t> estop_requested_ns_{0};
+  std::atomic<std::int64_t> estop_honoured_ns_{0};
   std::mutex request_mutex_;  // serialises request() callers; never taken by tick()
 };
 

@@ -7,12 +7,15 @@ namespace bead::engine {
 
 SessionRunner::SessionRunner(SessionRunnerConfig config) {
   unsigned n = config.realtime_workers;
-  // Leave one core to the io threads, the pump and the writer: a realtime worker under
-  // SCHED_FIFO that falls behind never sleeps, and the e-stop request must still get through.
-  if (n == 0) n = std::max(1u, std::thread::hardware_concurrency() - 1);
-  for (unsigned i = 0; i < n; ++i)
-    realtime_.push_back(
-        std::make_unique<ControlWorker>(ControlWorkerConfig{Pacing::realtime, config.rate_hz}));
+  // One per core: a worker sleeps for most of each period (a tick takes ~5 us), so the io
+  // threads, the pump and the writer run between ticks. A realtime worker under SCHED_FIFO
+  // that falls behind never sleeps; the kernel's RT throttling (95% by default) still leaves
+  // the others a share.
+  if (n == 0) n = std::max(1u, std::thread::hardware_concurrency());
+  ControlWorkerConfig rt{Pacing::realtime, config.rate_hz};
+  rt.spin_us = config.spin_us;
+  rt.realtime_priority = config.realtime_priority;
+  for (unsigned i = 0; i < n; ++i) realtime_.push_back(std::make_unique<ControlWorker>(rt));
   fast_ = std::make_unique<ControlWorker>(ControlWorkerConfig{Pacing::fast, config.rate_hz});
 }
 
@@ -36,6 +39,17 @@ std::uint64_t SessionRunner::periods() const {
   std::uint64_t total = 0;
   for (const auto& w : realtime_) total += w->periods();
   return total;
+}
+
+std::vector<WorkerStats> SessionRunner::stats() const {
+  std::vector<WorkerStats> out;
+  auto add = [&](const ControlWorker& w) {
+    out.push_back(WorkerStats{out.size(), w.pacing(), w.load(), w.periods(), w.realtime_priority(),
+                              w.timing().snapshot()});
+  };
+  for (const auto& w : realtime_) add(*w);
+  add(*fast_);
+  return out;
 }
 
 }  // namespace bead::engine

@@ -69,6 +69,7 @@ const commandRoute = (cmd) => ({
 // check after the cell (a message when it fails); `cleanup`: after the cell.
 export const ROUTES = [
   { method: 'GET', path: '/healthz', expect: everyone(200) },
+  { method: 'GET', path: '/metrics', expect: everyone(200) }, // open like /healthz (docs/api.md "Metrics")
 
   // Accounts
   {

@@ -373,6 +373,22 @@ TEST_F(StoreTest, ForEachSampleReportsACorruptBlock) {
   EXPECT_EQ(delivered, 10);
 }
 
+TEST_F(StoreTest, CountSessionsByState) {
+  auto none = store().count_sessions_by_state();
+  ASSERT_TRUE(none.ok()) << none.error().message;
+  EXPECT_TRUE(none->empty());
+  const auto p = patient();
+  session(p.id);
+  session(p.id);
+  const auto running = session(p.id);
+  ASSERT_TRUE(store().set_session_state(running.id, SessionState::running).ok());
+  auto counts = store().count_sessions_by_state();
+  ASSERT_TRUE(counts.ok()) << counts.error().message;
+  const std::vector<std::pair<std::string, std::int64_t>> expected = {{"created", 2},
+                                                                      {"running", 1}};
+  EXPECT_EQ(*counts, expected);
+}
+
 TEST_F(StoreTest, MarkRunningSessionsInterrupted) {
   const auto p = patient();
   const auto running = session(p.id);
