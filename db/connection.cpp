@@ -68,17 +68,23 @@ Connection::~Connection() {
   close();
 }
 
-Connection::Connection(Connection&& other) noexcept : db_(std::exchange(other.db_, nullptr)) {}
+Connection::Connection(Connection&& other) noexcept
+    : db_(std::exchange(other.db_, nullptr)), cache_(std::move(other.cache_)) {}
 
 Connection& Connection::operator=(Connection&& other) noexcept {
   if (this != &other) {
     close();
     db_ = std::exchange(other.db_, nullptr);
+    cache_ = std::move(other.cache_);
   }
   return *this;
 }
 
 void Connection::close() {
+  if (cache_) {
+    cache_->close();
+    cache_.reset();
+  }
   if (db_ != nullptr) {
     // v2: if a statement is still alive the handle becomes a zombie and is freed with it.
     sqlite3_close_v2(db_);
@@ -96,6 +102,9 @@ Status Connection::exec(const std::string& sql, std::string_view context) {
 }
 
 Result<Statement> Connection::prepare(std::string_view sql, bool persistent) {
+  if (cache_) {
+    if (sqlite3_stmt* idle = cache_->take(sql)) return Statement(db_, idle, cache_);
+  }
   sqlite3_stmt* stmt = nullptr;
   const unsigned flags = persistent ? SQLITE_PREPARE_PERSISTENT : 0u;
   const int rc =
@@ -104,7 +113,7 @@ Result<Statement> Connection::prepare(std::string_view sql, bool persistent) {
     sqlite3_finalize(stmt);
     return sqlite_error(db_, rc, "preparing \"" + std::string(sql) + "\"");
   }
-  return Statement(db_, stmt);
+  return Statement(db_, stmt, cache_);
 }
 
 Result<std::int64_t> Connection::query_int64(std::string_view sql) {

@@ -18,6 +18,7 @@
 #include <sqlite3.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -47,7 +48,8 @@ class Connection {
 
   // Runs one or more ';'-separated statements that return no rows of interest.
   engine::Status exec(const std::string& sql, std::string_view context = {});
-  // Prepares one statement. `persistent` hints SQLite that it will be reused many times.
+  // Prepares one statement, or takes the idle one prepared earlier from the same text (see
+  // db/statement_cache.hpp). `persistent` hints SQLite that it will be reused many times.
   engine::Result<Statement> prepare(std::string_view sql, bool persistent = false);
   // Runs a query that returns a single integer (e.g. "PRAGMA user_version").
   engine::Result<std::int64_t> query_int64(std::string_view sql);
@@ -59,9 +61,10 @@ class Connection {
   void close();
 
  private:
-  explicit Connection(sqlite3* db) : db_(db) {}
+  explicit Connection(sqlite3* db) : db_(db), cache_(std::make_shared<StatementCache>()) {}
 
   sqlite3* db_ = nullptr;
+  std::shared_ptr<StatementCache> cache_;  // shared with the statements it lent
 };
 
 }  // namespace bead::db

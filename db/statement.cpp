@@ -10,20 +10,32 @@ using engine::Result;
 using engine::Status;
 
 Statement::~Statement() {
-  sqlite3_finalize(stmt_);
+  release();
+}
+
+void Statement::release() {
+  if (stmt_ == nullptr) return;
+  if (cache_) {
+    cache_->give_back(stmt_);
+  } else {
+    sqlite3_finalize(stmt_);
+  }
+  stmt_ = nullptr;
 }
 
 Statement::Statement(Statement&& other) noexcept
     : db_(std::exchange(other.db_, nullptr)),
       stmt_(std::exchange(other.stmt_, nullptr)),
+      cache_(std::move(other.cache_)),
       bind_rc_(std::exchange(other.bind_rc_, SQLITE_OK)),
       bind_index_(std::exchange(other.bind_index_, 0)) {}
 
 Statement& Statement::operator=(Statement&& other) noexcept {
   if (this != &other) {
-    sqlite3_finalize(stmt_);
+    release();
     db_ = std::exchange(other.db_, nullptr);
     stmt_ = std::exchange(other.stmt_, nullptr);
+    cache_ = std::move(other.cache_);
     bind_rc_ = std::exchange(other.bind_rc_, SQLITE_OK);
     bind_index_ = std::exchange(other.bind_index_, 0);
   }

@@ -2,16 +2,20 @@
 
 // RAII wrapper around a prepared sqlite3_stmt. Bind errors are remembered and reported by the
 // next step()/run(), so call sites bind without checking each value. Parameter and column
-// indexes follow SQLite: parameters from 1, columns from 0.
+// indexes follow SQLite: parameters from 1, columns from 0. A statement of a StatementCache
+// (Connection::prepare) goes back to it when destroyed instead of being finalized.
 
 #include <sqlite3.h>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
+#include "db/statement_cache.hpp"
 #include "engine/core/result.hpp"
 
 namespace bead::db {
@@ -19,7 +23,8 @@ namespace bead::db {
 class Statement {
  public:
   Statement() = default;
-  Statement(sqlite3* db, sqlite3_stmt* stmt) : db_(db), stmt_(stmt) {}
+  Statement(sqlite3* db, sqlite3_stmt* stmt, std::shared_ptr<StatementCache> cache = nullptr)
+      : db_(db), stmt_(stmt), cache_(std::move(cache)) {}
   ~Statement();
   Statement(Statement&& other) noexcept;
   Statement& operator=(Statement&& other) noexcept;
@@ -60,9 +65,11 @@ class Statement {
 
  private:
   void note_bind(int rc, int index);
+  void release();  // back to the cache, or finalized
 
   sqlite3* db_ = nullptr;
   sqlite3_stmt* stmt_ = nullptr;
+  std::shared_ptr<StatementCache> cache_;
   int bind_rc_ = SQLITE_OK;
   int bind_index_ = 0;
 };

@@ -19,8 +19,8 @@ std::uint64_t TokenCache::generation() const {
   return generation_;
 }
 
-void TokenCache::put(const std::string& token, const Principal& principal,
-                     std::uint64_t generation, Clock::time_point now) {
+void TokenCache::put(const std::string& token, const Principal& principal, std::uint64_t generation,
+                     Clock::time_point now) {
   if (ttl_.count() <= 0) return;
   std::lock_guard lock(mutex_);
   if (generation != generation_) return;  // something was revoked while this was checked

@@ -10,7 +10,7 @@
 
 using namespace bead::bench;
 
-int main(int argc, char** argv) {
+int run_bench(int argc, char** argv) {
   double seconds = 20;
   std::size_t subscribers = 50;
   std::string bead = default_bead_binary();
@@ -93,4 +93,15 @@ int main(int argc, char** argv) {
   std::printf("# server exit status %d after %.2f s; load after: %s\n", status, took,
               load_average().c_str());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  // A failure (the server refused, a connection broke) ends the bench with a message; the
+  // server child is stopped by its destructor on the way out.
+  try {
+    return run_bench(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: could not run: %s\n", argv[0], e.what());
+    return 1;
+  }
 }

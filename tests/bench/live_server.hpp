@@ -44,9 +44,9 @@ namespace net = boost::asio;
 using tcp = net::ip::tcp;
 using Clock = std::chrono::steady_clock;
 
+// Throws: the bench's main catches it, so that the server child is stopped on the way out.
 [[noreturn]] inline void fail(const std::string& what) {
-  std::fprintf(stderr, "bench: %s\n", what.c_str());
-  std::exit(1);
+  throw std::runtime_error(what);
 }
 
 inline std::int64_t now_ns() {
@@ -116,8 +116,11 @@ class ServerProcess {
     dir_ = dir_template;
     int out[2];
     if (pipe(out) != 0) fail("pipe failed");
-    std::vector<std::string> args = {binary,   "serve", "--bind", "127.0.0.1",
-                                     "--port", "0",     "--db",   dir_ + "/bead.db"};
+    // Every subscriber is the admin: lift the per-user cap on live views (16).
+    std::vector<std::string> args = {binary,      "serve",           "--bind",
+                                     "127.0.0.1", "--port",          "0",
+                                     "--db",      dir_ + "/bead.db", "--max-websockets-per-user",
+                                     "1000"};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     pid_ = fork();
     if (pid_ < 0) fail("fork failed");
@@ -145,7 +148,11 @@ class ServerProcess {
         break;
       }
     }
-    if (port_ == 0) fail("bead serve (" + binary + ") did not start listening");
+    if (port_ == 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+      fail("bead serve (" + binary + ") did not start listening");
+    }
     // Keep reading its log so that the pipe never fills.
     reader_ = std::thread([this] {
       char buffer[4096];

@@ -235,7 +235,7 @@ Row run(const Options& o, int n) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run_bench(int argc, char** argv) {
   const Options o = parse(argc, argv);
   if (!std::filesystem::exists(o.bead)) fail("no bead binary at " + o.bead + " (--bead PATH)");
   std::printf("%s\n", machine_line().c_str());
@@ -286,4 +286,15 @@ int main(int argc, char** argv) {
                 r.exit_status, r.shutdown_s, r.db_mb);
   std::printf(")\n# load after: %s\n", load_average().c_str());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  // A failure (the server refused, a connection broke) ends the bench with a message; the
+  // server child is stopped by its destructor on the way out.
+  try {
+    return run_bench(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: could not run: %s\n", argv[0], e.what());
+    return 1;
+  }
 }

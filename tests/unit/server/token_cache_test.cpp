@@ -37,8 +37,8 @@ TEST(TokenCache, ACheckThatRacedARevocationIsNotRemembered) {
   TokenCache cache(1000ms);
   const auto t0 = TokenCache::Clock::now();
   const auto generation = cache.generation();  // the database check begins
-  cache.forget_user("ann");                     // a password change meanwhile
-  cache.put("a1", kAnn, generation, t0);        // the check's (stale) success
+  cache.forget_user("ann");                    // a password change meanwhile
+  cache.put("a1", kAnn, generation, t0);       // the check's (stale) success
   EXPECT_FALSE(cache.find("a1", t0));
 }
 
