@@ -69,7 +69,7 @@ std::string render_metrics(const ServiceMetrics& m, const HttpMetrics* http) {
                  s.timing.deadline_misses);
   out.family("bead_session_tick_lateness_seconds", "summary",
              "Lateness of a realtime session's ticks: median, 99th percentile and maximum "
-             "(quantile 1), each at most 25% above the true value.");
+             "(quantile 1), each at most a third above the true value.");
   for (const auto& s : m.live)
     if (s.pacing == "realtime")
       out.duration_summary("bead_session_tick_lateness_seconds",

@@ -14,8 +14,8 @@ namespace bead::engine {
 //
 // Buckets are "nice" upper bounds (le) from 1 us to 10 s, 11 per decade (1, 1.2, 1.5, 2, 2.5,
 // 3, 4, 5, 6, 7, 8 x 10^k ns), plus one for anything longer: a quantile read from them is at
-// most 25% above the true value. Every 1-2.5-5 bound (the buckets /metrics exports) is one of
-// them, so coarser cumulative counts are exact.
+// most a third above the true value (the maximum is kept exactly). /metrics exports every
+// bucket.
 class LatencyHistogram {
  public:
   static constexpr std::size_t kBounds = 7 * 11 + 1;    // 1 us .. 10 s

@@ -240,7 +240,8 @@ export async function startServer({ dbPath, dir, args: extraArgs = [], login = t
   const bin = requiredEnv('BEAD_BIN');
   const web = requiredEnv('BEAD_WEB');
   if (!fs.existsSync(bin)) throw new Error(`BEAD_BIN=${bin} does not exist: build the bead target first`);
-  if (!dir) dir = path.dirname(dbPath ?? makeTempDir().dir);
+  // A database of its own in a fresh directory unless told (never /tmp/bead.db, shared by runs).
+  if (!dir) dir = dbPath ? path.dirname(dbPath) : makeTempDir().dir;
   if (!dbPath) dbPath = path.join(dir, 'bead.db');
   const logPath = path.join(dir, `server-${Date.now()}-${Math.random().toString(16).slice(2, 8)}.log`);
   const log = fs.openSync(logPath, 'a');

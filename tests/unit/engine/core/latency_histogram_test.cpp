@@ -15,11 +15,11 @@ TEST(LatencyHistogram, BoundsRunFromOneMicrosecondToTenSecondsInNiceSteps) {
   EXPECT_EQ(b.back(), 10'000'000'000);
   EXPECT_TRUE(std::is_sorted(b.begin(), b.end()));
   EXPECT_EQ(std::adjacent_find(b.begin(), b.end()), b.end());
-  // Every 1-2.5-5 step is a bound, and neighbours are at most 25% apart.
+  // Every 1-2.5-5 step is a bound, and neighbours are at most a third apart.
   for (const std::int64_t v : {5'000LL, 25'000LL, 100'000LL, 2'500'000LL, 1'000'000'000LL})
     EXPECT_TRUE(std::binary_search(b.begin(), b.end(), v)) << v;
   for (std::size_t i = 1; i < b.size(); ++i)
-    EXPECT_LE(static_cast<double>(b[i]), 1.25 * static_cast<double>(b[i - 1]) + 1e-9) << i;
+    EXPECT_LE(static_cast<double>(b[i]), 4.0 / 3.0 * static_cast<double>(b[i - 1]) + 1e-9) << i;
 }
 
 TEST(LatencyHistogram, CountsEachValueInTheFirstBucketAtOrAboveIt) {
