@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <thread>
@@ -128,6 +129,38 @@ TEST(Session, EstopCommandsZeroForceAtTheNextTickAndAborts) {
   EXPECT_FALSE(run.trials.back().completed);
   // A finished session refuses further commands.
   EXPECT_EQ(s.request(SessionCommand::resume).error().code, "invalid_transition");
+}
+
+TEST(Session, TheEstopLatencyRunsFromTheRequestsArrivalToTheTickThatHonoursIt) {
+  Session s(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+  std::chrono::steady_clock::time_point arrival;
+  const Recording run = run_session(s, [&](Session& session, std::uint64_t tick) {
+    if (tick == 1200) {
+      EXPECT_FALSE(session.estop_latency());
+      // Arrived 3 ms ago (e.g. waiting for the token check).
+      arrival = std::chrono::steady_clock::now() - std::chrono::milliseconds(3);
+      EXPECT_TRUE(session.request(SessionCommand::estop, arrival).ok());
+      EXPECT_FALSE(session.estop_latency()) << "not before the tick honours it";
+    }
+    if (tick == 1300) {
+      // A second e-stop changes nothing: the first is the one timed.
+      EXPECT_FALSE(session.request(SessionCommand::estop).ok());
+    }
+  });
+  const auto latency = s.estop_latency();
+  ASSERT_TRUE(latency);
+  EXPECT_GE(latency->count(), 3'000'000);
+  EXPECT_LT(latency->count(), 3'000'000'000);
+  EXPECT_EQ(run.samples[1200].command_force.norm(), 0.0);
+
+  // A session that ends otherwise has none.
+  Session stopped(SessionConfig{}, MovementSchedule::from_plan(demo_plan()), PatientModel{});
+  run_session(stopped, [&](Session& session, std::uint64_t tick) {
+    if (tick == 500) {
+      EXPECT_TRUE(session.request(SessionCommand::stop).ok());
+    }
+  });
+  EXPECT_FALSE(stopped.estop_latency());
 }
 
 TEST(Session, PauseHoldsTheBeadAndPlanTime) {
