@@ -41,6 +41,9 @@ struct ServeOptions {
   int io_threads = 4;
   unsigned control_workers = 0;
   int control_spin_us = engine::SessionRunnerConfig{}.spin_us;
+  // The telemetry pump above other work (docs/benchmarks.md: at 100 sessions its frames were
+  // 106 ms late at the p99 under normal scheduling, 13 ms under SCHED_FIFO 20).
+  int pump_priority = 20;
   std::optional<double> control_rate_hz;  // overrides the device file's
   std::string device_path;
   std::string tls_cert_file;  // both or neither: https:// and wss:// instead of http:// and ws://
@@ -80,6 +83,7 @@ int run_serve(const ServeOptions& options) {
   if (options.control_rate_hz) config.session.control_rate_hz = *options.control_rate_hz;
   config.runner.realtime_workers = options.control_workers;
   config.runner.spin_us = options.control_spin_us;
+  config.pump.realtime_priority = options.pump_priority;
   auto service = SessionService::open(config);
   if (!service) {
     std::cerr << "bead serve: cannot open the database " << options.db_path << ": "
@@ -211,6 +215,12 @@ int run_cli(int argc, char** argv) {
                    "Realtime workers sleep until this long before each tick, then spin to it "
                    "(0: sleep to the tick; more: punctual ticks for CPU time)")
       ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--pump-priority", serve.pump_priority,
+                   "SCHED_FIFO priority of the telemetry pump, below the control workers' 50 "
+                   "(0: normal scheduling)")
+      ->check(CLI::Range(0, 49))
       ->capture_default_str();
   serve_cmd->add_option("--rate", serve.control_rate_hz, "Control rate in Hz (default 1000)")
       ->check(CLI::Range(100.0, 2500.0));

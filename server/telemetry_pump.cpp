@@ -1,5 +1,8 @@
 #include "server/telemetry_pump.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <span>
 
 #include "server/analysis_json.hpp"
@@ -99,6 +102,11 @@ bool TelemetryPump::drain(Live& live) {
 }
 
 void TelemetryPump::run() {
+  if (config_.realtime_priority > 0) {
+    sched_param param{};
+    param.sched_priority = config_.realtime_priority;
+    (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+  }
   std::chrono::steady_clock::time_point give_up{};
   while (true) {
     const bool stopping = stopping_.load();

@@ -20,6 +20,10 @@ namespace bead::server {
 
 struct TelemetryPumpConfig {
   std::chrono::milliseconds period{5};
+  // SCHED_FIFO priority for the pump thread (0: normal scheduling), below the control workers'
+  // 50 so it never delays a tick, above everything else on the machine so the dashboard's
+  // frames and the writer's samples do not wait for other work. Taken only where permitted.
+  int realtime_priority = 0;
   TelemetryFrameConfig frames;
 };
 

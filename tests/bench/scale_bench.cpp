@@ -12,14 +12,14 @@
 // same absolute 1 ms deadlines with SCHED_FIFO and no work, on the otherwise idle machine.
 //
 // Run: build/tests/bench/scale_bench [--seconds 60] [--sessions 25,50,100,150] [--warmup 3]
-//      [--spin US] [--workers N] [--bead build/bead]
+//      [--spin US] [--workers N] [--bead build/bead] [--server-arg ARG]... (to bead serve)
 // Prints tables; exits non-zero only when it could not run.
 //
 // Telemetry latency: the client cannot read the server's clock for a tick, so for each session
 // the offset (arrival - t_s) of its quickest frame stands for "no delay", and every frame's
 // latency is its offset minus that. The figures are therefore low by that quickest frame's own
-// latency (the pump drains every 5 ms at a phase that drifts against the frames, so some frame
-// goes out within a few hundred microseconds of its tick).
+// latency (not measured: the pump drains every 5 ms at a phase that drifts against the frames,
+// so some frame of each session goes out soon after its tick).
 #include <pthread.h>
 #include <sched.h>
 #include <sys/prctl.h>
@@ -36,6 +36,7 @@ struct Options {
   std::vector<int> sessions = {25, 50, 100, 150};
   int spin_us = -1;  // -1: the server's default
   int workers = 0;
+  std::vector<std::string> server_args;  // more options for bead serve
   std::string bead = default_bead_binary();
 };
 
@@ -61,9 +62,12 @@ Options parse(int argc, char** argv) {
       o.workers = std::stoi(value());
     } else if (a == "--bead") {
       o.bead = value();
+    } else if (a == "--server-arg") {
+      o.server_args.push_back(value());
     } else {
       fail("unknown option " + a +
-           " (--seconds S --warmup S --sessions N,N,... --spin US --workers N --bead PATH)");
+           " (--seconds S --warmup S --sessions N,N,... --spin US --workers N --bead PATH "
+           "--server-arg ARG...)");
     }
   }
   return o;
@@ -139,6 +143,7 @@ Row run(const Options& o, int n) {
     args.push_back("--control-workers");
     args.push_back(std::to_string(o.workers));
   }
+  args.insert(args.end(), o.server_args.begin(), o.server_args.end());
   ServerProcess server(o.bead, args);
   HttpClient http(server.port());
   const std::string token = login(http, server.admin_password());
@@ -239,8 +244,10 @@ int run_bench(int argc, char** argv) {
   const Options o = parse(argc, argv);
   if (!std::filesystem::exists(o.bead)) fail("no bead binary at " + o.bead + " (--bead PATH)");
   std::printf("%s\n", machine_line().c_str());
-  std::printf("# scale_bench --seconds %g --warmup %g --spin %d --workers %d\n", o.seconds,
-              o.warmup, o.spin_us, o.workers);
+  std::string extra;
+  for (const auto& a : o.server_args) extra += " --server-arg " + a;
+  std::printf("# scale_bench --seconds %g --warmup %g --spin %d --workers %d%s\n", o.seconds,
+              o.warmup, o.spin_us, o.workers, extra.c_str());
 
   const int base_spin = o.spin_us > 0 ? o.spin_us : 0;
   const Baseline b = bare_loop(o.seconds, base_spin);
