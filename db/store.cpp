@@ -124,6 +124,20 @@ Result<SessionRecord> read_session(const Statement& stmt) {
   return s;
 }
 
+// The one row `sql` (ending in "id = ?1") finds for `id`, read by `read`; "not_found" naming
+// `what` without it.
+template <class T, class Read>
+Result<T> read_by_id(Connection& connection, const std::string& sql, std::int64_t id,
+                     const char* what, Read read) {
+  auto stmt = connection.prepare(sql);
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, id);
+  auto row = stmt->step();
+  if (!row) return row.error();
+  if (!*row) return not_found(what, id, "id");
+  return read(*stmt);
+}
+
 template <class T, class Read>
 Result<std::vector<T>> collect(Statement& stmt, Read read) {
   std::vector<T> rows;
@@ -209,13 +223,9 @@ Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
 }
 
 Result<PatientRecord> Store::get_patient(std::int64_t id) {
-  auto stmt = database_.connection().prepare(std::string(kPatientColumns) + " WHERE id = ?1");
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, id);
-  auto row = stmt->step();
-  if (!row) return row.error();
-  if (!*row) return not_found("patient", id, "id");
-  return read_patient(*stmt);
+  return read_by_id<PatientRecord>(database_.connection(),
+                                   std::string(kPatientColumns) + " WHERE id = ?1", id, "patient",
+                                   read_patient);
 }
 
 Result<std::vector<PatientRecord>> Store::list_patients(const PatientFilter& filter) {
@@ -304,13 +314,8 @@ Result<PlanRecord> Store::create_plan(const NewPlan& plan) {
 }
 
 Result<PlanRecord> Store::get_plan(std::int64_t id) {
-  auto stmt = database_.connection().prepare(std::string(kPlanColumns) + " WHERE id = ?1");
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, id);
-  auto row = stmt->step();
-  if (!row) return row.error();
-  if (!*row) return not_found("plan", id, "id");
-  return read_plan(*stmt);
+  return read_by_id<PlanRecord>(
+      database_.connection(), std::string(kPlanColumns) + " WHERE id = ?1", id, "plan", read_plan);
 }
 
 Result<std::vector<PlanRecord>> Store::list_plans(std::int64_t patient_id) {
@@ -399,13 +404,9 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
 }
 
 Result<SessionRecord> Store::get_session(std::int64_t id) {
-  auto stmt = database_.connection().prepare(std::string(kSessionColumns) + " WHERE s.id = ?1");
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, id);
-  auto row = stmt->step();
-  if (!row) return row.error();
-  if (!*row) return not_found("session", id, "id");
-  return read_session(*stmt);
+  return read_by_id<SessionRecord>(database_.connection(),
+                                   std::string(kSessionColumns) + " WHERE s.id = ?1", id, "session",
+                                   read_session);
 }
 
 Result<std::vector<SessionRecord>> Store::list_sessions_for_patient(std::int64_t patient_id) {
