@@ -44,6 +44,13 @@ std::string render_metrics(const ServiceMetrics& m, const HttpMetrics* http) {
   for (const auto& w : m.workers)
     if (w.pacing == engine::Pacing::realtime)
       out.histogram("bead_tick_lateness_seconds", {{"worker", worker_name(w)}}, w.timing.lateness);
+  out.family("bead_worker_wake_lateness_seconds", "histogram",
+             "How late a realtime control worker woke for each period (its first tick's "
+             "lateness), by control worker.");
+  for (const auto& w : m.workers)
+    if (w.pacing == engine::Pacing::realtime)
+      out.histogram("bead_worker_wake_lateness_seconds", {{"worker", worker_name(w)}},
+                    w.wake_lateness);
   out.family("bead_control_worker_sessions", "gauge", "Sessions a control worker owns now.");
   for (const auto& w : m.workers)
     out.sample("bead_control_worker_sessions",

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "db/clock.hpp"
@@ -12,6 +13,7 @@
 #include "server/plan_json.hpp"
 #include "server/plan_preview.hpp"
 #include "server/progress_json.hpp"
+#include "server/realtime_boost.hpp"
 #include "server/record_json.hpp"
 #include "server/session_report.hpp"
 #include "server/telemetry_frames.hpp"
@@ -147,6 +149,13 @@ engine::Status SessionService::check_patient_access(std::int64_t patient_id,
 
 engine::Status SessionService::check_session_access(std::int64_t session_id,
                                                     const Principal& actor) {
+  // A session on a control worker is checked from memory (a patient's owner never changes), so
+  // that an e-stop's request reads nothing from the database on its way to the robot.
+  if (auto entry = live_entry(session_id)) {
+    if (actor.role == "admin" || (entry->owner_id && *entry->owner_id == actor.user_id))
+      return engine::Ok{};
+    return Error{"not_found", "session " + std::to_string(session_id) + " does not exist", "id"};
+  }
   std::lock_guard lock(store_mutex_);
   auto session = store_.get_session(session_id);
   if (!session) return session.error();
@@ -376,6 +385,10 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
 
 Result<json> SessionService::get_session(std::int64_t id) {
   settle(id);
+  return read_session(id);
+}
+
+Result<json> SessionService::read_session(std::int64_t id) {
   db::SessionRecord record;
   {
     std::lock_guard lock(store_mutex_);
@@ -402,60 +415,76 @@ Result<std::shared_ptr<engine::Session>> SessionService::build_session(
 
 Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command,
                                      std::chrono::steady_clock::time_point requested_at) {
-  db::SessionRecord record;
-  {
-    std::lock_guard lock(store_mutex_);
-    auto s = store_.get_session(id);
-    if (!s) return s.error();
-    record = std::move(*s);
-  }
+  // A session on a control worker takes the command before anything is read from the database,
+  // so that an e-stop never waits for the store, nor (raised above the pump) for other work.
+  std::optional<RealtimeBoost> boost;
+  if (command == engine::SessionCommand::estop) boost.emplace(config_.estop_priority);
   std::shared_ptr<engine::Session> session = live(id);
-  if (!session) {
-    if (command != engine::SessionCommand::start || record.state != engine::SessionState::created) {
-      const auto state = record.state;
-      return Error{"invalid_transition",
-                   "cannot " + std::string(to_string(command)) + " a session that is " +
-                       std::string(to_string(state)),
-                   ""};
-    }
-    std::lock_guard lock(live_mutex_);
-    if (shutting_down_)
-      return Error{"shutting_down", "the server is shutting down; start the session later", ""};
-    if (live_.count(id) == 0) {
-      auto built = build_session(record);
-      if (!built) return built.error();
-      auto requested = (*built)->request(engine::SessionCommand::start);
-      if (!requested) return requested.error();
-      db::SessionStateUpdate update;
-      update.started_at = db::utc_now_iso8601();
-      {
-        std::lock_guard store_lock(store_mutex_);
-        if (auto stored = store_.set_session_state(id, engine::SessionState::running, update);
-            !stored)
-          return stored.error();
-      }
-      record.started_at = update.started_at;
-      auto entry = std::make_shared<LiveSession>();
-      entry->session = *built;
-      live_[id] = entry;
-      pump_->add(id, *built);
-      runner_->run(*built);
-      session = *built;
-    } else {
-      session = live_[id]->session;
-      auto requested = session->request(command, requested_at);
-      if (!requested) return requested.error();
-    }
-  } else {
+  if (session) {
     auto requested = session->request(command, requested_at);
+    boost.reset();
     if (!requested) return requested.error();
+  } else {
+    boost.reset();
+    auto started = start_session(id, command, requested_at);
+    if (!started) return started.error();
+    session = std::move(*started);
   }
   // The command is honoured at the next tick; wait for it briefly so the reply shows it.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
   while (session->state() != session->target_state() && !engine::is_terminal(session->state()) &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::microseconds(200));
-  return session_json(record);
+  return read_session(id);
+}
+
+Result<std::shared_ptr<engine::Session>> SessionService::start_session(
+    std::int64_t id, engine::SessionCommand command,
+    std::chrono::steady_clock::time_point requested_at) {
+  db::SessionRecord record;
+  std::optional<std::int64_t> owner_id;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto s = store_.get_session(id);
+    if (!s) return s.error();
+    record = std::move(*s);
+    if (auto patient = store_.get_patient(record.patient_id)) owner_id = patient->owner_id;
+  }
+  if (command != engine::SessionCommand::start || record.state != engine::SessionState::created) {
+    return Error{"invalid_transition",
+                 "cannot " + std::string(to_string(command)) + " a session that is " +
+                     std::string(to_string(record.state)),
+                 ""};
+  }
+  // Built outside live_mutex_, which every command's lookup takes: an e-stop of another session
+  // must not wait for this one's plan to be checked and its device to be made.
+  auto built = build_session(record);
+  if (!built) return built.error();
+  std::lock_guard lock(live_mutex_);
+  if (shutting_down_)
+    return Error{"shutting_down", "the server is shutting down; start the session later", ""};
+  if (auto it = live_.find(id); it != live_.end()) {
+    // Started by another request meanwhile: this command goes to that one.
+    auto requested = it->second->session->request(command, requested_at);
+    if (!requested) return requested.error();
+    return it->second->session;
+  }
+  auto requested = (*built)->request(engine::SessionCommand::start);
+  if (!requested) return requested.error();
+  db::SessionStateUpdate update;
+  update.started_at = db::utc_now_iso8601();
+  {
+    std::lock_guard store_lock(store_mutex_);
+    if (auto stored = store_.set_session_state(id, engine::SessionState::running, update); !stored)
+      return stored.error();
+  }
+  auto entry = std::make_shared<LiveSession>();
+  entry->session = *built;
+  entry->owner_id = owner_id;
+  live_[id] = entry;
+  pump_->add(id, *built);
+  runner_->run(*built);
+  return *built;
 }
 
 Result<json> SessionService::trials(std::int64_t id) {

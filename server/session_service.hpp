@@ -30,6 +30,9 @@ struct ServiceConfig {
   engine::SessionRunnerConfig runner;
   db::RecorderConfig recorder;
   TelemetryPumpConfig pump;
+  // SCHED_FIFO priority of an io thread while it hands an e-stop to its session: above the
+  // pump's (20 by default), below the control workers' (50). 0: never raised.
+  int estop_priority = 30;
 };
 
 // Bead's application layer behind the HTTP routes and the WebSocket: patients and sessions in
@@ -115,12 +118,20 @@ class SessionService {
   // that replies can show its live figures until the database has everything.
   struct LiveSession {
     std::shared_ptr<engine::Session> session;
-    std::atomic<bool> settled{false};  // ended, and the writer has committed all it recorded
+    std::optional<std::int64_t> owner_id;  // the patient's therapist (fixed once created)
+    std::atomic<bool> settled{false};      // ended, and the writer has committed all it recorded
     std::mutex mutex;
     std::condition_variable settled_cv;
     std::string ended_at;  // when this process first saw it terminal, until the record has it
   };
   std::shared_ptr<LiveSession> live_entry(std::int64_t id);
+  // The session as stored (with its live state), without waiting for it to settle.
+  engine::Result<nlohmann::json> read_session(std::int64_t id);
+  // Builds a session that is not on a worker yet and hands it to one; only `start` of a created
+  // session may (else invalid_transition).
+  engine::Result<std::shared_ptr<engine::Session>> start_session(
+      std::int64_t id, engine::SessionCommand command,
+      std::chrono::steady_clock::time_point requested_at);
   // For a session that has ended in this process, waits until all it recorded is committed,
   // so that a read after "completed" or "aborted" sees every trial, event and sample.
   void settle(std::int64_t id);

@@ -13,6 +13,7 @@ ControlWorker::ControlWorker(ControlWorkerConfig config) : config_(config) {
   owned_.reserve(config_.max_sessions);
   inbox_.reserve(config_.max_sessions);
   adopting_.reserve(config_.max_sessions);
+  order_.reserve(config_.max_sessions);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -73,29 +74,49 @@ inline void cpu_relax() {
 
 }  // namespace
 
+void tick_order(const std::vector<std::shared_ptr<Session>>& owned, std::vector<Session*>& order) {
+  order.clear();
+  for (const auto& session : owned)
+    if (session->stop_pending()) order.push_back(session.get());
+  if (order.empty()) {
+    for (const auto& session : owned) order.push_back(session.get());
+    return;
+  }
+  const std::size_t urgent = order.size();
+  for (const auto& session : owned)
+    if (std::find(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(urgent),
+                  session.get()) == order.begin() + static_cast<std::ptrdiff_t>(urgent))
+      order.push_back(session.get());
+}
+
+void ControlWorker::tick_one(Session& session, std::chrono::steady_clock::time_point due_start,
+                             std::chrono::steady_clock::time_point deadline,
+                             std::chrono::steady_clock::time_point& t) {
+  const bool paced = config_.pacing == Pacing::realtime;
+  if (!paced && !session.has_ring_room()) return;
+  const auto start = t;
+  session.tick();
+  t = std::chrono::steady_clock::now();
+  const std::int64_t duration = ns(t - start);
+  if (paced) {
+    const std::int64_t lateness = ns(start - due_start);
+    const bool missed = t > deadline;
+    session.timing().record(lateness, duration, missed);
+    timing_.record(lateness, duration, missed);
+  } else {
+    session.timing().record_unpaced(duration);
+    timing_.record_unpaced(duration);
+  }
+}
+
 void ControlWorker::tick_owned(std::chrono::steady_clock::time_point due_start,
                                std::chrono::steady_clock::duration period) {
-  using clock = std::chrono::steady_clock;
-  const bool paced = config_.pacing == Pacing::realtime;
   const auto deadline = due_start + period;
   // One clock read per tick: a tick ends when the next one starts.
-  auto t = clock::now();
-  for (const auto& session : owned_) {
-    if (!paced && !session->has_ring_room()) continue;
-    const auto start = t;
-    session->tick();
-    t = clock::now();
-    const std::int64_t duration = ns(t - start);
-    if (paced) {
-      const std::int64_t lateness = ns(start - due_start);
-      const bool missed = t > deadline;
-      session->timing().record(lateness, duration, missed);
-      timing_.record(lateness, duration, missed);
-    } else {
-      session->timing().record_unpaced(duration);
-      timing_.record_unpaced(duration);
-    }
-  }
+  auto t = std::chrono::steady_clock::now();
+  if (config_.pacing == Pacing::realtime) wake_lateness_.record(ns(t - due_start));
+  tick_order(owned_, order_);
+  for (Session* session : order_) tick_one(*session, due_start, deadline, t);
 }
 
 void ControlWorker::wait_until(std::chrono::steady_clock::time_point when) const {

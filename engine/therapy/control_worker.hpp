@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/core/latency_histogram.hpp"
 #include "engine/therapy/session.hpp"
 
 namespace bead::engine {
@@ -26,6 +27,11 @@ struct ControlWorkerConfig {
   int spin_us = 0;
 };
 
+// The order in which a worker ticks `owned` in one period: the sessions with a stop or e-stop
+// pending first, then the others, each group in the order of `owned`. Fills `order` (cleared
+// first; reserve it to keep the tick free of allocation).
+void tick_order(const std::vector<std::shared_ptr<Session>>& owned, std::vector<Session*>& order);
+
 // One control thread stepping every session it owns once per period. Realtime pacing keeps
 // absolute deadlines on steady_clock: period k is due to start at S + k * period and each of
 // its ticks must end by S + (k + 1) * period. Every tick's lateness (its start after the
@@ -33,8 +39,10 @@ struct ControlWorkerConfig {
 // and a tick that ends after its deadline is a deadline miss of its session. A worker that has
 // fallen behind ticks on without sleeping until it has caught up; more than 20 periods behind
 // (the machine stalled), it skips the periods in between, each a miss for every session. Fast
-// pacing never sleeps and records durations only. Sessions arrive through an inbox that the
-// loop only try_locks between periods, so a caller of add() can never delay a tick.
+// pacing never sleeps and records durations only. Sessions with a stop or e-stop pending are
+// ticked first in their period, so that the robot's stop does not wait for the others' ticks.
+// Sessions arrive through an inbox that the loop only try_locks between periods, so a caller of
+// add() can never delay a tick.
 class ControlWorker {
  public:
   explicit ControlWorker(ControlWorkerConfig config);
@@ -48,6 +56,9 @@ class ControlWorker {
   // Over every session this worker has ticked (sessions that have left included).
   std::uint64_t deadline_misses() const { return timing_.deadline_misses(); }
   const TickTiming& timing() const { return timing_; }
+  // How late the worker woke for each realtime period: its first tick's lateness. Apart from
+  // timing(), whose lateness also holds each session's wait for the ticks before its own.
+  LatencyHistogram::Snapshot wake_lateness() const { return wake_lateness_.snapshot(); }
   Pacing pacing() const { return config_.pacing; }
   // True once the thread runs with SCHED_FIFO.
   bool realtime_priority() const { return realtime_priority_.load(); }
@@ -58,6 +69,9 @@ class ControlWorker {
   void make_realtime();
   void tick_owned(std::chrono::steady_clock::time_point due_start,
                   std::chrono::steady_clock::duration period);
+  void tick_one(Session& session, std::chrono::steady_clock::time_point due_start,
+                std::chrono::steady_clock::time_point deadline,
+                std::chrono::steady_clock::time_point& t);
   void wait_until(std::chrono::steady_clock::time_point when) const;
 
   ControlWorkerConfig config_;
@@ -68,7 +82,9 @@ class ControlWorker {
   std::vector<std::shared_ptr<Session>> adopting_;  // worker thread only
   std::atomic<std::size_t> load_{0};
   std::atomic<std::uint64_t> periods_{0};
-  TickTiming timing_;  // written by the worker thread only
+  TickTiming timing_;               // written by the worker thread only
+  LatencyHistogram wake_lateness_;  // written by the worker thread only
+  std::vector<Session*> order_;     // worker thread only: this period's ticks, in order
   std::atomic<bool> stopping_{false};
   std::atomic<bool> realtime_priority_{false};
   std::thread thread_;

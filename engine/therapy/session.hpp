@@ -68,6 +68,11 @@ class Session {
   void tick();
   // Terminal and the run-out elapsed: the worker drops the session.
   bool finished() const { return finished_.load(std::memory_order_acquire); }
+  // A stop or e-stop accepted and not yet honoured by a tick: its worker ticks it first.
+  bool stop_pending() const {
+    return is_terminal(target_.load(std::memory_order_relaxed)) &&
+           !is_terminal(state_.load(std::memory_order_relaxed));
+  }
 
   // Validates the command against the state the session is heading for and queues it for the
   // next tick. An invalid transition is an Error with code "invalid_transition".

@@ -45,7 +45,7 @@ std::vector<WorkerStats> SessionRunner::stats() const {
   std::vector<WorkerStats> out;
   auto add = [&](const ControlWorker& w) {
     out.push_back(WorkerStats{out.size(), w.pacing(), w.load(), w.periods(), w.realtime_priority(),
-                              w.timing().snapshot()});
+                              w.timing().snapshot(), w.wake_lateness()});
   };
   for (const auto& w : realtime_) add(*w);
   add(*fast_);

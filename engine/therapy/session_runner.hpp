@@ -22,6 +22,7 @@ struct WorkerStats {
   std::uint64_t periods = 0;
   bool realtime_priority = false;
   TickTiming::Snapshot timing;
+  LatencyHistogram::Snapshot wake_lateness;  // realtime workers only
 };
 
 // The pool of control workers: realtime sessions spread over the realtime workers by load (the

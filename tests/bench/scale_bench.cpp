@@ -119,6 +119,7 @@ struct Row {
   int n = 0;
   double ticks = 0, expected = 0, misses = 0, miss_rate = 0;
   double late_p50 = 0, late_p99 = 0, late_max = 0;
+  double wake_p50 = 0, wake_p99 = 0, wake_max = 0;  // the workers' wake-ups
   double tel_p50 = 0, tel_p99 = 0, tel_max = 0, frames_per_s = 0;
   double estop_p50 = 0, estop_p99 = 0, estop_max = 0, estop_count = 0, rtt_p99 = 0;
   double server_cpu = 0, client_cpu = 0, dropped = 0, ring_overflow = 0, writer_overflow = 0;
@@ -189,6 +190,11 @@ Row run(const Options& o, int n) {
   row.late_p50 = histogram_quantile(hb, ha, 0.5);
   row.late_p99 = histogram_quantile(hb, ha, 0.99);
   row.late_max = histogram_quantile(hb, ha, 1.0);
+  const auto wb = before.histogram("bead_worker_wake_lateness_seconds");
+  const auto wa = after.histogram("bead_worker_wake_lateness_seconds");
+  row.wake_p50 = histogram_quantile(wb, wa, 0.5);
+  row.wake_p99 = histogram_quantile(wb, wa, 0.99);
+  row.wake_max = histogram_quantile(wb, wa, 1.0);
   row.dropped = after.sum("bead_websocket_frames_dropped_total") -
                 before.sum("bead_websocket_frames_dropped_total");
   row.ring_overflow = after.sum("bead_telemetry_ring_overflow_samples_total");
@@ -268,17 +274,20 @@ int run_bench(int argc, char** argv) {
   std::printf(
       "\n| N | ticks (%% of N kHz) | deadline misses | miss rate | vs baseline | lateness p50 / "
       "p99 "
-      "/ max (us) | telemetry latency p50 / p99 / max (ms) | frames/s | e-stop p50 / p99 / max "
+      "/ max (us) | worker wake-up lateness p50 / p99 / max (us) | telemetry latency p50 / p99 / "
+      "max (ms) | frames/s | e-stop p50 / p99 / max "
       "(ms), n | e-stop round trip p99 (ms) | server CPU (cores) | bench CPU | frames dropped | "
-      "load before |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "load before |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   int largest = 0;
   for (const Row& r : rows) {
     std::printf(
-        "| %d | %.0f (%.1f%%) | %.0f | %.4f%% | %s | %s / %s / %s | %.1f / %.1f / %.1f | %.0f | "
+        "| %d | %.0f (%.1f%%) | %.0f | %.4f%% | %s | %s / %s / %s | %s / %s / %s | %.1f / %.1f / "
+        "%.1f | %.0f | "
         "%.2f / %.2f / %.2f, %.0f | %.2f | %.2f | %.2f | %.0f | %s |\n",
         r.n, r.ticks, 100 * r.ticks / std::max(1.0, r.expected), r.misses, 100 * r.miss_rate,
         b.miss_rate > 0 ? (std::to_string(r.miss_rate / b.miss_rate).substr(0, 5)).c_str() : "-",
         fmt_us(r.late_p50).c_str(), fmt_us(r.late_p99).c_str(), fmt_us(r.late_max).c_str(),
+        fmt_us(r.wake_p50).c_str(), fmt_us(r.wake_p99).c_str(), fmt_us(r.wake_max).c_str(),
         1e3 * r.tel_p50, 1e3 * r.tel_p99, 1e3 * r.tel_max, r.frames_per_s, 1e3 * r.estop_p50,
         1e3 * r.estop_p99, 1e3 * r.estop_max, r.estop_count, 1e3 * r.rtt_p99, r.server_cpu,
         r.client_cpu, r.dropped, r.load.c_str());

@@ -673,6 +673,27 @@ describe('security: hostile input, static files, limits, JSON fields, cookies, t
       const all = expectJson(await server.get('/api/patients'), 200, 'admin lists').patients;
       assert.ok(all.some((x) => x.id === p.id), 'the admin lists every patient');
     });
+
+    test('a session running on a control worker is checked from memory: still foreign to another therapist, the owner\'s e-stop works', async () => {
+      const owner = await server.loginAs('owner1', 'password of owner1');
+      const snoop = await server.loginAs('snoop', 'password of snoop');
+      const p = await createPatient(owner, { display_name: 'OWNED-LIVE' });
+      const s = await createSession(owner, p.id, { pacing: 'realtime' });
+      expectJson(await owner.request('POST', `/api/sessions/${s.id}/start`), 200, 'the owner starts it');
+      const missing = 987655;
+      for (const cmd of ['pause', 'stop', 'estop']) {
+        const a = await snoop.request('POST', `/api/sessions/${s.id}/${cmd}`);
+        const b = await snoop.request('POST', `/api/sessions/${missing}/${cmd}`);
+        assert.equal(a.status, 404, `snoop's ${cmd} of a running foreign session`);
+        assert.equal(a.text.replace(/\d+/g, 'N'), b.text.replace(/\d+/g, 'N'), `${cmd}: the bodies differ`);
+      }
+      assert.equal(expectJson(await snoop.get(`/api/sessions/${s.id}`), 404, 'snoop reads it').error.code, 'not_found');
+      assert.equal((await getSession(server, s.id)).state, 'running', 'the foreign commands changed nothing');
+      const stopped = expectJson(await owner.request('POST', `/api/sessions/${s.id}/estop`), 200, 'the owner e-stops it');
+      assert.equal(stopped.state, 'aborted');
+      const admin = expectJson(await server.get(`/api/sessions/${s.id}`), 200, 'the admin reads it');
+      assert.equal(admin.state, 'aborted');
+    });
   });
 
   // -------------------------------------------------------------------------------------

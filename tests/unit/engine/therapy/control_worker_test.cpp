@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <thread>
+#include <vector>
 
 #include "demo_plan.hpp"
 #include "engine/therapy/session_runner.hpp"
@@ -62,11 +63,54 @@ TEST(ControlWorker, RecordsEveryRealtimeTickOfEachSessionAndOfTheWorker) {
   EXPECT_LE(sa.deadline_misses, sa.ticks);
   EXPECT_GT(sa.duration.max_ns, 0);
   EXPECT_EQ(worker.deadline_misses(), sw.deadline_misses);
+  // One wake-up per period, each the lateness of that period's first tick.
+  const auto wake = worker.wake_lateness();
+  EXPECT_GE(wake.count, 100u);
+  EXPECT_LE(wake.count, sa.ticks + 2);
+  EXPECT_LE(wake.max_ns, sw.lateness.max_ns);
   (void)a->request(SessionCommand::stop);
   (void)b->request(SessionCommand::stop);
   run_for({a, b}, std::chrono::milliseconds(300));
   EXPECT_TRUE(a->finished());
   EXPECT_EQ(worker.load(), 0u);
+}
+
+TEST(ControlWorker, TicksTheSessionsWithAStopPendingFirst) {
+  std::vector<std::shared_ptr<Session>> owned;
+  for (int i = 0; i < 4; ++i) owned.push_back(started_session(Pacing::realtime));
+  std::vector<Session*> order;
+  tick_order(owned, order);
+  EXPECT_EQ(order, (std::vector<Session*>{owned[0].get(), owned[1].get(), owned[2].get(),
+                                          owned[3].get()}));
+  // Not attached, so no tick honours these: the requests stay pending.
+  ASSERT_TRUE(owned[3]->request(SessionCommand::estop));
+  ASSERT_TRUE(owned[1]->request(SessionCommand::stop));
+  ASSERT_TRUE(owned[2]->request(SessionCommand::pause));  // not a stop: keeps its place
+  EXPECT_TRUE(owned[3]->stop_pending());
+  EXPECT_FALSE(owned[2]->stop_pending());
+  tick_order(owned, order);
+  EXPECT_EQ(order, (std::vector<Session*>{owned[1].get(), owned[3].get(), owned[0].get(),
+                                          owned[2].get()}));
+}
+
+TEST(ControlWorker, AnEStopIsHonouredWhileTheWorkersOtherSessionsRunOn) {
+  ControlWorkerConfig config;
+  config.realtime_priority = 0;
+  ControlWorker worker(config);
+  std::vector<std::shared_ptr<Session>> sessions;
+  for (int i = 0; i < 8; ++i) {
+    sessions.push_back(started_session(Pacing::realtime));
+    worker.add(sessions.back());
+  }
+  run_for(sessions, std::chrono::milliseconds(100));
+  ASSERT_TRUE(sessions.back()->request(SessionCommand::estop));
+  run_for(sessions, std::chrono::milliseconds(50));
+  EXPECT_EQ(sessions.back()->state(), SessionState::aborted);
+  EXPECT_TRUE(sessions.back()->estop_latency().has_value());
+  EXPECT_FALSE(sessions.back()->stop_pending());
+  EXPECT_EQ(sessions.front()->state(), SessionState::running);
+  for (const auto& s : sessions) (void)s->request(SessionCommand::stop);
+  run_for(sessions, std::chrono::milliseconds(400));
 }
 
 TEST(ControlWorker, SpinningBeforeTheDeadlineKeepsTheRate) {
