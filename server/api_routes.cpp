@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <map>
 #include <mutex>
 
@@ -111,6 +112,7 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     connection->send_text(dump_json({{"type", "hello"}, {"session", session ? *session : json()}}));
   };
   ws.on_message = [&service](std::shared_ptr<WsConnection> connection, const std::string& text) {
+    const auto arrived = std::chrono::steady_clock::now();  // an e-stop's latency starts here
     std::int64_t id = 0;
     const auto param = connection->params().path_param("id");
     std::from_chars(param.data(), param.data() + param.size(), id);
@@ -122,7 +124,7 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
       result["ok"] = false;
       result["error"] = error_object(
           "invalid_field", "command must be one of start, pause, resume, stop, estop", "command");
-    } else if (auto done = service.command(id, *command); !done) {
+    } else if (auto done = service.command(id, *command, arrived); !done) {
       result["ok"] = false;
       result["error"] = error_object(done.error().code, done.error().message, done.error().field);
     } else {
