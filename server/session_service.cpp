@@ -151,18 +151,20 @@ engine::Status SessionService::check_session_access(std::int64_t session_id,
                                                     const Principal& actor) {
   // A session on a control worker is checked from memory (a patient's owner never changes), so
   // that an e-stop's request reads nothing from the database on its way to the robot.
+  const auto foreign = [session_id] {
+    return Error{"not_found", "session " + std::to_string(session_id) + " does not exist", "id"};
+  };
   if (auto entry = live_entry(session_id)) {
     if (actor.role == "admin" || (entry->owner_id && *entry->owner_id == actor.user_id))
       return engine::Ok{};
-    return Error{"not_found", "session " + std::to_string(session_id) + " does not exist", "id"};
+    return foreign();
   }
   std::lock_guard lock(store_mutex_);
   auto session = store_.get_session(session_id);
   if (!session) return session.error();
   if (actor.role == "admin") return engine::Ok{};
   auto patient = store_.get_patient(session->patient_id);
-  if (!patient || !visible(*patient, actor, "id"))
-    return Error{"not_found", "session " + std::to_string(session_id) + " does not exist", "id"};
+  if (!patient || !visible(*patient, actor, "id")) return foreign();
   return engine::Ok{};
 }
 

@@ -14,6 +14,7 @@ ControlWorker::ControlWorker(ControlWorkerConfig config) : config_(config) {
   inbox_.reserve(config_.max_sessions);
   adopting_.reserve(config_.max_sessions);
   order_.reserve(config_.max_sessions);
+  rest_.reserve(config_.max_sessions);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -74,19 +75,15 @@ inline void cpu_relax() {
 
 }  // namespace
 
-void tick_order(const std::vector<std::shared_ptr<Session>>& owned, std::vector<Session*>& order) {
+void tick_order(const std::vector<std::shared_ptr<Session>>& owned, std::vector<Session*>& order,
+                std::vector<Session*>& rest) {
+  // One look at each session: a stop that arrives meanwhile waits for the next period, and no
+  // session is ticked twice or left out.
   order.clear();
+  rest.clear();
   for (const auto& session : owned)
-    if (session->stop_pending()) order.push_back(session.get());
-  if (order.empty()) {
-    for (const auto& session : owned) order.push_back(session.get());
-    return;
-  }
-  const std::size_t urgent = order.size();
-  for (const auto& session : owned)
-    if (std::find(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(urgent),
-                  session.get()) == order.begin() + static_cast<std::ptrdiff_t>(urgent))
-      order.push_back(session.get());
+    (session->stop_pending() ? order : rest).push_back(session.get());
+  order.insert(order.end(), rest.begin(), rest.end());
 }
 
 void ControlWorker::tick_one(Session& session, std::chrono::steady_clock::time_point due_start,
@@ -115,7 +112,7 @@ void ControlWorker::tick_owned(std::chrono::steady_clock::time_point due_start,
   // One clock read per tick: a tick ends when the next one starts.
   auto t = std::chrono::steady_clock::now();
   if (config_.pacing == Pacing::realtime) wake_lateness_.record(ns(t - due_start));
-  tick_order(owned_, order_);
+  tick_order(owned_, order_, rest_);
   for (Session* session : order_) tick_one(*session, due_start, deadline, t);
 }
 

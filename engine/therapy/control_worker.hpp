@@ -28,9 +28,10 @@ struct ControlWorkerConfig {
 };
 
 // The order in which a worker ticks `owned` in one period: the sessions with a stop or e-stop
-// pending first, then the others, each group in the order of `owned`. Fills `order` (cleared
-// first; reserve it to keep the tick free of allocation).
-void tick_order(const std::vector<std::shared_ptr<Session>>& owned, std::vector<Session*>& order);
+// pending first, then the others, each group in the order of `owned`. Fills `order`, with
+// `rest` as scratch (both cleared first; reserve them to keep the tick free of allocation).
+void tick_order(const std::vector<std::shared_ptr<Session>>& owned, std::vector<Session*>& order,
+                std::vector<Session*>& rest);
 
 // One control thread stepping every session it owns once per period. Realtime pacing keeps
 // absolute deadlines on steady_clock: period k is due to start at S + k * period and each of
@@ -85,6 +86,7 @@ class ControlWorker {
   TickTiming timing_;               // written by the worker thread only
   LatencyHistogram wake_lateness_;  // written by the worker thread only
   std::vector<Session*> order_;     // worker thread only: this period's ticks, in order
+  std::vector<Session*> rest_;      // worker thread only: scratch of tick_order
   std::atomic<bool> stopping_{false};
   std::atomic<bool> realtime_priority_{false};
   std::thread thread_;

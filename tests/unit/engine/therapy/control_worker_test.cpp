@@ -79,7 +79,8 @@ TEST(ControlWorker, TicksTheSessionsWithAStopPendingFirst) {
   std::vector<std::shared_ptr<Session>> owned;
   for (int i = 0; i < 4; ++i) owned.push_back(started_session(Pacing::realtime));
   std::vector<Session*> order;
-  tick_order(owned, order);
+  std::vector<Session*> rest;
+  tick_order(owned, order, rest);
   EXPECT_EQ(order, (std::vector<Session*>{owned[0].get(), owned[1].get(), owned[2].get(),
                                           owned[3].get()}));
   // Not attached, so no tick honours these: the requests stay pending.
@@ -88,7 +89,7 @@ TEST(ControlWorker, TicksTheSessionsWithAStopPendingFirst) {
   ASSERT_TRUE(owned[2]->request(SessionCommand::pause));  // not a stop: keeps its place
   EXPECT_TRUE(owned[3]->stop_pending());
   EXPECT_FALSE(owned[2]->stop_pending());
-  tick_order(owned, order);
+  tick_order(owned, order, rest);
   EXPECT_EQ(order, (std::vector<Session*>{owned[1].get(), owned[3].get(), owned[0].get(),
                                           owned[2].get()}));
 }
