@@ -41,6 +41,7 @@ struct ServeOptions {
   int io_threads = 4;
   unsigned control_workers = 0;
   int control_spin_us = engine::SessionRunnerConfig{}.spin_us;
+  double control_cover_at = engine::SessionRunnerConfig{}.cover_at;
   // The telemetry pump above other work (docs/benchmarks.md: at 100 sessions its frames were
   // 106 ms late at the p99 under normal scheduling, 13 ms under SCHED_FIFO 20).
   int pump_priority = 20;
@@ -83,6 +84,7 @@ int run_serve(const ServeOptions& options) {
   if (options.control_rate_hz) config.session.control_rate_hz = *options.control_rate_hz;
   config.runner.realtime_workers = options.control_workers;
   config.runner.spin_us = options.control_spin_us;
+  config.runner.cover_at = options.control_cover_at;
   config.pump.realtime_priority = options.pump_priority;
   auto service = SessionService::open(config);
   if (!service) {
@@ -215,6 +217,12 @@ int run_cli(int argc, char** argv) {
                    "Realtime workers sleep until this long before each tick, then spin to it "
                    "(0: sleep to the tick; more: punctual ticks for CPU time)")
       ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--control-cover-at", serve.control_cover_at,
+                   "A realtime worker ticks a peer's sessions when the peer has not finished a "
+                   "period by this fraction of it (1: never)")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   serve_cmd
       ->add_option("--pump-priority", serve.pump_priority,

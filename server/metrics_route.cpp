@@ -45,12 +45,18 @@ std::string render_metrics(const ServiceMetrics& m, const HttpMetrics* http) {
     if (w.pacing == engine::Pacing::realtime)
       out.histogram("bead_tick_lateness_seconds", {{"worker", worker_name(w)}}, w.timing.lateness);
   out.family("bead_worker_wake_lateness_seconds", "histogram",
-             "How late a realtime control worker woke for each period (its first tick's "
-             "lateness), by control worker.");
+             "How late a realtime control worker woke for each period it slept until, by "
+             "control worker.");
   for (const auto& w : m.workers)
     if (w.pacing == engine::Pacing::realtime)
       out.histogram("bead_worker_wake_lateness_seconds", {{"worker", worker_name(w)}},
                     w.wake_lateness);
+  out.family("bead_worker_covered_ticks_total", "counter",
+             "Ticks of a peer's sessions that a realtime control worker ran because the peer "
+             "had not finished the period in time (in bead_ticks_total too), by control worker.");
+  for (const auto& w : m.workers)
+    if (w.pacing == engine::Pacing::realtime)
+      out.sample("bead_worker_covered_ticks_total", {{"worker", worker_name(w)}}, w.covered_ticks);
   out.family("bead_control_worker_sessions", "gauge", "Sessions a control worker owns now.");
   for (const auto& w : m.workers)
     out.sample("bead_control_worker_sessions",

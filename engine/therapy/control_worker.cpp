@@ -6,25 +6,47 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
+
+#include "engine/sim/simulated_haptic_master.hpp"
 
 namespace bead::engine {
 
-ControlWorker::ControlWorker(ControlWorkerConfig config) : config_(config) {
+namespace {
+
+// Further behind than this, a session's missed periods are skipped rather than burst through.
+constexpr std::int64_t kMaxCatchUp = 20;
+
+}  // namespace
+
+ControlWorker::ControlWorker(ControlWorkerConfig config, WorkerGroup* group)
+    : config_(config), group_(config.pacing == Pacing::realtime ? group : nullptr) {
   owned_.reserve(config_.max_sessions);
   inbox_.reserve(config_.max_sessions);
   adopting_.reserve(config_.max_sessions);
   order_.reserve(config_.max_sessions);
   rest_.reserve(config_.max_sessions);
-  thread_ = std::thread([this] { run(); });
+  if (group_ == nullptr || !group_->join(this)) {
+    own_group_ = std::make_unique<WorkerGroup>(1, WorkerGroup::period_of(config_.rate_hz));
+    group_ = own_group_.get();
+    group_->join(this);
+  }
+  cover_order_.reserve(config_.max_sessions);
+  cover_rest_.reserve(config_.max_sessions);
+  thread_ = std::thread([this] { config_.pacing == Pacing::fast ? run_fast() : run(); });
 }
 
 ControlWorker::~ControlWorker() {
+  stop();
+}
+
+void ControlWorker::stop() {
   {
     std::lock_guard lock(inbox_mutex_);
     stopping_.store(true);
   }
   inbox_ready_.notify_all();
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
 void ControlWorker::add(std::shared_ptr<Session> session) {
@@ -36,19 +58,38 @@ void ControlWorker::add(std::shared_ptr<Session> session) {
   inbox_ready_.notify_one();
 }
 
-bool ControlWorker::adopt() {
-  {
-    std::unique_lock lock(inbox_mutex_, std::try_to_lock);
-    if (!lock.owns_lock() || inbox_.empty()) return false;
-    adopting_.swap(inbox_);
+void ControlWorker::adopt() {
+  if (adopting_.empty()) {
+    {
+      std::unique_lock lock(inbox_mutex_, std::try_to_lock);
+      if (!lock.owns_lock() || inbox_.empty()) return;
+      adopting_.swap(inbox_);
+    }
+    // Building a device takes a while: done outside the lock so add() never waits on it (and,
+    // in a group, with this worker's period unfinished, so a peer ticks its sessions meanwhile).
+    for (auto& session : adopting_) session->attach();
   }
-  // Building a device takes a while: done outside the lock so add() never waits on it.
+  // Into owned_ when no peer is reading it; else next period.
+  if (roster_busy_.exchange(true, std::memory_order_acquire)) return;
+  // A new session's first tick is for the period under way.
+  const std::int64_t last = group_->period_at(std::chrono::steady_clock::now()) - 1;
   for (auto& session : adopting_) {
-    session->attach();
+    if (config_.pacing == Pacing::realtime) session->claim().set_last(last);
     owned_.push_back(std::move(session));
   }
+  roster_busy_.store(false, std::memory_order_release);
   adopting_.clear();
-  return true;
+}
+
+void ControlWorker::drop_finished() {
+  // The telemetry pump still holds a finished session, so none is freed here.
+  if (std::none_of(owned_.begin(), owned_.end(), [](const auto& s) { return s->finished(); }))
+    return;
+  if (roster_busy_.exchange(true, std::memory_order_acquire)) return;  // a peer covers: later
+  const auto before = owned_.size();
+  std::erase_if(owned_, [](const std::shared_ptr<Session>& s) { return s->finished(); });
+  load_.fetch_sub(before - owned_.size(), std::memory_order_relaxed);
+  roster_busy_.store(false, std::memory_order_release);
 }
 
 void ControlWorker::make_realtime() {
@@ -86,34 +127,91 @@ void tick_order(const std::vector<std::shared_ptr<Session>>& owned, std::vector<
   order.insert(order.end(), rest.begin(), rest.end());
 }
 
-void ControlWorker::tick_one(Session& session, std::chrono::steady_clock::time_point due_start,
-                             std::chrono::steady_clock::time_point deadline,
+void ControlWorker::tick_one(Session& session, std::int64_t p,
                              std::chrono::steady_clock::time_point& t) {
-  const bool paced = config_.pacing == Pacing::realtime;
-  if (!paced && !session.has_ring_room()) return;
   const auto start = t;
   session.tick();
   t = std::chrono::steady_clock::now();
   const std::int64_t duration = ns(t - start);
-  if (paced) {
-    const std::int64_t lateness = ns(start - due_start);
-    const bool missed = t > deadline;
-    session.timing().record(lateness, duration, missed);
-    timing_.record(lateness, duration, missed);
-  } else {
-    session.timing().record_unpaced(duration);
-    timing_.record_unpaced(duration);
-  }
+  const std::int64_t lateness = ns(start - group_->start_of(p));
+  const bool missed = t > group_->start_of(p + 1);
+  session.timing().record(lateness, duration, missed);
+  timing_.record(lateness, duration, missed);
 }
 
-void ControlWorker::tick_owned(std::chrono::steady_clock::time_point due_start,
-                               std::chrono::steady_clock::duration period) {
-  const auto deadline = due_start + period;
+int ControlWorker::tick_through(Session& session, std::int64_t k,
+                                std::chrono::steady_clock::time_point& t) {
+  PeriodClaim& claim = session.claim();
+  if (!claim.try_acquire()) return 0;  // another worker is ticking it now
+  std::int64_t last = claim.last();
+  if (k - last > kMaxCatchUp) {
+    // Far behind (the machine stalled): each period not ticked is a miss.
+    const auto skipped = static_cast<std::uint64_t>(k - 1 - last);
+    session.timing().add_missed_periods(skipped);
+    timing_.add_missed_periods(skipped);
+    last = k - 1;
+  }
+  int ticks = 0;
+  for (; last < k; ++ticks) tick_one(session, ++last, t);
+  claim.set_last(last);
+  claim.release();
+  return ticks;
+}
+
+void ControlWorker::tick_period(std::int64_t k, bool woke) {
   // One clock read per tick: a tick ends when the next one starts.
   auto t = std::chrono::steady_clock::now();
-  if (config_.pacing == Pacing::realtime) wake_lateness_.record(ns(t - due_start));
+  if (woke) wake_lateness_.record(ns(t - group_->start_of(k)));
   tick_order(owned_, order_, rest_);
-  for (Session* session : order_) tick_one(*session, due_start, deadline, t);
+  for (Session* session : order_) tick_through(*session, k, t);
+  done_period_.store(k, std::memory_order_release);
+  periods_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void ControlWorker::cover(ControlWorker& peer, std::int64_t k) {
+  if (peer.roster_busy_.exchange(true, std::memory_order_acquire)) return;
+  tick_order(peer.owned_, cover_order_, cover_rest_);
+  auto t = std::chrono::steady_clock::now();
+  std::uint64_t ticks = 0;
+  for (Session* session : cover_order_)
+    ticks += static_cast<std::uint64_t>(tick_through(*session, k, t));
+  peer.roster_busy_.store(false, std::memory_order_release);
+  covered_ticks_.store(covered_ticks_.load(std::memory_order_relaxed) + ticks,
+                       std::memory_order_relaxed);
+}
+
+bool ControlWorker::peers_have_sessions() const {
+  for (std::size_t i = 0; i < group_->size(); ++i) {
+    const ControlWorker* peer = group_->worker(i);
+    if (peer != this && peer->load() > 0) return true;
+  }
+  return false;
+}
+
+void ControlWorker::cover_peers(std::int64_t k) {
+  if (config_.cover_at >= 1.0 || group_->size() < 2) return;
+  using clock = std::chrono::steady_clock;
+  const auto cover_from =
+      group_->start_of(k) + std::chrono::duration_cast<clock::duration>(
+                                group_->period() * std::max(0.0, config_.cover_at));
+  const auto period_end = group_->start_of(k + 1);
+  for (bool waited = false;; waited = true) {
+    const auto now = clock::now();
+    if (now >= period_end) return;  // this worker is late itself: its own sessions first
+    bool wait = false;
+    for (std::size_t i = 0; i < group_->size(); ++i) {
+      ControlWorker* peer = group_->worker(i);
+      if (peer == this || peer->load() == 0 ||
+          peer->done_period_.load(std::memory_order_acquire) >= k)
+        continue;
+      if (now < cover_from)
+        wait = true;
+      else
+        cover(*peer, k);
+    }
+    if (!wait || waited) return;
+    std::this_thread::sleep_until(cover_from);
+  }
 }
 
 void ControlWorker::wait_until(std::chrono::steady_clock::time_point when) const {
@@ -129,50 +227,61 @@ void ControlWorker::wait_until(std::chrono::steady_clock::time_point when) const
 
 void ControlWorker::run() {
   using clock = std::chrono::steady_clock;
-  if (config_.pacing == Pacing::realtime) make_realtime();
-  const auto period = std::chrono::duration_cast<clock::duration>(
-      std::chrono::duration<double>(1.0 / config_.rate_hz));
-  auto due = clock::now();  // when the next period is due to start
+  ode_thread_init();  // a peer's sessions may be ticked here before any of this worker's own
+  make_realtime();
+  std::int64_t k = group_->period_at(clock::now());  // the period to tick next
+  bool woke = false;  // slept until period k's start (not behind, not just started)
   while (!stopping_.load(std::memory_order_relaxed)) {
-    // Attaching new sessions took time that no tick was late for: start the deadlines afresh.
-    if (adopt()) due = clock::now();
+    adopt();
+    if (owned_.empty() && adopting_.empty() && !peers_have_sessions()) {
+      std::unique_lock lock(inbox_mutex_);
+      inbox_ready_.wait_for(lock, std::chrono::milliseconds(50),
+                            [this] { return stopping_.load() || !inbox_.empty(); });
+      k = group_->period_at(clock::now());
+      woke = false;
+      continue;
+    }
+    tick_period(k, woke);
+    cover_peers(k);
+    drop_finished();
+    ++k;
+    const auto now = clock::now();
+    const auto due = group_->start_of(k);
+    if (now >= due) {
+      // Behind: the next period is due already, so it runs at once. Far behind, the periods in
+      // between are skipped (tick_through counts them as misses of each session).
+      if (now - due > kMaxCatchUp * group_->period()) k = group_->period_at(now);
+      woke = false;
+      continue;
+    }
+    wait_until(due);
+    woke = true;
+  }
+}
+
+void ControlWorker::run_fast() {
+  while (!stopping_.load(std::memory_order_relaxed)) {
+    adopt();
     if (owned_.empty()) {
       std::unique_lock lock(inbox_mutex_);
       inbox_ready_.wait_for(lock, std::chrono::milliseconds(50),
                             [this] { return stopping_.load() || !inbox_.empty(); });
-      due = clock::now();
       continue;
     }
-    tick_owned(due, period);
+    for (const auto& session : owned_) {
+      if (!session->has_ring_room()) continue;
+      const auto start = std::chrono::steady_clock::now();
+      session->tick();
+      const std::int64_t duration = ns(std::chrono::steady_clock::now() - start);
+      session->timing().record_unpaced(duration);
+      timing_.record_unpaced(duration);
+    }
     periods_.fetch_add(1, std::memory_order_relaxed);
-
-    // Finished sessions leave; the telemetry pump still holds them, so none is freed here.
-    const auto before = owned_.size();
-    std::erase_if(owned_, [](const std::shared_ptr<Session>& s) { return s->finished(); });
-    load_.fetch_sub(before - owned_.size(), std::memory_order_relaxed);
-
-    if (config_.pacing == Pacing::fast) {
-      // Every session waiting for its consumer: let it catch up.
-      if (std::none_of(owned_.begin(), owned_.end(),
-                       [](const auto& session) { return session->has_ring_room(); }))
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-      continue;
-    }
-    due += period;
-    const auto now = clock::now();
-    if (now >= due) {
-      // Behind: the next period is due already, so it runs at once. Far behind (the machine
-      // stalled), the periods in between are skipped rather than burst through, and each is a
-      // miss of every session.
-      if (now - due > 20 * period) {
-        const auto skipped = static_cast<std::uint64_t>((now - due) / period);
-        for (const auto& session : owned_) session->timing().add_missed_periods(skipped);
-        timing_.add_missed_periods(skipped * owned_.size());
-        due += skipped * period;
-      }
-      continue;
-    }
-    wait_until(due);
+    drop_finished();
+    // Every session waiting for its consumer: let it catch up.
+    if (std::none_of(owned_.begin(), owned_.end(),
+                     [](const auto& session) { return session->has_ring_room(); }))
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
 }
 

@@ -17,6 +17,7 @@
 #include "engine/sim/robot_config.hpp"
 #include "engine/sim/simulated_haptic_master.hpp"
 #include "engine/therapy/movement_schedule.hpp"
+#include "engine/therapy/period_claim.hpp"
 #include "engine/therapy/plan.hpp"
 #include "engine/therapy/sample.hpp"
 #include "engine/therapy/session_state.hpp"
@@ -45,8 +46,9 @@ using SampleRing = SpscRing<Sample, 8192>;
 using TrialRing = SpscRing<TrialRecord, 256>;
 using EventRing = SpscRing<SessionEvent, 512>;
 
-// One therapy session's live state. A control worker owns it: attach() and tick() run on the
-// worker's thread only. request() and the read accessors may be called from any thread; the
+// One therapy session's live state. A control worker owns it: attach() runs on the worker's
+// thread, and tick() on one thread at a time, the worker's or a peer's covering for it, each
+// holding claim(). request() and the read accessors may be called from any thread; the
 // rings have exactly one consumer (the telemetry pump).
 class Session {
  public:
@@ -95,9 +97,11 @@ class Session {
   std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
   // Realtime ticks that ended after their period (recorded by the control worker).
   std::uint64_t deadline_misses() const { return timing_.deadline_misses(); }
-  // The lateness and duration of each tick, as its control worker measured them. Written by
-  // that worker's thread only (relaxed atomics); read by anyone.
+  // The lateness and duration of each tick, as the control worker that ran it measured them.
+  // Written by the holder of claim() only (relaxed atomics); read by anyone.
   TickTiming& timing() { return timing_; }
+  // Whose tick it is (realtime): see PeriodClaim.
+  PeriodClaim& claim() { return claim_; }
   const TickTiming& timing() const { return timing_; }
   std::uint64_t sample_overflows() const {
     return sample_overflows_.load(std::memory_order_relaxed);
@@ -152,6 +156,7 @@ class Session {
   std::atomic<std::uint64_t> end_ticks_{0};  // ticks_ when the terminal state was entered
   std::atomic<std::int32_t> trials_completed_{0};
   TickTiming timing_;
+  PeriodClaim claim_;
   std::atomic<std::uint64_t> sample_overflows_{0};
   std::atomic<bool> finished_{false};
   // steady_clock ns since its epoch; 0: not yet.

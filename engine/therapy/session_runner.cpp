@@ -15,8 +15,16 @@ SessionRunner::SessionRunner(SessionRunnerConfig config) {
   ControlWorkerConfig rt{Pacing::realtime, config.rate_hz};
   rt.spin_us = config.spin_us;
   rt.realtime_priority = config.realtime_priority;
-  for (unsigned i = 0; i < n; ++i) realtime_.push_back(std::make_unique<ControlWorker>(rt));
+  rt.cover_at = config.cover_at;
+  group_ = std::make_unique<WorkerGroup>(n, WorkerGroup::period_of(config.rate_hz));
+  for (unsigned i = 0; i < n; ++i)
+    realtime_.push_back(std::make_unique<ControlWorker>(rt, group_.get()));
   fast_ = std::make_unique<ControlWorker>(ControlWorkerConfig{Pacing::fast, config.rate_hz});
+}
+
+SessionRunner::~SessionRunner() {
+  for (auto& worker : realtime_) worker->stop();
+  fast_->stop();
 }
 
 void SessionRunner::run(std::shared_ptr<Session> session) {
@@ -45,7 +53,7 @@ std::vector<WorkerStats> SessionRunner::stats() const {
   std::vector<WorkerStats> out;
   auto add = [&](const ControlWorker& w) {
     out.push_back(WorkerStats{out.size(), w.pacing(), w.load(), w.periods(), w.realtime_priority(),
-                              w.timing().snapshot(), w.wake_lateness()});
+                              w.timing().snapshot(), w.wake_lateness(), w.covered_ticks()});
   };
   for (const auto& w : realtime_) add(*w);
   add(*fast_);

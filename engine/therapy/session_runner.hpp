@@ -12,6 +12,7 @@ struct SessionRunnerConfig {
   double rate_hz = 1000.0;
   int spin_us = ControlWorkerConfig{}.spin_us;  // see ControlWorkerConfig
   int realtime_priority = ControlWorkerConfig{}.realtime_priority;
+  double cover_at = ControlWorkerConfig{}.cover_at;  // see ControlWorkerConfig
 };
 
 // What one control worker has done, for /metrics.
@@ -23,14 +24,18 @@ struct WorkerStats {
   bool realtime_priority = false;
   TickTiming::Snapshot timing;
   LatencyHistogram::Snapshot wake_lateness;  // realtime workers only
+  std::uint64_t covered_ticks = 0;           // of its peers' sessions (in timing too)
 };
 
 // The pool of control workers: realtime sessions spread over the realtime workers by load (the
-// one owning the fewest sessions gets the next); fast sessions share one worker that never
-// sleeps.
+// one owning the fewest sessions gets the next), the workers in one WorkerGroup so that each
+// covers for a late peer; fast sessions share one worker that never sleeps.
 class SessionRunner {
  public:
   explicit SessionRunner(SessionRunnerConfig config = {});
+  ~SessionRunner();  // stops every worker before destroying any
+  SessionRunner(const SessionRunner&) = delete;
+  SessionRunner& operator=(const SessionRunner&) = delete;
   void run(std::shared_ptr<Session> session);
   std::uint64_t deadline_misses() const;
   std::uint64_t periods() const;
@@ -39,6 +44,7 @@ class SessionRunner {
   std::vector<WorkerStats> stats() const;
 
  private:
+  std::unique_ptr<WorkerGroup> group_;  // outlives the workers
   std::vector<std::unique_ptr<ControlWorker>> realtime_;
   std::unique_ptr<ControlWorker> fast_;
 };

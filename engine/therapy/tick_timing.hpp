@@ -9,8 +9,9 @@ namespace bead::engine {
 
 // How the ticks of one session (or of one control worker) kept time: for each tick, its
 // lateness (when it started, after the time its period was due to start) and its duration, and
-// whether it missed its deadline (ended after its period was over). One writer, the control
-// worker's thread, with relaxed atomic stores only; any thread may read.
+// whether it missed its deadline (ended after its period was over). One writer at a time, with
+// relaxed atomic stores only (a worker's: its thread; a session's: whoever holds its
+// PeriodClaim, which orders one writer's stores before the next's); any thread may read.
 class TickTiming {
  public:
   struct Snapshot {

@@ -8,8 +8,10 @@
 //   b) then every session e-stopped, one after another while the others run: the latency from
 //      the request's arrival to the first tick without a commanded force
 //      (bead_estop_latency_seconds), and the client's round trip.
-// Baseline, in the same run first: a bare thread sleeping (and spinning, with --spin) to the
-// same absolute 1 ms deadlines with SCHED_FIFO and no work, on the otherwise idle machine.
+// Baseline, in the same run first: bare threads, one per worker, sleeping (and spinning, with
+// --spin) to the same absolute 1 ms deadlines with SCHED_FIFO and no work, on the otherwise idle
+// machine; their rate of late wake-ups, and of periods in which all were late at once (what
+// workers that cover for each other cannot beat).
 //
 // Run: build/tests/bench/scale_bench [--seconds 60] [--sessions 25,50,100,150] [--warmup 3]
 //      [--spin US] [--workers N] [--bead build/bead] [--server-arg ARG]... (to bead serve)
@@ -75,49 +77,70 @@ Options parse(int argc, char** argv) {
 
 struct Baseline {
   double miss_rate = 0, p50_us = 0, p99_us = 0, max_us = 0;
+  double all_late_rate = 0;  // periods in which every loop was late at once
+  int loops = 0;
   bool fifo = false;
 };
 
-// What the control worker's wait allows at best: no work, the same wait.
-Baseline bare_loop(double seconds, int spin_us) {
+// What the control workers' wait allows at best: no work, the same wait, one loop per worker on
+// one grid of periods. A pool whose workers cover for each other misses a period only when all
+// of them are stalled in it: the all-late rate is its floor, the single loop's rate that of a
+// worker on its own.
+Baseline bare_loops(double seconds, int spin_us, int loops) {
   Baseline b;
-  std::thread t([&] {
-    prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-    sched_param param{};
-    param.sched_priority = 50;
-    b.fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
-    const auto n = static_cast<std::size_t>(seconds * 1000);
-    std::vector<double> late;
-    late.reserve(n);
-    auto due = Clock::now();
-    std::size_t missed = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      due += std::chrono::milliseconds(1);
-      if (spin_us > 0) {
-        const auto wake = due - std::chrono::microseconds(spin_us);
-        if (Clock::now() < wake) std::this_thread::sleep_until(wake);
-        while (Clock::now() < due) {
+  b.loops = loops;
+  const auto n = static_cast<std::size_t>(seconds * 1000);
+  std::vector<std::vector<double>> late(static_cast<std::size_t>(loops), std::vector<double>(n));
+  std::atomic<bool> fifo{true};
+  const auto start = Clock::now() + std::chrono::milliseconds(20);
+  std::vector<std::thread> threads;
+  for (int l = 0; l < loops; ++l)
+    threads.emplace_back([&, l] {
+      prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+      sched_param param{};
+      param.sched_priority = 50;
+      if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) != 0) fifo = false;
+      auto due = start;
+      for (std::size_t i = 0; i < n; ++i) {
+        due += std::chrono::milliseconds(1);
+        if (spin_us > 0) {
+          const auto wake = due - std::chrono::microseconds(spin_us);
+          if (Clock::now() < wake) std::this_thread::sleep_until(wake);
+          while (Clock::now() < due) {
+          }
+        } else {
+          std::this_thread::sleep_until(due);
         }
-      } else {
-        std::this_thread::sleep_until(due);
+        late[static_cast<std::size_t>(l)][i] =
+            std::chrono::duration<double, std::micro>(Clock::now() - due).count();
       }
-      const double l = std::chrono::duration<double, std::micro>(Clock::now() - due).count();
-      late.push_back(l);
-      if (l > 1000.0) ++missed;
+    });
+  for (auto& t : threads) t.join();
+  std::size_t missed = 0, all_late = 0;
+  std::vector<double> every;
+  every.reserve(n * late.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t late_now = 0;
+    for (const auto& loop : late) {
+      every.push_back(loop[i]);
+      if (loop[i] > 1000.0) ++late_now;
     }
-    std::sort(late.begin(), late.end());
-    b.miss_rate = static_cast<double>(missed) / static_cast<double>(n);
-    b.p50_us = percentile(late, 0.5);
-    b.p99_us = percentile(late, 0.99);
-    b.max_us = late.back();
-  });
-  t.join();
+    missed += late_now;
+    if (late_now == late.size()) ++all_late;
+  }
+  std::sort(every.begin(), every.end());
+  b.fifo = fifo;
+  b.miss_rate = static_cast<double>(missed) / static_cast<double>(every.size());
+  b.all_late_rate = static_cast<double>(all_late) / static_cast<double>(n);
+  b.p50_us = percentile(every, 0.5);
+  b.p99_us = percentile(every, 0.99);
+  b.max_us = every.back();
   return b;
 }
 
 struct Row {
   int n = 0;
-  double ticks = 0, expected = 0, misses = 0, miss_rate = 0;
+  double ticks = 0, expected = 0, misses = 0, miss_rate = 0, covered = 0;
   double late_p50 = 0, late_p99 = 0, late_max = 0;
   double wake_p50 = 0, wake_p99 = 0, wake_max = 0;  // the workers' wake-ups
   double tel_p50 = 0, tel_p99 = 0, tel_max = 0, frames_per_s = 0;
@@ -127,6 +150,13 @@ struct Row {
   int exit_status = 0;
   std::string load;
 };
+
+std::string ratio(double x, double base) {
+  if (base <= 0) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", x / base);
+  return b;
+}
 
 std::string fmt_us(double seconds) {
   char b[32];
@@ -185,6 +215,8 @@ Row run(const Options& o, int n) {
   row.expected = static_cast<double>(n) * wall * 1000.0;
   row.misses = after.sum("bead_deadline_misses_total") - before.sum("bead_deadline_misses_total");
   row.miss_rate = row.misses / std::max(1.0, row.ticks);
+  row.covered =
+      after.sum("bead_worker_covered_ticks_total") - before.sum("bead_worker_covered_ticks_total");
   const auto hb = before.histogram("bead_tick_lateness_seconds");
   const auto ha = after.histogram("bead_tick_lateness_seconds");
   row.late_p50 = histogram_quantile(hb, ha, 0.5);
@@ -256,12 +288,18 @@ int run_bench(int argc, char** argv) {
               o.warmup, o.spin_us, o.workers, extra.c_str());
 
   const int base_spin = o.spin_us > 0 ? o.spin_us : 0;
-  const Baseline b = bare_loop(o.seconds, base_spin);
+  const int loops = o.workers > 0
+                        ? o.workers
+                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const Baseline b = bare_loops(o.seconds, base_spin, loops);
   std::printf(
-      "\nbaseline: bare 1 kHz %s loop, %g s, %s, no work: late by more than a period %.3f%%, "
+      "\nbaseline: %d bare 1 kHz %s loops side by side (one per worker), %g s, %s, no work: late "
+      "by "
+      "more than a period %.3f%% of wake-ups, all %d late in the same period %.3f%% of periods; "
       "lateness p50 %.0f us, p99 %.0f us, max %.0f us\n",
-      base_spin > 0 ? "sleep+spin" : "sleep", o.seconds, b.fifo ? "SCHED_FIFO" : "normal priority",
-      100 * b.miss_rate, b.p50_us, b.p99_us, b.max_us);
+      b.loops, base_spin > 0 ? "sleep+spin" : "sleep", o.seconds,
+      b.fifo ? "SCHED_FIFO" : "normal priority", 100 * b.miss_rate, b.loops, 100 * b.all_late_rate,
+      b.p50_us, b.p99_us, b.max_us);
 
   std::vector<Row> rows;
   for (const int n : o.sessions) {
@@ -272,25 +310,27 @@ int run_bench(int argc, char** argv) {
   }
 
   std::printf(
-      "\n| N | ticks (%% of N kHz) | deadline misses | miss rate | vs baseline | lateness p50 / "
+      "\n| N | ticks (%% of N kHz) | covered by a peer | deadline misses | miss rate | vs baseline "
+      "(one loop / all late) | lateness p50 / "
       "p99 "
       "/ max (us) | worker wake-up lateness p50 / p99 / max (us) | telemetry latency p50 / p99 / "
       "max (ms) | frames/s | e-stop p50 / p99 / max "
       "(ms), n | e-stop round trip p99 (ms) | server CPU (cores) | bench CPU | frames dropped | "
-      "load before |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "load before |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   int largest = 0;
   for (const Row& r : rows) {
     std::printf(
-        "| %d | %.0f (%.1f%%) | %.0f | %.4f%% | %s | %s / %s / %s | %s / %s / %s | %.1f / %.1f / "
+        "| %d | %.0f (%.1f%%) | %.0f | %.0f | %.4f%% | %s / %s | %s / %s / %s | %s / %s / %s | "
+        "%.1f / %.1f / "
         "%.1f | %.0f | "
         "%.2f / %.2f / %.2f, %.0f | %.2f | %.2f | %.2f | %.0f | %s |\n",
-        r.n, r.ticks, 100 * r.ticks / std::max(1.0, r.expected), r.misses, 100 * r.miss_rate,
-        b.miss_rate > 0 ? (std::to_string(r.miss_rate / b.miss_rate).substr(0, 5)).c_str() : "-",
-        fmt_us(r.late_p50).c_str(), fmt_us(r.late_p99).c_str(), fmt_us(r.late_max).c_str(),
-        fmt_us(r.wake_p50).c_str(), fmt_us(r.wake_p99).c_str(), fmt_us(r.wake_max).c_str(),
-        1e3 * r.tel_p50, 1e3 * r.tel_p99, 1e3 * r.tel_max, r.frames_per_s, 1e3 * r.estop_p50,
-        1e3 * r.estop_p99, 1e3 * r.estop_max, r.estop_count, 1e3 * r.rtt_p99, r.server_cpu,
-        r.client_cpu, r.dropped, r.load.c_str());
+        r.n, r.ticks, 100 * r.ticks / std::max(1.0, r.expected), r.covered, r.misses,
+        100 * r.miss_rate, ratio(r.miss_rate, b.miss_rate).c_str(),
+        ratio(r.miss_rate, b.all_late_rate).c_str(), fmt_us(r.late_p50).c_str(),
+        fmt_us(r.late_p99).c_str(), fmt_us(r.late_max).c_str(), fmt_us(r.wake_p50).c_str(),
+        fmt_us(r.wake_p99).c_str(), fmt_us(r.wake_max).c_str(), 1e3 * r.tel_p50, 1e3 * r.tel_p99,
+        1e3 * r.tel_max, r.frames_per_s, 1e3 * r.estop_p50, 1e3 * r.estop_p99, 1e3 * r.estop_max,
+        r.estop_count, 1e3 * r.rtt_p99, r.server_cpu, r.client_cpu, r.dropped, r.load.c_str());
     if (r.miss_rate <= 0.001 && r.n > largest) largest = r.n;
   }
   std::printf(

@@ -24,6 +24,7 @@ ServiceMetrics example() {
   engine::LatencyHistogram wake;
   wake.record(20'000);
   rt.wake_lateness = wake.snapshot();
+  rt.covered_ticks = 12;
   engine::WorkerStats fast;
   fast.index = 1;
   fast.pacing = engine::Pacing::fast;
@@ -48,14 +49,16 @@ TEST(MetricsRoute, RendersEveryFamilyTheIssueNames) {
         "bead_websocket_frames_sent_total counter", "bead_websocket_frames_dropped_total counter",
         "bead_writer_queue_samples gauge", "bead_writer_overflow_samples_total counter",
         "bead_http_requests_total counter", "bead_estop_latency_seconds summary",
-        "bead_session_tick_lateness_seconds summary",
-        "bead_worker_wake_lateness_seconds histogram"})
+        "bead_session_tick_lateness_seconds summary", "bead_worker_wake_lateness_seconds histogram",
+        "bead_worker_covered_ticks_total counter"})
     EXPECT_TRUE(has_line(t, std::string("# TYPE ") + family)) << family;
   EXPECT_TRUE(has_line(t, "bead_ticks_total{worker=\"0\",pacing=\"realtime\"} 2"));
   EXPECT_TRUE(has_line(t, "bead_deadline_misses_total{worker=\"0\"} 1"));
   EXPECT_TRUE(has_line(t, "bead_tick_lateness_seconds_count{worker=\"0\"} 2"));
   EXPECT_TRUE(has_line(t, "bead_worker_wake_lateness_seconds_count{worker=\"0\"} 1"));
   EXPECT_EQ(t.find("bead_worker_wake_lateness_seconds_count{worker=\"1\"}"), std::string::npos);
+  EXPECT_TRUE(has_line(t, "bead_worker_covered_ticks_total{worker=\"0\"} 12"));
+  EXPECT_EQ(t.find("bead_worker_covered_ticks_total{worker=\"1\"}"), std::string::npos);
   EXPECT_TRUE(has_line(t, "bead_sessions{state=\"running\"} 3"));
   EXPECT_TRUE(has_line(t, "bead_sessions{state=\"created\"} 0"));
   EXPECT_TRUE(has_line(t, "bead_session_deadline_misses_total{session=\"7\"} 1"));

@@ -1,6 +1,9 @@
 #include "engine/therapy/control_worker.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
 
 #include <chrono>
 #include <thread>
@@ -112,6 +115,80 @@ TEST(ControlWorker, AnEStopIsHonouredWhileTheWorkersOtherSessionsRunOn) {
   EXPECT_EQ(sessions.front()->state(), SessionState::running);
   for (const auto& s : sessions) (void)s->request(SessionCommand::stop);
   run_for(sessions, std::chrono::milliseconds(400));
+}
+
+// A stall of the calling thread, as a host's stall of its vCPU: the worker neither ticks nor
+// sleeps through it.
+void stall_20ms(int) {
+  timespec t{0, 20'000'000};
+  while (nanosleep(&t, &t) != 0) {
+  }
+}
+
+struct CoverRun {
+  std::uint64_t covered = 0, misses = 0, ticks = 0;
+  double elapsed_ms = 0;
+};
+
+// Worker a owns four sessions, b none; a is stalled 10 times for 20 ms.
+CoverRun run_with_stalls(double cover_at) {
+  struct sigaction action {};
+  action.sa_handler = stall_20ms;
+  sigemptyset(&action.sa_mask);
+  struct sigaction before {};
+  sigaction(SIGUSR1, &action, &before);
+
+  WorkerGroup group(2, WorkerGroup::period_of(1000.0));
+  ControlWorkerConfig config;
+  config.realtime_priority = 0;
+  config.cover_at = cover_at;
+  ControlWorker a(config, &group);
+  ControlWorker b(config, &group);
+  std::vector<std::shared_ptr<Session>> sessions;
+  for (int i = 0; i < 4; ++i) {
+    sessions.push_back(started_session(Pacing::realtime));
+    a.add(sessions.back());
+  }
+  run_for(sessions, std::chrono::milliseconds(100));
+  const auto misses_before = sessions[0]->deadline_misses();
+  const auto ticks_before = sessions[0]->ticks();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 10; ++i) {
+    pthread_kill(a.native_handle(), SIGUSR1);
+    run_for(sessions, std::chrono::milliseconds(40));
+  }
+  CoverRun r;
+  r.elapsed_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  r.ticks = sessions[0]->ticks() - ticks_before;
+  r.misses = sessions[0]->deadline_misses() - misses_before;
+  r.covered = b.covered_ticks();
+  EXPECT_EQ(a.covered_ticks(), 0u);  // b was never late with no sessions of its own
+  for (const auto& s : sessions) (void)s->request(SessionCommand::stop);
+  run_for(sessions, std::chrono::milliseconds(400));
+  EXPECT_TRUE(sessions[0]->finished());
+  a.stop();
+  b.stop();
+  sigaction(SIGUSR1, &before, nullptr);
+  return r;
+}
+
+TEST(ControlWorker, APeerTicksTheSessionsOfAStalledWorker) {
+  const CoverRun r = run_with_stalls(0.5);
+  // 10 stalls of 20 ms: about 200 periods of each of the 4 sessions ticked by b (at least half,
+  // on a loaded machine), and few misses (each stall costs at most the tick it interrupted).
+  EXPECT_GE(r.covered, 4u * 100u);
+  EXPECT_LT(r.misses, 100u);
+  // One tick per period, whoever ran it: none lost, none twice.
+  EXPECT_LE(static_cast<double>(r.ticks), r.elapsed_ms + 2.0);
+  EXPECT_GE(static_cast<double>(r.ticks), r.elapsed_ms * 0.9);
+}
+
+TEST(ControlWorker, WithoutCoverAStalledWorkersSessionsMissTheirPeriods) {
+  const CoverRun r = run_with_stalls(1.0);
+  EXPECT_EQ(r.covered, 0u);
+  // Each stall: about 20 periods late (caught up by ticking on at once, each tick a miss).
+  EXPECT_GE(r.misses, 10u * 10u);
 }
 
 TEST(ControlWorker, SpinningBeforeTheDeadlineKeepsTheRate) {

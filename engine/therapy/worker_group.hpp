@@ -1,0 +1,64 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+namespace bead::engine {
+
+class ControlWorker;
+
+// The realtime control workers of one SessionRunner, on one grid of periods: period k is due
+// to start at epoch + k * period for all of them, so that a worker can tell how far a peer has
+// got and tick the sessions of a peer that is late for a period (cover): each session still
+// has one owner, and any worker of the group may tick it when that owner has not by the middle
+// of the period. On a virtual machine the host stalls one vCPU at a time far more often than
+// both (docs/benchmarks.md): a stalled worker's sessions are then ticked on the other core.
+//
+// Workers join on construction (one thread constructs them all) up to `capacity`; a worker that has
+// joined may be read by the others' threads until every worker of the group has stopped, so
+// all of them are stopped before any is destroyed (SessionRunner does).
+class WorkerGroup {
+ public:
+  WorkerGroup(std::size_t capacity, std::chrono::steady_clock::duration period)
+      : epoch_(std::chrono::steady_clock::now()),
+        period_(period),
+        capacity_(capacity),
+        workers_(std::make_unique<std::atomic<ControlWorker*>[]>(capacity)) {}
+
+  static std::chrono::steady_clock::duration period_of(double rate_hz) {
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(1.0 / rate_hz));
+  }
+
+  // From the constructing thread, before the workers' threads read the group. False when full.
+  bool join(ControlWorker* worker) {
+    const std::size_t i = size_.load(std::memory_order_relaxed);
+    if (i >= capacity_) return false;
+    workers_[i].store(worker, std::memory_order_relaxed);
+    size_.store(i + 1, std::memory_order_release);
+    return true;
+  }
+  std::size_t size() const { return size_.load(std::memory_order_acquire); }
+  ControlWorker* worker(std::size_t i) const { return workers_[i].load(std::memory_order_relaxed); }
+
+  std::chrono::steady_clock::time_point start_of(std::int64_t k) const {
+    return epoch_ + k * period_;
+  }
+  // The period under way at `t` (its start at or before t).
+  std::int64_t period_at(std::chrono::steady_clock::time_point t) const {
+    return (t - epoch_) / period_;
+  }
+  std::chrono::steady_clock::duration period() const { return period_; }
+
+ private:
+  std::chrono::steady_clock::time_point epoch_;
+  std::chrono::steady_clock::duration period_;
+  std::size_t capacity_;
+  std::unique_ptr<std::atomic<ControlWorker*>[]> workers_;
+  std::atomic<std::size_t> size_{0};
+};
+
+}  // namespace bead::engine
