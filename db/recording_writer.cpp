@@ -15,6 +15,7 @@
 #include "db/statement.hpp"
 #include "db/telemetry_codec.hpp"
 #include "db/transaction.hpp"
+#include "engine/core/thread_name.hpp"
 
 namespace bead::db {
 
@@ -519,7 +520,10 @@ RecordingWriter::RecordingWriter(const std::string& path, const RecorderConfig& 
     d.open_error = status.error();
     return;
   }
-  d.thread = std::thread([&d] { d.run(); });
+  d.thread = std::thread([&d] {
+    engine::name_this_thread("bead-writer");
+    d.run();
+  });
 }
 
 RecordingWriter::~RecordingWriter() {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "db/transaction.hpp"
+#include "engine/core/thread_name.hpp"
 #include "server/router.hpp"
 
 namespace bead::server {
@@ -15,7 +16,10 @@ constexpr auto kRetryDelay = std::chrono::milliseconds(200);
 }  // namespace
 
 AuditWriter::AuditWriter(db::AccountStore store, AuditWriterConfig config)
-    : store_(std::move(store)), config_(config), thread_([this] { run(); }) {}
+    : store_(std::move(store)), config_(config), thread_([this] {
+        engine::name_this_thread("bead-audit");
+        run();
+      }) {}
 
 AuditWriter::~AuditWriter() {
   {

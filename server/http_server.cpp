@@ -8,8 +8,10 @@
 #include <csignal>
 #include <exception>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
+#include "engine/core/thread_name.hpp"
 #include "server/http_session.hpp"
 #include "server/listener.hpp"
 #include "server/route_helpers.hpp"
@@ -252,7 +254,8 @@ engine::Status HttpServer::start() {
   const int n = std::max(1, config_.threads);
   threads_.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    threads_.emplace_back([this] {
+    threads_.emplace_back([this, i] {
+      engine::name_this_thread("bead-io" + std::to_string(i));
       for (;;) {
         try {
           ioc_->run();

@@ -5,6 +5,7 @@
 
 #include <span>
 
+#include "engine/core/thread_name.hpp"
 #include "server/analysis_json.hpp"
 #include "server/http_types.hpp"
 
@@ -13,7 +14,10 @@ namespace bead::server {
 TelemetryPump::TelemetryPump(db::RecordingWriter& writer, WsHub& hub, TelemetryPumpConfig config)
     : writer_(writer), hub_(hub), config_(config) {
   buffer_.resize(engine::SampleRing::capacity());
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    engine::name_this_thread("bead-pump");
+    run();
+  });
 }
 
 TelemetryPump::~TelemetryPump() {

@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <thread>
 
+#include "engine/core/thread_name.hpp"
 #include "engine/sim/simulated_haptic_master.hpp"
 
 namespace bead::engine {
@@ -34,6 +36,11 @@ ControlWorker::ControlWorker(ControlWorkerConfig config, WorkerGroup* group)
   cover_order_.reserve(config_.max_sessions);
   cover_rest_.reserve(config_.max_sessions);
   thread_ = std::thread([this] { config_.pacing == Pacing::fast ? run_fast() : run(); });
+  std::string name = "bead-fast";
+  if (config_.pacing == Pacing::realtime)
+    for (std::size_t i = 0; i < group_->size(); ++i)
+      if (group_->worker(i) == this) name = "bead-rt" + std::to_string(i);
+  name_thread(thread_.native_handle(), name);
 }
 
 ControlWorker::~ControlWorker() {

@@ -1,6 +1,9 @@
 #include "engine/therapy/worker_group.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+
+#include <string>
 
 #include "engine/therapy/control_worker.hpp"
 
@@ -30,6 +33,15 @@ TEST(WorkerGroup, TakesWorkersUpToItsCapacity) {
   ASSERT_EQ(group.size(), 2u);
   EXPECT_EQ(group.worker(0), &a);
   EXPECT_EQ(group.worker(1), &b);
+  // Named by their place in the group, for top -H.
+  auto name_of = [](ControlWorker& w) {
+    char name[16] = {};
+    EXPECT_EQ(pthread_getname_np(w.native_handle(), name, sizeof name), 0);
+    return std::string(name);
+  };
+  EXPECT_EQ(name_of(a), "bead-rt0");
+  EXPECT_EQ(name_of(b), "bead-rt1");
+  EXPECT_EQ(name_of(c), "bead-rt0");
   // Each reads the other until both have stopped.
   a.stop();
   b.stop();
