@@ -15,6 +15,7 @@
 //
 // Run: build/tests/bench/scale_bench [--seconds 60] [--sessions 25,50,100,150] [--warmup 3]
 //      [--spin US] [--workers N] [--bead build/bead] [--server-arg ARG]... (to bead serve)
+//      [--versus-arg ARG]... (each N once more right after, with these options too)
 // Prints tables; exits non-zero only when it could not run.
 //
 // Telemetry latency: the client cannot read the server's clock for a tick, so for each session
@@ -39,6 +40,7 @@ struct Options {
   int spin_us = -1;  // -1: the server's default
   int workers = 0;
   std::vector<std::string> server_args;  // more options for bead serve
+  std::vector<std::string> versus_args;  // each N again with these too, right after
   std::string bead = default_bead_binary();
 };
 
@@ -66,10 +68,12 @@ Options parse(int argc, char** argv) {
       o.bead = value();
     } else if (a == "--server-arg") {
       o.server_args.push_back(value());
+    } else if (a == "--versus-arg") {
+      o.versus_args.push_back(value());
     } else {
       fail("unknown option " + a +
            " (--seconds S --warmup S --sessions N,N,... --spin US --workers N --bead PATH "
-           "--server-arg ARG...)");
+           "--server-arg ARG... --versus-arg ARG...)");
     }
   }
   return o;
@@ -140,6 +144,7 @@ Baseline bare_loops(double seconds, int spin_us, int loops) {
 
 struct Row {
   int n = 0;
+  std::string variant;  // the --versus-arg options it ran with, or empty
   double ticks = 0, expected = 0, misses = 0, miss_rate = 0, covered = 0;
   double late_p50 = 0, late_p99 = 0, late_max = 0;
   double wake_p50 = 0, wake_p99 = 0, wake_max = 0;  // the workers' wake-ups
@@ -164,9 +169,10 @@ std::string fmt_us(double seconds) {
   return b;
 }
 
-Row run(const Options& o, int n) {
+Row run(const Options& o, int n, const std::vector<std::string>& versus) {
   Row row;
   row.n = n;
+  for (const auto& a : versus) row.variant += (row.variant.empty() ? "" : " ") + a;
   row.load = load_average();
   std::vector<std::string> args;
   if (o.spin_us >= 0) args = {"--control-spin-us", std::to_string(o.spin_us)};
@@ -175,6 +181,7 @@ Row run(const Options& o, int n) {
     args.push_back(std::to_string(o.workers));
   }
   args.insert(args.end(), o.server_args.begin(), o.server_args.end());
+  args.insert(args.end(), versus.begin(), versus.end());
   ServerProcess server(o.bead, args);
   HttpClient http(server.port());
   const std::string token = login(http, server.admin_password());
@@ -284,6 +291,7 @@ int run_bench(int argc, char** argv) {
   std::printf("%s\n", machine_line().c_str());
   std::string extra;
   for (const auto& a : o.server_args) extra += " --server-arg " + a;
+  for (const auto& a : o.versus_args) extra += " --versus-arg " + a;
   std::printf("# scale_bench --seconds %g --warmup %g --spin %d --workers %d%s\n", o.seconds,
               o.warmup, o.spin_us, o.workers, extra.c_str());
 
@@ -294,8 +302,7 @@ int run_bench(int argc, char** argv) {
   const Baseline b = bare_loops(o.seconds, base_spin, loops);
   std::printf(
       "\nbaseline: %d bare 1 kHz %s loops side by side (one per worker), %g s, %s, no work: late "
-      "by "
-      "more than a period %.3f%% of wake-ups, all %d late in the same period %.3f%% of periods; "
+      "by more than a period %.3f%% of wake-ups, all %d late in the same period %.3f%% of periods; "
       "lateness p50 %.0f us, p99 %.0f us, max %.0f us\n",
       b.loops, base_spin > 0 ? "sleep+spin" : "sleep", o.seconds,
       b.fifo ? "SCHED_FIFO" : "normal priority", 100 * b.miss_rate, b.loops, 100 * b.all_late_rate,
@@ -303,10 +310,13 @@ int run_bench(int argc, char** argv) {
 
   std::vector<Row> rows;
   for (const int n : o.sessions) {
-    rows.push_back(run(o, n));
-    const Row& r = rows.back();
-    std::fprintf(stderr, "N=%d done (miss rate %.4f%%, load %s)\n", n, 100 * r.miss_rate,
-                 r.load.c_str());
+    for (const bool versus : {false, true}) {
+      if (versus && o.versus_args.empty()) continue;
+      rows.push_back(run(o, n, versus ? o.versus_args : std::vector<std::string>{}));
+      const Row& r = rows.back();
+      std::fprintf(stderr, "N=%d%s%s done (miss rate %.4f%%, load %s)\n", n, versus ? " " : "",
+                   r.variant.c_str(), 100 * r.miss_rate, r.load.c_str());
+    }
   }
 
   std::printf(
@@ -320,26 +330,27 @@ int run_bench(int argc, char** argv) {
   int largest = 0;
   for (const Row& r : rows) {
     std::printf(
-        "| %d | %.0f (%.1f%%) | %.0f | %.0f | %.4f%% | %s / %s | %s / %s / %s | %s / %s / %s | "
+        "| %d%s%s | %.0f (%.1f%%) | %.0f | %.0f | %.4f%% | %s / %s | %s / %s / %s | %s / %s / %s | "
         "%.1f / %.1f / "
         "%.1f | %.0f | "
         "%.2f / %.2f / %.2f, %.0f | %.2f | %.2f | %.2f | %.0f | %s |\n",
-        r.n, r.ticks, 100 * r.ticks / std::max(1.0, r.expected), r.covered, r.misses,
-        100 * r.miss_rate, ratio(r.miss_rate, b.miss_rate).c_str(),
-        ratio(r.miss_rate, b.all_late_rate).c_str(), fmt_us(r.late_p50).c_str(),
-        fmt_us(r.late_p99).c_str(), fmt_us(r.late_max).c_str(), fmt_us(r.wake_p50).c_str(),
-        fmt_us(r.wake_p99).c_str(), fmt_us(r.wake_max).c_str(), 1e3 * r.tel_p50, 1e3 * r.tel_p99,
-        1e3 * r.tel_max, r.frames_per_s, 1e3 * r.estop_p50, 1e3 * r.estop_p99, 1e3 * r.estop_max,
-        r.estop_count, 1e3 * r.rtt_p99, r.server_cpu, r.client_cpu, r.dropped, r.load.c_str());
-    if (r.miss_rate <= 0.001 && r.n > largest) largest = r.n;
+        r.n, r.variant.empty() ? "" : " ", r.variant.c_str(), r.ticks,
+        100 * r.ticks / std::max(1.0, r.expected), r.covered, r.misses, 100 * r.miss_rate,
+        ratio(r.miss_rate, b.miss_rate).c_str(), ratio(r.miss_rate, b.all_late_rate).c_str(),
+        fmt_us(r.late_p50).c_str(), fmt_us(r.late_p99).c_str(), fmt_us(r.late_max).c_str(),
+        fmt_us(r.wake_p50).c_str(), fmt_us(r.wake_p99).c_str(), fmt_us(r.wake_max).c_str(),
+        1e3 * r.tel_p50, 1e3 * r.tel_p99, 1e3 * r.tel_max, r.frames_per_s, 1e3 * r.estop_p50,
+        1e3 * r.estop_p99, 1e3 * r.estop_max, r.estop_count, 1e3 * r.rtt_p99, r.server_cpu,
+        r.client_cpu, r.dropped, r.load.c_str());
+    if (r.variant.empty() && r.miss_rate <= 0.001 && r.n > largest) largest = r.n;
   }
   std::printf(
       "\nlargest N with a miss rate of at most 0.1%%: %s\n"
       "(ring overflows / writer overflows / exit status / shutdown s / database MB per N:",
       largest > 0 ? std::to_string(largest).c_str() : "none");
   for (const Row& r : rows)
-    std::printf(" N=%d %.0f/%.0f/%d/%.2f/%.0f", r.n, r.ring_overflow, r.writer_overflow,
-                r.exit_status, r.shutdown_s, r.db_mb);
+    std::printf(" N=%d%s %.0f/%.0f/%d/%.2f/%.0f", r.n, r.variant.empty() ? "" : "'",
+                r.ring_overflow, r.writer_overflow, r.exit_status, r.shutdown_s, r.db_mb);
   std::printf(")\n# load after: %s\n", load_average().c_str());
   return 0;
 }
