@@ -168,13 +168,9 @@ int ControlWorker::tick_through(Session& session, std::int64_t k,
 void ControlWorker::tick_period(std::int64_t k, bool woke) {
   // One clock read per tick: a tick ends when the next one starts.
   auto t = std::chrono::steady_clock::now();
-  progress_ns_.store(ns(t.time_since_epoch()), std::memory_order_relaxed);
   if (woke) wake_lateness_.record(ns(t - group_->start_of(k)));
   tick_order(owned_, order_, rest_);
-  for (Session* session : order_) {
-    tick_through(*session, k, t);
-    progress_ns_.store(ns(t.time_since_epoch()), std::memory_order_relaxed);
-  }
+  for (Session* session : order_) tick_through(*session, k, t);
   done_period_.store(k, std::memory_order_release);
   periods_.fetch_add(1, std::memory_order_relaxed);
 }
@@ -206,10 +202,7 @@ void ControlWorker::cover_peers(std::int64_t k) {
       group_->start_of(k) + std::chrono::duration_cast<clock::duration>(
                                 group_->period() * std::max(0.0, config_.cover_at));
   const auto period_end = group_->start_of(k + 1);
-  // A peer that is ticking (a tick takes microseconds) is slow, not stalled: covering it would
-  // only take the other core from the io threads. It is looked at again a little later.
-  const auto stalled_after = group_->period() / 10;
-  for (;;) {
+  for (bool waited = false;; waited = true) {
     const auto now = clock::now();
     if (now >= period_end) return;  // this worker is late itself: its own sessions first
     bool wait = false;
@@ -218,15 +211,13 @@ void ControlWorker::cover_peers(std::int64_t k) {
       if (peer == this || peer->load() == 0 ||
           peer->done_period_.load(std::memory_order_acquire) >= k)
         continue;
-      const clock::time_point progress{std::chrono::duration_cast<clock::duration>(
-          std::chrono::nanoseconds(peer->progress_ns_.load(std::memory_order_relaxed)))};
-      if (now < cover_from || now - progress < stalled_after)
+      if (now < cover_from)
         wait = true;
       else
         cover(*peer, k);
     }
-    if (!wait) return;
-    std::this_thread::sleep_until(std::max(cover_from, now + stalled_after));
+    if (!wait || waited) return;
+    std::this_thread::sleep_until(cover_from);
   }
 }
 

@@ -26,9 +26,8 @@ struct ControlWorkerConfig {
   // until it. The sleep's wake-up on this VM is late by more than a period about 1% of the time
   // (docs/benchmarks.md); spinning trades CPU time for punctual ticks. 0: sleep to the start.
   int spin_us = 0;
-  // Realtime, in a WorkerGroup: a peer that has not finished a period by this fraction of it, and
-  // has not ticked for a tenth of a period, has its sessions ticked by this worker (after its
-  // own); 1 or more: never.
+  // Realtime, in a WorkerGroup: a peer that has not finished a period by this fraction of it has
+  // its sessions ticked by this worker (after its own); 1 or more: never.
   double cover_at = 0.5;
 };
 
@@ -48,9 +47,8 @@ void tick_order(const std::vector<std::shared_ptr<Session>>& owned, std::vector<
 // each period a session was not ticked in is a miss of that session. Sessions with a stop or
 // e-stop pending are ticked first in their period, so that the robot's stop does not wait for
 // the others' ticks. In a WorkerGroup, a worker that is on time and has ticked its own sessions
-// ticks those of a peer that has not finished the period by config.cover_at of it and has not
-// ticked for a tenth of a period, i.e. is stalled rather than slow (each session's PeriodClaim
-// keeps it to one tick per period). Sessions arrive through an inbox that
+// ticks those of a peer that has not finished the period by config.cover_at of it (each
+// session's PeriodClaim keeps it to one tick per period). Sessions arrive through an inbox that
 // the loop only try_locks between periods, so a caller of add() can never delay a tick.
 class ControlWorker {
  public:
@@ -106,7 +104,6 @@ class ControlWorker {
   std::vector<std::shared_ptr<Session>> owned_;
   std::atomic<bool> roster_busy_{false};
   std::atomic<std::int64_t> done_period_{-1};  // the last period this worker's ticks finished
-  std::atomic<std::int64_t> progress_ns_{0};   // steady_clock: its last wake-up or tick's end
   std::atomic<std::uint64_t> covered_ticks_{0};
   std::mutex inbox_mutex_;
   std::condition_variable inbox_ready_;
