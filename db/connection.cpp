@@ -1,5 +1,8 @@
 #include "db/connection.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <utility>
 
 #include "db/statement.hpp"
@@ -52,7 +55,22 @@ Error sqlite_error(sqlite3* db, int rc, std::string_view context) {
   return Error{std::move(code), std::move(message), ""};
 }
 
+namespace {
+
+// A database file made here holds patients' records: readable by its owner only. SQLite gives
+// its -wal, -shm and journal files the database file's permissions.
+void create_private_file(const std::string& path, int flags) {
+  if ((flags & SQLITE_OPEN_CREATE) == 0 || (flags & SQLITE_OPEN_MEMORY) != 0 || path.empty() ||
+      path == ":memory:" || path.starts_with("file:"))
+    return;
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd >= 0) ::close(fd);  // an empty file is an empty database; else it exists already
+}
+
+}  // namespace
+
 Result<Connection> Connection::open(const std::string& path, int flags) {
+  create_private_file(path, flags);
   sqlite3* db = nullptr;
   const int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
   if (rc != SQLITE_OK) {

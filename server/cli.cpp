@@ -68,7 +68,12 @@ int run_serve(const ServeOptions& options) {
   const std::filesystem::path db_path(options.db_path);
   if (db_path.has_parent_path()) {
     std::error_code ec;
-    std::filesystem::create_directories(db_path.parent_path(), ec);
+    // A directory made here for the database is its owner's only, like the file (db/connection).
+    if (std::filesystem::create_directories(db_path.parent_path(), ec)) {
+      std::error_code ignored;  // the file itself is private either way
+      std::filesystem::permissions(db_path.parent_path(), std::filesystem::perms::owner_all,
+                                   ignored);
+    }
     if (ec) {
       std::cerr << "bead serve: cannot create the directory " << db_path.parent_path() << ": "
                 << ec.message() << "\n";

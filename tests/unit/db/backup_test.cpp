@@ -85,6 +85,11 @@ TEST(Backup, CopiesTheDatabaseAndLeavesTheSourceAsItWas) {
   // One self-contained file (rollback journal, no -wal beside it) and no temporary left.
   EXPECT_EQ(entries(dir.path()),
             (std::set<std::string>{"bead.db", "bead.db-wal", "bead.db-shm", "copy.db"}));
+  // Patients' records: the copy, like the database, is its owner's only.
+  EXPECT_EQ(fs::status(out).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(fs::status(src).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
   const auto copy = file_bytes(out);
   ASSERT_GT(copy.size(), 100u);
   EXPECT_EQ(copy[18], 1);  // file format: legacy (rollback journal), not WAL

@@ -1,8 +1,10 @@
 #include "db/connection.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "db/transaction.hpp"
+#include "test_support.hpp"
 
 namespace bead::db {
 namespace {
@@ -29,6 +31,35 @@ TEST(Connection, ErrorsCarryCodesAndContext) {
   ASSERT_FALSE(syntax.ok());
   EXPECT_EQ(syntax.error().code, "db_error");
   EXPECT_NE(syntax.error().message.find("SELEC 1"), std::string::npos);
+}
+
+unsigned mode_of(const std::string& path) {
+  struct stat st {};
+  EXPECT_EQ(stat(path.c_str(), &st), 0) << path;
+  return st.st_mode & 0777u;
+}
+
+TEST(Connection, ANewDatabaseFileAndItsWalAreReadableByTheOwnerOnly) {
+  testing::TempDir dir;
+  const std::string path = dir.file("new.db");
+  {
+    auto c = Connection::open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    ASSERT_TRUE(c.ok()) << c.error().message;
+    ASSERT_TRUE(c->exec("PRAGMA journal_mode = WAL; CREATE TABLE t (v INTEGER);"
+                        "INSERT INTO t VALUES (1)")
+                    .ok());
+    EXPECT_EQ(mode_of(path), 0600u);
+    EXPECT_EQ(mode_of(path + "-wal"), 0600u);
+    EXPECT_EQ(mode_of(path + "-shm"), 0600u);
+  }
+  // An existing file keeps its mode (the operator's choice), and its data.
+  ASSERT_EQ(chmod(path.c_str(), 0640), 0);
+  auto again = Connection::open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(mode_of(path), 0640u);
+  auto v = again->query_int64("SELECT v FROM t");
+  ASSERT_TRUE(v.ok());
+  EXPECT_EQ(v.value(), 1);
 }
 
 TEST(Connection, StatementBindsAndReads) {
