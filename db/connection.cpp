@@ -60,8 +60,8 @@ namespace {
 // A database file made here holds patients' records: readable by its owner only. SQLite gives
 // its -wal, -shm and journal files the database file's permissions.
 void create_private_file(const std::string& path, int flags) {
-  if ((flags & SQLITE_OPEN_CREATE) == 0 || (flags & SQLITE_OPEN_MEMORY) != 0 || path.empty() ||
-      path == ":memory:" || path.starts_with("file:"))
+  if ((flags & SQLITE_OPEN_CREATE) == 0 || (flags & (SQLITE_OPEN_MEMORY | SQLITE_OPEN_URI)) != 0 ||
+      path.empty() || path == ":memory:" || path.starts_with("file:"))
     return;
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd >= 0) ::close(fd);  // an empty file is an empty database; else it exists already

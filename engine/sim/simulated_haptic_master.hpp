@@ -17,8 +17,9 @@ struct ArmPose {
 
 // HapticMaster-class admittance robot and a limp patient arm, simulated together in one ODE
 // world (see DESIGN.md "Simulation notes": implicit admittance, joint feedback as the sensor).
-// Construct on the thread that will step it (ODE per-thread data must be allocated there;
-// call ode_thread_init() once per worker thread first).
+// Every thread that constructs or steps it calls ode_thread_init() once first (ODE's per-thread
+// data); it may be stepped by one thread at a time, not always the same one (a covering worker:
+// engine/therapy/worker_group.hpp). Each world has its own threading implementation.
 class SimulatedHapticMaster final : public HapticDevice {
  public:
   SimulatedHapticMaster(const RobotConfig& robot, const PatientArmConfig& arm,

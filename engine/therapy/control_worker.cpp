@@ -35,7 +35,12 @@ ControlWorker::ControlWorker(ControlWorkerConfig config, WorkerGroup* group)
   }
   cover_order_.reserve(config_.max_sessions);
   cover_rest_.reserve(config_.max_sessions);
-  thread_ = std::thread([this] { config_.pacing == Pacing::fast ? run_fast() : run(); });
+  try {
+    thread_ = std::thread([this] { config_.pacing == Pacing::fast ? run_fast() : run(); });
+  } catch (...) {
+    group_->withdraw(this);  // the peers must not read a worker that never was
+    throw;
+  }
   std::string name = "bead-fast";
   if (config_.pacing == Pacing::realtime)
     for (std::size_t i = 0; i < group_->size(); ++i)
@@ -43,8 +48,15 @@ ControlWorker::ControlWorker(ControlWorkerConfig config, WorkerGroup* group)
   name_thread(thread_.native_handle(), name);
 }
 
+// The first worker of a group to go stops them all: each may be reading the others.
 ControlWorker::~ControlWorker() {
-  stop();
+  group_->stop_all();
+}
+
+void WorkerGroup::stop_all() {
+  if (all_stopped_) return;
+  all_stopped_ = true;
+  for (std::size_t i = 0; i < size(); ++i) worker(i)->stop();
 }
 
 void ControlWorker::stop() {
@@ -147,7 +159,8 @@ void ControlWorker::tick_one(Session& session, std::int64_t p,
 }
 
 int ControlWorker::tick_through(Session& session, std::int64_t k,
-                                std::chrono::steady_clock::time_point& t) {
+                                std::chrono::steady_clock::time_point& t,
+                                std::chrono::steady_clock::time_point until) {
   PeriodClaim& claim = session.claim();
   if (!claim.try_acquire()) return 0;  // another worker is ticking it now
   std::int64_t last = claim.last();
@@ -159,7 +172,7 @@ int ControlWorker::tick_through(Session& session, std::int64_t k,
     last = k - 1;
   }
   int ticks = 0;
-  for (; last < k; ++ticks) tick_one(session, ++last, t);
+  for (; last < k && t < until; ++ticks) tick_one(session, ++last, t);
   claim.set_last(last);
   claim.release();
   return ticks;
@@ -170,7 +183,8 @@ void ControlWorker::tick_period(std::int64_t k, bool woke) {
   auto t = std::chrono::steady_clock::now();
   if (woke) wake_lateness_.record(ns(t - group_->start_of(k)));
   tick_order(owned_, order_, rest_);
-  for (Session* session : order_) tick_through(*session, k, t);
+  for (Session* session : order_)
+    tick_through(*session, k, t, std::chrono::steady_clock::time_point::max());
   done_period_.store(k, std::memory_order_release);
   periods_.fetch_add(1, std::memory_order_relaxed);
 }
@@ -178,10 +192,15 @@ void ControlWorker::tick_period(std::int64_t k, bool woke) {
 void ControlWorker::cover(ControlWorker& peer, std::int64_t k) {
   if (peer.roster_busy_.exchange(true, std::memory_order_acquire)) return;
   tick_order(peer.owned_, cover_order_, cover_rest_);
+  // Within this period only: past its end this worker's own sessions are due, and the peer,
+  // awake again, would find the sessions held here.
+  const auto period_end = group_->start_of(k + 1);
   auto t = std::chrono::steady_clock::now();
   std::uint64_t ticks = 0;
-  for (Session* session : cover_order_)
-    ticks += static_cast<std::uint64_t>(tick_through(*session, k, t));
+  for (Session* session : cover_order_) {
+    if (t >= period_end) break;
+    ticks += static_cast<std::uint64_t>(tick_through(*session, k, t, period_end));
+  }
   peer.roster_busy_.store(false, std::memory_order_release);
   covered_ticks_.store(covered_ticks_.load(std::memory_order_relaxed) + ticks,
                        std::memory_order_relaxed);
@@ -217,7 +236,7 @@ void ControlWorker::cover_peers(std::int64_t k) {
         cover(*peer, k);
     }
     if (!wait || waited) return;
-    std::this_thread::sleep_until(cover_from);
+    wait_until(cover_from);
   }
 }
 

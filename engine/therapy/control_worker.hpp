@@ -55,9 +55,9 @@ class ControlWorker {
   // `group`: realtime workers that cover for each other (nullptr: on its own). It must outlive
   // the worker.
   explicit ControlWorker(ControlWorkerConfig config, WorkerGroup* group = nullptr);
-  ~ControlWorker();  // stop()s first
-  // Ends the thread (the sessions stay as they are). Idempotent. Every worker of a group is
-  // stopped before any of them is destroyed: a peer may be ticking this one's sessions.
+  ~ControlWorker();  // stops every worker of its group (see WorkerGroup::stop_all)
+  // Ends the thread. Idempotent. In a group, the peers go on ticking this worker's sessions
+  // until they stop too; every worker of a group is stopped before any of them is destroyed.
   void stop();
   ControlWorker(const ControlWorker&) = delete;
   ControlWorker& operator=(const ControlWorker&) = delete;
@@ -88,7 +88,9 @@ class ControlWorker {
   void tick_period(std::int64_t k, bool woke);
   // Ticks `session` for each period after its last, through k, when its claim is free.
   // Returns how many ticks ran (0 when another worker holds the claim, or it is done already).
-  int tick_through(Session& session, std::int64_t k, std::chrono::steady_clock::time_point& t);
+  // No tick starts at or after `until`.
+  int tick_through(Session& session, std::int64_t k, std::chrono::steady_clock::time_point& t,
+                   std::chrono::steady_clock::time_point until);
   void tick_one(Session& session, std::int64_t p, std::chrono::steady_clock::time_point& t);
   bool peers_have_sessions() const;
   void cover_peers(std::int64_t k);

@@ -23,7 +23,7 @@ SessionRunner::SessionRunner(SessionRunnerConfig config) {
 }
 
 SessionRunner::~SessionRunner() {
-  for (auto& worker : realtime_) worker->stop();
+  group_->stop_all();
   fast_->stop();
 }
 

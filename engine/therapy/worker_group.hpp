@@ -17,9 +17,10 @@ class ControlWorker;
 // of the period. On a virtual machine the host stalls one vCPU at a time far more often than
 // both (docs/benchmarks.md): a stalled worker's sessions are then ticked on the other core.
 //
-// Workers join on construction (one thread constructs them all) up to `capacity`; a worker that has
-// joined may be read by the others' threads until every worker of the group has stopped, so
-// all of them are stopped before any is destroyed (SessionRunner does).
+// Workers join on construction (one thread constructs them all) up to `capacity`; a worker that
+// has joined may be read by the others' threads until every worker of the group has stopped, so
+// all of them are stopped before any is destroyed (stop_all: SessionRunner's destructor, or the
+// first worker's).
 class WorkerGroup {
  public:
   WorkerGroup(std::size_t capacity, std::chrono::steady_clock::duration period)
@@ -41,6 +42,16 @@ class WorkerGroup {
     size_.store(i + 1, std::memory_order_release);
     return true;
   }
+  // The last to join leaves again (its thread could not start). Constructing thread only.
+  void withdraw(const ControlWorker* worker) {
+    const std::size_t n = size_.load(std::memory_order_relaxed);
+    if (n > 0 && workers_[n - 1].load(std::memory_order_relaxed) == worker)
+      size_.store(n - 1, std::memory_order_release);
+  }
+  // Stops every worker (ControlWorker::stop), once: before any of them is destroyed, since each
+  // reads the others. SessionRunner's destructor and the first ~ControlWorker of the group call
+  // it, from the thread that destroys the workers.
+  void stop_all();
   std::size_t size() const { return size_.load(std::memory_order_acquire); }
   ControlWorker* worker(std::size_t i) const { return workers_[i].load(std::memory_order_relaxed); }
 
@@ -59,6 +70,7 @@ class WorkerGroup {
   std::size_t capacity_;
   std::unique_ptr<std::atomic<ControlWorker*>[]> workers_;
   std::atomic<std::size_t> size_{0};
+  bool all_stopped_ = false;  // the destroying thread's only
 };
 
 }  // namespace bead::engine

@@ -42,9 +42,8 @@ TEST(WorkerGroup, TakesWorkersUpToItsCapacity) {
   EXPECT_EQ(name_of(a), "bead-rt0");
   EXPECT_EQ(name_of(b), "bead-rt1");
   EXPECT_EQ(name_of(c), "bead-rt0");
-  // Each reads the other until both have stopped.
-  a.stop();
-  b.stop();
+  // No stop() here: c goes first (on its own), then b, whose destructor stops a too, since a
+  // reads b until it has stopped.
 }
 
 }  // namespace
