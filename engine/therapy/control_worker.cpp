@@ -28,10 +28,11 @@ ControlWorker::ControlWorker(ControlWorkerConfig config, WorkerGroup* group)
   adopting_.reserve(config_.max_sessions);
   order_.reserve(config_.max_sessions);
   rest_.reserve(config_.max_sessions);
-  if (group_ == nullptr || !group_->join(this)) {
+  std::optional<std::size_t> place = group_ ? group_->join(this) : std::nullopt;
+  if (!place) {
     own_group_ = std::make_unique<WorkerGroup>(1, WorkerGroup::period_of(config_.rate_hz));
     group_ = own_group_.get();
-    group_->join(this);
+    place = group_->join(this);
   }
   cover_order_.reserve(config_.max_sessions);
   cover_rest_.reserve(config_.max_sessions);
@@ -41,11 +42,9 @@ ControlWorker::ControlWorker(ControlWorkerConfig config, WorkerGroup* group)
     group_->withdraw(this);  // the peers must not read a worker that never was
     throw;
   }
-  std::string name = "bead-fast";
-  if (config_.pacing == Pacing::realtime)
-    for (std::size_t i = 0; i < group_->size(); ++i)
-      if (group_->worker(i) == this) name = "bead-rt" + std::to_string(i);
-  name_thread(thread_.native_handle(), name);
+  name_thread(thread_.native_handle(), config_.pacing == Pacing::fast
+                                           ? std::string("bead-fast")
+                                           : "bead-rt" + std::to_string(place.value_or(0)));
 }
 
 // The first worker of a group to go stops them all: each may be reading the others.
@@ -189,12 +188,12 @@ void ControlWorker::tick_period(std::int64_t k, bool woke) {
   periods_.fetch_add(1, std::memory_order_relaxed);
 }
 
-void ControlWorker::cover(ControlWorker& peer, std::int64_t k) {
+void ControlWorker::cover(ControlWorker& peer, std::int64_t k,
+                          std::chrono::steady_clock::time_point period_end) {
   if (peer.roster_busy_.exchange(true, std::memory_order_acquire)) return;
   tick_order(peer.owned_, cover_order_, cover_rest_);
   // Within this period only: past its end this worker's own sessions are due, and the peer,
   // awake again, would find the sessions held here.
-  const auto period_end = group_->start_of(k + 1);
   auto t = std::chrono::steady_clock::now();
   std::uint64_t ticks = 0;
   for (Session* session : cover_order_) {
@@ -233,7 +232,7 @@ void ControlWorker::cover_peers(std::int64_t k) {
       if (now < cover_from)
         wait = true;
       else
-        cover(*peer, k);
+        cover(*peer, k, period_end);
     }
     if (!wait || waited) return;
     wait_until(cover_from);

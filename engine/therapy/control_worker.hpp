@@ -94,7 +94,7 @@ class ControlWorker {
   void tick_one(Session& session, std::int64_t p, std::chrono::steady_clock::time_point& t);
   bool peers_have_sessions() const;
   void cover_peers(std::int64_t k);
-  void cover(ControlWorker& peer, std::int64_t k);
+  void cover(ControlWorker& peer, std::int64_t k, std::chrono::steady_clock::time_point period_end);
   void drop_finished();
   void wait_until(std::chrono::steady_clock::time_point when) const;
 

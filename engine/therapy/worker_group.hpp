@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 namespace bead::engine {
 
@@ -34,13 +35,14 @@ class WorkerGroup {
         std::chrono::duration<double>(1.0 / rate_hz));
   }
 
-  // From the constructing thread, before the workers' threads read the group. False when full.
-  bool join(ControlWorker* worker) {
+  // From the constructing thread, before the workers' threads read the group.
+  // Its place in the group, nullopt when full.
+  std::optional<std::size_t> join(ControlWorker* worker) {
     const std::size_t i = size_.load(std::memory_order_relaxed);
-    if (i >= capacity_) return false;
+    if (i >= capacity_) return std::nullopt;
     workers_[i].store(worker, std::memory_order_relaxed);
     size_.store(i + 1, std::memory_order_release);
-    return true;
+    return i;
   }
   // The last to join leaves again (its thread could not start). Constructing thread only.
   void withdraw(const ControlWorker* worker) {
