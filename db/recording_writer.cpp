@@ -109,6 +109,9 @@ struct RecordingWriter::Impl {
 
   std::atomic<std::size_t> queued{0};
   std::atomic<std::uint64_t> overflow{0};
+  // steady_clock nanoseconds at which `pending` was taken while it held nothing; 0: nothing
+  // pending.
+  std::atomic<std::int64_t> pending_since_ns{0};
 
   // ---- writer thread only ----
   std::deque<Item> pending;  // taken from `queue`, not yet committed
@@ -435,6 +438,7 @@ struct RecordingWriter::Impl {
       }
     }
     pending.clear();
+    pending_since_ns.store(0);
     queued.fetch_sub(batch.samples_done);
     {
       std::lock_guard lock(mutex);
@@ -485,6 +489,10 @@ struct RecordingWriter::Impl {
         stopping = stop;
       }
       next = Clock::now() + interval;
+      if (!pending.empty() && pending_since_ns.load() == 0)
+        pending_since_ns.store(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   Clock::now().time_since_epoch())
+                                   .count());
       const bool work = !pending.empty() || has_partials();
       if (work && !write_batch(stopping) && stopping) {
         if (++final_attempts < std::max(1, config.shutdown_attempts)) {
@@ -658,6 +666,18 @@ RecorderStats RecordingWriter::stats() const {
 std::optional<Error> RecordingWriter::last_error() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->last_error;
+}
+
+}  // namespace bead::db
+
+namespace bead::db {
+
+std::optional<std::chrono::steady_clock::duration> RecordingWriter::uncommitted_for() const {
+  const std::int64_t since = impl_->pending_since_ns.load();
+  if (since == 0) return std::nullopt;
+  const auto now = std::chrono::steady_clock::now().time_since_epoch();
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      now - std::chrono::nanoseconds(since));
 }
 
 }  // namespace bead::db

@@ -39,6 +39,7 @@
 // commit through a process crash; after an OS crash or power loss WAL may also lose the last
 // commits before a checkpoint (the database stays consistent).
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -114,6 +115,10 @@ class RecordingWriter {
   std::size_t queued_samples() const;    // submitted and not yet committed
   RecorderStats stats() const;
   std::optional<engine::Error> last_error() const;  // the most recent batch or item failure
+  // How long the oldest data the writer has taken and not yet committed has waited (its batch
+  // blocked on a locked database, or failing: disk full); nullopt when nothing waits.
+  // Thread-safe, never blocks.
+  std::optional<std::chrono::steady_clock::duration> uncommitted_for() const;
 
  private:
   struct Impl;

@@ -13,6 +13,7 @@
 #include "server/plan_json.hpp"
 #include "server/route_helpers.hpp"
 #include "server/trajectory_json.hpp"
+#include "server/ws_command_message.hpp"
 
 namespace bead::server {
 namespace {
@@ -21,12 +22,48 @@ using engine::Error;
 using engine::Result;
 using nlohmann::json;
 
+// Pause, stop and e-stop of a live session are answered on the io thread, from memory (the
+// E-STOP's way never waits for the database, the disk or the work pool); the rest, and every
+// command of a session not on a worker (start), on the work pool.
+bool makes_safer(engine::SessionCommand command) {
+  return command == engine::SessionCommand::pause || command == engine::SessionCommand::stop ||
+         command == engine::SessionCommand::estop;
+}
+
 void add_command(Router& router, SessionService& service, engine::SessionCommand command) {
   const std::string path = "/api/sessions/{id}/" + std::string(to_string(command));
-  router.add(http::verb::post, path,
-             with_id([&service, command](const RequestContext& c, std::int64_t id) {
-               return reply(service.command(id, command, c.received_at));
-             }));
+  router.add(
+      http::verb::post, path,
+      with_id([&service, command](const RequestContext& c, std::int64_t id) -> Reply {
+        if (auto answered = service.command_live(id, command, c.received_at))
+          return reply(*answered);
+        return Reply::defer([&service, command, id](const RequestContext& later) -> Reply {
+          return reply(service.command(id, command, later.received_at));
+        });
+      }),
+      makes_safer(command) ? RouteThread::io : RouteThread::pool);
+}
+
+// Runs `work` on the pool when there is one, else here; false when the pool is full.
+bool run_blocking(WorkPool* pool, std::function<void()> work) {
+  if (pool == nullptr) {
+    work();
+    return true;
+  }
+  return pool->try_post(std::move(work));
+}
+
+json command_result(const std::string& name, const engine::Result<json>& done) {
+  json result = {{"type", "command_result"}, {"command", name}, {"ok", bool(done)}};
+  if (!done)
+    result["error"] = error_object(done.error().code, done.error().message, done.error().field);
+  return result;
+}
+
+Response health_reply(const ServiceHealth& health) {
+  if (health.ok) return json_response(http::status::ok, {{"status", "ok"}});
+  return json_response(http::status::service_unavailable,
+                       {{"status", "degraded"}, {"reason", health.reason}});
 }
 
 // A preview is drawn by a browser: a few hundred thousand samples at most.
@@ -96,7 +133,7 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     note(101);  // the upgrade goes ahead
     return std::nullopt;
   };
-  ws.on_open = [&service, views, max = config.max_websockets_per_user](
+  ws.on_open = [&service, views, max = config.max_websockets_per_user, pool = config.pool](
                    std::shared_ptr<WsConnection> connection, const RouteParams& params) {
     // Takes the place reserved in accept.
     if (!views->add(connection, max)) {
@@ -108,29 +145,39 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     std::from_chars(text.data(), text.data() + text.size(), id);
     // Subscribe first: a state change between the hello and the subscription would be lost.
     service.hub().subscribe(id, connection);
-    auto session = service.get_session(id);
-    connection->send_text(dump_json({{"type", "hello"}, {"session", session ? *session : json()}}));
+    std::weak_ptr<WsConnection> weak = connection;
+    const bool queued = run_blocking(pool, [&service, weak, id] {
+      auto session = service.get_session(id);  // reads the database
+      if (auto open = weak.lock())
+        open->send_text(dump_json({{"type", "hello"}, {"session", session ? *session : json()}}));
+    });
+    if (!queued) connection->close();
   };
-  ws.on_message = [&service](std::shared_ptr<WsConnection> connection, const std::string& text) {
+  ws.on_message = [&service, pool = config.pool](std::shared_ptr<WsConnection> connection,
+                                                 const std::string& text) {
     const auto arrived = std::chrono::steady_clock::now();  // an e-stop's latency starts here
     std::int64_t id = 0;
     const auto param = connection->params().path_param("id");
     std::from_chars(param.data(), param.data() + param.size(), id);
-    json message = json::parse(text, nullptr, false);
-    std::string name = message.is_object() ? message.value("command", std::string()) : "";
-    json result = {{"type", "command_result"}, {"command", name}};
-    const auto command = engine::session_command_from_string(name);
+    auto command = parse_ws_command(text);
     if (!command) {
-      result["ok"] = false;
-      result["error"] = error_object(
-          "invalid_field", "command must be one of start, pause, resume, stop, estop", "command");
-    } else if (auto done = service.command(id, *command, arrived); !done) {
-      result["ok"] = false;
-      result["error"] = error_object(done.error().code, done.error().message, done.error().field);
-    } else {
-      result["ok"] = true;
+      connection->send_text(dump_json(command_result("", command.error())));
+      return;
     }
-    connection->send_text(dump_json(result));
+    const std::string name(to_string(*command));
+    // A live session takes it here, from memory; anything else needs the database.
+    if (auto answered = service.command_live(id, *command, arrived)) {
+      connection->send_text(dump_json(command_result(name, *answered)));
+      return;
+    }
+    std::weak_ptr<WsConnection> weak = connection;
+    const bool queued = run_blocking(pool, [&service, weak, id, command = *command, name, arrived] {
+      auto done = service.command(id, command, arrived);
+      if (auto open = weak.lock()) open->send_text(dump_json(command_result(name, done)));
+    });
+    if (!queued)
+      connection->send_text(dump_json(command_result(
+          name, engine::Error{"busy", "the server is busy; send the command again", ""})));
   };
   ws.on_close = [&service, views](std::shared_ptr<WsConnection> connection) {
     service.hub().unsubscribe_all(*connection);
@@ -142,9 +189,10 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
 }  // namespace
 
 void add_api_routes(Router& router, SessionService& service, const ApiRoutesConfig& config) {
-  router.add(http::verb::get, "/healthz", [](const RequestContext&) {
-    return json_response(http::status::ok, {{"status", "ok"}});
-  });
+  router.add(
+      http::verb::get, "/healthz",
+      [&service](const RequestContext&) { return health_reply(service.health()); },
+      RouteThread::io);
   router.add(http::verb::get, "/api/demo-plan", [](const RequestContext&) {
     return json_response(http::status::ok, {{"plan", demo_plan_json()},
                                             {"patient_model", demo_patient_model_json()}});
@@ -234,7 +282,7 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
              with_id([&service](const RequestContext&, std::int64_t id) {
                return reply(service.events(id));
              }));
-  add_export_routes(router, service, std::clamp(config.io_threads - 1, 0, 2));
+  add_export_routes(router, service, config.report_limits);
   add_websocket(router, service, config);
   if (config.auth != nullptr) add_auth_routes(router, *config.auth, config.auth_routes);
   guard_api_routes(router, service, config.auth);

@@ -7,14 +7,21 @@
 #include "server/auth_service.hpp"
 #include "server/route_helpers.hpp"
 #include "server/router.hpp"
+#include "server/export_routes.hpp"
 #include "server/session_service.hpp"
+#include "server/work_pool.hpp"
 
 namespace bead::server {
 
 // Registers /healthz, the REST API under /api and the WebSocket /ws/sessions/{id}
 // (docs/api.md) on the router, every /api route guarded by server/access_policy.
 struct ApiRoutesConfig {
-  int io_threads = 4;  // of the HttpServer: PDF reports leave at least one of them free
+  // Reports and exports being made at once (each beyond is refused 503 busy with Retry-After
+  // before any work): they hold a work pool thread for seconds, the PDFs a chromium each.
+  ReportLimits report_limits;
+  // Where a WebSocket message's work that may wait (the database) runs; null: on the
+  // connection's strand (tests).
+  WorkPool* pool = nullptr;
   // The accounts: the login, user and audit routes and the audit log. Null: none of them
   // (tests of the other routes, with an Authenticator of their own).
   AuthService* auth = nullptr;

@@ -154,6 +154,13 @@ Result<Principal> AuthService::authenticate(const std::string& token) {
   return principal;
 }
 
+std::optional<Principal> AuthService::authenticate_from_memory(const std::string& token,
+                                                              Authenticator::Recency recency) {
+  const auto now = TokenCache::Clock::now();
+  if (recency == Authenticator::Recency::current) return token_cache_.find(token, now);
+  return token_cache_.find_recent(token, now, std::chrono::seconds(config_.tokens.idle_s));
+}
+
 Status AuthService::change_own_password(const Principal& who, const std::string& current_password,
                                         const std::string& new_password,
                                         const std::string& remote_address, int& retry_after_s) {

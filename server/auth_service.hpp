@@ -56,6 +56,11 @@ class AuthService {
   // The token's user; "unauthorized" when the token is unknown, expired, revoked or its user
   // disabled.
   engine::Result<Principal> authenticate(const std::string& token);
+  // The token's user as remembered from an earlier check in this process (server/token_cache):
+  // within the cache's ttl for `current`, within the token idle time for `for_stopping`;
+  // nullopt when only the database can tell. Never touches the database.
+  std::optional<Principal> authenticate_from_memory(const std::string& token,
+                                                    Authenticator::Recency recency);
   // Changes the caller's own password after checking the current one (like a login: throttled,
   // through a verifier slot); revokes every token of the user, the caller's included.
   engine::Status change_own_password(const Principal& who, const std::string& current_password,

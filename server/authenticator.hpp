@@ -29,6 +29,18 @@ class Authenticator {
   // "forbidden" 403, other codes as status_for (server/route_helpers.hpp) maps them. Throwing
   // is answered as a 500.
   virtual engine::Result<Principal> authenticate(const Request& request) = 0;
+
+  // How recent a check from memory must be. `current`: as recent as authenticate() would
+  // accept without the database. `for_stopping`: any check of this token in this process that
+  // nothing since has revoked, within the token's idle time: for stop and E-STOP, which only
+  // ever make the robot safer and must not wait for the database.
+  enum class Recency { current, for_stopping };
+  // Decides from memory only, never waiting for the database or a lock held across I/O:
+  // nullopt when it cannot decide without them. Thread-safe.
+  virtual std::optional<engine::Result<Principal>> authenticate_from_memory(const Request&,
+                                                                            Recency) {
+    return std::nullopt;
+  }
 };
 
 // Everyone is {"local", "admin"}: for tests of the HTTP layer that are not about accounts.
@@ -36,6 +48,10 @@ class OpenAuthenticator final : public Authenticator {
  public:
   engine::Result<Principal> authenticate(const Request&) override {
     return Principal{"local", "admin", 0, ""};
+  }
+  std::optional<engine::Result<Principal>> authenticate_from_memory(const Request& request,
+                                                                    Recency) override {
+    return authenticate(request);
   }
 };
 

@@ -54,6 +54,10 @@ struct ServeOptions {
   int token_lifetime_s = db::TokenPolicy{}.absolute_s;
   int read_timeout_s = 30;
   int max_websockets_per_user = ApiRoutesConfig{}.max_websockets_per_user;
+  int work_threads = WorkPoolConfig{}.threads;
+  std::size_t work_queue = WorkPoolConfig{}.queue_limit;
+  ReportLimits report_limits;
+  double storage_fault_after_s = 2.0;
 };
 
 int run_serve(const ServeOptions& options) {
@@ -91,6 +95,8 @@ int run_serve(const ServeOptions& options) {
   config.runner.spin_us = options.control_spin_us;
   config.runner.cover_at = options.control_cover_at;
   config.pump.realtime_priority = options.pump_priority;
+  config.storage_fault_after =
+      std::chrono::milliseconds(static_cast<long long>(options.storage_fault_after_s * 1000.0));
   auto service = SessionService::open(config);
   if (!service) {
     std::cerr << "bead serve: cannot open the database " << options.db_path << ": "
@@ -135,7 +141,8 @@ int run_serve(const ServeOptions& options) {
   auth_config.db_path = options.db_path;
   auth_config.tokens.idle_s = options.token_idle_s;
   auth_config.tokens.absolute_s = options.token_lifetime_s;
-  auth_config.verify_slots = std::max(1, options.io_threads - 1);
+  // Password checks run on the work pool: they never take all of it.
+  auth_config.verify_slots = std::max(1, options.work_threads - 1);
   auto auth = AuthService::open(auth_config);
   if (!auth) {
     std::cerr << "bead serve: cannot open the accounts in " << options.db_path << ": "
@@ -143,10 +150,16 @@ int run_serve(const ServeOptions& options) {
     return 1;
   }
 
+  // Every request's work that may wait (the database, the disk, reports) runs here, never on the
+  // io threads (the E-STOP's way); the urgent lane takes only pause/stop/E-STOP requests whose
+  // token has to be looked up.
+  WorkPool work(WorkPoolConfig{options.work_threads, options.work_queue, "bead-work"});
+  WorkPool urgent(WorkPoolConfig{2, 256, "bead-urgent"});
   Router router;
   HttpMetrics http_metrics;
   ApiRoutesConfig routes;
-  routes.io_threads = options.io_threads;
+  routes.report_limits = options.report_limits;
+  routes.pool = &work;
   routes.auth = auth->get();
   routes.allowed_origins = options.allowed_origins;
   routes.max_websockets_per_user = options.max_websockets_per_user;
@@ -162,6 +175,8 @@ int run_serve(const ServeOptions& options) {
   server_config.tls_key_file = options.tls_key_file;
   server_config.read_timeout = std::chrono::seconds(options.read_timeout_s);
   server_config.metrics = &http_metrics;
+  server_config.pool = &work;
+  server_config.urgent_pool = &urgent;
   HttpServer server(server_config, router, authenticator);
   if (auto started = server.start(); !started) {
     std::cerr << "bead serve: " << started.error().message << "\n";
@@ -273,6 +288,38 @@ int run_cli(int argc, char** argv) {
       ->add_option("--max-websockets-per-user", serve.max_websockets_per_user,
                    "Live views one user may have open at once")
       ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--work-threads", serve.work_threads,
+                   "Threads for requests that wait on the database, the disk or a report (the io "
+                   "threads never do, so the E-STOP never waits for them)")
+      ->check(CLI::Range(2, 256))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--work-queue", serve.work_queue,
+                   "Requests that may wait for a work thread; more are answered 503 busy")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--max-pdf-reports", serve.report_limits.pdf,
+                   "PDF reports printed at once (0: none; more: 503 busy)")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--max-html-reports", serve.report_limits.html,
+                   "HTML reports rendered at once (more: 503 busy)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--max-exports", serve.report_limits.export_,
+                   "Exports streamed at once (more: 503 busy)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--storage-fault-after-seconds", serve.storage_fault_after_s,
+                   "Telemetry that cannot be stored for longer stops running sessions safely and "
+                   "makes /healthz say degraded")
+      ->check(CLI::Range(0.2, 600.0))
       ->capture_default_str();
 
   SimulateOptions simulate;

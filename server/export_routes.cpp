@@ -1,8 +1,9 @@
 #include "server/export_routes.hpp"
 
-#include <atomic>
 #include <memory>
+#include <optional>
 
+#include "server/concurrency_limit.hpp"
 #include "server/pdf_renderer.hpp"
 #include "server/route_helpers.hpp"
 #include "server/session_export.hpp"
@@ -13,30 +14,28 @@ namespace {
 using engine::Error;
 using engine::Result;
 
-// PDFs being rendered. Each holds an io thread for a second or two (chromium), so there are
-// fewer slots than io threads: one is always free for the other requests (e-stop included).
-struct PdfSlots {
-  std::atomic<int> used{0};
-  int max = 0;
-};
+using Limit = std::shared_ptr<ConcurrencyLimit>;
 
-// A slot for the life of this object, when one was free.
-class PdfSlot {
+Response busy(std::string what) {
+  Response res = error_reply(Error{"busy", std::move(what) + "; try again in a few seconds", ""});
+  res.set(http::field::retry_after, "5");
+  return res;
+}
+
+// An export's stream that holds its slot until the download ends.
+class LimitedStream final : public BodyStream {
  public:
-  explicit PdfSlot(PdfSlots& slots) : slots_(slots) {
-    taken_ = slots_.used.fetch_add(1) < slots_.max;
-    if (!taken_) slots_.used.fetch_sub(1);
-  }
-  ~PdfSlot() {
-    if (taken_) slots_.used.fetch_sub(1);
-  }
-  PdfSlot(const PdfSlot&) = delete;
-  PdfSlot& operator=(const PdfSlot&) = delete;
-  bool taken() const { return taken_; }
+  LimitedStream(std::unique_ptr<BodyStream> inner, std::unique_ptr<ConcurrencyLimit::Slot> slot)
+      : inner_(std::move(inner)), slot_(std::move(slot)) {}
+  engine::Result<bool> next(std::string& out) override { return inner_->next(out); }
 
  private:
-  PdfSlots& slots_;
-  bool taken_ = false;
+  std::unique_ptr<BodyStream> inner_;
+  std::unique_ptr<ConcurrencyLimit::Slot> slot_;
+};
+
+struct Limits {
+  Limit pdf, html, exports;
 };
 
 Response attachment(Response r, const std::string& file_name) {
@@ -45,43 +44,48 @@ Response attachment(Response r, const std::string& file_name) {
 }
 
 Reply export_reply(SessionService& service, std::int64_t id, std::string_view format,
-                   std::optional<std::string_view> table) {
+                   std::optional<std::string_view> table, const Limit& limit) {
   auto request = parse_export_request(id, format, table);
   if (!request) return error_reply(request.error());
-  auto stream = service.export_session(*request);
-  if (!stream) return error_reply(stream.error());
+  auto slot = std::make_unique<ConcurrencyLimit::Slot>(limit);
+  if (!slot->taken())
+    return busy("at most " + std::to_string(limit->max()) + " exports are made at once");
+  auto opened = service.export_session(*request);
+  if (!opened) return error_reply(opened.error());
+  auto stream = std::make_unique<LimitedStream>(std::move(*opened), std::move(slot));
   Response head{http::status::ok, 11};
   head.set(http::field::content_type, export_content_type(*request));
   return Reply(attachment(std::move(head), export_file_name(*request)),
-               std::shared_ptr<BodyStream>(std::move(*stream)));
+               std::shared_ptr<BodyStream>(std::move(stream)));
 }
 
 // The report as HTML, or as a PDF printed by chromium; `name` for the file ("session-3").
 // `render` makes the HTML; it is not called for a bad format.
 template <class Render>
 Reply report_reply(Render render, std::string_view format, const std::string& name,
-                   PdfSlots& slots) {
+                   const Limits& limits) {
   if (format != "html" && format != "pdf")
     return error_reply(Error{"invalid_field", "format must be \"html\" or \"pdf\"", "format"});
-  const Result<std::string> html = render();
-  if (!html) return error_reply(html.error());
-  if (format == "html") return text_response(http::status::ok, *html, "text/html; charset=utf-8");
-  if (slots.max <= 0)
+  if (format == "pdf" && limits.pdf->max() <= 0)
     return error_reply(Error{"pdf_unavailable",
-                             "PDF reports need bead serve --io-threads 2 or more; the HTML report "
+                             "PDF reports are switched off on this server; the HTML report "
                              "(format=html) prints as well",
                              ""});
-  Result<std::string> pdf = Error{"busy", "", ""};
-  {
-    const PdfSlot slot(slots);
-    if (!slot.taken()) {
-      Response busy = error_reply(
-          Error{"busy", "other PDFs are being rendered; try again in a few seconds", ""});
-      busy.set(http::field::retry_after, "5");
-      return busy;
-    }
-    pdf = html_to_pdf(*html);
+  // Both slots before any work: a flood is refused, not rendered and then refused.
+  std::optional<ConcurrencyLimit::Slot> pdf_slot;
+  if (format == "pdf") {
+    pdf_slot.emplace(limits.pdf);
+    if (!pdf_slot->taken()) return busy("other PDFs are being printed");
   }
+  Result<std::string> html = Error{"busy", "", ""};
+  {
+    const ConcurrencyLimit::Slot html_slot(limits.html);
+    if (!html_slot.taken()) return busy("other reports are being made");
+    html = render();
+  }
+  if (!html) return error_reply(html.error());
+  if (format == "html") return text_response(http::status::ok, *html, "text/html; charset=utf-8");
+  Result<std::string> pdf = html_to_pdf(*html);
   if (!pdf) return error_reply(pdf.error());
   return attachment(text_response(http::status::ok, std::move(*pdf), "application/pdf"),
                     name + "-report.pdf");
@@ -90,34 +94,35 @@ Reply report_reply(Render render, std::string_view format, const std::string& na
 // GET `pattern`?format=html|pdf: the report `render` makes for the {id}.
 template <class Render>
 void add_report_route(Router& router, std::string_view pattern, std::string file_prefix,
-                      std::shared_ptr<PdfSlots> slots, Render render) {
+                      Limits limits, Render render) {
   router.add(http::verb::get, pattern, with_id([=](const RequestContext& c, std::int64_t id) {
                return report_reply([&] { return render(id); },
                                    c.params.query_param("format").value_or("html"),
-                                   file_prefix + std::to_string(id), *slots);
+                                   file_prefix + std::to_string(id), limits);
              }));
 }
 
 }  // namespace
 
-void add_export_routes(Router& router, SessionService& service, int max_pdf_renders) {
+void add_export_routes(Router& router, SessionService& service, const ReportLimits& limits) {
+  const Limits shared{std::make_shared<ConcurrencyLimit>(limits.pdf),
+                      std::make_shared<ConcurrencyLimit>(limits.html),
+                      std::make_shared<ConcurrencyLimit>(limits.export_)};
   router.add(http::verb::get, "/api/sessions/{id}/export",
-             with_id([&service](const RequestContext& c, std::int64_t id) {
+             with_id([&service, shared](const RequestContext& c, std::int64_t id) {
                return export_reply(service, id, c.params.query_param("format").value_or("json"),
-                                   c.params.query_param("table"));
+                                   c.params.query_param("table"), shared.exports);
              }));
   router.add(
       http::verb::get, "/api/sessions/{id}/telemetry",
-      with_id([&service](const RequestContext& c, std::int64_t id) {
+      with_id([&service, shared](const RequestContext& c, std::int64_t id) {
         if (c.params.query_param("format").value_or("csv") != "csv")
           return Reply(error_reply(Error{"invalid_field", "format must be \"csv\"", "format"}));
-        return export_reply(service, id, "csv", "telemetry");
+        return export_reply(service, id, "csv", "telemetry", shared.exports);
       }));
-  auto slots = std::make_shared<PdfSlots>();
-  slots->max = max_pdf_renders;
-  add_report_route(router, "/api/sessions/{id}/report", "session-", slots,
+  add_report_route(router, "/api/sessions/{id}/report", "session-", shared,
                    [&service](std::int64_t id) { return service.session_report(id); });
-  add_report_route(router, "/api/patients/{id}/report", "patient-", slots,
+  add_report_route(router, "/api/patients/{id}/report", "patient-", shared,
                    [&service](std::int64_t id) { return service.patient_report(id); });
 }
 

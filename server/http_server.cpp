@@ -13,7 +13,9 @@
 
 #include "engine/core/thread_name.hpp"
 #include "server/http_session.hpp"
+#include "server/internal_error.hpp"
 #include "server/listener.hpp"
+#include "server/request_id.hpp"
 #include "server/route_helpers.hpp"
 #include "server/static_files.hpp"
 #include "server/tls_context.hpp"
@@ -62,83 +64,203 @@ std::string describe(const Request& request) {
   return std::string{request.method_string()} + " " + std::string{request.target()};
 }
 
+Response busy() {
+  auto res = error_response(http::status::service_unavailable, "busy",
+                            "the server is busy with other requests; try again in a moment");
+  res.set(http::field::retry_after, "1");
+  return res;
+}
+
 }  // namespace
 
+// The request flow of http_server.hpp. What may wait (the database, the disk, rendering) runs on
+// the work pool; on the io thread runs only what never waits: the routing, the answers that need
+// nothing (404, 405, 426), and RouteThread::io routes authenticated from memory.
 class HttpServer::Dispatcher final : public RequestDispatcher {
  public:
   Dispatcher(Router& router, Authenticator& authenticator, std::string web_root,
-             HttpMetrics* metrics)
+             HttpMetrics* metrics, WorkPool& pool, WorkPool& urgent)
       : router_(router),
         authenticator_(authenticator),
         static_files_(std::move(web_root)),
-        metrics_(metrics) {}
+        metrics_(metrics),
+        pool_(pool),
+        urgent_(urgent) {}
 
-  Reply handle(const Request& request, const std::string& remote_address) override {
+  void handle(std::shared_ptr<const Request> request, const std::string& remote_address,
+              ReplyHandler done) override {
+    auto job = std::make_shared<Job>();
+    job->received_at = std::chrono::steady_clock::now();
+    job->request = std::move(request);
+    job->remote_address = remote_address;
+    job->done = std::move(done);
+    try {
+      job->request_id = next_request_id();
+      start(job);
+    } catch (const std::exception& e) {
+      log_error("handling " + describe(*job->request) + " failed: " + e.what());
+      finish(job, internal_error());
+    } catch (...) {
+      log_error("handling " + describe(*job->request) + " failed");
+      finish(job, internal_error());
+    }
+  }
+
+  void upgrade(std::shared_ptr<const Request> request, const std::string& remote_address,
+               UpgradeHandler done) override {
+    // Authenticating and the endpoint's checks read the database: on the pool.
+    auto task = [this, request, remote_address, done] {
+      std::string route = "unmatched";
+      Upgrade result = decide_upgrade(*request, remote_address, route);
+      record(*request, route, result.refusal ? static_cast<int>(result.refusal->result_int()) : 101);
+      done(std::move(result));
+    };
+    if (!pool_.try_post(task)) {
+      Upgrade refused;
+      refused.refusal = busy();
+      record(*request, "unmatched", 503);
+      done(std::move(refused));
+    }
+  }
+
+ private:
+  struct Job {
+    std::shared_ptr<const Request> request;
+    std::string remote_address;
+    std::chrono::steady_clock::time_point received_at;
+    std::string request_id;
     std::string route = "unmatched";  // the route pattern, for the metrics
-    Reply reply = answer(request, remote_address, route);
-    if (metrics_ != nullptr)
-      metrics_->record(request.method_string(), route, static_cast<int>(reply.result_int()));
+    ReplyHandler done;
+    Router::Match match;
+    std::optional<RequestContext> context;  // once the route is found and the caller known
+  };
+  using JobPtr = std::shared_ptr<Job>;
+
+  void start(const JobPtr& job) {
+    const Request& request = *job->request;
+    switch (area_of(request.target())) {
+      case Area::malformed:
+        return finish(job, bad_path());
+      case Area::ws: {
+        const auto ws = router_.match_websocket(request.target());
+        if (ws.handlers == nullptr) {
+          return finish(job, error_response(http::status::not_found, "not_found",
+                                            "no WebSocket endpoint at " +
+                                                std::string{split_target(request.target()).first}));
+        }
+        job->route = ws.pattern;
+        auto res = error_response(http::status::upgrade_required, "upgrade_required",
+                                  "this endpoint takes a WebSocket upgrade");
+        res.set(http::field::upgrade, "websocket");
+        res.set(http::field::connection, "Upgrade");
+        return finish(job, std::move(res));
+      }
+      case Area::api: {
+        job->match = router_.match(request.method(), request.target());
+        if (job->match.status == Router::MatchStatus::found) job->route = job->match.pattern;
+        if (job->match.status == Router::MatchStatus::found && !job->match.is_public &&
+            job->match.thread == RouteThread::io) {
+          auto known = authenticator_.authenticate_from_memory(
+              request, Authenticator::Recency::for_stopping);
+          if (!known) return on_pool(job, urgent_);  // only the database can tell
+          if (!*known) return finish(job, refusal(known->error()));
+          job->context.emplace(request, job->match.params, **known, job->remote_address,
+                               job->received_at);
+          return answer(job, run_handler(*job->match.handler, *job->context));
+        }
+        return on_pool(job, pool_);
+      }
+      case Area::other:
+        break;
+    }
+    job->match = router_.match(request.method(), request.target());
+    if (job->match.status == Router::MatchStatus::found) {
+      job->route = job->match.pattern;
+      if (job->match.thread == RouteThread::io) {
+        job->context.emplace(request, job->match.params, std::nullopt, job->remote_address,
+                             job->received_at);
+        return answer(job, run_handler(*job->match.handler, *job->context));
+      }
+    }
+    on_pool(job, pool_);
+  }
+
+  void on_pool(const JobPtr& job, WorkPool& pool) {
+    if (!pool.try_post([this, job] { run(job); })) finish(job, busy());
+  }
+
+  // On a pool thread: the whole request.
+  void run(const JobPtr& job) {
+    try {
+      const Request& request = *job->request;
+      if (area_of(request.target()) == Area::api) {
+        if (job->match.status == Router::MatchStatus::found && job->match.is_public) {
+          job->context.emplace(request, job->match.params, std::nullopt, job->remote_address,
+                               job->received_at);
+          return finish(job, complete(job, run_handler(*job->match.handler, *job->context)));
+        }
+        auto principal = authenticator_.authenticate(request);
+        if (!principal) return finish(job, refusal(principal.error()));
+        if (job->match.status != Router::MatchStatus::found)
+          return finish(job, router_.dispatch(request, std::move(job->match), *principal,
+                                              job->remote_address, job->received_at));
+        job->context.emplace(request, job->match.params, *std::move(principal),
+                             job->remote_address, job->received_at);
+        return finish(job, complete(job, run_handler(*job->match.handler, *job->context)));
+      }
+      if (job->match.status == Router::MatchStatus::found) {
+        job->context.emplace(request, job->match.params, std::nullopt, job->remote_address,
+                             job->received_at);
+        return finish(job, complete(job, run_handler(*job->match.handler, *job->context)));
+      }
+      if (job->match.status == Router::MatchStatus::method_not_allowed)
+        return finish(job, router_.dispatch(request, std::move(job->match), std::nullopt,
+                                            job->remote_address, job->received_at));
+      job->route = "static";
+      finish(job, static_files_.serve(request));
+    } catch (const std::exception& e) {
+      log_error("handling " + describe(*job->request) + " failed: " + e.what());
+      finish(job, internal_error());
+    } catch (...) {
+      log_error("handling " + describe(*job->request) + " failed");
+      finish(job, internal_error());
+    }
+  }
+
+  // On the io thread: a reply, or its rest on the pool.
+  void answer(const JobPtr& job, Reply reply) {
+    if (!reply.later) return finish(job, std::move(reply));
+    auto later = std::move(reply.later);
+    if (!pool_.try_post([this, job, later = std::move(later)]() mutable {
+          finish(job, complete(job, run_later(later, *job->context)));
+        }))
+      finish(job, busy());
+  }
+
+  // On a pool thread: runs what the handler deferred, if anything, until there is an answer.
+  static Reply complete(const JobPtr& job, Reply reply) {
+    while (reply.later) {
+      auto later = std::move(reply.later);
+      reply = run_later(later, *job->context);
+    }
     return reply;
   }
 
-  Reply answer(const Request& request, const std::string& remote_address, std::string& route) {
-    const auto received_at = std::chrono::steady_clock::now();
-    try {
-      switch (area_of(request.target())) {
-        case Area::malformed:
-          return bad_path();
-        case Area::api: {
-          auto match = router_.match(request.method(), request.target());
-          if (match.status == Router::MatchStatus::found) route = match.pattern;
-          if (match.is_public)
-            return router_.dispatch(request, std::move(match), std::nullopt, remote_address,
-                                    received_at);
-          auto principal = authenticator_.authenticate(request);
-          if (!principal) return refusal(principal.error());
-          return router_.dispatch(request, std::move(match), *std::move(principal), remote_address,
-                                  received_at);
-        }
-        case Area::ws: {
-          const auto ws = router_.match_websocket(request.target());
-          if (ws.handlers == nullptr) {
-            return error_response(
-                http::status::not_found, "not_found",
-                "no WebSocket endpoint at " + std::string{split_target(request.target()).first});
-          }
-          route = ws.pattern;
-          auto res = error_response(http::status::upgrade_required, "upgrade_required",
-                                    "this endpoint takes a WebSocket upgrade");
-          res.set(http::field::upgrade, "websocket");
-          res.set(http::field::connection, "Upgrade");
-          return res;
-        }
-        case Area::other:
-          break;
-      }
-      auto match = router_.match(request.method(), request.target());
-      if (match.status != Router::MatchStatus::not_found) {
-        if (match.status == Router::MatchStatus::found) route = match.pattern;
-        return router_.dispatch(request, std::move(match), std::nullopt, remote_address,
-                                received_at);
-      }
-      route = "static";
-      return static_files_.serve(request);
-    } catch (const std::exception& e) {
-      log_error("handling " + describe(request) + " failed: " + e.what());
-    } catch (...) {
-      log_error("handling " + describe(request) + " failed");
-    }
-    return internal_error();
+  static Reply run_later(const LaterHandler& later, const RequestContext& context) {
+    return run_handler([&later](const RequestContext& c) { return later(c); }, context);
   }
 
-  Upgrade upgrade(const Request& request, const std::string& remote_address) override {
-    std::string route = "unmatched";
-    Upgrade result = decide_upgrade(request, remote_address, route);
-    if (metrics_ != nullptr) {
-      const int status = result.refusal ? static_cast<int>(result.refusal->result_int()) : 101;
-      metrics_->record(request.method_string(), route, status);
-    }
-    return result;
+  void finish(const JobPtr& job, Reply reply) {
+    const Request& request = *job->request;
+    reply = without_internal_detail(std::move(reply), job->request_id, request.method_string(),
+                                    request.target());
+    reply.set("X-Request-Id", job->request_id);
+    record(request, job->route, static_cast<int>(reply.result_int()));
+    job->done(std::move(reply));
+  }
+
+  void record(const Request& request, const std::string& route, int status) {
+    if (metrics_ != nullptr) metrics_->record(request.method_string(), route, status);
   }
 
   Upgrade decide_upgrade(const Request& request, const std::string& remote_address,
@@ -185,22 +307,32 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
     return result;
   }
 
- private:
   Router& router_;
   Authenticator& authenticator_;
   StaticFiles static_files_;
   HttpMetrics* metrics_;
+  WorkPool& pool_;
+  WorkPool& urgent_;
 };
 
 HttpServer::HttpServer(ServerConfig config, Router& router, Authenticator& authenticator)
     : config_(std::move(config)),
-      dispatcher_(
-          std::make_unique<Dispatcher>(router, authenticator, config_.web_root, config_.metrics)),
+      own_pool_(config_.pool == nullptr ? std::make_unique<WorkPool>(config_.work) : nullptr),
+      own_urgent_(config_.urgent_pool == nullptr
+                      ? std::make_unique<WorkPool>(WorkPoolConfig{2, 256, "bead-urgent"})
+                      : nullptr),
+      pool_(config_.pool != nullptr ? config_.pool : own_pool_.get()),
+      urgent_(config_.urgent_pool != nullptr ? config_.urgent_pool : own_urgent_.get()),
+      dispatcher_(std::make_unique<Dispatcher>(router, authenticator, config_.web_root,
+                                               config_.metrics, *pool_, *urgent_)),
       ioc_(std::make_unique<net::io_context>(std::max(1, config_.threads))) {}
 
 HttpServer::~HttpServer() {
   stop();
   join_threads();
+  // No task may outlive the dispatcher it calls back into: their answers go nowhere now.
+  pool_->shutdown();
+  urgent_->shutdown();
   listener_.reset();
   // Pending handlers (and the sessions they own) go with the io_context, before the
   // dispatcher they refer to.
@@ -241,6 +373,7 @@ engine::Status HttpServer::start() {
   session.read_timeout = config_.read_timeout;
   session.websocket.send_queue_limit = config_.ws_send_queue_limit;
   session.websocket.message_limit = config_.ws_message_limit;
+  session.pool = pool_;
 
   try {
     listener_ =

@@ -1,6 +1,7 @@
 // The HTTP + WebSocket server: a listener, `threads` io threads, and the request flow
 //
-//   /api, /api/...   Authenticator -> 401 unauthorized, or Router::dispatch (404/405/500)
+//   /api, /api/...   Authenticator -> 401 unauthorized, or Router::dispatch (404/405/500);
+//                    on the work pool, but for RouteThread::io routes (router.hpp)
 //   /ws/... upgrade  WebSocket route -> 404 | Authenticator -> 401 | WsHandlers::accept
 //                    -> its refusal, or the WebSocket session (non-upgrade: 426)
 //   anything else    a Router route (not authenticated: /healthz), else static files
@@ -26,6 +27,7 @@
 #include "server/authenticator.hpp"
 #include "server/http_metrics.hpp"
 #include "server/router.hpp"
+#include "server/work_pool.hpp"
 
 namespace boost::asio {
 class io_context;
@@ -52,6 +54,12 @@ struct ServerConfig {
   std::string tls_key_file;   // PEM private key of that certificate (not encrypted)
   // Counts every answered request by route pattern and status (GET /metrics); null: none.
   HttpMetrics* metrics = nullptr;
+  // Where handlers that may wait run (server/work_pool.hpp), and the lane of RouteThread::io
+  // requests whose token must be looked up; null: the server makes its own (from `work`, and
+  // 2 threads). The server shuts both down when it is destroyed.
+  WorkPool* pool = nullptr;
+  WorkPool* urgent_pool = nullptr;
+  WorkPoolConfig work;
 };
 
 class HttpServer {
@@ -89,6 +97,10 @@ class HttpServer {
   void join_threads();
 
   ServerConfig config_;
+  std::unique_ptr<WorkPool> own_pool_;
+  std::unique_ptr<WorkPool> own_urgent_;
+  WorkPool* pool_;
+  WorkPool* urgent_;
   std::unique_ptr<Dispatcher> dispatcher_;
   std::shared_ptr<boost::asio::ssl::context> tls_context_;  // set by start() for TLS
   std::unique_ptr<boost::asio::io_context> ioc_;

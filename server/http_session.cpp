@@ -5,6 +5,8 @@
 #include <boost/beast/websocket.hpp>
 #include <utility>
 
+#include "server/work_pool.hpp"
+
 namespace bead::server {
 
 namespace beast = boost::beast;
@@ -82,8 +84,26 @@ void HttpSession<Stream>::do_read() {
 }
 
 template <class Stream>
+bool HttpSession<Stream>::refuse_transfer_encoding() {
+  const auto& request = parser_->get();
+  const auto coding = request.find(http::field::transfer_encoding);
+  if (coding == request.end()) return false;
+  std::string_view value = coding->value();
+  while (!value.empty() && (value.front() == ' ' || value.front() == '\t')) value.remove_prefix(1);
+  while (!value.empty() && (value.back() == ' ' || value.back() == '\t')) value.remove_suffix(1);
+  if (beast::iequals(value, "chunked") && request.count(http::field::transfer_encoding) == 1)
+    return false;
+  Response res = error_response(http::status::bad_request, "bad_request",
+                                "unsupported Transfer-Encoding: only \"chunked\" is accepted");
+  finalize_response(res, 11, false, false);
+  write(std::move(res), true);
+  return true;
+}
+
+template <class Stream>
 void HttpSession<Stream>::on_header(beast::error_code ec, std::size_t) {
   if (ec) return fail_read(ec);
+  if (refuse_transfer_encoding()) return;
   if (parser_->is_done()) return handle_request();
   if (expects_continue(parser_->get())) {
     tcp().expires_after(config_.read_timeout);
@@ -139,38 +159,70 @@ void HttpSession<Stream>::fail_read(beast::error_code ec) {
 
 template <class Stream>
 void HttpSession<Stream>::handle_request() {
-  Request request = parser_->release();
-  if (beast::websocket::is_upgrade(request)) {
-    auto upgrade = dispatcher_.upgrade(request, remote_address_);
-    if (upgrade.refusal || upgrade.handlers == nullptr) {
-      Response res = upgrade.refusal ? std::move(*upgrade.refusal)
-                                     : error_response(http::status::not_found, "not_found",
-                                                      "no WebSocket endpoint here");
-      finalize_response(res, request.version(), false, false);
-      write(std::move(res), true);
-      return;
-    }
-    // The WebSocket session takes over the stream (and the strand it runs on).
-    auto ws = [&] {
-      if constexpr (kTls) {
-        return std::make_shared<WebSocketSession<Stream>>(
-            std::move(stream_), *upgrade.handlers, std::move(upgrade.params),
-            std::move(upgrade.principal), remote_address_, config_.websocket);
-      } else {
-        return std::make_shared<WebSocketSession<Stream>>(
-            PlainStream{stream_.release_socket()}, *upgrade.handlers, std::move(upgrade.params),
-            std::move(upgrade.principal), remote_address_, config_.websocket);
-      }
-    }();
-    ws->run(request);
+  auto request = std::make_shared<const Request>(parser_->release());
+  auto self = this->shared_from_this();
+  // The answer may come from another thread (the work pool): back onto this connection's strand.
+  if (beast::websocket::is_upgrade(*request)) {
+    dispatcher_.upgrade(request, remote_address_,
+                        [self, request](RequestDispatcher::Upgrade upgrade) mutable {
+                          net::post(self->stream_.get_executor(),
+                                    [self, request, upgrade = std::move(upgrade)]() mutable {
+                                      self->on_upgrade(request, std::move(upgrade));
+                                    });
+                        });
     return;
   }
-  Reply reply = dispatcher_.handle(request, remote_address_);
-  const bool keep_alive = request.keep_alive();
-  // (Streams come from API routes, which take no HEAD.)
-  if (reply.stream) return write_stream(std::move(reply), request.version(), keep_alive);
+  dispatcher_.handle(request, remote_address_, [self, request](Reply reply) mutable {
+    net::post(self->stream_.get_executor(), [self, request, reply = std::move(reply)]() mutable {
+      self->on_reply(request, std::move(reply));
+    });
+  });
+}
+
+template <class Stream>
+void HttpSession<Stream>::on_upgrade(std::shared_ptr<const Request> request,
+                                     RequestDispatcher::Upgrade upgrade) {
+  if (upgrade.refusal || upgrade.handlers == nullptr) {
+    Response res = upgrade.refusal ? std::move(*upgrade.refusal)
+                                   : error_response(http::status::not_found, "not_found",
+                                                    "no WebSocket endpoint here");
+    finalize_response(res, request->version(), false, false);
+    write(std::move(res), true);
+    return;
+  }
+  // The WebSocket session takes over the stream (and the strand it runs on).
+  auto ws = [&] {
+    if constexpr (kTls) {
+      return std::make_shared<WebSocketSession<Stream>>(
+          std::move(stream_), *upgrade.handlers, std::move(upgrade.params),
+          std::move(upgrade.principal), remote_address_, config_.websocket);
+    } else {
+      return std::make_shared<WebSocketSession<Stream>>(
+          PlainStream{stream_.release_socket()}, *upgrade.handlers, std::move(upgrade.params),
+          std::move(upgrade.principal), remote_address_, config_.websocket);
+    }
+  }();
+  ws->run(*request);
+}
+
+template <class Stream>
+void HttpSession<Stream>::on_reply(std::shared_ptr<const Request> request, Reply reply) {
+  const bool keep_alive = request->keep_alive();
+  const bool head = request->method() == http::verb::head;
+  if (reply.stream && !head) return write_stream(std::move(reply), request->version(), keep_alive);
+  if (reply.stream) {
+    // HEAD of a streamed answer: its header only; its length is not known before it is made.
+    Response res = std::move(reply);
+    res.version(request->version());
+    res.keep_alive(keep_alive);
+    res.erase(http::field::content_length);
+    if (res.find(http::field::server) == res.end()) res.set(http::field::server, "bead");
+    res.body().clear();
+    write(std::move(res), !keep_alive);
+    return;
+  }
   Response res = std::move(reply);
-  finalize_response(res, request.version(), keep_alive, request.method() == http::verb::head);
+  finalize_response(res, request->version(), keep_alive, head);
   write(std::move(res), !keep_alive);
 }
 
@@ -213,13 +265,31 @@ void HttpSession<Stream>::on_stream_write(beast::error_code ec, std::size_t) {
 
 template <class Stream>
 void HttpSession<Stream>::do_next_chunk() {
+  if (config_.pool == nullptr) return send_chunk(make_chunk());
+  auto self = this->shared_from_this();
+  const bool queued = config_.pool->try_post([self] {
+    auto more = self->make_chunk();
+    net::post(self->stream_.get_executor(),
+              [self, more = std::move(more)]() mutable { self->send_chunk(std::move(more)); });
+  });
+  if (!queued)
+    send_chunk(engine::Error{"busy", "the work pool is full: the download is cut", ""});
+}
+
+template <class Stream>
+engine::Result<bool> HttpSession<Stream>::make_chunk() {
   chunk_.clear();
-  engine::Result<bool> more = engine::Error{"internal_error", "the export failed", ""};
   try {
-    more = body_stream_->next(chunk_);
+    return body_stream_->next(chunk_);
   } catch (const std::exception& e) {
-    more = engine::Error{"internal_error", e.what(), ""};
+    return engine::Error{"internal_error", e.what(), ""};
+  } catch (...) {
+    return engine::Error{"internal_error", "the export failed", ""};
   }
+}
+
+template <class Stream>
+void HttpSession<Stream>::send_chunk(engine::Result<bool> more) {
   if (!more) {
     // Too late for an error status: cut the transfer so the download is seen as incomplete.
     log_error("streamed response cut: " + more.error().message);

@@ -22,6 +22,7 @@
 #include <boost/beast/http.hpp>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,11 +35,15 @@
 
 namespace bead::server {
 
+class WorkPool;
+
 struct HttpSessionConfig {
   std::uint64_t body_limit = 1024 * 1024;
   std::uint32_t header_limit = 16 * 1024;
   std::chrono::seconds read_timeout{30};
   WsSessionConfig websocket;
+  // Where a streamed body's pieces are made (they read the database); null: on the io thread.
+  WorkPool* pool = nullptr;
 };
 
 // What a session asks the server about each request (implemented by HttpServer).
@@ -46,8 +51,11 @@ class RequestDispatcher {
  public:
   virtual ~RequestDispatcher() = default;
 
-  // Answers a plain HTTP request. Must not throw.
-  virtual Reply handle(const Request& request, const std::string& remote_address) = 0;
+  // Answers a plain HTTP request by calling `done` exactly once, at once or later from another
+  // thread (the work pool). Must not throw.
+  using ReplyHandler = std::function<void(Reply)>;
+  virtual void handle(std::shared_ptr<const Request> request, const std::string& remote_address,
+                      ReplyHandler done) = 0;
 
   struct Upgrade {
     std::optional<Response> refusal;       // set: answer this instead of upgrading
@@ -55,8 +63,11 @@ class RequestDispatcher {
     RouteParams params;
     std::optional<Principal> principal;
   };
-  // Decides a WebSocket upgrade request. Must not throw.
-  virtual Upgrade upgrade(const Request& request, const std::string& remote_address) = 0;
+  // Decides a WebSocket upgrade request, calling `done` exactly once like handle(). Must not
+  // throw.
+  using UpgradeHandler = std::function<void(Upgrade)>;
+  virtual void upgrade(std::shared_ptr<const Request> request, const std::string& remote_address,
+                       UpgradeHandler done) = 0;
 };
 
 // Fills in what every response carries: the request's HTTP version, keep-alive, the Server
@@ -84,12 +95,19 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
   void on_read(boost::beast::error_code ec, std::size_t bytes);
   // Answers a read error with a JSON error, or just ends the connection.
   void fail_read(boost::beast::error_code ec);
+  // Refuses a Transfer-Encoding other than "chunked" alone (RFC 9112 section 6.3): such a
+  // body cannot be framed, so the connection is closed after the 400. True when refused.
+  bool refuse_transfer_encoding();
   void handle_request();
+  void on_reply(std::shared_ptr<const Request> request, Reply reply);
+  void on_upgrade(std::shared_ptr<const Request> request, RequestDispatcher::Upgrade upgrade);
   void write(Response&& response, bool close);
   // A Reply with a body stream: the header, then one chunk per BodyStream::next().
   void write_stream(Reply&& reply, unsigned version, bool keep_alive);
   void on_stream_write(boost::beast::error_code ec, std::size_t bytes);
   void do_next_chunk();
+  engine::Result<bool> make_chunk();  // any thread; only while no write is in flight
+  void send_chunk(engine::Result<bool> more);
   void on_write(bool close, boost::beast::error_code ec, std::size_t bytes);
   void do_close();
   void do_drain();

@@ -21,10 +21,25 @@ namespace http = boost::beast::http;
 using Request = http::request<http::string_body>;
 using Response = http::response<http::string_body>;
 
+struct RequestContext;
+struct Reply;
+
+// The rest of a handler's work, to run on the work pool (server/work_pool.hpp) with the same
+// request: what a handler that runs on an io thread answers when it would have to wait.
+using LaterHandler = std::function<Reply(const RequestContext&)>;
+
 // What a handler answers: a Response, or with `stream` set, the status and headers of a
-// response whose body is sent from the stream with chunked transfer encoding.
+// response whose body is sent from the stream with chunked transfer encoding, or with `later`
+// set, no answer yet: the server runs `later` on its work pool and answers what it returns.
 struct Reply : Response {
   std::shared_ptr<BodyStream> stream;
+  LaterHandler later;
+
+  static Reply defer(LaterHandler then) {
+    Reply r;
+    r.later = std::move(then);
+    return r;
+  }
 
   Reply() = default;
   Reply(Response response) : Response(std::move(response)) {}  // NOLINT: implicit on purpose

@@ -125,6 +125,17 @@ std::string render_metrics(const ServiceMetrics& m, const HttpMetrics* http) {
   out.sample("bead_writer_batches_total", {{"outcome", "committed"}}, m.writer.committed_batches);
   out.sample("bead_writer_batches_total", {{"outcome", "failed"}}, m.writer.failed_batches);
 
+  out.family("bead_storage_degraded", "gauge",
+             "1 while telemetry cannot be stored for longer than the bound (GET /healthz says "
+             "degraded, running sessions were stopped).");
+  out.sample("bead_storage_degraded", Labels{}, std::uint64_t{m.storage_degraded ? 1u : 0u});
+  out.family("bead_storage_faults_total", "counter",
+             "Times telemetry could not be stored for longer than the bound.");
+  out.sample("bead_storage_faults_total", Labels{}, m.storage_faults);
+  out.family("bead_writer_uncommitted_seconds", "gauge",
+             "How long the oldest telemetry the writer holds has waited to be committed.");
+  out.sample("bead_writer_uncommitted_seconds", Labels{}, m.uncommitted_seconds);
+
   if (http != nullptr) {
     out.family("bead_http_requests_total", "counter",
                "HTTP requests answered, by method, route pattern and status (WebSocket upgrades: "

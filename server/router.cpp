@@ -123,15 +123,16 @@ bool Router::more_specific(const std::vector<Segment>& a, const std::vector<Segm
   return false;
 }
 
-void Router::add(http::verb verb, std::string_view pattern, Handler handler) {
-  add_route(verb, pattern, std::move(handler), false);
+void Router::add(http::verb verb, std::string_view pattern, Handler handler, RouteThread thread) {
+  add_route(verb, pattern, std::move(handler), false, thread);
 }
 
 void Router::add_public(http::verb verb, std::string_view pattern, Handler handler) {
-  add_route(verb, pattern, std::move(handler), true);
+  add_route(verb, pattern, std::move(handler), true, RouteThread::pool);
 }
 
-void Router::add_route(http::verb verb, std::string_view pattern, Handler handler, bool is_public) {
+void Router::add_route(http::verb verb, std::string_view pattern, Handler handler, bool is_public,
+                       RouteThread thread) {
   if (pattern == "/ws" || pattern.substr(0, 4) == "/ws/") {
     throw std::invalid_argument("HTTP routes may not live under /ws: " + std::string{pattern});
   }
@@ -143,8 +144,8 @@ void Router::add_route(http::verb verb, std::string_view pattern, Handler handle
                                   std::string{pattern} + " clashes with " + route.pattern);
     }
   }
-  routes_.push_back(
-      Route{std::string{pattern}, std::move(segments), verb, std::move(handler), is_public});
+  routes_.push_back(Route{std::string{pattern}, std::move(segments), verb, std::move(handler),
+                          is_public, thread});
 }
 
 void Router::wrap(
@@ -186,13 +187,17 @@ Router::Match Router::match(http::verb verb, std::string_view target) const {
 
   const Route* best = nullptr;
   std::vector<http::verb> allowed;
+  const auto answers = [verb](http::verb route_verb) {
+    return route_verb == verb || (verb == http::verb::head && route_verb == http::verb::get);
+  };
   for (const auto& route : routes_) {
     auto params = match_segments(route.segments, *path);
     if (!params) continue;
-    if (std::find(allowed.begin(), allowed.end(), route.verb) == allowed.end()) {
-      allowed.push_back(route.verb);
+    for (const auto v : {route.verb, http::verb::head}) {
+      if (v == http::verb::head && route.verb != http::verb::get) continue;
+      if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) allowed.push_back(v);
     }
-    if (route.verb != verb) continue;
+    if (!answers(route.verb)) continue;
     if (best == nullptr || more_specific(route.segments, best->segments)) {
       best = &route;
       result.params = *std::move(params);
@@ -202,6 +207,7 @@ Router::Match Router::match(http::verb verb, std::string_view target) const {
     result.status = MatchStatus::found;
     result.handler = &best->handler;
     result.is_public = best->is_public;
+    result.thread = best->thread;
     result.pattern = best->pattern;
     result.params.query = parse_query(raw_query);
     return result;

@@ -38,9 +38,16 @@ struct RequestContext {
   std::chrono::steady_clock::time_point received_at{};
 };
 
-// An HTTP handler. Runs on an io thread; it may block only briefly (a DB read is fine, the
-// control tick is not its business). An exception becomes a logged 500 JSON error.
+// An HTTP handler. An exception becomes a logged 500 JSON error.
 using Handler = std::function<Reply(const RequestContext&)>;
+
+// Where a route's handler runs. `pool`: on the work pool (server/work_pool.hpp), where it may
+// wait for the database, the disk or a renderer. `io`: on the io thread that read the request,
+// before anything else that is queued: it must never wait (no database, no disk, no lock held
+// by someone who does) and answers Reply::defer for whatever would; its request is
+// authenticated from memory (Authenticator::authenticate_from_memory), on the urgent lane of
+// the pool when that cannot decide. For the E-STOP's way to the robot.
+enum class RouteThread { pool, io };
 
 // Callbacks of a WebSocket endpoint; all run on the connection's io strand, one at a time
 // per connection, and may be empty. Exceptions are logged (and refuse or close the
@@ -61,7 +68,8 @@ class Router {
  public:
   // Adds an HTTP route. Throws std::invalid_argument for a malformed pattern, a pattern
   // under /ws, or a route already registered for the same verb and path shape.
-  void add(http::verb verb, std::string_view pattern, Handler handler);
+  void add(http::verb verb, std::string_view pattern, Handler handler,
+           RouteThread thread = RouteThread::pool);
   // Adds a route under /api that needs no authentication (the login).
   void add_public(http::verb verb, std::string_view pattern, Handler handler);
   // Replaces the handler of every HTTP route added so far with wrap(pattern, verb, handler),
@@ -78,11 +86,13 @@ class Router {
     MatchStatus status = MatchStatus::not_found;
     const Handler* handler = nullptr;  // set when found
     bool is_public = false;            // added with add_public
+    RouteThread thread = RouteThread::pool;
     std::string pattern;               // the matched route's pattern when found
     RouteParams params;                // path and query parameters when found
     std::string allow;                 // "GET, POST" when method_not_allowed
   };
-  // Matches a request target ("/api/x?y=1"); the query part is parsed into params.query.
+  // Matches a request target ("/api/x?y=1"); the query part is parsed into params.query. HEAD
+  // matches a GET route (the server sends the GET's header without its body).
   Match match(http::verb verb, std::string_view target) const;
 
   struct WsMatch {
@@ -113,6 +123,7 @@ class Router {
     http::verb verb = http::verb::unknown;
     Handler handler;
     bool is_public = false;
+    RouteThread thread = RouteThread::pool;
   };
   struct WsRoute {
     std::string pattern;
@@ -120,7 +131,8 @@ class Router {
     WsHandlers handlers;
   };
 
-  void add_route(http::verb verb, std::string_view pattern, Handler handler, bool is_public);
+  void add_route(http::verb verb, std::string_view pattern, Handler handler, bool is_public,
+                 RouteThread thread);
   static std::vector<Segment> parse_pattern(std::string_view pattern);
   static bool same_shape(const std::vector<Segment>& a, const std::vector<Segment>& b);
   // Path params when `segments` matches the decoded path, nullopt otherwise.

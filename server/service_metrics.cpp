@@ -33,6 +33,8 @@ ServiceMetrics SessionService::metrics() {
     if (writer_) {
       m.writer_queued_samples = writer_->queued_samples();
       m.writer = writer_->stats();
+      if (const auto waited = writer_->uncommitted_for())
+        m.uncommitted_seconds = std::chrono::duration<double>(*waited).count();
     }
   }
   for (const auto& [id, session] : sessions) {
@@ -47,6 +49,8 @@ ServiceMetrics SessionService::metrics() {
   m.frames_sent = hub_.frames_sent();
   m.frames_dropped = hub_.frames_dropped();
   m.estop_latency = estop_latency_.snapshot();
+  m.storage_degraded = storage_degraded_.load();
+  m.storage_faults = storage_faults_.load();
   return m;
 }
 

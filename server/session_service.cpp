@@ -7,6 +7,9 @@
 #include <thread>
 
 #include "db/clock.hpp"
+#include "engine/core/thread_name.hpp"
+#include "server/log.hpp"
+#include "server/router.hpp"
 #include "server/json_reader.hpp"
 #include "server/patient_input.hpp"
 #include "server/patient_report.hpp"
@@ -58,24 +61,15 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
   service->runner_ = std::make_unique<engine::SessionRunner>(service->config_.runner);
   service->pump_ =
       std::make_unique<TelemetryPump>(*service->writer_, service->hub_, service->config_.pump);
+  service->finisher_ = std::make_unique<WorkPool>(WorkPoolConfig{1, 100'000, "bead-finish"});
   service->pump_->on_finished([s = service.get()](std::int64_t id, const engine::Session& session) {
-    // The final state and time once more, through the pump's own connection: they are right
-    // even if the session's last state event did not reach the writer.
-    db::SessionStateUpdate update;
-    update.end_t_s = session.t_s();
-    if (session.config().pacing == engine::Pacing::realtime)
-      update.deadline_misses = static_cast<int>(session.deadline_misses());
-    (void)s->pump_store_->set_session_state(id, session.state(), update);
+    // In memory first: the metric shows an e-stop at once, whatever the database does.
     if (const auto latency = session.estop_latency()) s->estop_latency_.record(latency->count());
-    // Commit everything the session recorded before reads of it stop waiting (this blocks the
-    // pump for at most one writer batch). A failed flush is retried by the writer; the reads
-    // must not wait on it forever.
-    (void)s->writer_->flush();
-    if (auto entry = s->live_entry(id)) {
-      std::lock_guard lock(entry->mutex);
-      entry->settled.store(true);
-      entry->settled_cv.notify_all();
-    }
+    if (auto entry = s->live_entry(id)) s->finish(id, entry->session);
+  });
+  service->watchdog_ = std::thread([s = service.get()] {
+    engine::name_this_thread("bead-watch");
+    s->watch_storage();
   });
   return service;
 }
@@ -89,7 +83,91 @@ SessionService::~SessionService() {
   shutdown();
 }
 
+void SessionService::finish(std::int64_t id, std::shared_ptr<engine::Session> session) {
+  // The final state and time once more, through a connection of its own: they are right even
+  // if the session's last state event did not reach the writer. Then everything it recorded is
+  // committed before reads of it stop waiting; while that fails (the disk full) the session
+  // stays unsettled, so that replies go on showing its live state, and it is tried again.
+  const bool queued = finisher_->try_post([this, id, session] {
+    db::SessionStateUpdate update;
+    update.end_t_s = session->t_s();
+    if (session->config().pacing == engine::Pacing::realtime)
+      update.deadline_misses = static_cast<int>(session->deadline_misses());
+    const bool stored = static_cast<bool>(pump_store_->set_session_state(id, session->state(), update));
+    const bool flushed = stored && static_cast<bool>(writer_->flush());
+    auto entry = live_entry(id);
+    if (!entry) return;
+    if (flushed) {
+      std::lock_guard lock(entry->mutex);
+      entry->settled.store(true);
+      entry->settled_cv.notify_all();
+      return;
+    }
+    std::unique_lock lock(watchdog_mutex_);
+    if (!watchdog_wake_.wait_for(lock, std::chrono::milliseconds(500),
+                                 [this] { return watchdog_stop_; }))
+      finish(id, session);
+  });
+  if (!queued) log_error("the finisher's queue is full: session " + std::to_string(id) +
+                         " stays unsettled");
+}
+
+void SessionService::watch_storage() {
+  std::unique_lock lock(watchdog_mutex_);
+  while (!watchdog_wake_.wait_for(lock, std::chrono::milliseconds(100),
+                                  [this] { return watchdog_stop_; })) {
+    const auto waited = writer_ ? writer_->uncommitted_for() : std::nullopt;
+    const bool fault = waited && *waited > config_.storage_fault_after;
+    if (fault == storage_degraded_.load()) continue;
+    storage_degraded_.store(fault);
+    if (!fault) {
+      log_event(LogLevel::info, "storage_recovered",
+                {{"msg", "telemetry is being stored again; what was queued is being committed"}});
+      continue;
+    }
+    storage_faults_.fetch_add(1);
+    const double seconds = std::chrono::duration<double>(*waited).count();
+    const auto error = writer_->last_error();
+    int stopped = 0;
+    std::vector<std::pair<std::int64_t, std::shared_ptr<engine::Session>>> sessions;
+    {
+      std::lock_guard live_lock(live_mutex_);
+      for (const auto& [id, entry] : live_) sessions.emplace_back(id, entry->session);
+    }
+    for (const auto& [id, session] : sessions) {
+      if (engine::is_terminal(session->state()) || !session->request(engine::SessionCommand::stop))
+        continue;
+      ++stopped;
+      engine::SessionEvent event;
+      event.t_s = session->t_s();
+      event.kind = engine::SessionEventKind::storage_fault;
+      event.state = engine::SessionState::stopped;
+      event.value = seconds;
+      writer_->submit_event(id, event);
+    }
+    log_event(LogLevel::error, "storage_fault",
+              {{"uncommitted_s", std::to_string(seconds)},
+               {"sessions_stopped", std::to_string(stopped)},
+               {"error", error ? error->message : std::string()},
+               {"msg", "telemetry could not be stored; running sessions were stopped safely"}});
+  }
+}
+
+ServiceHealth SessionService::health() const {
+  if (!storage_degraded_.load()) return {};
+  return ServiceHealth{false,
+                       "telemetry cannot be stored (the disk is full or the database is locked "
+                       "by another program); running sessions were stopped safely and new ones "
+                       "should not be started until it is fixed"};
+}
+
 int SessionService::shutdown() {
+  {
+    std::lock_guard lock(watchdog_mutex_);
+    watchdog_stop_ = true;
+  }
+  watchdog_wake_.notify_all();
+  if (watchdog_.joinable()) watchdog_.join();
   int stopped = 0;
   {
     std::lock_guard lock(live_mutex_);
@@ -107,6 +185,9 @@ int SessionService::shutdown() {
     pump = std::move(pump_);
   }
   pump.reset();  // drains what is left, then joins
+  // The sessions' final rows (a storage that is still failing does not hold the exit for long).
+  finisher_->wait_idle(std::chrono::seconds(10));
+  finisher_->shutdown();
   std::unique_ptr<engine::SessionRunner> runner;
   std::unique_ptr<db::RecordingWriter> writer;
   {
@@ -147,18 +228,29 @@ engine::Status SessionService::check_patient_access(std::int64_t patient_id,
   return visible(*patient, actor, "id");
 }
 
+namespace {
+
+Error foreign_session(std::int64_t session_id) {
+  return Error{"not_found", "session " + std::to_string(session_id) + " does not exist", "id"};
+}
+
+}  // namespace
+
+std::optional<engine::Status> SessionService::check_live_session_access(std::int64_t session_id,
+                                                                        const Principal& actor) {
+  // A patient's owner never changes, so a live session is checked from memory: an e-stop's
+  // request reads nothing from the database on its way to the robot.
+  auto entry = live_entry(session_id);
+  if (!entry) return std::nullopt;
+  if (actor.role == "admin" || (entry->owner_id && *entry->owner_id == actor.user_id))
+    return engine::Status{engine::Ok{}};
+  return engine::Status{foreign_session(session_id)};
+}
+
 engine::Status SessionService::check_session_access(std::int64_t session_id,
                                                     const Principal& actor) {
-  // A session on a control worker is checked from memory (a patient's owner never changes), so
-  // that an e-stop's request reads nothing from the database on its way to the robot.
-  const auto foreign = [session_id] {
-    return Error{"not_found", "session " + std::to_string(session_id) + " does not exist", "id"};
-  };
-  if (auto entry = live_entry(session_id)) {
-    if (actor.role == "admin" || (entry->owner_id && *entry->owner_id == actor.user_id))
-      return engine::Ok{};
-    return foreign();
-  }
+  if (auto known = check_live_session_access(session_id, actor)) return *known;
+  const auto foreign = [session_id] { return foreign_session(session_id); };
   std::lock_guard lock(store_mutex_);
   auto session = store_.get_session(session_id);
   if (!session) return session.error();
@@ -294,20 +386,23 @@ Result<json> SessionService::patient_progress(std::int64_t patient_id) {
 
 json SessionService::session_json(const db::SessionRecord& s) {
   json j = stored_session_json(s, config_.session.robot);
-  if (auto entry = live_entry(s.id); entry && !entry->settled.load()) {
-    const auto& session = entry->session;
-    const engine::SessionState state = session->state();
-    j["state"] = std::string(to_string(state));
-    if (engine::is_terminal(state) && j["ended_at"].is_null()) {
-      std::lock_guard lock(entry->mutex);
-      if (entry->ended_at.empty()) entry->ended_at = db::utc_now_iso8601();
-      j["ended_at"] = entry->ended_at;
-    }
-    j["t_s"] = session->t_s();
-    j["trials_completed"] = session->trials_completed();
-    if (s.pacing == "realtime") j["deadline_misses"] = session->deadline_misses();
-  }
+  if (auto entry = live_entry(s.id); entry && !entry->settled.load())
+    overlay_live(j, *entry, s.pacing);
   return j;
+}
+
+void SessionService::overlay_live(json& j, LiveSession& entry, const std::string& pacing) {
+  const auto& session = entry.session;
+  const engine::SessionState state = session->state();
+  j["state"] = std::string(to_string(state));
+  if (engine::is_terminal(state) && j["ended_at"].is_null()) {
+    std::lock_guard lock(entry.mutex);
+    if (entry.ended_at.empty()) entry.ended_at = db::utc_now_iso8601();
+    j["ended_at"] = entry.ended_at;
+  }
+  j["t_s"] = session->t_s();
+  j["trials_completed"] = session->trials_completed();
+  if (pacing == "realtime") j["deadline_misses"] = session->deadline_misses();
 }
 
 Result<json> SessionService::create_session(const json& body, const Principal& actor) {
@@ -415,28 +510,42 @@ Result<std::shared_ptr<engine::Session>> SessionService::build_session(
       config, engine::MovementSchedule::from_plan(*plan, config.robot), *model);
 }
 
-Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command,
-                                     std::chrono::steady_clock::time_point requested_at) {
-  // A session on a control worker takes the command before anything is read from the database,
-  // so that an e-stop never waits for the store, nor (raised above the pump) for other work.
+namespace {
+
+// The command is honoured at the next tick; wait for it briefly so the reply shows it.
+void wait_until_honoured(const engine::Session& session) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+  while (session.state() != session.target_state() && !engine::is_terminal(session.state()) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+}
+
+}  // namespace
+
+std::optional<Result<json>> SessionService::command_live(
+    std::int64_t id, engine::SessionCommand command,
+    std::chrono::steady_clock::time_point requested_at) {
+  // Raised above the pump, so that an e-stop never waits for other work on this core.
   std::optional<RealtimeBoost> boost;
   if (command == engine::SessionCommand::estop) boost.emplace(config_.estop_priority);
-  std::shared_ptr<engine::Session> session = live(id);
-  if (session) {
-    auto requested = session->request(command, requested_at);
-    boost.reset();
-    if (!requested) return requested.error();
-  } else {
-    boost.reset();
-    auto started = start_session(id, command, requested_at);
-    if (!started) return started.error();
-    session = std::move(*started);
-  }
-  // The command is honoured at the next tick; wait for it briefly so the reply shows it.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
-  while (session->state() != session->target_state() && !engine::is_terminal(session->state()) &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  auto entry = live_entry(id);
+  if (!entry) return std::nullopt;
+  auto requested = entry->session->request(command, requested_at);
+  boost.reset();
+  if (!requested) return Result<json>{requested.error()};
+  wait_until_honoured(*entry->session);
+  json j = entry->record;
+  overlay_live(j, *entry, j.value("pacing", std::string()));
+  return Result<json>{std::move(j)};
+}
+
+Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command,
+                                     std::chrono::steady_clock::time_point requested_at) {
+  // A session on a control worker takes the command before anything is read from the database.
+  if (auto answered = command_live(id, command, requested_at)) return *std::move(answered);
+  auto started = start_session(id, command, requested_at);
+  if (!started) return started.error();
+  wait_until_honoured(**started);
   return read_session(id);
 }
 
@@ -462,31 +571,51 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
   // must not wait for this one's plan to be checked and its device to be made.
   auto built = build_session(record);
   if (!built) return built.error();
-  std::lock_guard lock(live_mutex_);
-  if (shutting_down_)
-    return Error{"shutting_down", "the server is shutting down; start the session later", ""};
-  if (auto it = live_.find(id); it != live_.end()) {
-    // Started by another request meanwhile: this command goes to that one.
-    auto requested = it->second->session->request(command, requested_at);
-    if (!requested) return requested.error();
-    return it->second->session;
-  }
-  auto requested = (*built)->request(engine::SessionCommand::start);
-  if (!requested) return requested.error();
   db::SessionStateUpdate update;
   update.started_at = db::utc_now_iso8601();
+  record.state = engine::SessionState::running;
+  record.started_at = update.started_at;
+  json stored = stored_session_json(record, config_.session.robot);
+  // Starts one at a time, and live_mutex_ (which every command's lookup takes) never across the
+  // database: the store may wait for its lock for seconds, and an e-stop must not.
+  std::lock_guard starting(start_mutex_);
+  const auto already_live = [&]() -> std::optional<Result<std::shared_ptr<engine::Session>>> {
+    std::lock_guard lock(live_mutex_);
+    if (shutting_down_)
+      return Error{"shutting_down", "the server is shutting down; start the session later", ""};
+    if (auto it = live_.find(id); it != live_.end()) {
+      // Started by another request meanwhile: this command goes to that one.
+      auto requested = it->second->session->request(command, requested_at);
+      if (!requested) return requested.error();
+      return it->second->session;
+    }
+    return std::nullopt;
+  };
+  if (auto answer = already_live()) return *std::move(answer);
+  auto requested = (*built)->request(engine::SessionCommand::start);
+  if (!requested) return requested.error();
   {
     std::lock_guard store_lock(store_mutex_);
-    if (auto stored = store_.set_session_state(id, engine::SessionState::running, update); !stored)
-      return stored.error();
+    if (auto written = store_.set_session_state(id, engine::SessionState::running, update);
+        !written)
+      return written.error();
   }
   auto entry = std::make_shared<LiveSession>();
   entry->session = *built;
   entry->owner_id = owner_id;
-  live_[id] = entry;
-  pump_->add(id, *built);
-  runner_->run(*built);
-  return *built;
+  entry->record = std::move(stored);
+  {
+    std::lock_guard lock(live_mutex_);
+    if (!shutting_down_) {
+      live_[id] = entry;
+      pump_->add(id, *built);
+      runner_->run(*built);
+      return *built;
+    }
+  }
+  std::lock_guard store_lock(store_mutex_);
+  (void)store_.set_session_state(id, engine::SessionState::created, {});
+  return Error{"shutting_down", "the server is shutting down; start the session later", ""};
 }
 
 Result<json> SessionService::trials(std::int64_t id) {

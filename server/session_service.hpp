@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "db/recording_writer.hpp"
 #include "db/store.hpp"
@@ -20,6 +21,7 @@
 #include "server/service_metrics.hpp"
 #include "server/session_export.hpp"
 #include "server/telemetry_pump.hpp"
+#include "server/work_pool.hpp"
 #include "server/ws_hub.hpp"
 
 namespace bead::server {
@@ -33,6 +35,15 @@ struct ServiceConfig {
   // SCHED_FIFO priority of an io thread while it hands an e-stop to its session: above the
   // pump's (20 by default), below the control workers' (50). 0: never raised.
   int estop_priority = 30;
+  // Telemetry that cannot be committed for longer than this (disk full, the database locked by
+  // another process) stops every running session safely, and /healthz says degraded.
+  std::chrono::milliseconds storage_fault_after{2000};
+};
+
+// What GET /healthz says: ok, or degraded with a sentence for the operator.
+struct ServiceHealth {
+  bool ok = true;
+  std::string reason;
 };
 
 // Bead's application layer behind the HTTP routes and the WebSocket: patients and sessions in
@@ -48,6 +59,10 @@ class SessionService {
   // they own. "not_found" (as for an id that does not exist) otherwise.
   engine::Status check_patient_access(std::int64_t patient_id, const Principal& actor);
   engine::Status check_session_access(std::int64_t session_id, const Principal& actor);
+  // The same for a session on a control worker, from memory; nullopt for any other session
+  // (only the database can tell). Never waits.
+  std::optional<engine::Status> check_live_session_access(std::int64_t session_id,
+                                                          const Principal& actor);
 
   // The patient is owned by `actor` (none for user_id 0); the list holds what actor may see,
   // filtered by the query (?q, ?include_disabled: server/patient_input.hpp).
@@ -77,6 +92,12 @@ class SessionService {
   // `requested_at`: when the request arrived (for the e-stop latency); default now.
   engine::Result<nlohmann::json> command(std::int64_t id, engine::SessionCommand command,
                                          std::chrono::steady_clock::time_point requested_at = {});
+  // The command for a session on a control worker, answered from memory once the tick has
+  // honoured it (within 200 ms): never reads the database, so an io thread may call it (the
+  // E-STOP's way). nullopt when the session is not on a worker (then command() does it).
+  std::optional<engine::Result<nlohmann::json>> command_live(
+      std::int64_t id, engine::SessionCommand command,
+      std::chrono::steady_clock::time_point requested_at = {});
   engine::Result<nlohmann::json> trials(std::int64_t id);
   engine::Result<nlohmann::json> events(std::int64_t id);
   // One stored trial's recorded path, planned path and min-jerk model (server/trial_path.hpp);
@@ -90,6 +111,8 @@ class SessionService {
   engine::Result<std::string> patient_report(std::int64_t patient_id);
 
   WsHub& hub() { return hub_; }
+  // From memory, never waits (an io thread answers /healthz).
+  ServiceHealth health() const;
   // For GET /metrics (server/service_metrics.cpp). Any thread.
   ServiceMetrics metrics();
   int interrupted_at_start() const { return interrupted_at_start_; }
@@ -123,7 +146,10 @@ class SessionService {
     std::mutex mutex;
     std::condition_variable settled_cv;
     std::string ended_at;  // when this process first saw it terminal, until the record has it
+    nlohmann::json record;  // the session as stored when it started (fixed; live fields apart)
   };
+  // The live figures (state, times, trials) over the stored ones of `j`.
+  void overlay_live(nlohmann::json& j, LiveSession& entry, const std::string& pacing);
   std::shared_ptr<LiveSession> live_entry(std::int64_t id);
   // The session as stored (with its live state), without waiting for it to settle.
   engine::Result<nlohmann::json> read_session(std::int64_t id);
@@ -136,11 +162,27 @@ class SessionService {
   // so that a read after "completed" or "aborted" sees every trial, event and sample.
   void settle(std::int64_t id);
 
-  std::mutex live_mutex_;
+  std::mutex start_mutex_;  // one start at a time (it writes the store)
+  std::mutex live_mutex_;   // never held across the store: commands take it
   bool shutting_down_ = false;  // guarded by live_mutex_
   std::map<std::int64_t, std::shared_ptr<LiveSession>> live_;
-  std::unique_ptr<db::Store> pump_store_;   // pump thread only: deadline-miss counts
+  std::unique_ptr<db::Store> pump_store_;   // finisher thread only: a session's final row
   engine::LatencyHistogram estop_latency_;  // written by the pump thread only
+
+  // An ended session's final row and its settling, off the pump (the store may wait for its
+  // lock for seconds; the pump must go on draining the other sessions).
+  void finish(std::int64_t id, std::shared_ptr<engine::Session> session);
+  std::unique_ptr<WorkPool> finisher_;
+
+  // The storage watchdog: every 100 ms, telemetry uncommitted for longer than
+  // storage_fault_after stops every running session (with a storage_fault event).
+  void watch_storage();
+  std::thread watchdog_;
+  std::mutex watchdog_mutex_;
+  std::condition_variable watchdog_wake_;
+  bool watchdog_stop_ = false;  // guarded by watchdog_mutex_
+  std::atomic<bool> storage_degraded_{false};
+  std::atomic<std::uint64_t> storage_faults_{0};
 };
 
 }  // namespace bead::server

@@ -61,6 +61,23 @@ Result<std::optional<PresentedToken>> presented_token(const Request& request) {
 }
 
 Result<Principal> TokenAuthenticator::authenticate(const Request& request) {
+  return check(request, [&](const std::string& token) { return auth_.authenticate(token); });
+}
+
+std::optional<Result<Principal>> TokenAuthenticator::authenticate_from_memory(
+    const Request& request, Recency recency) {
+  bool undecided = false;
+  auto decided = check(request, [&](const std::string& token) -> Result<Principal> {
+    if (auto known = auth_.authenticate_from_memory(token, recency)) return *known;
+    undecided = true;
+    return Error{"unauthorized", "", ""};
+  });
+  if (undecided) return std::nullopt;
+  return decided;
+}
+
+template <class Lookup>
+Result<Principal> TokenAuthenticator::check(const Request& request, Lookup lookup) {
   auto presented = presented_token(request);
   if (!presented) return presented.error();
   if (!*presented) {
@@ -69,7 +86,7 @@ Result<Principal> TokenAuthenticator::authenticate(const Request& request) {
                  "\"Authorization: Bearer <token>\"",
                  ""};
   }
-  auto principal = auth_.authenticate((*presented)->token);
+  auto principal = lookup((*presented)->token);
   if (!principal) return principal.error();
   principal->token_id = token_id_for((*presented)->token);
   if ((*presented)->from_cookie && !safe_method(request.method())) {

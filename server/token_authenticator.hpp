@@ -21,8 +21,14 @@ class TokenAuthenticator final : public Authenticator {
  public:
   explicit TokenAuthenticator(AuthService& auth) : auth_(auth) {}
   engine::Result<Principal> authenticate(const Request& request) override;
+  std::optional<engine::Result<Principal>> authenticate_from_memory(const Request& request,
+                                                                    Recency recency) override;
 
  private:
+  // The token's check (CSRF included) with `lookup` giving the token's principal.
+  template <class Lookup>
+  engine::Result<Principal> check(const Request& request, Lookup lookup);
+
   AuthService& auth_;
 };
 

@@ -7,10 +7,16 @@ std::optional<Principal> TokenCache::find(const std::string& token, Clock::time_
   std::lock_guard lock(mutex_);
   const auto it = entries_.find(token);
   if (it == entries_.end()) return std::nullopt;
-  if (now - it->second.checked_at >= ttl_) {
-    entries_.erase(it);
-    return std::nullopt;
-  }
+  if (now - it->second.checked_at >= ttl_) return std::nullopt;  // kept for find_recent
+  return it->second.principal;
+}
+
+std::optional<Principal> TokenCache::find_recent(const std::string& token, Clock::time_point now,
+                                                 std::chrono::milliseconds max_age) {
+  if (ttl_.count() <= 0) return std::nullopt;
+  std::lock_guard lock(mutex_);
+  const auto it = entries_.find(token);
+  if (it == entries_.end() || now - it->second.checked_at >= max_age) return std::nullopt;
   return it->second.principal;
 }
 

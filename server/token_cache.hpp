@@ -28,6 +28,10 @@ class TokenCache {
       : ttl_(ttl), max_entries_(max_entries) {}
 
   std::optional<Principal> find(const std::string& token, Clock::time_point now);
+  // A token checked within `max_age` (whatever the ttl) and not forgotten since: for stop and
+  // E-STOP, which must not wait for the database (server/authenticator.hpp).
+  std::optional<Principal> find_recent(const std::string& token, Clock::time_point now,
+                                       std::chrono::milliseconds max_age);
   // Take before the database check; pass it to put() after it.
   std::uint64_t generation() const;
   void put(const std::string& token, const Principal& principal, std::uint64_t generation,

@@ -5,9 +5,9 @@
 namespace bead::engine {
 namespace {
 
-constexpr EnumNames<SessionEventKind, 7> kEventKinds{
+constexpr EnumNames<SessionEventKind, 8> kEventKinds{
     {"state_changed", "force_clamped", "speed_limited", "breakaway", "telemetry_overflow",
-     "workspace_wall", "stall"}};
+     "workspace_wall", "stall", "storage_fault"}};
 constexpr EnumNames<TrialOutcome, 5> kOutcomes{
     {"reached", "timed_out", "caught", "missed", "aborted"}};
 

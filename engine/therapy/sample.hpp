@@ -73,6 +73,7 @@ enum class SessionEventKind : std::uint8_t {
   telemetry_overflow,
   workspace_wall,  // value: how far into the soft wall's band (m)
   stall,           // active: no progress along the path for the exercise's stall_s (value)
+  storage_fault,   // the session was stopped: telemetry could not be stored for value seconds
 };
 
 // A state change or safety event, carried to the database and the dashboard.

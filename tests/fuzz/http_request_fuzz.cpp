@@ -97,7 +97,7 @@ void open_service(Fixture& f, const std::filesystem::path& db) {
   f.service = std::move(*service);
   f.router = std::make_unique<server::Router>();
   server::ApiRoutesConfig routes;
-  routes.io_threads = 1;  // no PDF renders: they start chromium
+  routes.report_limits.pdf = 0;  // no PDF renders: they start chromium
   server::add_api_routes(*f.router, *f.service, routes);
 }
 
