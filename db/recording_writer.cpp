@@ -490,9 +490,9 @@ struct RecordingWriter::Impl {
       }
       next = Clock::now() + interval;
       if (!pending.empty() && pending_since_ns.load() == 0)
-        pending_since_ns.store(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                   Clock::now().time_since_epoch())
-                                   .count());
+        pending_since_ns.store(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+                .count());
       const bool work = !pending.empty() || has_partials();
       if (work && !write_batch(stopping) && stopping) {
         if (++final_attempts < std::max(1, config.shutdown_attempts)) {

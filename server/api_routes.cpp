@@ -32,16 +32,15 @@ bool makes_safer(engine::SessionCommand command) {
 
 void add_command(Router& router, SessionService& service, engine::SessionCommand command) {
   const std::string path = "/api/sessions/{id}/" + std::string(to_string(command));
-  router.add(
-      http::verb::post, path,
-      with_id([&service, command](const RequestContext& c, std::int64_t id) -> Reply {
-        if (auto answered = service.command_live(id, command, c.received_at))
-          return reply(*answered);
-        return Reply::defer([&service, command, id](const RequestContext& later) -> Reply {
-          return reply(service.command(id, command, later.received_at));
-        });
-      }),
-      makes_safer(command) ? RouteThread::io : RouteThread::pool);
+  router.add(http::verb::post, path,
+             with_id([&service, command](const RequestContext& c, std::int64_t id) -> Reply {
+               if (auto answered = service.command_live(id, command, c.received_at))
+                 return reply(*answered);
+               return Reply::defer([&service, command, id](const RequestContext& later) -> Reply {
+                 return reply(service.command(id, command, later.received_at));
+               });
+             }),
+             makes_safer(command) ? RouteThread::io : RouteThread::pool);
 }
 
 // Runs `work` on the pool when there is one, else here; false when the pool is full.

@@ -5,9 +5,9 @@
 
 #include "server/auth_routes.hpp"
 #include "server/auth_service.hpp"
+#include "server/export_routes.hpp"
 #include "server/route_helpers.hpp"
 #include "server/router.hpp"
-#include "server/export_routes.hpp"
 #include "server/session_service.hpp"
 #include "server/work_pool.hpp"
 

@@ -155,7 +155,7 @@ Result<Principal> AuthService::authenticate(const std::string& token) {
 }
 
 std::optional<Principal> AuthService::authenticate_from_memory(const std::string& token,
-                                                              Authenticator::Recency recency) {
+                                                               Authenticator::Recency recency) {
   const auto now = TokenCache::Clock::now();
   if (recency == Authenticator::Recency::current) return token_cache_.find(token, now);
   return token_cache_.find_recent(token, now, std::chrono::seconds(config_.tokens.idle_s));

@@ -112,7 +112,8 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
     auto task = [this, request, remote_address, done] {
       std::string route = "unmatched";
       Upgrade result = decide_upgrade(*request, remote_address, route);
-      record(*request, route, result.refusal ? static_cast<int>(result.refusal->result_int()) : 101);
+      record(*request, route,
+             result.refusal ? static_cast<int>(result.refusal->result_int()) : 101);
       done(std::move(result));
     };
     if (!pool_.try_post(task)) {
@@ -204,8 +205,8 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
         if (job->match.status != Router::MatchStatus::found)
           return finish(job, router_.dispatch(request, std::move(job->match), *principal,
                                               job->remote_address, job->received_at));
-        job->context.emplace(request, job->match.params, *std::move(principal),
-                             job->remote_address, job->received_at);
+        job->context.emplace(request, job->match.params, *std::move(principal), job->remote_address,
+                             job->received_at);
         return finish(job, complete(job, run_handler(*job->match.handler, *job->context)));
       }
       if (job->match.status == Router::MatchStatus::found) {

@@ -272,8 +272,7 @@ void HttpSession<Stream>::do_next_chunk() {
     net::post(self->stream_.get_executor(),
               [self, more = std::move(more)]() mutable { self->send_chunk(std::move(more)); });
   });
-  if (!queued)
-    send_chunk(engine::Error{"busy", "the work pool is full: the download is cut", ""});
+  if (!queued) send_chunk(engine::Error{"busy", "the work pool is full: the download is cut", ""});
 }
 
 template <class Stream>

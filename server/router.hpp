@@ -87,9 +87,9 @@ class Router {
     const Handler* handler = nullptr;  // set when found
     bool is_public = false;            // added with add_public
     RouteThread thread = RouteThread::pool;
-    std::string pattern;               // the matched route's pattern when found
-    RouteParams params;                // path and query parameters when found
-    std::string allow;                 // "GET, POST" when method_not_allowed
+    std::string pattern;  // the matched route's pattern when found
+    RouteParams params;   // path and query parameters when found
+    std::string allow;    // "GET, POST" when method_not_allowed
   };
   // Matches a request target ("/api/x?y=1"); the query part is parsed into params.query. HEAD
   // matches a GET route (the server sends the GET's header without its body).

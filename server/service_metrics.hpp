@@ -37,9 +37,9 @@ struct ServiceMetrics {
   db::RecorderStats writer;
   std::uint64_t audit_dropped = 0;
   engine::LatencyHistogram::Snapshot estop_latency;
-  bool storage_degraded = false;         // telemetry could not be stored for too long
-  std::uint64_t storage_faults = 0;      // times it became so since the start
-  double uncommitted_seconds = 0.0;      // how long the writer's oldest batch has waited
+  bool storage_degraded = false;     // telemetry could not be stored for too long
+  std::uint64_t storage_faults = 0;  // times it became so since the start
+  double uncommitted_seconds = 0.0;  // how long the writer's oldest batch has waited
 };
 
 }  // namespace bead::server

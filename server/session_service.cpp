@@ -8,9 +8,8 @@
 
 #include "db/clock.hpp"
 #include "engine/core/thread_name.hpp"
-#include "server/log.hpp"
-#include "server/router.hpp"
 #include "server/json_reader.hpp"
+#include "server/log.hpp"
 #include "server/patient_input.hpp"
 #include "server/patient_report.hpp"
 #include "server/plan_json.hpp"
@@ -18,6 +17,7 @@
 #include "server/progress_json.hpp"
 #include "server/realtime_boost.hpp"
 #include "server/record_json.hpp"
+#include "server/router.hpp"
 #include "server/session_report.hpp"
 #include "server/telemetry_frames.hpp"
 #include "server/trial_path.hpp"
@@ -93,7 +93,8 @@ void SessionService::finish(std::int64_t id, std::shared_ptr<engine::Session> se
     update.end_t_s = session->t_s();
     if (session->config().pacing == engine::Pacing::realtime)
       update.deadline_misses = static_cast<int>(session->deadline_misses());
-    const bool stored = static_cast<bool>(pump_store_->set_session_state(id, session->state(), update));
+    const bool stored =
+        static_cast<bool>(pump_store_->set_session_state(id, session->state(), update));
     const bool flushed = stored && static_cast<bool>(writer_->flush());
     auto entry = live_entry(id);
     if (!entry) return;
@@ -108,8 +109,8 @@ void SessionService::finish(std::int64_t id, std::shared_ptr<engine::Session> se
                                  [this] { return watchdog_stop_; }))
       finish(id, session);
   });
-  if (!queued) log_error("the finisher's queue is full: session " + std::to_string(id) +
-                         " stays unsettled");
+  if (!queued)
+    log_error("the finisher's queue is full: session " + std::to_string(id) + " stays unsettled");
 }
 
 void SessionService::watch_storage() {

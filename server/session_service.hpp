@@ -145,7 +145,7 @@ class SessionService {
     std::atomic<bool> settled{false};      // ended, and the writer has committed all it recorded
     std::mutex mutex;
     std::condition_variable settled_cv;
-    std::string ended_at;  // when this process first saw it terminal, until the record has it
+    std::string ended_at;   // when this process first saw it terminal, until the record has it
     nlohmann::json record;  // the session as stored when it started (fixed; live fields apart)
   };
   // The live figures (state, times, trials) over the stored ones of `j`.
@@ -162,8 +162,8 @@ class SessionService {
   // so that a read after "completed" or "aborted" sees every trial, event and sample.
   void settle(std::int64_t id);
 
-  std::mutex start_mutex_;  // one start at a time (it writes the store)
-  std::mutex live_mutex_;   // never held across the store: commands take it
+  std::mutex start_mutex_;      // one start at a time (it writes the store)
+  std::mutex live_mutex_;       // never held across the store: commands take it
   bool shutting_down_ = false;  // guarded by live_mutex_
   std::map<std::int64_t, std::shared_ptr<LiveSession>> live_;
   std::unique_ptr<db::Store> pump_store_;   // finisher thread only: a session's final row

@@ -19,9 +19,9 @@
 namespace bead::server {
 
 struct WorkPoolConfig {
-  int threads = 4;                // at least 1
-  std::size_t queue_limit = 256;  // tasks waiting for a thread; more are refused
-  std::string name = "bead-work"; // threads are named <name><i> (top -H, perf)
+  int threads = 4;                 // at least 1
+  std::size_t queue_limit = 256;   // tasks waiting for a thread; more are refused
+  std::string name = "bead-work";  // threads are named <name><i> (top -H, perf)
 };
 
 class WorkPool {
@@ -42,9 +42,9 @@ class WorkPool {
 
   struct Figures {
     std::size_t threads = 0;
-    std::size_t queued = 0;    // waiting now
-    std::size_t running = 0;   // running now
-    std::uint64_t refused = 0; // since the start
+    std::size_t queued = 0;     // waiting now
+    std::size_t running = 0;    // running now
+    std::uint64_t refused = 0;  // since the start
   };
   Figures figures() const;
 
