@@ -8,9 +8,12 @@
 
 #include "server/access_policy.hpp"
 #include "server/export_routes.hpp"
+#include "server/internal_error.hpp"
 #include "server/json_reader.hpp"
 #include "server/live_view_registry.hpp"
+#include "server/own_host.hpp"
 #include "server/plan_json.hpp"
+#include "server/request_id.hpp"
 #include "server/route_helpers.hpp"
 #include "server/trajectory_json.hpp"
 #include "server/ws_command_message.hpp"
@@ -54,8 +57,11 @@ bool run_blocking(WorkPool* pool, std::function<void()> work) {
 
 json command_result(const std::string& name, const engine::Result<json>& done) {
   json result = {{"type", "command_result"}, {"command", name}, {"ok", bool(done)}};
-  if (!done)
-    result["error"] = error_object(done.error().code, done.error().message, done.error().field);
+  if (done) return result;
+  // The same error as over HTTP: a 500's detail stays in the log under a request id.
+  const Reply shown = without_internal_detail(error_reply(done.error()), next_request_id(), "WS",
+                                              "/ws/sessions/{id} " + name);
+  result["error"] = json::parse(shown.body(), nullptr, false).value("error", json::object());
   return result;
 }
 
@@ -82,13 +88,18 @@ Result<json> trajectory_preview(const json& body) {
   return trajectory_preview_json(*trajectory, *times);
 }
 
-bool origin_allowed(const Request& request, const std::vector<std::string>& allowed) {
+bool origin_allowed(const Request& request, const ApiRoutesConfig& config) {
   const auto origin = request.find(http::field::origin);
   if (origin == request.end()) return true;
   const std::string_view value = origin->value();
+  const auto& allowed = config.allowed_origins;
   if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return true;
   const auto host = request.find(http::field::host);
   if (host == request.end()) return false;
+  // The server's own origin, as long as the Host is a name of this server's.
+  std::vector<std::string> names = config.public_hosts;
+  for (const auto& o : allowed) names.push_back(origin_host(o));
+  if (!host_is_ours(host->value(), names)) return false;
   const std::string own(host->value());
   return value == "http://" + own || value == "https://" + own;
 }
@@ -112,7 +123,7 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
       note(static_cast<int>(res.result_int()));
       return res;
     };
-    if (!origin_allowed(c.request, config.allowed_origins)) {
+    if (!origin_allowed(c.request, config)) {
       return refuse(error_response(http::status::forbidden, "forbidden",
                                    "WebSocket connections from this Origin are not allowed (see "
                                    "bead serve --allowed-origin)",

@@ -30,6 +30,9 @@ struct ApiRoutesConfig {
   // the Host the request was sent to) or one of these ("http://clinic.example:8080"); others
   // are refused with 403. Clients that send no Origin (not browsers) still need a token.
   std::vector<std::string> allowed_origins;
+  // Names of this server beyond IP literals, "localhost" and the machine's name, for that
+  // own-origin check (server/own_host.hpp): the names clients use to reach it.
+  std::vector<std::string> public_hosts;
   int max_websockets_per_user = 16;  // more at once: 429
 };
 

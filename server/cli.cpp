@@ -50,6 +50,7 @@ struct ServeOptions {
   std::string tls_cert_file;  // both or neither: https:// and wss:// instead of http:// and ws://
   std::string tls_key_file;
   std::vector<std::string> allowed_origins;
+  std::vector<std::string> public_hosts;
   int token_idle_s = db::TokenPolicy{}.idle_s;
   int token_lifetime_s = db::TokenPolicy{}.absolute_s;
   int read_timeout_s = 30;
@@ -162,6 +163,7 @@ int run_serve(const ServeOptions& options) {
   routes.pool = &work;
   routes.auth = auth->get();
   routes.allowed_origins = options.allowed_origins;
+  routes.public_hosts = options.public_hosts;
   routes.max_websockets_per_user = options.max_websockets_per_user;
   add_api_routes(router, **service, routes);
   add_metrics_route(router, MetricsSources{service->get(), &http_metrics});
@@ -269,6 +271,10 @@ int run_cli(int argc, char** argv) {
   serve_cmd->add_option("--allowed-origin", serve.allowed_origins,
                         "Another origin whose pages may open the WebSocket (repeatable; the "
                         "server's own origin always may)");
+  serve_cmd->add_option("--public-host", serve.public_hosts,
+                        "A name clients reach this server by (repeatable): the dashboard's "
+                        "WebSocket is refused when the Host is none of these, an IP address, "
+                        "localhost or the machine's name (DNS rebinding)");
   serve_cmd
       ->add_option("--token-idle-seconds", serve.token_idle_s,
                    "A login token expires after this long unused")

@@ -107,13 +107,16 @@ inline double own_cpu_s() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-// `bead serve` on 127.0.0.1, an ephemeral port, a database in a fresh temporary directory.
+// `bead serve` on 127.0.0.1, an ephemeral port, a database in a fresh temporary directory (or
+// in `dir`, which it then leaves in place but empties).
 class ServerProcess {
  public:
-  ServerProcess(const std::string& binary, const std::vector<std::string>& extra_args) {
+  ServerProcess(const std::string& binary, const std::vector<std::string>& extra_args,
+                const std::string& dir = "")
+      : own_dir_(dir.empty()) {
     char dir_template[] = "/tmp/bead-bench-XXXXXX";
-    if (!mkdtemp(dir_template)) fail("mkdtemp failed");
-    dir_ = dir_template;
+    if (dir.empty() && !mkdtemp(dir_template)) fail("mkdtemp failed");
+    dir_ = dir.empty() ? std::string(dir_template) : dir;
     int out[2];
     if (pipe(out) != 0) fail("pipe failed");
     // Every subscriber is the admin: lift the per-user cap on live views (16).
@@ -163,7 +166,12 @@ class ServerProcess {
   ~ServerProcess() {
     stop();
     std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
+    if (own_dir_) {
+      std::filesystem::remove_all(dir_, ec);
+    } else {
+      for (const auto& e : std::filesystem::directory_iterator(dir_, ec))
+        std::filesystem::remove_all(e.path(), ec);
+    }
   }
 
   // SIGTERM and wait; the exit status and how long the shutdown took.
@@ -183,6 +191,7 @@ class ServerProcess {
 
   unsigned short port() const { return port_; }
   pid_t pid() const { return pid_; }
+  std::string db_path() const { return dir_ + "/bead.db"; }
   const std::string& admin_password() const { return password_; }
   std::uintmax_t db_bytes() const {
     std::uintmax_t total = 0;
@@ -193,6 +202,7 @@ class ServerProcess {
   }
 
  private:
+  bool own_dir_ = true;
   std::string dir_;
   pid_t pid_ = -1;
   FILE* stdout_ = nullptr;

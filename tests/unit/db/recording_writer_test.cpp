@@ -292,6 +292,31 @@ TEST_F(RecordingWriterTest, OverflowIsCountedAndSubmitNeverWaitsOnTheDisk) {
   EXPECT_TRUE(writer.submit_samples(session, std::span(samples).subspan(500, 100)));
 }
 
+TEST_F(RecordingWriterTest, UncommittedForTellsHowLongTheOldestDataHasWaited) {
+  const auto session = new_session();
+  RecorderConfig config;
+  config.batch_interval_ms = 10;
+  config.open_options.busy_timeout_ms = 20;
+  RecordingWriter writer(path_, config);
+  EXPECT_FALSE(writer.uncommitted_for()) << "nothing waits";
+
+  auto blocker = Database::open(path_);
+  ASSERT_TRUE(blocker.ok());
+  ASSERT_TRUE(blocker->connection().exec("BEGIN IMMEDIATE").ok());
+  std::vector<Sample> samples;
+  for (int k = 0; k < 100; ++k) samples.push_back(make_sample(k));
+  ASSERT_TRUE(writer.submit_samples(session, samples));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto waited = writer.uncommitted_for();
+  ASSERT_TRUE(waited) << "the batch cannot be committed";
+  EXPECT_GE(*waited, std::chrono::milliseconds(200));
+
+  ASSERT_TRUE(blocker->connection().exec("ROLLBACK").ok());
+  ASSERT_TRUE(writer.flush().ok());
+  EXPECT_FALSE(writer.uncommitted_for()) << "committed: nothing waits any more";
+  expect_samples(read_samples(session), 0, 100);
+}
+
 TEST_F(RecordingWriterTest, UnknownSessionIsRejectedWithoutLosingOthers) {
   const auto session = new_session();
   RecordingWriter writer(path_);

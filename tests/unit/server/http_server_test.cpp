@@ -4,9 +4,13 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include "test_client.hpp"
 
@@ -71,7 +75,7 @@ TEST(HttpServer, UnknownIs404WrongVerbIs405) {
   const auto wrong = client.request(http::verb::delete_, "/api/patients/1/sessions");
   EXPECT_EQ(wrong.result(), http::status::method_not_allowed);
   EXPECT_EQ(body_of(wrong)["error"]["code"], "method_not_allowed");
-  EXPECT_EQ(wrong[http::field::allow], "GET");
+  EXPECT_EQ(wrong[http::field::allow], "GET, HEAD");
   const auto ws_plain = client.request(http::verb::get, "/ws/nothing");
   EXPECT_EQ(ws_plain.result(), http::status::not_found);
 }
@@ -375,6 +379,152 @@ TEST(HttpServer, RunReturnsAfterStopFromAnotherThread) {
   server.stop();
   runner.join();
   EXPECT_TRUE(returned);
+}
+
+}  // namespace
+}  // namespace bead::server
+
+namespace bead::server {
+namespace {
+
+// Every pool thread held until released; the io routes must answer meanwhile.
+struct Blocker {
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool open = false;
+  std::atomic<int> waiting{0};
+  void wait() {
+    waiting.fetch_add(1);
+    std::unique_lock lock(mutex);
+    cv.wait(lock, [&] { return open; });
+  }
+  void release() {
+    {
+      std::lock_guard lock(mutex);
+      open = true;
+    }
+    cv.notify_all();
+  }
+};
+
+Router blocking_router(Blocker& blocker) {
+  Router router;
+  router.add(http::verb::get, "/api/slow", [&blocker](const RequestContext&) {
+    blocker.wait();
+    return json_response(http::status::ok, {{"slow", true}});
+  });
+  router.add(
+      http::verb::post, "/api/estop",
+      [](const RequestContext& c) {
+        return json_response(http::status::ok, {{"user", c.principal ? c.principal->user : ""}});
+      },
+      RouteThread::io);
+  router.add(
+      http::verb::post, "/api/deferred",
+      [](const RequestContext&) {
+        return Reply::defer([](const RequestContext&) {
+          return json_response(http::status::ok, {{"later", true}});
+        });
+      },
+      RouteThread::io);
+  return router;
+}
+
+TEST(HttpServerPool, AnIoRouteAnswersWhileEveryPoolThreadWaits) {
+  Blocker blocker;
+  Router router = blocking_router(blocker);
+  ServerConfig config;
+  config.work = WorkPoolConfig{2, 8, "test-work"};
+  RunningServer server{router, config};
+  std::vector<std::thread> slow;
+  std::atomic<int> slow_ok{0};
+  for (int i = 0; i < 2; ++i) {
+    slow.emplace_back([&] {
+      HttpClient c{server.port()};
+      if (c.request(http::verb::get, "/api/slow").result() == http::status::ok)
+        slow_ok.fetch_add(1);
+    });
+  }
+  ASSERT_TRUE(eventually([&] { return blocker.waiting.load() == 2; }));
+  HttpClient client{server.port()};
+  const auto res = client.request(http::verb::post, "/api/estop");
+  EXPECT_EQ(res.result(), http::status::ok);
+  EXPECT_EQ(body_of(res)["user"], "local") << "authenticated from memory";
+  blocker.release();
+  for (auto& t : slow) t.join();
+  EXPECT_EQ(slow_ok.load(), 2);
+  const auto later = client.request(http::verb::post, "/api/deferred");
+  EXPECT_EQ(body_of(later)["later"], true) << "a deferred reply is finished on the pool";
+}
+
+TEST(HttpServerPool, AFullPoolAnswers503BusyWithRetryAfter) {
+  Blocker blocker;
+  Router router = blocking_router(blocker);
+  ServerConfig config;
+  config.work = WorkPoolConfig{1, 1, "test-work"};
+  RunningServer server{router, config};
+  std::vector<std::thread> slow;
+  for (int i = 0; i < 2; ++i)
+    slow.emplace_back([&] { HttpClient{server.port()}.request(http::verb::get, "/api/slow"); });
+  ASSERT_TRUE(eventually([&] { return blocker.waiting.load() == 1; }));
+  std::this_thread::sleep_for(50ms);  // the second waits in the queue
+  HttpClient client{server.port()};
+  const auto res = client.request(http::verb::get, "/api/slow");
+  EXPECT_EQ(res.result(), http::status::service_unavailable);
+  EXPECT_EQ(body_of(res)["error"]["code"], "busy");
+  EXPECT_EQ(res[http::field::retry_after], "1");
+  blocker.release();
+  for (auto& t : slow) t.join();
+}
+
+TEST(HttpServerPool, EveryAnswerNamesItsRequestIdAndA500HidesItsDetail) {
+  Router router = api_router();
+  RunningServer server{router};
+  HttpClient client{server.port()};
+  const auto ok = client.request(http::verb::get, "/healthz");
+  const auto boom = client.request(http::verb::get, "/api/boom");
+  EXPECT_FALSE(ok["X-Request-Id"].empty());
+  EXPECT_NE(ok["X-Request-Id"], boom["X-Request-Id"]);
+  EXPECT_EQ(body_of(boom)["error"]["request_id"], std::string(boom["X-Request-Id"]));
+}
+
+TEST(HttpServerPool, HeadOfAGetRouteSendsItsHeaderWithoutTheBody) {
+  Router router = api_router();
+  RunningServer server{router};
+  HttpClient client{server.port()};
+  const auto get = client.request(http::verb::get, "/api/patients/7/sessions");
+  const auto head = client.request(http::verb::head, "/api/patients/7/sessions");
+  EXPECT_EQ(head.result(), http::status::ok);
+  EXPECT_EQ(head[http::field::content_length], std::to_string(get.body().size()));
+  EXPECT_TRUE(head.body().empty());
+}
+
+TEST(HttpServerPool, AnUnsupportedTransferEncodingIs400AndClosesTheConnection) {
+  Router router = api_router();
+  RunningServer server{router};
+  for (const std::string coding : {"xchunked", "gzip", "chunked, identity", "identity"}) {
+    HttpClient client{server.port()};
+    ASSERT_FALSE(client.connect());
+    // Were the body read as a second request, the smuggled GET would be answered too.
+    const std::string smuggled = "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+    ClientResponse res;
+    ASSERT_FALSE(client.write_and_read("POST /api/echo HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: " +
+                                           coding + "\r\n\r\n" + smuggled,
+                                       res))
+        << coding;
+    EXPECT_EQ(res.result(), http::status::bad_request) << coding;
+    EXPECT_EQ(body_of(res)["error"]["code"], "bad_request") << coding;
+    EXPECT_TRUE(client.closed_by_server()) << coding << ": the connection must be closed";
+  }
+  HttpClient chunked{server.port()};
+  ASSERT_FALSE(chunked.connect());
+  ClientResponse res;
+  ASSERT_FALSE(
+      chunked.write_and_read("POST /api/echo HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: "
+                             "chunked\r\n\r\n2\r\nhi\r\n0\r\n\r\n",
+                             res));
+  EXPECT_EQ(res.result(), http::status::ok);
+  EXPECT_EQ(res.body(), "hi");
 }
 
 }  // namespace

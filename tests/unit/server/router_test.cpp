@@ -70,7 +70,7 @@ TEST(Router, UnknownPathIs404AndWrongVerbIs405) {
   const auto wrong = router.dispatch(make_request(http::verb::put, "/api/sessions/3"), {}, "");
   EXPECT_EQ(wrong.result(), http::status::method_not_allowed);
   EXPECT_EQ(body_of(wrong)["error"]["code"], "method_not_allowed");
-  EXPECT_EQ(wrong[http::field::allow], "DELETE, GET");
+  EXPECT_EQ(wrong[http::field::allow], "DELETE, GET, HEAD");
 
   // A trailing slash, an empty param or a longer path do not match.
   EXPECT_EQ(router.match(http::verb::get, "/api/sessions/3/").status,

@@ -19,6 +19,18 @@ TEST(TokenCache, RemembersAValidTokenForItsTtlOnly) {
   EXPECT_FALSE(cache.find("tok", t0 + 1000ms));
 }
 
+TEST(TokenCache, ForStoppingATokenIsRememberedPastTheTtlUntilItIsForgotten) {
+  TokenCache cache(1000ms);
+  const auto t0 = TokenCache::Clock::now();
+  cache.put("tok", kAnn, cache.generation(), t0);
+  EXPECT_FALSE(cache.find("tok", t0 + 5s)) << "an ordinary request asks the database again";
+  ASSERT_TRUE(cache.find_recent("tok", t0 + 5s, 1800s));
+  EXPECT_EQ(cache.find_recent("tok", t0 + 5s, 1800s)->user, "ann");
+  EXPECT_FALSE(cache.find_recent("tok", t0 + 1800s, 1800s)) << "not past the idle time";
+  cache.forget_user("ann");
+  EXPECT_FALSE(cache.find_recent("tok", t0 + 5s, 1800s)) << "nor once revoked";
+}
+
 TEST(TokenCache, LogoutAndUserRevocationForgetAtOnce) {
   TokenCache cache(1000ms);
   const auto t0 = TokenCache::Clock::now();
