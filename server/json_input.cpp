@@ -4,6 +4,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "server/json_document.hpp"
+
 namespace bead::server {
 
 engine::Result<nlohmann::json> read_json_input(const std::string& path, const std::string& what) {
@@ -16,16 +18,9 @@ engine::Result<nlohmann::json> read_json_input(const std::string& path, const st
     if (!in) return engine::Error{"cannot_read", "cannot read the " + what + " " + source, what};
     text << in.rdbuf();
   }
-  try {
-    return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {
-    // "[json.exception.parse_error.101] parse error at line 1, column 3: ..." without the tag.
-    std::string why = e.what();
-    if (const auto tag_end = why.find("] "); why.starts_with("[json.") && tag_end != why.npos)
-      why = why.substr(tag_end + 2);
-    return engine::Error{"malformed_json",
-                         "the " + what + " " + source + " is not valid JSON: " + why, what};
-  }
+  auto document = parse_json_document(text.str(), "the " + what + " " + source);
+  if (!document) return engine::Error{document.error().code, document.error().message, what};
+  return document;
 }
 
 }  // namespace bead::server

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "server/value_excerpt.hpp"
+
 namespace bead::server {
 namespace {
 
@@ -45,7 +47,8 @@ void JsonReader::only(const std::vector<std::string_view>& known) {
     if (std::find(known.begin(), known.end(), key) == known.end()) {
       std::string list;
       for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      fail(field(key), "unknown_field", "is not a known field (known: " + list + ")");
+      // A key can be as long as the body: the error names it by an excerpt.
+      fail(field(excerpt(key)), "unknown_field", "is not a known field (known: " + list + ")");
       return;
     }
   }
@@ -77,7 +80,7 @@ double JsonReader::number(std::string_view name, std::optional<double> fallback,
   if (!std::isfinite(d) || d < min || d > max) {
     fail(field(name), "invalid_field",
          "must be between " + format_number(min) + " and " + format_number(max) + " (got " +
-             v->dump() + ")");
+             value_excerpt(*v) + ")");
     return fallback.value_or(0.0);
   }
   return d;
@@ -88,7 +91,7 @@ double JsonReader::finite_number(std::string_view name, std::optional<double> fa
   if (!v) return fallback.value_or(0.0);
   const double d = v->is_number() ? v->get<double>() : 0.0;
   if (!v->is_number() || !std::isfinite(d)) {
-    fail(field(name), "invalid_field", "must be a finite number (got " + v->dump() + ")");
+    fail(field(name), "invalid_field", "must be a finite number (got " + value_excerpt(*v) + ")");
     return fallback.value_or(0.0);
   }
   return d;
@@ -167,7 +170,7 @@ std::string JsonReader::one_of(std::string_view name, std::optional<std::string>
     const std::string s = v->get<std::string>();
     if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
   }
-  fail(field(name), "invalid_field", "must be one of " + list + " (got " + v->dump() + ")");
+  fail(field(name), "invalid_field", "must be one of " + list + " (got " + value_excerpt(*v) + ")");
   return fallback.value_or("");
 }
 

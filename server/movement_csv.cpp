@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/core/number_text.hpp"
+#include "server/value_excerpt.hpp"
 
 namespace bead::server {
 namespace {
@@ -53,7 +54,7 @@ engine::Result<engine::SampledPath> read_movement_csv(std::istream& in) {
       if (header[i] == kColumns[c]) found = i;
     if (found == header.size()) {
       return line_error(1, "the header has no column '" + std::string(kColumns[c]) +
-                               "' (expected t,x,y,z; got '" + text + "')");
+                               "' (expected t,x,y,z; got '" + excerpt(text) + "')");
     }
     column[c] = found;
   }
@@ -73,8 +74,8 @@ engine::Result<engine::SampledPath> read_movement_csv(std::istream& in) {
       const std::string_view cell = cells[column[c]];
       const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v[c]);
       if (ec != std::errc() || end != cell.data() + cell.size() || !std::isfinite(v[c])) {
-        return line_error(line, std::string(kColumns[c]) + " is not a finite number: '" +
-                                    std::string(cell) + "'");
+        return line_error(
+            line, std::string(kColumns[c]) + " is not a finite number: '" + excerpt(cell) + "'");
       }
     }
     if (!times.empty() && !(v[0] > times.back())) {

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "server/json_reader.hpp"
+#include "server/value_excerpt.hpp"
 
 namespace bead::server {
 namespace {
@@ -98,7 +99,7 @@ Result<db::PatientFilter> patient_filter_from_query(const RouteParams& params) {
   if (auto include = params.query_param("include_disabled")) {
     if (*include != "true" && *include != "false") {
       return engine::invalid("include_disabled", "include_disabled must be true or false (got '" +
-                                                     std::string(*include) + "')");
+                                                     excerpt(*include) + "')");
     }
     filter.include_disabled = *include == "true";
   }

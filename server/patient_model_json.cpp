@@ -1,6 +1,7 @@
 #include "server/patient_model_json.hpp"
 
 #include "server/json_reader.hpp"
+#include "server/value_excerpt.hpp"
 
 namespace bead::server {
 namespace {
@@ -36,7 +37,7 @@ void read_intent(JsonReader& parent, engine::IntentConfig& intent) {
         v[i].get<long long>() > kMaxTargetIndex) {
       parent.fail(index_field(field, i), "invalid_field",
                   "must be a target index from 0 to " + std::to_string(kMaxTargetIndex) + " (got " +
-                      v[i].dump() + ")");
+                      value_excerpt(v[i]) + ")");
       return;
     }
     intent.targets.push_back(static_cast<std::int32_t>(v[i].get<long long>()));

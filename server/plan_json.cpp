@@ -15,6 +15,7 @@
 #include "server/json_reader.hpp"
 #include "server/plan_paths.hpp"
 #include "server/trajectory_json.hpp"
+#include "server/value_excerpt.hpp"
 
 namespace bead::server {
 namespace {
@@ -97,7 +98,8 @@ void only_fields(JsonReader& r, ExerciseKind kind, TherapyMode mode) {
       what += "; " + key + " is for mode \"active\"";
     std::string list;
     for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-    r.fail(r.field(key), "unknown_field", "is not a field of " + what + " (known: " + list + ")");
+    r.fail(r.field(excerpt(key)), "unknown_field",
+           "is not a field of " + what + " (known: " + list + ")");
     return;
   }
 }

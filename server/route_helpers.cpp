@@ -3,6 +3,9 @@
 #include <charconv>
 #include <string>
 
+#include "server/json_document.hpp"
+#include "server/value_excerpt.hpp"
+
 namespace bead::server {
 
 using engine::Error;
@@ -36,7 +39,7 @@ engine::Result<std::int64_t> id_param(const RequestContext& c, std::string_view 
   std::int64_t id = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
   if (ec != std::errc() || end != text.data() + text.size() || id <= 0)
-    return Error{"not_found", "no resource with id '" + std::string(text) + "'", ""};
+    return Error{"not_found", "no resource with id '" + excerpt(text) + "'", ""};
   return id;
 }
 
@@ -45,15 +48,15 @@ engine::Result<std::int64_t> index_param(const RequestContext& c, std::string_vi
   std::int64_t index = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), index);
   if (ec != std::errc() || end != text.data() + text.size() || index < 0)
-    return Error{"not_found", "no " + std::string(name) + " '" + std::string(text) + "'",
+    return Error{"not_found", "no " + std::string(name) + " '" + excerpt(text) + "'",
                  std::string(name)};
   return index;
 }
 
 engine::Result<nlohmann::json> body_json(const RequestContext& c) {
-  nlohmann::json body = nlohmann::json::parse(c.request.body(), nullptr, false);
-  if (body.is_discarded()) return Error{"malformed_json", "the request body is not valid JSON", ""};
-  if (!body.is_object())
+  auto body = parse_json_document(c.request.body(), "the request body");
+  if (!body) return body.error();
+  if (!body->is_object())
     return Error{"malformed_json", "the request body must be a JSON object", ""};
   return body;
 }

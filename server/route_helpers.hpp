@@ -22,7 +22,8 @@ Response error_reply(const engine::Error& error);
 // A result as a JSON reply: the value with `ok`, or the error.
 Response reply(const engine::Result<nlohmann::json>& result, http::status ok = http::status::ok);
 
-// The request body as a JSON object; "malformed_json" when it is not JSON or not an object.
+// The request body as a JSON object (parse_json_document); "malformed_json" when it is not JSON,
+// nests too deep, repeats a key, or is not an object.
 engine::Result<nlohmann::json> body_json(const RequestContext& c);
 
 // The path parameter `name` as a positive id; "not_found" otherwise.

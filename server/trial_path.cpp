@@ -9,6 +9,7 @@
 #include "server/json_reader.hpp"
 #include "server/plan_preview.hpp"
 #include "server/record_json.hpp"
+#include "server/value_excerpt.hpp"
 
 namespace bead::server {
 namespace {
@@ -58,7 +59,7 @@ Result<double> trial_path_rate_from_query(const RouteParams& params) {
   if (ec != std::errc() || end != text->data() + text->size() || !std::isfinite(rate) ||
       rate < 1.0 || rate > kMaxTrialPathRateHz) {
     return engine::invalid(
-        "rate_hz", "rate_hz must be a number from 1 to 1000 (got '" + std::string(*text) + "')");
+        "rate_hz", "rate_hz must be a number from 1 to 1000 (got '" + excerpt(*text) + "')");
   }
   return rate;
 }

@@ -169,5 +169,66 @@ TEST(JsonReaderOnly, InitializerListAgreesWithVector) {
   EXPECT_EQ(list_reader.error()->message, vector_reader.error()->message);
 }
 
+// A received value is never echoed whole: a field of the wrong type holding a huge string (or a
+// huge unknown key) gives a message of a few dozen characters, the value cut to an excerpt.
+TEST(JsonReaderMessages, AHugeValueInAWrongTypedFieldGivesAShortMessage) {
+  const std::string huge(1'000'000, 'x');
+  json j = json::object();
+  j["kind"] = huge;
+  j["duration_s"] = huge;
+  j["list"] = json::array();
+  for (int i = 0; i < 100'000; ++i) j["list"].push_back(huge.substr(0, 10));
+
+  JsonReader finite(j, "spec");
+  finite.finite_number("duration_s", std::nullopt);
+  ASSERT_FALSE(finite.ok());
+  EXPECT_EQ(finite.error()->field, "spec.duration_s");
+  EXPECT_LT(finite.error()->message.size(), 120u) << finite.error()->message;
+  EXPECT_NE(finite.error()->message.find("(got \"" + std::string(40, 'x') + "…\")"),
+            std::string::npos)
+      << finite.error()->message;
+
+  JsonReader choice(j, "spec");
+  choice.one_of("kind", std::nullopt, {"min_jerk", "quintic"});
+  ASSERT_FALSE(choice.ok());
+  EXPECT_LT(choice.error()->message.size(), 160u) << choice.error()->message;
+
+  JsonReader list(j, "spec");
+  list.one_of("list", std::nullopt, {"min_jerk"});
+  ASSERT_FALSE(list.ok());
+  EXPECT_NE(list.error()->message.find("(got an array of 100000 entries)"), std::string::npos)
+      << list.error()->message;
+
+  JsonReader number(j, "spec");
+  number.number("duration_s", std::nullopt, 0.0, 1.0);
+  ASSERT_FALSE(number.ok());
+  EXPECT_LT(number.error()->message.size(), 100u) << number.error()->message;
+
+  json keyed = json::object();
+  keyed[huge] = 1;
+  JsonReader unknown(keyed, "spec");
+  unknown.only({"kind"});
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.error()->code, "unknown_field");
+  EXPECT_EQ(unknown.error()->field, "spec." + std::string(40, 'x') + "…");
+  EXPECT_LT(unknown.error()->message.size(), 160u) << unknown.error()->message;
+}
+
+TEST(JsonReaderMessages, ShortValuesAreShownWhole) {
+  const json j = json::parse(R"({"kind": "zigzag", "n": [1, 2], "o": {"a": 1}, "b": true})");
+  JsonReader r(j, "");
+  r.one_of("kind", std::nullopt, {"min_jerk"});
+  EXPECT_EQ(r.error()->message, R"(kind must be one of "min_jerk" (got "zigzag"))");
+  JsonReader a(j, "");
+  a.finite_number("n", std::nullopt);
+  EXPECT_EQ(a.error()->message, "n must be a finite number (got an array of 2 entries)");
+  JsonReader o(j, "");
+  o.finite_number("o", std::nullopt);
+  EXPECT_EQ(o.error()->message, "o must be a finite number (got an object of 1 field)");
+  JsonReader b(j, "");
+  b.finite_number("b", std::nullopt);
+  EXPECT_EQ(b.error()->message, "b must be a finite number (got true)");
+}
+
 }  // namespace
 }  // namespace bead::server

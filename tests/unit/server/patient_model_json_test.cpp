@@ -61,5 +61,11 @@ TEST(PatientModelJson, RejectionsNameTheField) {
   EXPECT_EQ(model_error(R"({"mass_kg": 3})").field, "patient_model.mass_kg");
 }
 
+TEST(PatientModelJson, AHugeIntentEntryGivesAShortMessage) {
+  const auto e = model_error(R"({"intent": [0, ")" + std::string(500'000, '7') + R"("]})");
+  EXPECT_EQ(e.field, "patient_model.intent[1]");
+  EXPECT_LT(e.message.size(), 160u) << e.message;
+}
+
 }  // namespace
 }  // namespace bead::server

@@ -675,5 +675,18 @@ TEST(PlanJson, ReviewedGapsAreRefused) {
   EXPECT_NE(too_many.message.find("more than 2000"), std::string::npos) << too_many.message;
 }
 
+TEST(PlanJson, AHugeUnknownKeyOrKindGivesAShortMessage) {
+  const std::string huge(500'000, 'k');
+  const auto key =
+      plan_error(R"({"exercises": [{"kind": "point_to_point", "targets": [[0.12, 0, 0]], ")" +
+                 huge + R"(": 1}]})");
+  EXPECT_EQ(key.code, "unknown_field");
+  EXPECT_EQ(key.field, "plan.exercises[0]." + std::string(40, 'k') + "…");
+  EXPECT_LT(key.message.size(), 400u) << key.message;
+  const auto kind = plan_error(R"({"exercises": [{"kind": ")" + huge + R"("}]})");
+  EXPECT_EQ(kind.field, "plan.exercises[0].kind");
+  EXPECT_LT(kind.message.size(), 200u) << kind.message;
+}
+
 }  // namespace
 }  // namespace bead::server
