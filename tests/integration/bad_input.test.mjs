@@ -1,15 +1,17 @@
 // Bad input gets the documented error shape and status (docs/api.md "Errors"), naming the
 // field; unknown ids get 404; invalid state changes get 409; an oversized body gets 413; and
-// nothing stored is changed by any of it.
+// nothing stored is changed by any of it. Hostile JSON (nested 60,000 levels deep, a repeated
+// key) is refused with 400 while the parse is still shallow, by the server and the command line.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
+import fs from 'node:fs';
 import path from 'node:path';
 
 import { startServer, makeTempDir } from './lib/server.mjs';
 import { openWs } from './lib/ws_client.mjs';
 import {
   DEMO_PLAN, LIMP, clone, expectJson, expectError, createPatient, createSession, command,
-  waitForState, waitForSettled, getCsv, sha256,
+  waitForState, waitForSettled, getCsv, sha256, getSession, runBead,
 } from './lib/bead.mjs';
 
 const MiB = 1024 * 1024;
@@ -210,5 +212,124 @@ describe('bad input: errors name the field and change nothing', () => {
       assert.deepEqual(after1[k], before1[k], `after the bad requests: expected ${k} unchanged`);
     }
     assert.equal(after1.patients.patients.length, 1, `after the bad requests: expected still 1 patient, got ${after1.patients.patients.length}`);
+  });
+});
+
+// 60,000 levels: 120 KB of brackets, or 360 KB of {"a": … }, well under the 1 MiB body limit;
+// before the depth limit this overflowed an io thread's stack.
+const DEEP = 60_000;
+const deepArrays = (n = DEEP) => '['.repeat(n) + ']'.repeat(n);
+const deepObjects = (n = DEEP) => '{"a":'.repeat(n - 1) + '{}' + '}'.repeat(n - 1);
+const LIMIT_MESSAGE = /nested deeper than the limit of 64 levels/;
+
+describe('hostile JSON: nesting beyond 64 levels and repeated keys are refused', () => {
+  let tmp;
+  let server;
+  let patient;
+
+  const raw = (p, body, opts = {}) => server.request('POST', p, { ...opts, body, headers: { 'Content-Type': 'application/json' } });
+
+  before(async () => {
+    tmp = makeTempDir('bead-it-hostile-');
+    server = await startServer({ dbPath: path.join(tmp.dir, 'bead.db'), dir: tmp.dir });
+    patient = await createPatient(server, { display_name: 'DEEP-1' });
+  });
+
+  after(async () => {
+    if (server) {
+      const exit = await server.stop();
+      assert.equal(exit.killed, false, `expected bead serve to exit within 5 s of SIGTERM; it had to be killed. Log:\n${server.logTail()}`);
+    }
+    tmp?.cleanup();
+  });
+
+  test('a body nested 60,000 levels deep in a field → 400 malformed_json naming the limit; the server and a realtime session go on', async () => {
+    // A long realtime session, running (and watched) while the deep bodies arrive.
+    const plan = clone(DEMO_PLAN);
+    plan.exercises[0].repetitions = 40;
+    const rt = await createSession(server, patient.id, { pacing: 'realtime', plan });
+    const ws = await server.openWs(`/ws/sessions/${rt.id}`);
+    try {
+      await command(server, rt.id, 'start');
+      const live = await waitForState(server, rt.id, 'running', 10_000);
+
+      const bodies = [
+        ['arrays in notes', `{"display_name": "DEEP-2", "notes": ${deepArrays()}}`],
+        ['objects in notes', `{"display_name": "DEEP-2", "notes": ${deepObjects()}}`],
+        ['unterminated arrays in display_name', `{"display_name": ${'['.repeat(DEEP)}`],
+        ['65 levels', `{"display_name": "DEEP-2", "notes": ${deepArrays(64)}}`],
+      ];
+      for (const [what, body] of bodies) {
+        assert.ok(Buffer.byteLength(body) < MiB, `test set-up: ${what} must stay under 1 MiB`);
+        const err = expectError(await raw('/api/patients', body), 400, 'malformed_json', undefined, `POST /api/patients, ${what}`);
+        assert.match(err.message, LIMIT_MESSAGE, `POST /api/patients, ${what}: the message should name the limit`);
+        assert.ok(err.message.length < 200, `POST /api/patients, ${what}: expected a short message, got ${err.message.length} characters`);
+      }
+      // At once, on every io thread.
+      const all = await Promise.all(Array.from({ length: 8 }, (_, i) =>
+        raw(i % 2 ? '/api/sessions' : '/api/patients', `{"plan": ${i % 4 < 2 ? deepArrays() : deepObjects()}}`)));
+      all.forEach((res, i) => expectError(res, 400, 'malformed_json', undefined, `deep body ${i} of 8 sent at once`));
+      // 64 levels is within the limit: read and validated (notes must be a string).
+      expectError(await raw('/api/patients', `{"display_name": "DEEP-2", "notes": ${deepArrays(63)}}`), 422, 'invalid_field', 'notes',
+                  'POST /api/patients with notes 63 levels deep (64 with the body)');
+
+      expectJson(await server.get('/healthz'), 200, 'GET /healthz after the deep bodies');
+      const after1 = await getSession(server, rt.id);
+      assert.equal(after1.state, 'running', `realtime session after the deep bodies: expected "running", got ${after1.state}`);
+      assert.ok(after1.t_s > live.t_s, `realtime session: expected t_s to advance past ${live.t_s}, got ${after1.t_s}`);
+      const seen = ws.messages.length;
+      await ws.waitFor((d) => d?.type === 'telemetry', { from: seen, what: 'telemetry after the deep bodies' });
+      const patients = expectJson(await server.get('/api/patients'), 200, 'GET /api/patients');
+      assert.deepEqual(patients.patients.map((p) => p.display_name), ['DEEP-1'], 'no patient was created by the refused bodies');
+      await command(server, rt.id, 'stop');
+    } finally {
+      await ws.close();
+    }
+  });
+
+  test('a repeated key → 400 malformed_json naming it: a login does not take the last "username"', async () => {
+    const login = await server.request('POST', '/api/auth/login', {
+      auth: false,
+      body: `{"username": "nobody", "username": "admin", "password": ${JSON.stringify(server.adminPassword)}}`,
+      headers: { 'Content-Type': 'application/json' },
+    });
+    const err = expectError(login, 400, 'malformed_json', undefined, 'POST /api/auth/login with "username" twice');
+    assert.match(err.message, /duplicate key "username"/, `login with "username" twice: ${err.message}`);
+    assert.equal(login.json.token, undefined, 'login with "username" twice: expected no token');
+
+    const nested = expectError(await raw('/api/sessions', `{"patient_id": ${patient.id}, "plan": {"exercises": [{"kind": "point_to_point", "kind": "fork"}]}}`),
+                               400, 'malformed_json', undefined, 'POST /api/sessions with "kind" twice in an exercise');
+    assert.match(nested.message, /duplicate key "kind" in plan\.exercises\[0\]/, `nested duplicate: ${nested.message}`);
+    expectError(await raw('/api/patients', '{"display_name": "A", "display_name": "B"}'), 400, 'malformed_json', undefined,
+                'POST /api/patients with "display_name" twice');
+    // The same key in different objects is fine: "kind" three times here.
+    const part = { kind: 'min_jerk', from: [0, 0, 0], to: [0.1, 0, 0], duration_s: 1 };
+    expectJson(await server.post('/api/trajectories/preview', { spec: { kind: 'superposition', components: [part, part] } }),
+               200, 'POST /api/trajectories/preview with "kind" in the spec and in each component');
+    expectJson(await server.get('/healthz'), 200, 'GET /healthz after the repeated keys');
+  });
+
+  test('the command line: a plan or spec file nested 60,000 levels deep or with a repeated key exits 2 with a clear message', () => {
+    const deepPlan = path.join(tmp.dir, 'deep-plan.json');
+    fs.writeFileSync(deepPlan, `{"exercises": ${deepArrays()}}`);
+    const sim = runBead(['simulate', '--plan', deepPlan]);
+    assert.equal(sim.signal, null, `bead simulate on a deep plan: killed by ${sim.signal}; stderr: ${sim.stderr.slice(0, 500)}`);
+    assert.equal(sim.status, 2, `bead simulate on a deep plan: expected exit 2, got ${sim.status}; stderr: ${sim.stderr.slice(0, 500)}`);
+    assert.equal(sim.stdout, '');
+    assert.match(sim.stderr, LIMIT_MESSAGE, `bead simulate on a deep plan: ${sim.stderr.slice(0, 500)}`);
+    assert.ok(sim.stderr.includes(deepPlan), `bead simulate: stderr should name the file: ${sim.stderr.slice(0, 500)}`);
+    assert.ok(sim.stderr.length < 500, `bead simulate: expected a short message, got ${sim.stderr.length} characters`);
+
+    const spec = runBead(['trajectory', '--spec', '-'], deepObjects());
+    assert.equal(spec.signal, null, `bead trajectory on a deep spec: killed by ${spec.signal}`);
+    assert.equal(spec.status, 2, `bead trajectory on a deep spec: expected exit 2, got ${spec.status}; stderr: ${spec.stderr.slice(0, 500)}`);
+    assert.match(spec.stderr, LIMIT_MESSAGE);
+    assert.match(spec.stderr, /spec from standard input/);
+
+    const twice = path.join(tmp.dir, 'twice.json');
+    fs.writeFileSync(twice, JSON.stringify(DEMO_PLAN).replace('"mode":"passive"', '"mode":"passive","mode":"active"'));
+    const dup = runBead(['simulate', '--plan', twice]);
+    assert.equal(dup.status, 2, `bead simulate on a plan with "mode" twice: expected exit 2, got ${dup.status}; stderr: ${dup.stderr}`);
+    assert.match(dup.stderr, /duplicate key "mode" in exercises\[0\]/, `bead simulate on a plan with "mode" twice: ${dup.stderr}`);
   });
 });
