@@ -2,7 +2,7 @@
 # CMakeLists.txt builds every library with clang, -fsanitize=fuzzer-no-link,address,undefined;
 # scripts/fuzz builds and runs them.
 
-# bead_server without what neither target reaches: the command line (cli, *_command) and the
+# bead_server without what no target reaches: the command line (cli, *_command) and the
 # socket layer (listener, HTTP and WebSocket sessions, TLS). With the sanitizers these are the
 # slowest files to compile (http_session and websocket_session alone take a quarter of the
 # whole fuzz build), about 40% of it.
@@ -26,3 +26,4 @@ endfunction()
 
 bead_fuzz_target(plan_fuzz)
 bead_fuzz_target(http_request_fuzz)
+bead_fuzz_target(ws_message_fuzz)

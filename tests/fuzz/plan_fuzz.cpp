@@ -1,24 +1,28 @@
 // libFuzzer target: the JSON readers behind POST /api/sessions and POST /api/trajectories/preview
-// (docs/fuzzing.md). The first byte picks the reader, the rest is parsed as JSON:
+// (docs/fuzzing.md). The first byte picks the reader, the rest is parsed as the routes parse a
+// body (parse_json_document):
 //   'p' a session plan     plan_from_json, MovementSchedule::from_plan, the round trip of the
 //                          normal form (plan_to_json)
 //   'm' a patient model    patient_model_from_json and its round trip
 //   't' a trajectory spec  trajectory_from_json, then sampled as a preview
 // (any other byte picks by its value modulo 3). A validation error is a fine outcome; a crash,
-// a sanitizer report, an error without code or message, or a normal form that does not read
-// back as itself is a finding.
+// a sanitizer report, an error without code or message or with a message longer than
+// kMaxErrorBytes (one that copies the input), or a normal form that does not read back as
+// itself is a finding.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "engine/core/result.hpp"
 #include "engine/sim/robot_config.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/trajectory/sample_times.hpp"
 #include "server/http_types.hpp"
+#include "server/json_document.hpp"
 #include "server/patient_model_json.hpp"
 #include "server/plan_json.hpp"
 #include "server/trajectory_json.hpp"
@@ -32,6 +36,9 @@ namespace server = bead::server;
 // Samples of a trajectory per input: enough to touch every segment, cheap enough to run often.
 constexpr std::size_t kMaxSamples = 1000;
 
+// Messages name fields and echo values cut short: none comes near this.
+constexpr std::size_t kMaxErrorBytes = 1000;
+
 [[noreturn]] void finding(const std::string& what) {
   std::fprintf(stderr, "plan_fuzz: %s\n", what.c_str());
   std::fflush(stderr);
@@ -43,6 +50,10 @@ void check_error(const engine::Error& e, const char* reader) {
   if (e.code.empty() || e.message.empty())
     finding(std::string(reader) + " returned an error without code or message (field \"" + e.field +
             "\")");
+  if (e.message.size() > kMaxErrorBytes || e.field.size() > kMaxErrorBytes)
+    finding(std::string(reader) + " returned an error of " + std::to_string(e.message.size()) +
+            " bytes (field of " + std::to_string(e.field.size()) +
+            "): " + e.message.substr(0, 200));
   // The error body is serialised as the routes do it.
   (void)server::dump_json(server::error_object(e.code, e.message, e.field));
 }
@@ -94,8 +105,14 @@ void fuzz_trajectory(const json& j) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const json j = json::parse(data + 1, data + size, nullptr, false);
-  if (j.is_discarded()) return 0;
+  // As the routes and the command line read it: within the depth limit, each key once.
+  const auto document = server::parse_json_document(
+      std::string_view(reinterpret_cast<const char*>(data) + 1, size - 1));
+  if (!document) {
+    check_error(document.error(), "parse_json_document");
+    return 0;
+  }
+  const json& j = *document;
   switch (data[0]) {
     case 'p':
       fuzz_plan(j);
