@@ -256,6 +256,8 @@ describe('hostile JSON: nesting beyond 64 levels and repeated keys are refused',
       const bodies = [
         ['arrays in notes', `{"display_name": "DEEP-2", "notes": ${deepArrays()}}`],
         ['objects in notes', `{"display_name": "DEEP-2", "notes": ${deepObjects()}}`],
+        // A choice's error quotes the value it got: once the whole value, serialised recursively.
+        ['arrays in affected_side', `{"display_name": "DEEP-2", "affected_side": ${deepArrays()}}`],
         ['unterminated arrays in display_name', `{"display_name": ${'['.repeat(DEEP)}`],
         ['65 levels', `{"display_name": "DEEP-2", "notes": ${deepArrays(64)}}`],
       ];
@@ -266,8 +268,9 @@ describe('hostile JSON: nesting beyond 64 levels and repeated keys are refused',
         assert.ok(err.message.length < 200, `POST /api/patients, ${what}: expected a short message, got ${err.message.length} characters`);
       }
       // At once, on every io thread.
+      const deepKind = (i) => `{"patient_id": ${patient.id}, "plan": {"exercises": [{"kind": ${i % 4 < 2 ? deepArrays() : deepObjects()}}]}}`;
       const all = await Promise.all(Array.from({ length: 8 }, (_, i) =>
-        raw(i % 2 ? '/api/sessions' : '/api/patients', `{"plan": ${i % 4 < 2 ? deepArrays() : deepObjects()}}`)));
+        i % 2 ? raw('/api/sessions', deepKind(i)) : raw('/api/patients', `{"affected_side": ${i % 4 < 2 ? deepArrays() : deepObjects()}}`)));
       all.forEach((res, i) => expectError(res, 400, 'malformed_json', undefined, `deep body ${i} of 8 sent at once`));
       // 64 levels is within the limit: read and validated (notes must be a string).
       expectError(await raw('/api/patients', `{"display_name": "DEEP-2", "notes": ${deepArrays(63)}}`), 422, 'invalid_field', 'notes',
