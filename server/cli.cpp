@@ -150,6 +150,8 @@ int run_serve(const ServeOptions& options) {
   routes.auth = auth->get();
   routes.allowed_origins = options.allowed_origins;
   routes.max_websockets_per_user = options.max_websockets_per_user;
+  // Over TLS the browser must never send the login cookie over plain HTTP.
+  routes.auth_routes.secure_cookie = !options.tls_cert_file.empty();
   add_api_routes(router, **service, routes);
   add_metrics_route(router, MetricsSources{service->get(), &http_metrics});
   TokenAuthenticator authenticator(**auth);

@@ -5,6 +5,8 @@
 #include <boost/beast/websocket.hpp>
 #include <utility>
 
+#include "server/security_headers.hpp"
+
 namespace bead::server {
 
 namespace beast = boost::beast;
@@ -181,6 +183,7 @@ void HttpSession<Stream>::write_stream(Reply&& reply, unsigned version, bool kee
   for (const auto& field : reply.base()) chunked_->insert(field.name_string(), field.value());
   if (chunked_->find(http::field::server) == chunked_->end())
     chunked_->set(http::field::server, "bead");
+  add_security_headers(chunked_->base(), kTls);
   // HTTP/1.0 knows no chunks: the body then ends where the connection does.
   const bool chunks = version >= 11;
   if (!chunks) keep_alive = false;
@@ -241,6 +244,7 @@ void HttpSession<Stream>::do_next_chunk() {
 template <class Stream>
 void HttpSession<Stream>::write(Response&& response, bool close) {
   response_ = std::move(response);
+  add_security_headers(response_.base(), kTls);
   tcp().expires_after(config_.read_timeout);
   http::async_write(
       stream_, response_,

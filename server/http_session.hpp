@@ -13,7 +13,8 @@
 // header_too_large, a malformed request 400 bad_request (all JSON errors, then the
 // connection is closed after a short drain so the client sees the answer). Every read and
 // write has the read_timeout (an idle keep-alive connection is closed after it).
-// "Expect: 100-continue" is honoured.
+// "Expect: 100-continue" is honoured. Every response gets server/security_headers.hpp's
+// headers as it is written.
 #pragma once
 
 #include <array>

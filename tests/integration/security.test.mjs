@@ -8,16 +8,22 @@
 // records who did what from where and is append-only; a slow client is cut off by
 // --read-timeout-seconds without slowing anyone else; a login flood is throttled (429 +
 // Retry-After) per user and per address while logged-in users are still answered; tokens end
-// after --token-idle-seconds unused and --token-lifetime-seconds whatever the use.
+// after --token-idle-seconds unused and --token-lifetime-seconds whatever the use. Every
+// response carries nosniff and a Referrer-Policy, HTML a Content-Security-Policy that forbids
+// framing (the dashboard's allows its own import map by hash); only the dashboard's own files
+// are served (not node_modules/, package.json, ...); over TLS the cookie is Secure and every
+// response has HSTS.
 //
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
+import crypto from 'node:crypto';
+import fs from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
 import { performance } from 'node:perf_hooks';
 
-import { startServer, makeTempDir } from './lib/server.mjs';
+import { startServer, makeTempDir, requiredEnv } from './lib/server.mjs';
 import {
   DEMO_PLAN, LIMP, clone, expectJson, expectError, createPatient, createSession, command, getSession,
   waitForState, waitForSettled, sleep,
@@ -82,6 +88,16 @@ function dechunk(text) {
     rest = rest.slice(nl + 2 + n + 2);
   }
 }
+
+// The CSP source of the dashboard's inline import map, from the web root's own index.html.
+function importMapHashSource() {
+  const html = fs.readFileSync(path.join(requiredEnv('BEAD_WEB'), 'index.html'), 'utf8');
+  const map = /<script type="importmap">([\s\S]*?)<\/script>/.exec(html);
+  assert.ok(map, 'web/index.html has an inline import map');
+  return `'sha256-${crypto.createHash('sha256').update(map[1].replace(/\r\n?/g, '\n'), 'utf8').digest('base64')}'`;
+}
+
+const REPORT_POLICY = "default-src 'none'; style-src 'unsafe-inline'; img-src data:; base-uri 'none'; form-action 'none'; frame-ancestors 'none'";
 
 const jsonOf = (res) => {
   try {
@@ -178,6 +194,16 @@ describe('security: hostile input, static files, limits, JSON fields, cookies, t
       assert.ok(html.includes('&amp;lt;b&amp;gt;'), 'patient report: an entity typed by the user is shown as typed (its & escaped)');
       assert.ok(html.includes('before') && html.includes('after'), 'patient report: the NUL string is shown');
     });
+
+    test('the HTML reports carry a Content-Security-Policy without script that nothing may frame', async () => {
+      for (const p of [`/api/sessions/${session.id}/report?format=html`, `/api/patients/${mixed.id}/report?format=html`]) {
+        const res = await server.get(p);
+        assert.equal(res.status, 200, `GET ${p}: ${res.text.slice(0, 200)}`);
+        assert.equal(res.headers['content-security-policy'], REPORT_POLICY, `GET ${p}: Content-Security-Policy`);
+        assert.equal(res.headers['x-content-type-options'], 'nosniff', `GET ${p}: X-Content-Type-Options`);
+        assert.equal(res.headers['referrer-policy'], 'same-origin', `GET ${p}: Referrer-Policy`);
+      }
+    });
   });
 
   // -------------------------------------------------------------------------------------
@@ -249,6 +275,70 @@ describe('security: hostile input, static files, limits, JSON fields, cookies, t
         assert.match(res.body, /<html/i, `GET ${target}: the dashboard page`);
         assert.equal(res.headers['x-content-type-options'], 'nosniff', `GET ${target}: X-Content-Type-Options`);
       }
+    });
+  });
+
+  // -------------------------------------------------------------------------------------
+  describe('static files: only the dashboard\'s own', () => {
+    const NOT_SERVED = [
+      '/package.json', '/package-lock.json', '/README.md', '/tools/vendor.mjs', '/tools/',
+      '/node_modules/', '/node_modules/ws/package.json', '/node_modules/playwright-core/package.json',
+      '/node_modules/.package-lock.json', '/node_modules/.bead-lock-stamp', '/%6eode_modules/ws/package.json',
+      '/NODE_MODULES/ws/package.json', '/js/../package.json', '/vendor/../package.json',
+    ];
+
+    test('node_modules/, package.json, package-lock.json, README.md and tools/ are not served (GET or HEAD)', async () => {
+      const wrong = [];
+      for (const target of NOT_SERVED) {
+        for (const method of ['GET', 'HEAD']) {
+          const res = await rawRequest(server.port, `${method} ${target} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n`);
+          if (![400, 404].includes(res.status)) wrong.push(`${method} ${target}: expected 400 or 404, got ${res.status} ${res.body.slice(0, 80)}`);
+        }
+      }
+      assert.deepEqual(wrong, [], wrong.join('\n'));
+    });
+
+    test('the dashboard\'s files are: index.html, css/, js/, vendor/ (GET and HEAD)', async () => {
+      for (const target of ['/', '/index.html', '/css/bead.css', '/js/app.js', '/js/api.js', '/vendor/uPlot.esm.js', '/vendor/three/three.module.js']) {
+        const get = await rawRequest(server.port, `GET ${target} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n`);
+        assert.equal(get.status, 200, `GET ${target}`);
+        const head = await rawRequest(server.port, `HEAD ${target} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n`);
+        assert.equal(head.status, 200, `HEAD ${target}`);
+        assert.equal(head.headers['content-length'], String(Buffer.byteLength(get.body)), `HEAD ${target}: the GET's Content-Length`);
+        assert.equal(head.body, '', `HEAD ${target}: no body`);
+      }
+    });
+  });
+
+  // -------------------------------------------------------------------------------------
+  describe('security headers over plain HTTP', () => {
+    test('the dashboard page: a CSP that allows its import map by hash and no framing', async () => {
+      const res = await server.get('/', { auth: false });
+      assert.equal(res.status, 200);
+      const csp = res.headers['content-security-policy'] ?? '';
+      const directives = new Map(csp.split(';').map((d) => d.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
+      assert.deepEqual(directives.get('frame-ancestors'), ["'none'"], `frame-ancestors: ${csp}`);
+      assert.deepEqual(directives.get('default-src'), ["'self'"], `default-src: ${csp}`);
+      assert.deepEqual(directives.get('script-src'), ["'self'", importMapHashSource()], `script-src: ${csp}`);
+      assert.deepEqual(directives.get('object-src'), ["'none'"], `object-src: ${csp}`);
+      assert.ok(!/unsafe/.test(csp), `no unsafe-* in the dashboard's policy: ${csp}`);
+      assert.equal(res.headers['x-content-type-options'], 'nosniff');
+      assert.equal(res.headers['referrer-policy'], 'same-origin');
+      assert.equal(res.headers['strict-transport-security'], undefined, 'no HSTS over plain HTTP');
+    });
+
+    test('every other response: nosniff and Referrer-Policy, no CSP on JSON, no HSTS', async () => {
+      for (const [p, auth] of [['/healthz', false], ['/api/patients', true], ['/api/patients', false], ['/api/nothing', true],
+        ['/js/app.js', false], ['/missing.js', false], ['/metrics', false]]) {
+        const res = await server.get(p, { auth });
+        assert.equal(res.headers['x-content-type-options'], 'nosniff', `GET ${p} (${res.status}): X-Content-Type-Options`);
+        assert.equal(res.headers['referrer-policy'], 'same-origin', `GET ${p} (${res.status}): Referrer-Policy`);
+        assert.equal(res.headers['strict-transport-security'], undefined, `GET ${p}: no HSTS over plain HTTP`);
+        if (/json/.test(res.headers['content-type'] ?? '')) assert.equal(res.headers['content-security-policy'], undefined, `GET ${p}: no CSP on JSON`);
+      }
+      const big = await rawRequest(server.port, `GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Fill: ${'a'.repeat(17 * KiB)}\r\nConnection: close\r\n\r\n`);
+      assert.equal(big.status, 431);
+      assert.equal(big.headers['x-content-type-options'], 'nosniff', '431: X-Content-Type-Options');
     });
   });
 
@@ -428,6 +518,7 @@ describe('security: hostile input, static files, limits, JSON fields, cookies, t
       assert.ok(parts.includes('SameSite=Strict'), `SameSite=Strict: ${set[0]}`);
       assert.ok(parts.includes('Path=/'), `Path=/: ${set[0]}`);
       assert.ok(!parts.includes('Secure'), 'no Secure without TLS');
+      assert.equal(login.headers['strict-transport-security'], undefined, 'no HSTS without TLS');
       assert.match(login.headers['cache-control'] ?? '', /no-store/, 'the login answer is not cached');
       assert.match(login.json.csrf_token, /^[0-9a-f]{64}$/, 'a csrf_token');
       cookie = `bead_token=${login.json.token}`;
@@ -803,6 +894,61 @@ describe('security: hostile input, static files, limits, JSON fields, cookies, t
       const kept = new Map(after.map((e) => [e.id, e]));
       for (const e of before) assert.deepEqual(kept.get(e.id), e, `audit entry ${e.id} unchanged`);
     });
+  });
+});
+
+// ----------------------------------------------------------------------------------------
+describe('TLS: the login cookie is Secure, every response carries Strict-Transport-Security', () => {
+  let tmp;
+  let server;
+
+  before(async () => {
+    tmp = makeTempDir('bead-it-tls-');
+    const cert = path.join(tmp.dir, 'cert.pem');
+    const key = path.join(tmp.dir, 'key.pem');
+    const made = spawnSync('openssl', ['req', '-x509', '-newkey', 'ec', '-pkeyopt', 'ec_paramgen_curve:P-256', '-nodes',
+      '-days', '2', '-subj', '/CN=localhost', '-addext', 'subjectAltName=DNS:localhost,IP:127.0.0.1',
+      '-keyout', key, '-out', cert], { encoding: 'utf8' });
+    assert.equal(made.status, 0, `openssl req: ${made.stderr}`);
+    server = await startServer({ dir: tmp.dir, tls: { cert, key } });
+  });
+
+  after(async () => {
+    if (server) await server.stop();
+    tmp?.cleanup();
+  });
+
+  test('the login over https sets bead_token with Secure, HttpOnly, SameSite=Strict; logout clears it Secure too', async () => {
+    assert.match(server.url, /^https:/);
+    const login = await server.login('admin', server.adminPassword);
+    assert.equal(login.status, 200, login.text);
+    const set = [].concat(login.headers['set-cookie'] ?? []);
+    assert.equal(set.length, 1, JSON.stringify(set));
+    const parts = set[0].split(';').map((s) => s.trim());
+    for (const attr of ['Secure', 'HttpOnly', 'SameSite=Strict', 'Path=/']) assert.ok(parts.includes(attr), `${attr}: ${set[0]}`);
+    const me = await server.get('/api/auth/me', { auth: false, headers: { Cookie: `bead_token=${login.json.token}` } });
+    assert.equal(me.status, 200, `the cookie works over https: ${me.text}`);
+    const out = await server.request('POST', '/api/auth/logout', { auth: false, headers: { Authorization: `Bearer ${login.json.token}` } });
+    assert.equal(out.status, 200, out.text);
+    const cleared = [].concat(out.headers['set-cookie'] ?? [])[0] ?? '';
+    assert.ok(cleared.split(';').map((s) => s.trim()).includes('Secure'), `the clearing cookie is Secure too: ${cleared}`);
+  });
+
+  test('Strict-Transport-Security: max-age=31536000 on the page, the API, errors and the login', async () => {
+    const responses = {
+      page: await server.get('/', { auth: false }),
+      script: await server.get('/js/app.js', { auth: false }),
+      healthz: await server.get('/healthz', { auth: false }),
+      api: await server.get('/api/patients'),
+      unauthorized: await server.get('/api/patients', { auth: false }),
+      missing: await server.get('/nothing.js', { auth: false }),
+      failedLogin: await server.login('admin', 'not the password at all'),
+    };
+    for (const [what, res] of Object.entries(responses)) {
+      assert.equal(res.headers['strict-transport-security'], 'max-age=31536000', `${what} (${res.status}): HSTS`);
+      assert.equal(res.headers['x-content-type-options'], 'nosniff', `${what}: nosniff`);
+    }
+    assert.match(responses.page.headers['content-security-policy'] ?? '', /frame-ancestors 'none'/);
   });
 });
 

@@ -7,6 +7,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import http from 'node:http';
+import https from 'node:https';
 
 import { openWs } from './ws_client.mjs';
 
@@ -45,11 +46,13 @@ export function makeTempDir(prefix = 'bead-it-') {
 }
 
 export class BeadServer {
-  constructor(child, port, dbPath, logPath) {
+  // `ca`: the certificate (PEM text) a TLS server is trusted by; unset: plain http://.
+  constructor(child, port, dbPath, logPath, { ca } = {}) {
     this.child = child;
     this.port = port;
-    this.url = `http://127.0.0.1:${port}`;
-    this.wsUrl = `ws://127.0.0.1:${port}`;
+    this.ca = ca;
+    this.url = `${ca ? 'https' : 'http'}://127.0.0.1:${port}`;
+    this.wsUrl = `${ca ? 'wss' : 'ws'}://127.0.0.1:${port}`;
     this.dbPath = dbPath;
     this.logPath = logPath;
     this.exit = new Promise((resolve) => {
@@ -103,7 +106,7 @@ export class BeadServer {
   // Sends `Authorization: Bearer <this.token>` (the admin's, after startServer) unless `auth`
   // is false or `headers` names an Authorization of its own.
   request(method, urlPath, { json, body, headers = {}, auth = true } = {}) {
-    return httpRequest(this.url + urlPath, method, { json, body, headers: this.authHeaders(headers, auth) });
+    return httpRequest(this.url + urlPath, method, { json, body, headers: this.authHeaders(headers, auth), ca: this.ca });
   }
 
   authHeaders(headers = {}, auth = true) {
@@ -154,7 +157,8 @@ export class BeadServer {
 
 // A plain node:http request (not fetch), so that a server which answers before it has read the
 // whole body (413) is still seen: the response is taken even if writing the rest then fails.
-export function httpRequest(url, method, { json, body, headers = {} } = {}) {
+// An https:// URL goes through node:https, trusting only `ca` (PEM) when given.
+export function httpRequest(url, method, { json, body, headers = {}, ca } = {}) {
   let payload = body;
   const hdrs = { ...headers };
   if (json !== undefined) {
@@ -170,7 +174,9 @@ export function httpRequest(url, method, { json, body, headers = {} } = {}) {
   return new Promise((resolve, reject) => {
     let settled = false;
     let writeError = null;
-    const req = http.request(url, { method, headers: hdrs, agent: false }, (res) => {
+    const tls = url.startsWith('https:');
+    const options = { method, headers: hdrs, agent: false, ...(tls && ca ? { ca } : {}) };
+    const req = (tls ? https : http).request(url, options, (res) => {
       const chunks = [];
       res.on('data', (c) => chunks.push(c));
       res.on('error', (e) => {
@@ -235,8 +241,9 @@ function findAdminPassword(stdoutText, dbPath) {
 // Starts `bead serve --bind 127.0.0.1 --port 0 --db FILE --web-root WEB [...args]`, waits for
 // the line `listening on http://127.0.0.1:PORT` on stdout and, unless `login` is false, logs in
 // as admin (server.token, server.adminPassword; requests then send the token). `adminPassword`:
-// the admin's password when this database is a copy of another one.
-export async function startServer({ dbPath, dir, args: extraArgs = [], login = true, adminPassword } = {}) {
+// the admin's password when this database is a copy of another one. `tls`: {cert, key} (PEM
+// file paths) for `--tls-cert` and `--tls-key`; the server is then https:// and trusted by cert.
+export async function startServer({ dbPath, dir, args: extraArgs = [], login = true, adminPassword, tls } = {}) {
   const bin = requiredEnv('BEAD_BIN');
   const web = requiredEnv('BEAD_WEB');
   if (!fs.existsSync(bin)) throw new Error(`BEAD_BIN=${bin} does not exist: build the bead target first`);
@@ -246,7 +253,8 @@ export async function startServer({ dbPath, dir, args: extraArgs = [], login = t
   const logPath = path.join(dir, `server-${Date.now()}-${Math.random().toString(16).slice(2, 8)}.log`);
   const log = fs.openSync(logPath, 'a');
 
-  const args = ['serve', '--bind', '127.0.0.1', '--port', '0', '--db', dbPath, '--web-root', web, ...extraArgs];
+  const tlsArgs = tls ? ['--tls-cert', tls.cert, '--tls-key', tls.key] : [];
+  const args = ['serve', '--bind', '127.0.0.1', '--port', '0', '--db', dbPath, '--web-root', web, ...tlsArgs, ...extraArgs];
   const child = spawn(bin, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   live.add(child);
   child.once('exit', () => live.delete(child));
@@ -271,7 +279,7 @@ export async function startServer({ dbPath, dir, args: extraArgs = [], login = t
 
   const port = await new Promise((resolve, reject) => {
     const onData = () => {
-      const m = /listening on http:\/\/127\.0\.0\.1:(\d+)/.exec(stdoutText);
+      const m = /listening on https?:\/\/127\.0\.0\.1:(\d+)/.exec(stdoutText);
       if (m) {
         cleanupWait();
         resolve(Number(m[1]));
@@ -298,7 +306,7 @@ export async function startServer({ dbPath, dir, args: extraArgs = [], login = t
     child.stdout.on('data', onData);
     child.once('exit', onExit);
   });
-  const server = new BeadServer(child, port, dbPath, logPath);
+  const server = new BeadServer(child, port, dbPath, logPath, { ca: tls ? fs.readFileSync(tls.cert, 'utf8') : undefined });
   server.adminPassword = adminPassword ?? findAdminPassword(stdoutText, dbPath);
   if (login) {
     try {

@@ -342,6 +342,26 @@ TEST_F(HttpServerTls, AnswersARouteAndAStreamedRouteOverHttps) {
   EXPECT_EQ(client.read_end(), net::error::eof);
 }
 
+TEST_F(HttpServerTls, EveryResponseCarriesStrictTransportSecurity) {
+  Router router = endpoints_.router();
+  ServerConfig config = tls_config();
+  config.body_limit = 16;
+  RunningServer server{router, config};
+  TlsHttpClient client{server.port(), pair_.cert};
+  for (const char* target : {"/api/who", "/api/stream", "/api/nothing", "/index.html"}) {
+    const auto res = client.request(http::verb::get, target);
+    EXPECT_EQ(res["Strict-Transport-Security"], "max-age=31536000") << target;
+    EXPECT_EQ(res["X-Content-Type-Options"], "nosniff") << target;
+  }
+  TlsHttpClient big{server.port(), pair_.cert};
+  ASSERT_FALSE(big.connect());
+  ASSERT_FALSE(big.write_raw("POST /api/echo HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n"));
+  ClientResponse refused;
+  ASSERT_FALSE(big.read(refused));
+  EXPECT_EQ(refused.result(), http::status::payload_too_large);
+  EXPECT_EQ(refused["Strict-Transport-Security"], "max-age=31536000");
+}
+
 TEST_F(HttpServerTls, AStreamedReplyToHttp10EndsWithTheTlsSession) {
   Router router = endpoints_.router();
   RunningServer server{router, tls_config()};
@@ -550,7 +570,9 @@ TEST_F(HttpServerTls, APlainServerStaysPlain) {
   RunningServer server{router};
   EXPECT_FALSE(server.server().tls());
   HttpClient plain{server.port()};
-  EXPECT_EQ(plain.request(http::verb::get, "/api/who").result(), http::status::ok);
+  const auto who = plain.request(http::verb::get, "/api/who");
+  EXPECT_EQ(who.result(), http::status::ok);
+  EXPECT_EQ(who.find("Strict-Transport-Security"), who.end()) << "HSTS only over TLS";
   TlsHttpClient tls{server.port(), pair_.cert};
   EXPECT_TRUE(tls.connect()) << "a TLS handshake with a plain server must fail";
 }

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "server/security_headers.hpp"
+
 namespace bead::server {
 namespace {
 
@@ -18,11 +20,24 @@ class StaticFilesTest : public ::testing::Test {
             ("bead_static_" + std::to_string(::getpid()) + "_" +
              ::testing::UnitTest::GetInstance()->current_test_info()->name());
     root_ = base_ / "web";
-    fs::create_directories(root_ / "js");
-    fs::create_directories(root_ / "docs");
+    for (const char* dir : {"js", "css", "vendor/lib", "node_modules/pkg", "tools", "docs"})
+      fs::create_directories(root_ / dir);
     write(root_ / "index.html", "<h1>bead</h1>");
-    write(root_ / "docs" / "index.html", "<p>docs</p>");
+    write(root_ / "vendor" / "lib" / "index.html", "<p>lib</p>");
+    write(root_ / "vendor" / "lib" / "lib.js", "export const lib = 1;");
     write(root_ / "js" / "app.mjs", "export {};");
+    write(root_ / "css" / "bead.css", "body{margin:0}");
+    // In web/, but not the dashboard's.
+    write(root_ / "node_modules" / "pkg" / "index.js", "module.exports = 1;");
+    write(root_ / "node_modules" / "pkg" / "package.json", "{}");
+    write(root_ / "package.json", R"({"name": "bead-web"})");
+    write(root_ / "package-lock.json", "{}");
+    write(root_ / "README.md", "# web");
+    write(root_ / "tools" / "vendor.mjs", "// copies");
+    write(root_ / "docs" / "index.html", "<p>docs</p>");
+    write(root_ / "js" / ".secret.js", "hidden");
+    fs::create_directories(root_ / "js" / ".git");
+    write(root_ / "js" / ".git" / "config", "[core]");
     write(base_ / "secret.txt", "top secret");
   }
   void TearDown() override { fs::remove_all(base_); }
@@ -44,8 +59,9 @@ TEST_F(StaticFilesTest, ServesIndexForRootAndDirectories) {
   EXPECT_EQ(res.body(), "<h1>bead</h1>");
   EXPECT_EQ(res[http::field::content_type], "text/html; charset=utf-8");
   EXPECT_EQ(res[http::field::cache_control], "no-cache");
-  EXPECT_EQ(get("/docs/").body(), "<p>docs</p>");
-  EXPECT_EQ(get("/docs").body(), "<p>docs</p>");
+  EXPECT_EQ(get("/vendor/lib/").body(), "<p>lib</p>");
+  EXPECT_EQ(get("/vendor/lib").body(), "<p>lib</p>");
+  EXPECT_EQ(get("/vendor//lib/lib.js").body(), "export const lib = 1;");
   EXPECT_EQ(get("/index.html?v=2").body(), "<h1>bead</h1>");
 }
 
@@ -55,6 +71,98 @@ TEST_F(StaticFilesTest, ServesModulesWithTheirType) {
   EXPECT_EQ(res.body(), "export {};");
   EXPECT_EQ(res[http::field::content_type], "text/javascript; charset=utf-8");
   EXPECT_EQ(res.find(http::field::cache_control), res.end());
+  EXPECT_EQ(res.find("Content-Security-Policy"), res.end());
+  EXPECT_EQ(get("/css/bead.css")[http::field::content_type], "text/css; charset=utf-8");
+}
+
+TEST_F(StaticFilesTest, HtmlCarriesThePolicyOfItsInlineScripts) {
+  const std::string page =
+      "<!doctype html><script type=\"importmap\">{\"imports\": {}}</script>"
+      "<script type=\"module\" src=\"/js/app.mjs\"></script>";
+  write(root_ / "index.html", page);
+  const auto res = get("/");
+  EXPECT_EQ(res["Content-Security-Policy"], page_policy(page));
+  EXPECT_NE(res["Content-Security-Policy"].find(script_hash_source("{\"imports\": {}}")),
+            std::string::npos);
+  EXPECT_NE(res["Content-Security-Policy"].find("frame-ancestors 'none'"), std::string::npos);
+  EXPECT_EQ(get("/vendor/lib/")["Content-Security-Policy"], page_policy("<p>lib</p>"));
+}
+
+TEST_F(StaticFilesTest, OnlyTheDashboardsOwnFilesAreServed) {
+  for (const char* target :
+       {"/node_modules/pkg/index.js", "/node_modules/pkg/package.json", "/node_modules/pkg/",
+        "/node_modules", "/package.json", "/package-lock.json", "/README.md", "/tools/vendor.mjs",
+        "/tools/", "/docs/", "/docs/index.html", "/js/.secret.js", "/js/.git/config",
+        "/%6eode_modules/pkg/index.js", "/js", "/vendor/"}) {
+    const auto res = get(target);
+    EXPECT_EQ(res.result(), http::status::not_found) << target;
+    EXPECT_EQ(res.body(), "Not Found\n") << target;
+  }
+  EXPECT_EQ(StaticFiles{root_}.size(), 5u) << "index.html and the 4 files under css, js and vendor";
+}
+
+TEST_F(StaticFilesTest, NoSymlinkLeadsOutOfTheServedFiles) {
+  fs::create_symlink("/etc/passwd", root_ / "js" / "passwd.js");
+  fs::create_symlink("../../secret.txt", root_ / "js" / "secret.js");
+  fs::create_symlink("../package.json", root_ / "js" / "package.js");  // in the root, not served
+  fs::create_directories(base_ / "outside");
+  write(base_ / "outside" / "x.js", "outside");
+  fs::create_directory_symlink(base_ / "outside", root_ / "vendor" / "out");
+  fs::create_directory_symlink("/etc", root_ / "vendor" / "etc");
+  fs::create_directory_symlink("../js", root_ / "css" / "js");  // inside, still not entered
+  fs::create_symlink("app.mjs", root_ / "js" / "alias.mjs");    // a served file: fine
+  fs::create_symlink("nowhere.js", root_ / "js" / "dangling.js");
+
+  for (const char* target :
+       {"/js/passwd.js", "/js/secret.js", "/js/package.js", "/vendor/out/x.js",
+        "/vendor/etc/passwd", "/vendor/etc/hostname", "/css/js/app.mjs", "/js/dangling.js"}) {
+    const auto res = get(target);
+    EXPECT_EQ(res.result(), http::status::not_found) << target;
+    EXPECT_EQ(res.body().find("root:"), std::string::npos) << target;
+    EXPECT_EQ(res.body().find("outside"), std::string::npos) << target;
+  }
+  EXPECT_EQ(get("/js/alias.mjs").body(), "export {};");
+}
+
+TEST_F(StaticFilesTest, ASymlinkedEntryOfTheRootIsNotFollowedOut) {
+  fs::remove_all(root_ / "js");
+  fs::remove(root_ / "index.html");
+  fs::create_directories(base_ / "elsewhere");
+  write(base_ / "elsewhere" / "app.mjs", "elsewhere");
+  fs::create_directory_symlink(base_ / "elsewhere", root_ / "js");
+  fs::create_symlink("/etc/passwd", root_ / "index.html");
+  EXPECT_EQ(get("/js/app.mjs").result(), http::status::not_found);
+  EXPECT_EQ(get("/").result(), http::status::not_found);
+  EXPECT_EQ(get("/index.html").result(), http::status::not_found);
+}
+
+TEST_F(StaticFilesTest, AWebRootReachedThroughASymlinkIsServed) {
+  fs::create_directory_symlink(root_, base_ / "link");
+  const StaticFiles files{base_ / "link"};
+  EXPECT_EQ(files.serve(Request{http::verb::get, "/js/app.mjs", 11}).body(), "export {};");
+}
+
+TEST_F(StaticFilesTest, FilesAreReadOnceWhenMade) {
+  const StaticFiles files{root_};
+  write(root_ / "js" / "app.mjs", "changed");
+  fs::remove(root_ / "css" / "bead.css");
+  write(root_ / "js" / "new.js", "new");
+  EXPECT_EQ(files.serve(Request{http::verb::get, "/js/app.mjs", 11}).body(), "export {};");
+  EXPECT_EQ(files.serve(Request{http::verb::get, "/css/bead.css", 11}).body(), "body{margin:0}");
+  EXPECT_EQ(files.serve(Request{http::verb::get, "/js/new.js", 11}).result(),
+            http::status::not_found);
+  // A new StaticFiles (a restart) sees the change.
+  EXPECT_EQ(get("/js/app.mjs").body(), "changed");
+  EXPECT_EQ(get("/css/bead.css").result(), http::status::not_found);
+  EXPECT_EQ(get("/js/new.js").body(), "new");
+}
+
+TEST_F(StaticFilesTest, HeadGetsTheSameAnswerAsGet) {
+  const auto head = get("/js/app.mjs", http::verb::head);
+  EXPECT_EQ(head.result(), http::status::ok);
+  EXPECT_EQ(head[http::field::content_type], "text/javascript; charset=utf-8");
+  EXPECT_EQ(head.body(), "export {};") << "the session strips the body, after Content-Length";
+  EXPECT_EQ(get("/package.json", http::verb::head).result(), http::status::not_found);
 }
 
 TEST_F(StaticFilesTest, ContentTypes) {
@@ -86,6 +194,8 @@ TEST_F(StaticFilesTest, MissingFileIs404AndOtherMethods405) {
   EXPECT_EQ(post.result(), http::status::method_not_allowed);
   EXPECT_EQ(post[http::field::allow], "GET, HEAD");
   EXPECT_EQ(StaticFiles{""}.serve(Request{http::verb::get, "/", 11}).result(),
+            http::status::not_found);
+  EXPECT_EQ(StaticFiles{base_ / "no-such-dir"}.serve(Request{http::verb::get, "/", 11}).result(),
             http::status::not_found);
 }
 
