@@ -54,6 +54,7 @@ struct ServeOptions {
   int token_lifetime_s = db::TokenPolicy{}.absolute_s;
   int read_timeout_s = 30;
   int max_websockets_per_user = ApiRoutesConfig{}.max_websockets_per_user;
+  std::size_t max_connections_per_client = ServerConfig{}.max_connections_per_client;
 };
 
 int run_serve(const ServeOptions& options) {
@@ -163,6 +164,7 @@ int run_serve(const ServeOptions& options) {
   server_config.tls_cert_file = options.tls_cert_file;
   server_config.tls_key_file = options.tls_key_file;
   server_config.read_timeout = std::chrono::seconds(options.read_timeout_s);
+  server_config.max_connections_per_client = options.max_connections_per_client;
   server_config.metrics = &http_metrics;
   HttpServer server(server_config, router, authenticator);
   if (auto started = server.start(); !started) {
@@ -275,6 +277,12 @@ int run_cli(int argc, char** argv) {
       ->add_option("--max-websockets-per-user", serve.max_websockets_per_user,
                    "Live views one user may have open at once")
       ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--max-connections-per-client", serve.max_connections_per_client,
+                   "Connections one client address may have open at once (HTTP and WebSocket; "
+                   "more are closed at once; 0: no limit)")
+      ->check(CLI::Range(0, 100000))
       ->capture_default_str();
 
   SimulateOptions simulate;

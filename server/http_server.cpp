@@ -241,10 +241,11 @@ engine::Status HttpServer::start() {
   session.read_timeout = config_.read_timeout;
   session.websocket.send_queue_limit = config_.ws_send_queue_limit;
   session.websocket.message_limit = config_.ws_message_limit;
+  session.max_connections_per_client = config_.max_connections_per_client;
 
   try {
-    listener_ =
-        std::make_shared<Listener>(*ioc_, endpoint, *dispatcher_, session, tls_context_.get());
+    listener_ = std::make_shared<Listener>(*ioc_, endpoint, *dispatcher_, session,
+                                           tls_context_.get(), config_.metrics);
   } catch (const std::exception& e) {
     return engine::Error{"listen_failed", e.what(), ""};
   }

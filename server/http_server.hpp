@@ -48,6 +48,8 @@ struct ServerConfig {
   int threads = 2;                           // io threads (at least 1)
   std::size_t ws_send_queue_limit = 64;      // frames queued per WebSocket connection
   std::size_t ws_message_limit = 64 * 1024;  // largest message accepted from a client
+  // Open connections per client address; more are closed at once. 0: no limit.
+  std::size_t max_connections_per_client = 64;
   std::string tls_cert_file;  // PEM certificate chain (the server's first); empty: no TLS
   std::string tls_key_file;   // PEM private key of that certificate (not encrypted)
   // Counts every answered request by route pattern and status (GET /metrics); null: none.

@@ -41,8 +41,8 @@ void finalize_response(Response& response, unsigned version, bool keep_alive, bo
 
 template <class Stream>
 HttpSession<Stream>::HttpSession(Stream&& stream, RequestDispatcher& dispatcher,
-                                 const HttpSessionConfig& config)
-    : stream_(std::move(stream)), dispatcher_(dispatcher), config_(config) {
+                                 const HttpSessionConfig& config, ConnectionSlot slot)
+    : stream_(std::move(stream)), dispatcher_(dispatcher), config_(config), slot_(std::move(slot)) {
   beast::error_code ec;
   const auto endpoint = tcp().socket().remote_endpoint(ec);
   if (!ec) remote_address_ = endpoint.address().to_string();
@@ -157,11 +157,11 @@ void HttpSession<Stream>::handle_request() {
       if constexpr (kTls) {
         return std::make_shared<WebSocketSession<Stream>>(
             std::move(stream_), *upgrade.handlers, std::move(upgrade.params),
-            std::move(upgrade.principal), remote_address_, config_.websocket);
+            std::move(upgrade.principal), remote_address_, config_.websocket, std::move(slot_));
       } else {
         return std::make_shared<WebSocketSession<Stream>>(
             PlainStream{stream_.release_socket()}, *upgrade.handlers, std::move(upgrade.params),
-            std::move(upgrade.principal), remote_address_, config_.websocket);
+            std::move(upgrade.principal), remote_address_, config_.websocket, std::move(slot_));
       }
     }();
     ws->run(request);

@@ -28,6 +28,7 @@
 #include <string>
 #include <type_traits>
 
+#include "server/connection_limit.hpp"
 #include "server/http_types.hpp"
 #include "server/router.hpp"
 #include "server/streams.hpp"
@@ -40,6 +41,9 @@ struct HttpSessionConfig {
   std::uint32_t header_limit = 16 * 1024;
   std::chrono::seconds read_timeout{30};
   WsSessionConfig websocket;
+  // Open connections (HTTP or WebSocket) per client address; more are closed at once by the
+  // Listener. 0: no limit.
+  std::size_t max_connections_per_client = 64;
 };
 
 // What a session asks the server about each request (implemented by HttpServer).
@@ -69,8 +73,10 @@ template <class Stream>
 class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
  public:
   // `dispatcher` must outlive every session (HttpServer destroys its io_context first).
-  // The stream's executor must be the connection's strand.
-  HttpSession(Stream&& stream, RequestDispatcher& dispatcher, const HttpSessionConfig& config);
+  // The stream's executor must be the connection's strand. `slot` is the connection's place
+  // in the Listener's ConnectionLimit, handed on to a WebSocketSession on an upgrade.
+  HttpSession(Stream&& stream, RequestDispatcher& dispatcher, const HttpSessionConfig& config,
+              ConnectionSlot slot = {});
 
   void run();
 
@@ -110,6 +116,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
   RequestDispatcher& dispatcher_;
   const HttpSessionConfig config_;
   std::string remote_address_;
+  ConnectionSlot slot_;
   std::array<char, 4096> drain_buffer_{};
 };
 

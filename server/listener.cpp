@@ -3,6 +3,7 @@
 #include <boost/asio/post.hpp>
 #include <boost/asio/strand.hpp>
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -23,13 +24,16 @@ std::string describe(const tcp::endpoint& endpoint) {
 }  // namespace
 
 Listener::Listener(net::io_context& ioc, const tcp::endpoint& endpoint,
-                   RequestDispatcher& dispatcher, HttpSessionConfig config, net::ssl::context* tls)
+                   RequestDispatcher& dispatcher, HttpSessionConfig config, net::ssl::context* tls,
+                   HttpMetrics* metrics)
     : ioc_(ioc),
       acceptor_(net::make_strand(ioc)),
       retry_timer_(acceptor_.get_executor()),
       dispatcher_(dispatcher),
       config_(config),
-      tls_(tls) {
+      tls_(tls),
+      metrics_(metrics),
+      connections_(config_.max_connections_per_client) {
   beast::error_code ec;
   const auto check = [&](const char* step) {
     if (ec) {
@@ -87,12 +91,24 @@ void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
     return;
   }
   beast::error_code option_ec;
+  const auto peer = socket.remote_endpoint(option_ec);
+  std::optional<ConnectionSlot> slot;
+  if (!option_ec) slot = connections_.acquire(peer.address());
+  if (!slot) {
+    // Gone already, or one connection too many for this client.
+    if (!option_ec && metrics_ != nullptr) metrics_->connection_refused();
+    socket.close(option_ec);
+    return do_accept();
+  }
   socket.set_option(tcp::no_delay(true), option_ec);
   if (tls_ != nullptr) {
-    std::make_shared<TlsHttpSession>(TlsStream{std::move(socket), *tls_}, dispatcher_, config_)
+    std::make_shared<TlsHttpSession>(TlsStream{std::move(socket), *tls_}, dispatcher_, config_,
+                                     *std::move(slot))
         ->run();
   } else {
-    std::make_shared<PlainHttpSession>(PlainStream{std::move(socket)}, dispatcher_, config_)->run();
+    std::make_shared<PlainHttpSession>(PlainStream{std::move(socket)}, dispatcher_, config_,
+                                       *std::move(slot))
+        ->run();
   }
   do_accept();
 }

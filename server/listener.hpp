@@ -1,6 +1,9 @@
 // Accepts TCP connections (modelled on Beast 1.74's example/advanced/server listener): each
 // accepted socket gets its own strand, TCP_NODELAY and an HttpSession: a TlsHttpSession when
 // the listener has a TLS context (every connection is then TLS), else a PlainHttpSession.
+// A client address with HttpSessionConfig::max_connections_per_client connections open already
+// has a further one closed at once, unanswered (a TLS handshake first would cost more than the
+// refusal saves), and counted in HttpMetrics.
 #pragma once
 
 #include <boost/asio/io_context.hpp>
@@ -11,6 +14,8 @@
 #include <cstdint>
 #include <memory>
 
+#include "server/connection_limit.hpp"
+#include "server/http_metrics.hpp"
 #include "server/http_session.hpp"
 
 namespace bead::server {
@@ -19,10 +24,11 @@ class Listener : public std::enable_shared_from_this<Listener> {
  public:
   // Opens, binds and listens. Throws std::runtime_error naming the address when it cannot
   // (e.g. "cannot listen on 127.0.0.1:8080: Address already in use"). `tls`, when set, must
-  // outlive every session (HttpServer destroys its io_context first).
+  // outlive every session (HttpServer destroys its io_context first); so must `metrics`
+  // (refused connections), when set.
   Listener(boost::asio::io_context& ioc, const boost::asio::ip::tcp::endpoint& endpoint,
            RequestDispatcher& dispatcher, HttpSessionConfig config,
-           boost::asio::ssl::context* tls = nullptr);
+           boost::asio::ssl::context* tls = nullptr, HttpMetrics* metrics = nullptr);
 
   void run();    // starts accepting
   void stop();   // closes the acceptor on its strand (thread-safe, while io threads run)
@@ -39,6 +45,8 @@ class Listener : public std::enable_shared_from_this<Listener> {
   RequestDispatcher& dispatcher_;
   const HttpSessionConfig config_;
   boost::asio::ssl::context* const tls_;
+  HttpMetrics* const metrics_;
+  ConnectionLimit connections_;
   std::uint16_t port_ = 0;
 };
 

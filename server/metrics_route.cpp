@@ -134,6 +134,10 @@ std::string render_metrics(const ServiceMetrics& m, const HttpMetrics* http) {
           "bead_http_requests_total",
           {{"method", row.method}, {"route", row.route}, {"status", std::to_string(row.status)}},
           row.count);
+    out.family("bead_http_connections_refused_total", "counter",
+               "Connections closed at once: their client address had "
+               "--max-connections-per-client open already.");
+    out.sample("bead_http_connections_refused_total", Labels{}, http->connections_refused());
   }
   return out.text();
 }

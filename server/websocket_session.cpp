@@ -33,7 +33,8 @@ void guarded(std::string_view what, F&& f) {
 template <class Stream>
 WebSocketSession<Stream>::WebSocketSession(Stream&& stream, const WsHandlers& handlers,
                                            RouteParams params, std::optional<Principal> principal,
-                                           std::string remote_address, WsSessionConfig config)
+                                           std::string remote_address, WsSessionConfig config,
+                                           ConnectionSlot slot)
     : executor_(stream.get_executor()),
       ws_(std::move(stream)),
       handlers_(handlers),
@@ -42,7 +43,8 @@ WebSocketSession<Stream>::WebSocketSession(Stream&& stream, const WsHandlers& ha
       remote_address_(std::move(remote_address)),
       config_(config),
       queue_limit_(std::max<std::size_t>(1, config.send_queue_limit)),
-      counters_(std::make_shared<WsFrameCounters>()) {}
+      counters_(std::make_shared<WsFrameCounters>()),
+      slot_(std::move(slot)) {}
 
 template <class Stream>
 WebSocketSession<Stream>::~WebSocketSession() {
@@ -120,6 +122,7 @@ void WebSocketSession<Stream>::finish() {
     state_ = State::ended;
     queue_.clear();
   }
+  slot_.reset();  // the connection is over, though a live view may still hold this object
   if (opened_ && !close_notified_) {
     close_notified_ = true;
     if (handlers_.on_close) {

@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 
+#include "server/connection_limit.hpp"
 #include "server/router.hpp"
 #include "server/streams.hpp"
 #include "server/ws_connection.hpp"
@@ -40,10 +41,11 @@ class WebSocketSession final : public WsConnection,
                                public std::enable_shared_from_this<WebSocketSession<Stream>> {
  public:
   // `handlers` must outlive the session (they live in the Router). The stream's executor is
-  // the connection's strand.
+  // the connection's strand. `slot`: the connection's place in the Listener's count, given
+  // back when the session ends.
   WebSocketSession(Stream&& stream, const WsHandlers& handlers, RouteParams params,
                    std::optional<Principal> principal, std::string remote_address,
-                   WsSessionConfig config);
+                   WsSessionConfig config, ConnectionSlot slot = {});
   ~WebSocketSession() override;
 
   // Accepts the upgrade request. Call on the socket's strand (the HttpSession does).
@@ -96,6 +98,7 @@ class WebSocketSession final : public WsConnection,
   Frame current_;  // the frame being written
   bool opened_ = false;
   bool close_notified_ = false;
+  ConnectionSlot slot_;
 };
 
 extern template class WebSocketSession<PlainStream>;

@@ -116,11 +116,20 @@ class ServerProcess {
     dir_ = dir_template;
     int out[2];
     if (pipe(out) != 0) fail("pipe failed");
-    // Every subscriber is the admin: lift the per-user cap on live views (16).
-    std::vector<std::string> args = {binary,      "serve",           "--bind",
-                                     "127.0.0.1", "--port",          "0",
-                                     "--db",      dir_ + "/bead.db", "--max-websockets-per-user",
-                                     "1000"};
+    // Every subscriber is the admin, from 127.0.0.1: lift the per-user cap on live views (16)
+    // and the per-client cap on connections (64).
+    std::vector<std::string> args = {binary,
+                                     "serve",
+                                     "--bind",
+                                     "127.0.0.1",
+                                     "--port",
+                                     "0",
+                                     "--db",
+                                     dir_ + "/bead.db",
+                                     "--max-websockets-per-user",
+                                     "1000",
+                                     "--max-connections-per-client",
+                                     "0"};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     pid_ = fork();
     if (pid_ < 0) fail("fork failed");

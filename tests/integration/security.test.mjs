@@ -12,7 +12,7 @@
 // response carries nosniff and a Referrer-Policy, HTML a Content-Security-Policy that forbids
 // framing (the dashboard's allows its own import map by hash); only the dashboard's own files
 // are served (not node_modules/, package.json, ...); over TLS the cookie is Secure and every
-// response has HSTS.
+// response has HSTS; one client address gets at most --max-connections-per-client connections.
 //
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -949,6 +949,58 @@ describe('TLS: the login cookie is Secure, every response carries Strict-Transpo
       assert.equal(res.headers['x-content-type-options'], 'nosniff', `${what}: nosniff`);
     }
     assert.match(responses.page.headers['content-security-policy'] ?? '', /frame-ancestors 'none'/);
+  });
+});
+
+// ----------------------------------------------------------------------------------------
+describe('--max-connections-per-client 3: a fourth connection from one address is closed at once', () => {
+  let tmp;
+  let server;
+
+  before(async () => {
+    tmp = makeTempDir('bead-it-conns-');
+    server = await startServer({ dir: tmp.dir, args: ['--max-connections-per-client', '3'] });
+  });
+
+  after(async () => {
+    if (server) await server.stop();
+    tmp?.cleanup();
+  });
+
+  // A kept-alive connection that has had one answer.
+  function openConnection() {
+    return new Promise((resolve, reject) => {
+      const socket = net.connect(server.port, '127.0.0.1');
+      let text = '';
+      socket.on('connect', () => socket.write(`GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n`));
+      socket.on('data', (c) => {
+        text += c.toString('latin1');
+        if (/\r\n\r\n[\s\S]*"ok"/.test(text)) resolve(socket);
+      });
+      socket.on('error', reject);
+      socket.on('close', () => reject(new Error(`closed before an answer: ${JSON.stringify(text)}`)));
+    });
+  }
+
+  test('three kept-alive connections are answered, a fourth is closed unanswered and counted; closing one frees a place', async () => {
+    const open = [await openConnection(), await openConnection(), await openConnection()];
+    try {
+      const fourth = await rawRequest(server.port, 'GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n');
+      assert.equal(fourth.status, undefined, `the fourth connection is closed without an answer: ${fourth.raw.toString('latin1').slice(0, 100)}`);
+      assert.ok(fourth.closedAfterMs < 1000, `at once (${fourth.closedAfterMs.toFixed(0)} ms)`);
+    } finally {
+      for (const s of open.splice(1)) s.destroy();
+    }
+    // The places come back as the server sees the connections end.
+    let answered;
+    for (let i = 0; i < 50 && answered?.status !== 200; ++i) {
+      await sleep(50);
+      answered = await rawRequest(server.port, 'GET /metrics HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n');
+    }
+    assert.equal(answered?.status, 200, 'a new connection is answered after two closed');
+    const refused = /^bead_http_connections_refused_total (\d+)$/m.exec(answered.body);
+    assert.ok(refused && Number(refused[1]) >= 1, `bead_http_connections_refused_total counts the refusal: ${refused?.[0]}`);
+    open[0].destroy();
   });
 });
 
