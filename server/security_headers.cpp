@@ -152,7 +152,8 @@ std::string page_policy(std::string_view html) {
 
 void add_security_headers(http::response_header<>& fields, bool tls) {
   fields.set("X-Content-Type-Options", "nosniff");
-  // Not "no-referrer": that also makes the browser send "Origin: null" on the page's own POSTs.
+  // Nothing to other sites; "no-referrer" would also strip the server's own requests' Referer
+  // (and make a plain form POST send "Origin: null") for no gain.
   fields.set("Referrer-Policy", "same-origin");
   if (tls) fields.set("Strict-Transport-Security", "max-age=31536000");
   if (fields.find(kCsp) == fields.end() && is_document(fields[http::field::content_type])) {
