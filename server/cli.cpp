@@ -59,6 +59,7 @@ struct ServeOptions {
   std::size_t work_queue = WorkPoolConfig{}.queue_limit;
   ReportLimits report_limits;
   double storage_fault_after_s = 2.0;
+  std::size_t max_connections_per_client = ServerConfig{}.max_connections_per_client;
 };
 
 int run_serve(const ServeOptions& options) {
@@ -165,6 +166,8 @@ int run_serve(const ServeOptions& options) {
   routes.allowed_origins = options.allowed_origins;
   routes.public_hosts = options.public_hosts;
   routes.max_websockets_per_user = options.max_websockets_per_user;
+  // Over TLS the browser must never send the login cookie over plain HTTP.
+  routes.auth_routes.secure_cookie = !options.tls_cert_file.empty();
   add_api_routes(router, **service, routes);
   add_metrics_route(router, MetricsSources{service->get(), &http_metrics});
   TokenAuthenticator authenticator(**auth);
@@ -176,6 +179,7 @@ int run_serve(const ServeOptions& options) {
   server_config.tls_cert_file = options.tls_cert_file;
   server_config.tls_key_file = options.tls_key_file;
   server_config.read_timeout = std::chrono::seconds(options.read_timeout_s);
+  server_config.max_connections_per_client = options.max_connections_per_client;
   server_config.metrics = &http_metrics;
   server_config.pool = &work;
   server_config.urgent_pool = &urgent;
@@ -326,6 +330,12 @@ int run_cli(int argc, char** argv) {
                    "Telemetry that cannot be stored for longer stops running sessions safely and "
                    "makes /healthz say degraded")
       ->check(CLI::Range(0.2, 600.0))
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--max-connections-per-client", serve.max_connections_per_client,
+                   "Connections one client address may have open at once (HTTP and WebSocket; "
+                   "more are closed at once; 0: no limit)")
+      ->check(CLI::Range(0, 100000))
       ->capture_default_str();
 
   SimulateOptions simulate;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "server/work_pool.hpp"
+#include "server/security_headers.hpp"
 
 namespace bead::server {
 
@@ -41,8 +42,8 @@ void finalize_response(Response& response, unsigned version, bool keep_alive, bo
 
 template <class Stream>
 HttpSession<Stream>::HttpSession(Stream&& stream, RequestDispatcher& dispatcher,
-                                 const HttpSessionConfig& config)
-    : stream_(std::move(stream)), dispatcher_(dispatcher), config_(config) {
+                                 const HttpSessionConfig& config, ConnectionSlot slot)
+    : stream_(std::move(stream)), dispatcher_(dispatcher), config_(config), slot_(std::move(slot)) {
   beast::error_code ec;
   const auto endpoint = tcp().socket().remote_endpoint(ec);
   if (!ec) remote_address_ = endpoint.address().to_string();
@@ -195,11 +196,11 @@ void HttpSession<Stream>::on_upgrade(std::shared_ptr<const Request> request,
     if constexpr (kTls) {
       return std::make_shared<WebSocketSession<Stream>>(
           std::move(stream_), *upgrade.handlers, std::move(upgrade.params),
-          std::move(upgrade.principal), remote_address_, config_.websocket);
+          std::move(upgrade.principal), remote_address_, config_.websocket, std::move(slot_));
     } else {
       return std::make_shared<WebSocketSession<Stream>>(
           PlainStream{stream_.release_socket()}, *upgrade.handlers, std::move(upgrade.params),
-          std::move(upgrade.principal), remote_address_, config_.websocket);
+          std::move(upgrade.principal), remote_address_, config_.websocket, std::move(slot_));
     }
   }();
   ws->run(*request);
@@ -233,6 +234,7 @@ void HttpSession<Stream>::write_stream(Reply&& reply, unsigned version, bool kee
   for (const auto& field : reply.base()) chunked_->insert(field.name_string(), field.value());
   if (chunked_->find(http::field::server) == chunked_->end())
     chunked_->set(http::field::server, "bead");
+  add_security_headers(chunked_->base(), kTls);
   // HTTP/1.0 knows no chunks: the body then ends where the connection does.
   const bool chunks = version >= 11;
   if (!chunks) keep_alive = false;
@@ -310,6 +312,7 @@ void HttpSession<Stream>::send_chunk(engine::Result<bool> more) {
 template <class Stream>
 void HttpSession<Stream>::write(Response&& response, bool close) {
   response_ = std::move(response);
+  add_security_headers(response_.base(), kTls);
   tcp().expires_after(config_.read_timeout);
   http::async_write(
       stream_, response_,

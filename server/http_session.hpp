@@ -13,7 +13,8 @@
 // header_too_large, a malformed request 400 bad_request (all JSON errors, then the
 // connection is closed after a short drain so the client sees the answer). Every read and
 // write has the read_timeout (an idle keep-alive connection is closed after it).
-// "Expect: 100-continue" is honoured.
+// "Expect: 100-continue" is honoured. Every response gets server/security_headers.hpp's
+// headers as it is written.
 #pragma once
 
 #include <array>
@@ -28,6 +29,7 @@
 #include <string>
 #include <type_traits>
 
+#include "server/connection_limit.hpp"
 #include "server/http_types.hpp"
 #include "server/router.hpp"
 #include "server/streams.hpp"
@@ -44,6 +46,9 @@ struct HttpSessionConfig {
   WsSessionConfig websocket;
   // Where a streamed body's pieces are made (they read the database); null: on the io thread.
   WorkPool* pool = nullptr;
+  // Open connections (HTTP or WebSocket) per client address; more are closed at once by the
+  // Listener. 0: no limit.
+  std::size_t max_connections_per_client = 64;
 };
 
 // What a session asks the server about each request (implemented by HttpServer).
@@ -79,8 +84,10 @@ template <class Stream>
 class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
  public:
   // `dispatcher` must outlive every session (HttpServer destroys its io_context first).
-  // The stream's executor must be the connection's strand.
-  HttpSession(Stream&& stream, RequestDispatcher& dispatcher, const HttpSessionConfig& config);
+  // The stream's executor must be the connection's strand. `slot` is the connection's place
+  // in the Listener's ConnectionLimit, handed on to a WebSocketSession on an upgrade.
+  HttpSession(Stream&& stream, RequestDispatcher& dispatcher, const HttpSessionConfig& config,
+              ConnectionSlot slot = {});
 
   void run();
 
@@ -127,6 +134,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
   RequestDispatcher& dispatcher_;
   const HttpSessionConfig config_;
   std::string remote_address_;
+  ConnectionSlot slot_;
   std::array<char, 4096> drain_buffer_{};
 };
 
