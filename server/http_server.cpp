@@ -75,7 +75,8 @@ Response busy() {
 
 // The request flow of http_server.hpp. What may wait (the database, the disk, rendering) runs on
 // the work pool; on the io thread runs only what never waits: the routing, the answers that need
-// nothing (404, 405, 426), and RouteThread::io routes authenticated from memory.
+// nothing (404, 405, 426), the dashboard's files (held in memory), and RouteThread::io routes
+// authenticated from memory.
 class HttpServer::Dispatcher final : public RequestDispatcher {
  public:
   Dispatcher(Router& router, Authenticator& authenticator, std::string web_root,
@@ -175,6 +176,10 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
         break;
     }
     job->match = router_.match(request.method(), request.target());
+    if (job->match.status == Router::MatchStatus::not_found) {
+      job->route = "static";
+      return finish(job, static_files_.serve(request));  // from memory
+    }
     if (job->match.status == Router::MatchStatus::found) {
       job->route = job->match.pattern;
       if (job->match.thread == RouteThread::io) {

@@ -5,8 +5,8 @@
 #include <boost/beast/websocket.hpp>
 #include <utility>
 
-#include "server/work_pool.hpp"
 #include "server/security_headers.hpp"
+#include "server/work_pool.hpp"
 
 namespace bead::server {
 
