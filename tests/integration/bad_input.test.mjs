@@ -290,6 +290,44 @@ describe('hostile JSON: nesting beyond 64 levels and repeated keys are refused',
     }
   });
 
+  test('WebSocket commands: deep, repeated-key, non-string and unknown commands each get an error reply; the session goes on', async () => {
+    const plan = clone(DEMO_PLAN);
+    plan.exercises[0].repetitions = 40;
+    const rt = await createSession(server, patient.id, { pacing: 'realtime', plan });
+    await command(server, rt.id, 'start');
+    await waitForState(server, rt.id, 'running', 10_000);
+    const ws = await server.openWs(`/ws/sessions/${rt.id}`);
+    try {
+      const sendRaw = async (text) => {
+        const from = ws.messages.length;
+        ws.socket.send(text);
+        return (await ws.waitFor((d) => d?.type === 'command_result', { from, what: `the reply to ${text.slice(0, 40)}` })).data;
+      };
+      const cases = [
+        // Within the 64 KiB a WebSocket message may have.
+        ['nested 30,000 levels', `{"command": ${'['.repeat(30_000)}${']'.repeat(30_000)}}`, 'malformed_json', LIMIT_MESSAGE],
+        ['a repeated key', '{"command": "pause", "command": "estop"}', 'malformed_json', /duplicate key/],
+        ['a number', '{"command": 3}', 'invalid_field', /must be a string/],
+        ['an object', '{"command": {"estop": true}}', 'invalid_field', /must be a string/],
+        ['not JSON', 'estop', 'malformed_json', /not valid JSON/],
+        ['an unknown command', '{"command": "halt"}', 'invalid_field', /one of start, pause, resume, stop, estop/],
+      ];
+      for (const [what, text, code, message] of cases) {
+        const reply = await sendRaw(text);
+        assert.equal(reply.ok, false, `${what}: ${JSON.stringify(reply)}`);
+        assert.equal(reply.error.code, code, `${what}: ${JSON.stringify(reply.error)}`);
+        assert.match(reply.error.message, message, what);
+        assert.ok(reply.error.message.length < 300, `${what}: a short message`);
+      }
+      assert.equal((await getSession(server, rt.id)).state, 'running', 'none of them stopped the session');
+      const estop = await sendRaw('{"command": "estop"}');
+      assert.equal(estop.ok, true, JSON.stringify(estop));
+      assert.equal((await getSession(server, rt.id)).state, 'aborted');
+    } finally {
+      await ws.close();
+    }
+  });
+
   test('a repeated key → 400 malformed_json naming it: a login does not take the last "username"', async () => {
     const login = await server.request('POST', '/api/auth/login', {
       auth: false,
