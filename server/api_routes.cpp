@@ -37,8 +37,10 @@ void add_command(Router& router, SessionService& service, engine::SessionCommand
   const std::string path = "/api/sessions/{id}/" + std::string(to_string(command));
   router.add(http::verb::post, path,
              with_id([&service, command](const RequestContext& c, std::int64_t id) -> Reply {
-               if (auto answered = service.command_live(id, command, c.received_at))
-                 return reply(*answered);
+               if (auto answered = service.command_live(id, command, c.received_at)) {
+                 if (!*answered) return error_reply(answered->error());
+                 return text_response(http::status::ok, **answered, "application/json");
+               }
                return Reply::defer([&service, command, id](const RequestContext& later) -> Reply {
                  return reply(service.command(id, command, later.received_at));
                });
@@ -55,14 +57,19 @@ bool run_blocking(WorkPool* pool, std::function<void()> work) {
   return pool->try_post(std::move(work));
 }
 
-json command_result(const std::string& name, const engine::Result<json>& done) {
-  json result = {{"type", "command_result"}, {"command", name}, {"ok", bool(done)}};
-  if (done) return result;
+json command_result(const std::string& name, const std::optional<engine::Error>& error) {
+  json result = {{"type", "command_result"}, {"command", name}, {"ok", !error}};
+  if (!error) return result;
   // The same error as over HTTP: a 500's detail stays in the log under a request id.
-  const Reply shown = without_internal_detail(error_reply(done.error()), next_request_id(), "WS",
+  const Reply shown = without_internal_detail(error_reply(*error), next_request_id(), "WS",
                                               "/ws/sessions/{id} " + name);
   result["error"] = json::parse(shown.body(), nullptr, false).value("error", json::object());
   return result;
+}
+
+template <class T>
+json command_result(const std::string& name, const engine::Result<T>& done) {
+  return command_result(name, done ? std::nullopt : std::optional<engine::Error>(done.error()));
 }
 
 Response health_reply(const ServiceHealth& health) {

@@ -156,7 +156,7 @@ int run_serve(const ServeOptions& options) {
   // io threads (the E-STOP's way); the urgent lane takes only pause/stop/E-STOP requests whose
   // token has to be looked up.
   WorkPool work(WorkPoolConfig{options.work_threads, options.work_queue, "bead-work"});
-  WorkPool urgent(WorkPoolConfig{2, 256, "bead-urgent"});
+  WorkPool urgent(WorkPoolConfig{2, 256, "bead-urgent", 0});
   Router router;
   HttpMetrics http_metrics;
   ApiRoutesConfig routes;

@@ -325,7 +325,7 @@ HttpServer::HttpServer(ServerConfig config, Router& router, Authenticator& authe
     : config_(std::move(config)),
       own_pool_(config_.pool == nullptr ? std::make_unique<WorkPool>(config_.work) : nullptr),
       own_urgent_(config_.urgent_pool == nullptr
-                      ? std::make_unique<WorkPool>(WorkPoolConfig{2, 256, "bead-urgent"})
+                      ? std::make_unique<WorkPool>(WorkPoolConfig{2, 256, "bead-urgent", 0})
                       : nullptr),
       pool_(config_.pool != nullptr ? config_.pool : own_pool_.get()),
       urgent_(config_.urgent_pool != nullptr ? config_.urgent_pool : own_urgent_.get()),

@@ -523,7 +523,7 @@ void wait_until_honoured(const engine::Session& session) {
 
 }  // namespace
 
-std::optional<Result<json>> SessionService::command_live(
+std::optional<Result<std::string>> SessionService::command_live(
     std::int64_t id, engine::SessionCommand command,
     std::chrono::steady_clock::time_point requested_at) {
   // Raised above the pump, so that an e-stop never waits for other work on this core.
@@ -533,17 +533,28 @@ std::optional<Result<json>> SessionService::command_live(
   if (!entry) return std::nullopt;
   auto requested = entry->session->request(command, requested_at);
   boost.reset();
-  if (!requested) return Result<json>{requested.error()};
+  if (!requested) return Result<std::string>{requested.error()};
   wait_until_honoured(*entry->session);
-  json j = entry->record;
-  overlay_live(j, *entry, j.value("pacing", std::string()));
-  return Result<json>{std::move(j)};
+  return Result<std::string>{live_text(*entry)};
+}
+
+std::string SessionService::live_text(LiveSession& entry) {
+  json live = {{"ended_at", nullptr}};
+  overlay_live(live, entry, entry.pacing);
+  std::string text = dump_json(live);  // {"ended_at":…,"state":…,…}
+  text.pop_back();
+  text += ',';
+  text.append(entry.record_text, 1);  // without its '{'
+  return text;
 }
 
 Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command,
                                      std::chrono::steady_clock::time_point requested_at) {
   // A session on a control worker takes the command before anything is read from the database.
-  if (auto answered = command_live(id, command, requested_at)) return *std::move(answered);
+  if (auto answered = command_live(id, command, requested_at)) {
+    if (!*answered) return answered->error();
+    return json::parse(**answered, nullptr, false);
+  }
   auto started = start_session(id, command, requested_at);
   if (!started) return started.error();
   wait_until_honoured(**started);
@@ -577,6 +588,9 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
   record.state = engine::SessionState::running;
   record.started_at = update.started_at;
   json stored = stored_session_json(record, config_.session.robot);
+  for (const char* member : {"state", "ended_at", "t_s", "trials_completed", "deadline_misses"})
+    stored.erase(member);
+  std::string stored_text = dump_json(stored);
   // Starts one at a time, and live_mutex_ (which every command's lookup takes) never across the
   // database: the store may wait for its lock for seconds, and an e-stop must not.
   std::lock_guard starting(start_mutex_);
@@ -604,7 +618,8 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
   auto entry = std::make_shared<LiveSession>();
   entry->session = *built;
   entry->owner_id = owner_id;
-  entry->record = std::move(stored);
+  entry->record_text = std::move(stored_text);
+  entry->pacing = record.pacing;
   {
     std::lock_guard lock(live_mutex_);
     if (!shutting_down_) {

@@ -94,8 +94,9 @@ class SessionService {
                                          std::chrono::steady_clock::time_point requested_at = {});
   // The command for a session on a control worker, answered from memory once the tick has
   // honoured it (within 200 ms): never reads the database, so an io thread may call it (the
-  // E-STOP's way). nullopt when the session is not on a worker (then command() does it).
-  std::optional<engine::Result<nlohmann::json>> command_live(
+  // E-STOP's way). The answer is the session's JSON text, as get_session shows it. nullopt when
+  // the session is not on a worker (then command() does it).
+  std::optional<engine::Result<std::string>> command_live(
       std::int64_t id, engine::SessionCommand command,
       std::chrono::steady_clock::time_point requested_at = {});
   engine::Result<nlohmann::json> trials(std::int64_t id);
@@ -145,9 +146,15 @@ class SessionService {
     std::atomic<bool> settled{false};      // ended, and the writer has committed all it recorded
     std::mutex mutex;
     std::condition_variable settled_cv;
-    std::string ended_at;   // when this process first saw it terminal, until the record has it
-    nlohmann::json record;  // the session as stored when it started (fixed; live fields apart)
+    std::string ended_at;  // when this process first saw it terminal, until the record has it
+    // The session as stored when it started, without the live members (fixed), as JSON text:
+    // a command's answer splices the live members in front (a long plan's movements make this
+    // some hundred kB, too much to copy and serialise again on the E-STOP's way).
+    std::string record_text;
+    std::string pacing;
   };
+  // The session's JSON text: its live members, then record_text's.
+  std::string live_text(LiveSession& entry);
   // The live figures (state, times, trials) over the stored ones of `j`.
   void overlay_live(nlohmann::json& j, LiveSession& entry, const std::string& pacing);
   std::shared_ptr<LiveSession> live_entry(std::int64_t id);

@@ -1,5 +1,9 @@
 #include "server/work_pool.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <exception>
 
@@ -14,6 +18,9 @@ WorkPool::WorkPool(WorkPoolConfig config) : config_(std::move(config)) {
   for (int i = 0; i < n; ++i) {
     threads_.emplace_back([this, i] {
       engine::name_this_thread(config_.name + std::to_string(i));
+      // Linux: a thread's own nice value, by its thread id. Best effort.
+      if (config_.nice != 0)
+        (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), config_.nice);
       run();
     });
   }

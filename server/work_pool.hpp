@@ -22,6 +22,9 @@ struct WorkPoolConfig {
   int threads = 4;                 // at least 1
   std::size_t queue_limit = 256;   // tasks waiting for a thread; more are refused
   std::string name = "bead-work";  // threads are named <name><i> (top -H, perf)
+  // The threads' nice value: above 0, the io threads (which the E-STOP comes through) get the
+  // CPU first when both want it; a report or a password check only takes longer.
+  int nice = 10;
 };
 
 class WorkPool {

@@ -16,10 +16,17 @@
 // a commanded force), so it bounds the time from the client's send to the robot's safe state.
 // Beside it, the server's own bead_estop_latency_seconds (the request's arrival to that tick).
 //
+// The load generators share the machine with the server, which on a network they would not: they
+// run at nice 10, and the threads that send the E-STOPs and read their answers at nice -10 where
+// permitted (root), so that the figure is the server's handling of the fault, not the server or
+// the measuring client waiting for the load generators' own CPU time.
+//
 // Run: build/tests/bench/estop_fault_bench [--sessions 150] [--estops 40] [--warmup 2]
 //      [--only SCENARIO,...] [--bead build/bead]
 // Prints a table; exits non-zero only when it could not run.
 #include <sys/mount.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 
 #include <condition_variable>
 #include <functional>
@@ -66,6 +73,11 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
+// This thread ahead of the load generators (nice -10); false when not permitted.
+bool measure_first() {
+  return setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), -10) == 0;
+}
+
 // A session's WebSocket, read on one thread: the time of each command_result.
 class CommandSocket {
  public:
@@ -78,6 +90,7 @@ class CommandSocket {
     }));
     ws_.handshake("127.0.0.1", "/ws/sessions/" + std::to_string(id));
     reader_ = std::thread([this] {
+      measure_first();
       try {
         for (;;) {
           beast::flat_buffer buffer;
@@ -131,11 +144,15 @@ class CommandSocket {
   bool closed_ = false;
 };
 
-// Threads doing `work` over and over until stopped.
+// Threads doing `work` over and over until stopped, at nice 10.
 class Load {
  public:
   Load(int threads, std::function<void(std::atomic<bool>&)> work) {
-    for (int i = 0; i < threads; ++i) threads_.emplace_back([this, work] { work(stop_); });
+    for (int i = 0; i < threads; ++i)
+      threads_.emplace_back([this, work] {
+        (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+        work(stop_);
+      });
   }
   ~Load() {
     stop_ = true;
@@ -154,6 +171,7 @@ class SlowSockets {
   SlowSockets(unsigned short port, int n) : work_(net::make_work_guard(ioc_)) {
     for (int i = 0; i < n; ++i) sockets_.push_back(std::make_unique<tcp::socket>(ioc_));
     thread_ = std::thread([this, port] {
+      (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
       const std::string header = "GET /api/patients HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ";
       std::size_t sent = 0;
       while (!stop_) {
@@ -208,9 +226,13 @@ pid_t lock_database(const std::string& db_path) {
       "PRAGMA busy_timeout = 10000;\nBEGIN IMMEDIATE;\n.print locked\n.shell sleep 600\n";
   if (write(in[1], commands.data(), commands.size()) != static_cast<ssize_t>(commands.size()))
     fail("cannot talk to sqlite3");
-  char buffer[64] = {};
-  if (read(out[0], buffer, sizeof buffer - 1) <= 0 || std::string(buffer).find("locked") != 0)
-    fail("sqlite3 did not take the lock");
+  std::string said;  // the PRAGMA's answer, then "locked"
+  char buffer[256];
+  while (said.find("locked") == std::string::npos) {
+    const auto n = read(out[0], buffer, sizeof buffer);
+    if (n <= 0) fail("sqlite3 did not take the lock: " + said);
+    said.append(buffer, static_cast<std::size_t>(n));
+  }
   close(out[0]);
   return pid;  // in[1] stays open: sqlite3 waits in its sleep
 }
@@ -233,6 +255,28 @@ void fill(const std::string& dir) {
   const std::string chunk(1 << 16, 'x');
   while (out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()))) {
   }
+}
+
+// The e-stops, alternately over HTTP and the WebSocket; sorted round trips into `row`.
+void measure(const Options& o, const std::vector<std::int64_t>& ids,
+             std::vector<std::unique_ptr<CommandSocket>>& sockets, HttpClient& http,
+             const std::string& token, Row& row) {
+  for (int k = 0; k < o.estops; ++k) {
+    const auto id = ids[static_cast<std::size_t>(k)];
+    if (k % 2 == 1) {
+      row.ws.push_back(sockets[static_cast<std::size_t>(k)]->estop());
+      continue;
+    }
+    const auto t = Clock::now();
+    const auto answer =
+        http.request(http::verb::post, "/api/sessions/" + std::to_string(id) + "/estop", "", token);
+    row.http.push_back(std::chrono::duration<double>(Clock::now() - t).count());
+    if (answer.status != 200 || answer.body.find("\"aborted\"") == std::string::npos)
+      fail("e-stop over HTTP: HTTP " + std::to_string(answer.status) + " " +
+           answer.body.substr(0, 200));
+  }
+  std::sort(row.http.begin(), row.http.end());
+  std::sort(row.ws.begin(), row.ws.end());
 }
 
 Row run(const Options& o, const std::string& scenario) {
@@ -360,23 +404,17 @@ Row run(const Options& o, const std::string& scenario) {
     slow.emplace(port, 200);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the fault in full swing
-
-  for (int k = 0; k < o.estops; ++k) {
-    const auto id = ids[static_cast<std::size_t>(k)];
-    if (k % 2 == 1) {
-      row.ws.push_back(sockets[static_cast<std::size_t>(k)]->estop());
-      continue;
+  std::exception_ptr failed;
+  std::thread measuring([&] {
+    if (!measure_first()) row.note = "(measured at nice 0)";
+    try {
+      measure(o, ids, sockets, http, token, row);
+    } catch (...) {
+      failed = std::current_exception();
     }
-    const auto t = Clock::now();
-    const auto answer =
-        http.request(http::verb::post, "/api/sessions/" + std::to_string(id) + "/estop", "", token);
-    row.http.push_back(std::chrono::duration<double>(Clock::now() - t).count());
-    if (answer.status != 200 || answer.body.find("\"aborted\"") == std::string::npos)
-      fail("e-stop over HTTP: HTTP " + std::to_string(answer.status) + " " +
-           answer.body.substr(0, 200));
-  }
-  std::sort(row.http.begin(), row.http.end());
-  std::sort(row.ws.begin(), row.ws.end());
+  });
+  measuring.join();
+  if (failed) std::rethrow_exception(failed);
 
   load.reset();
   slow.reset();
@@ -424,7 +462,7 @@ int run_bench(int argc, char** argv) {
     if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), scenario) == o.only.end())
       continue;
     const Row r = run(o, scenario);
-    if (!r.note.empty()) {
+    if (r.http.empty()) {
       std::printf("| %s | %s | | | | | |\n", scenario.c_str(), r.note.c_str());
       continue;
     }
@@ -436,13 +474,13 @@ int run_bench(int argc, char** argv) {
     char misses[64];
     std::snprintf(misses, sizeof misses, "%.0f (%.4f%%)", r.misses,
                   100.0 * r.misses / std::max(1.0, r.ticks));
-    std::printf("| %s | %s / %s / %s | %s / %s / %s | %s | %s / %s / %s | %s | %s |\n",
-                scenario.c_str(), ms(percentile(r.http, 0.5)).c_str(),
-                ms(percentile(r.http, 0.99)).c_str(), ms(r.http.back()).c_str(),
-                ms(percentile(r.ws, 0.5)).c_str(), ms(percentile(r.ws, 0.99)).c_str(),
-                ms(r.ws.back()).c_str(), ms(p99).c_str(), ms(r.server_p50).c_str(),
-                ms(r.server_p99).c_str(), ms(r.server_max).c_str(), misses,
-                idle_p99 > 0 ? (std::to_string(p99 / idle_p99).substr(0, 4)).c_str() : "-");
+    std::printf("| %s%s | %s / %s / %s | %s / %s / %s | %s | %s / %s / %s | %s | %s |\n",
+                scenario.c_str(), r.note.empty() ? "" : (" " + r.note).c_str(),
+                ms(percentile(r.http, 0.5)).c_str(), ms(percentile(r.http, 0.99)).c_str(),
+                ms(r.http.back()).c_str(), ms(percentile(r.ws, 0.5)).c_str(),
+                ms(percentile(r.ws, 0.99)).c_str(), ms(r.ws.back()).c_str(), ms(p99).c_str(),
+                ms(r.server_p50).c_str(), ms(r.server_p99).c_str(), ms(r.server_max).c_str(),
+                misses, idle_p99 > 0 ? (std::to_string(p99 / idle_p99).substr(0, 4)).c_str() : "-");
     std::fflush(stdout);
   }
   return 0;
