@@ -460,19 +460,27 @@ TEST(HttpServerPool, AnIoRouteAnswersWhileEveryPoolThreadWaits) {
 TEST(HttpServerPool, AFullPoolAnswers503BusyWithRetryAfter) {
   Blocker blocker;
   Router router = blocking_router(blocker);
+  WorkPool pool(WorkPoolConfig{1, 1, "test-work", 0});
   ServerConfig config;
-  config.work = WorkPoolConfig{1, 1, "test-work"};
+  config.pool = &pool;
   RunningServer server{router, config};
   std::vector<std::thread> slow;
-  for (int i = 0; i < 2; ++i)
+  const auto send_slow = [&] {
     slow.emplace_back([&] { HttpClient{server.port()}.request(http::verb::get, "/api/slow"); });
-  ASSERT_TRUE(eventually([&] { return blocker.waiting.load() == 1; }));
-  std::this_thread::sleep_for(50ms);  // the second waits in the queue
-  HttpClient client{server.port()};
-  const auto res = client.request(http::verb::get, "/api/slow");
-  EXPECT_EQ(res.result(), http::status::service_unavailable);
-  EXPECT_EQ(body_of(res)["error"]["code"], "busy");
-  EXPECT_EQ(res[http::field::retry_after], "1");
+  };
+  // One runs, then one waits: the queue is full.
+  send_slow();
+  const bool running = eventually([&] { return pool.figures().running == 1; });
+  send_slow();
+  const bool full = running && eventually([&] { return pool.figures().queued == 1; });
+  EXPECT_TRUE(full);
+  if (full) {
+    HttpClient client{server.port()};
+    const auto res = client.request(http::verb::get, "/api/slow");
+    EXPECT_EQ(res.result(), http::status::service_unavailable);
+    EXPECT_EQ(body_of(res)["error"]["code"], "busy");
+    EXPECT_EQ(res[http::field::retry_after], "1");
+  }
   blocker.release();
   for (auto& t : slow) t.join();
 }
