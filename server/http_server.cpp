@@ -95,16 +95,8 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
     job->request = std::move(request);
     job->remote_address = remote_address;
     job->done = std::move(done);
-    try {
-      job->request_id = next_request_id();
-      start(job);
-    } catch (const std::exception& e) {
-      log_error("handling " + describe(*job->request) + " failed: " + e.what());
-      finish(job, internal_error());
-    } catch (...) {
-      log_error("handling " + describe(*job->request) + " failed");
-      finish(job, internal_error());
-    }
+    job->request_id = next_request_id();
+    guarded(job, [&] { start(job); });
   }
 
   void upgrade(std::shared_ptr<const Request> request, const std::string& remote_address,
@@ -195,9 +187,23 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
     if (!pool.try_post([this, job] { run(job); })) finish(job, busy());
   }
 
+  // Runs `part` of a job's handling; an exception is logged and answered 500.
+  template <class Part>
+  void guarded(const JobPtr& job, Part&& part) {
+    try {
+      part();
+    } catch (const std::exception& e) {
+      log_error("handling " + describe(*job->request) + " failed: " + e.what());
+      finish(job, internal_error());
+    } catch (...) {
+      log_error("handling " + describe(*job->request) + " failed");
+      finish(job, internal_error());
+    }
+  }
+
   // On a pool thread: the whole request.
   void run(const JobPtr& job) {
-    try {
+    guarded(job, [&] {
       const Request& request = *job->request;
       if (area_of(request.target()) == Area::api) {
         if (job->match.status == Router::MatchStatus::found && job->match.is_public) {
@@ -224,13 +230,7 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
                                             job->remote_address, job->received_at));
       job->route = "static";
       finish(job, static_files_.serve(request));
-    } catch (const std::exception& e) {
-      log_error("handling " + describe(*job->request) + " failed: " + e.what());
-      finish(job, internal_error());
-    } catch (...) {
-      log_error("handling " + describe(*job->request) + " failed");
-      finish(job, internal_error());
-    }
+    });
   }
 
   // On the io thread: a reply, or its rest on the pool.

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "gate.hpp"
 #include "test_client.hpp"
 
 namespace bead::server {
@@ -388,24 +389,7 @@ namespace bead::server {
 namespace {
 
 // Every pool thread held until released; the io routes must answer meanwhile.
-struct Blocker {
-  std::mutex mutex;
-  std::condition_variable cv;
-  bool open = false;
-  std::atomic<int> waiting{0};
-  void wait() {
-    waiting.fetch_add(1);
-    std::unique_lock lock(mutex);
-    cv.wait(lock, [&] { return open; });
-  }
-  void release() {
-    {
-      std::lock_guard lock(mutex);
-      open = true;
-    }
-    cv.notify_all();
-  }
-};
+using Blocker = bead::test::Gate;
 
 Router blocking_router(Blocker& blocker) {
   Router router;

@@ -7,28 +7,14 @@
 #include <condition_variable>
 #include <mutex>
 
+#include "gate.hpp"
+
 namespace bead::server {
 namespace {
 
 using namespace std::chrono_literals;
 
-// Holds every task that waits on it until released.
-struct Gate {
-  std::mutex mutex;
-  std::condition_variable cv;
-  bool open = false;
-  void wait() {
-    std::unique_lock lock(mutex);
-    cv.wait(lock, [&] { return open; });
-  }
-  void release() {
-    {
-      std::lock_guard lock(mutex);
-      open = true;
-    }
-    cv.notify_all();
-  }
-};
+using bead::test::Gate;
 
 TEST(WorkPool, RunsEveryTaskPosted) {
   WorkPool pool(WorkPoolConfig{3, 100, "test-work"});
