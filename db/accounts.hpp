@@ -1,6 +1,6 @@
 #pragma once
 
-// Accounts, tokens and the audit log (DESIGN.md "Security"; issue 8). One AccountStore per
+// Accounts, tokens and the audit log (docs/architecture.md "Security"). One AccountStore per
 // thread, like db::Store (it owns its connection).
 //
 // Passwords: Argon2id via libsodium (crypto_pwhash_argon2id_str) at OPSLIMIT_INTERACTIVE /

@@ -1,6 +1,6 @@
 #pragma once
 
-// The single database writer of recorded sessions (DESIGN.md "Runtime: threads and data
+// The single database writer of recorded sessions (docs/architecture.md "Threads and data
 // flow"): one thread with its own connection (WAL, synchronous=NORMAL, prepared statements)
 // that commits whatever was submitted in one transaction per batch (every batch_interval_ms, or
 // sooner once max_queued_samples / 64 samples wait, so that a burst does not sit out the

@@ -6,7 +6,7 @@
 
 namespace bead::engine {
 
-// A movement sampled uniformly: positions every dt_s from t0_s (DESIGN.md "Analysis").
+// A movement sampled uniformly: positions every dt_s from t0_s (docs/architecture.md "Analysis").
 struct SampledPath {
   double t0_s = 0.0;
   double dt_s = 0.001;

@@ -52,13 +52,13 @@ void check_error(const engine::Error& e, const char* where) {
 // may hold any depth).
 std::size_t depth_of(const json& value) {
   std::size_t deepest = 0;
-  std::vector<std::pair<const json*, std::size_t>> todo{{&value, 0}};
-  while (!todo.empty()) {
-    const auto [v, depth] = todo.back();
-    todo.pop_back();
+  std::vector<std::pair<const json*, std::size_t>> pending{{&value, 0}};
+  while (!pending.empty()) {
+    const auto [v, depth] = pending.back();
+    pending.pop_back();
     if (!v->is_structured()) continue;
     deepest = std::max(deepest, depth + 1);
-    for (const json& child : *v) todo.emplace_back(&child, depth + 1);
+    for (const json& child : *v) pending.emplace_back(&child, depth + 1);
   }
   return deepest;
 }
