@@ -183,7 +183,7 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     }
     const std::string name(to_string(*command));
     // A live session takes it here, from memory; anything else needs the database.
-    if (auto answered = service.command_live(id, *command, arrived)) {
+    if (auto answered = service.command_live(id, *command, arrived, SessionService::Answer::none)) {
       connection->send_text(dump_json(command_result(name, *answered)));
       return;
     }

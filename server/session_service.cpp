@@ -525,16 +525,18 @@ void wait_until_honoured(const engine::Session& session) {
 
 std::optional<Result<std::string>> SessionService::command_live(
     std::int64_t id, engine::SessionCommand command,
-    std::chrono::steady_clock::time_point requested_at) {
-  // Raised above the pump, so that an e-stop never waits for other work on this core.
+    std::chrono::steady_clock::time_point requested_at, Answer answer) {
+  // Raised above the pump, so that an e-stop never waits for other work on this core: while it
+  // reaches the session, and while this thread waits for the tick and makes the answer (each
+  // wake-up from the wait would otherwise queue behind the machine's other work).
   std::optional<RealtimeBoost> boost;
   if (command == engine::SessionCommand::estop) boost.emplace(config_.estop_priority);
   auto entry = live_entry(id);
   if (!entry) return std::nullopt;
   auto requested = entry->session->request(command, requested_at);
-  boost.reset();
   if (!requested) return Result<std::string>{requested.error()};
   wait_until_honoured(*entry->session);
+  if (answer == Answer::none) return Result<std::string>{std::string()};
   return Result<std::string>{live_text(*entry)};
 }
 

@@ -94,11 +94,13 @@ class SessionService {
                                          std::chrono::steady_clock::time_point requested_at = {});
   // The command for a session on a control worker, answered from memory once the tick has
   // honoured it (within 200 ms): never reads the database, so an io thread may call it (the
-  // E-STOP's way). The answer is the session's JSON text, as get_session shows it. nullopt when
-  // the session is not on a worker (then command() does it).
+  // E-STOP's way). The answer is the session's JSON text, as get_session shows it, or "" when
+  // `answer` is Answer::none (a WebSocket's command result does not carry it). nullopt when the
+  // session is not on a worker (then command() does it).
+  enum class Answer { session, none };
   std::optional<engine::Result<std::string>> command_live(
       std::int64_t id, engine::SessionCommand command,
-      std::chrono::steady_clock::time_point requested_at = {});
+      std::chrono::steady_clock::time_point requested_at = {}, Answer answer = Answer::session);
   engine::Result<nlohmann::json> trials(std::int64_t id);
   engine::Result<nlohmann::json> events(std::int64_t id);
   // One stored trial's recorded path, planned path and min-jerk model (server/trial_path.hpp);

@@ -165,10 +165,16 @@ class ServerProcess {
       waitpid(pid_, nullptr, 0);
       fail("bead serve (" + binary + ") did not start listening");
     }
-    // Keep reading its log so that the pipe never fills.
+    // Keep reading its log so that the pipe never fills; BEAD_BENCH_LOG=FILE keeps all of it.
     reader_ = std::thread([this] {
       char buffer[4096];
-      while (std::fgets(buffer, sizeof buffer, stdout_)) log_tail_ = buffer;
+      const char* keep = std::getenv("BEAD_BENCH_LOG");
+      std::FILE* kept = keep != nullptr ? std::fopen(keep, "a") : nullptr;
+      while (std::fgets(buffer, sizeof buffer, stdout_)) {
+        log_tail_ = buffer;
+        if (kept != nullptr) std::fputs(buffer, kept);
+      }
+      if (kept != nullptr) std::fclose(kept);
     });
   }
 
