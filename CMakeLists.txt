@@ -62,7 +62,7 @@ target_link_libraries(bead_db PUBLIC bead_engine SQLite::SQLite3 nlohmann_json::
 # bead_server: Beast HTTP + WebSocket (plain or TLS over OpenSSL), routes, JSON mapping, CLI
 # (all but main.cpp).
 file(GLOB_RECURSE BEAD_SERVER_SOURCES CONFIGURE_DEPENDS server/*.cpp)
-list(FILTER BEAD_SERVER_SOURCES EXCLUDE REGEX ".*/server/main\\.cpp$")
+list(FILTER BEAD_SERVER_SOURCES EXCLUDE REGEX ".*/server/cli/main\\.cpp$")
 add_library(bead_server STATIC ${BEAD_SERVER_SOURCES} ${BEAD_EMPTY_UNIT})
 target_include_directories(bead_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohmann_json::nlohmann_json
@@ -71,7 +71,7 @@ target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohm
 target_compile_definitions(bead_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW
                                               BEAD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
 
-add_executable(bead server/main.cpp)
+add_executable(bead server/cli/main.cpp)
 target_link_libraries(bead PRIVATE bead_server)
 
 include(CTest)

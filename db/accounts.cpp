@@ -50,18 +50,19 @@ constexpr std::string_view kUserColumns =
     "SELECT id, username, role, disabled, created_at, password_changed_at FROM users";
 
 Error unauthorized() {
-  return Error{"unauthorized", "wrong username or password, or the account is disabled", ""};
+  return Error{engine::ErrorCode::unauthorized,
+               "wrong username or password, or the account is disabled", ""};
 }
 
 Error user_not_found(const std::string& username) {
-  return Error{"not_found", "user '" + username + "' does not exist", "username"};
+  return Error{engine::ErrorCode::not_found, "user '" + username + "' does not exist", "username"};
 }
 
 Error crypto_error(std::string message) {
-  return Error{"crypto_error", std::move(message), ""};
+  return Error{engine::ErrorCode::crypto_error, std::move(message), ""};
 }
 
-Error errno_error(std::string code, const std::string& what, int err, std::string field) {
+Error errno_error(engine::ErrorCode code, const std::string& what, int err, std::string field) {
   return Error{std::move(code),
                what + ": " + std::error_code(err, std::generic_category()).message(),
                std::move(field)};
@@ -280,20 +281,22 @@ Status write_private_file(const std::string& path, const std::string& content) {
   if (fd < 0) {
     const int err = errno;
     if (err == EEXIST) {
-      return Error{"output_exists",
+      return Error{engine::ErrorCode::output_exists,
                    "'" + path +
                        "' exists already, but the database has no users: it may hold the "
                        "password of an earlier first start. It was left unchanged; move it away "
                        "or remove it, then start again",
                    "password_file"};
     }
-    return errno_error("cannot_write", "cannot create '" + path + "'", err, "password_file");
+    return errno_error(engine::ErrorCode::cannot_write, "cannot create '" + path + "'", err,
+                       "password_file");
   }
   const auto fail = [&](const std::string& what) {
     const int err = errno;
     ::close(fd);
     ::unlink(path.c_str());
-    return errno_error("cannot_write", what + " '" + path + "'", err, "password_file");
+    return errno_error(engine::ErrorCode::cannot_write, what + " '" + path + "'", err,
+                       "password_file");
   };
   // The umask may only have narrowed 0600; make it exactly that.
   if (::fchmod(fd, S_IRUSR | S_IWUSR) != 0) return fail("cannot set the mode of");
@@ -310,7 +313,8 @@ Status write_private_file(const std::string& path, const std::string& content) {
   if (::close(fd) != 0) {
     const int err = errno;
     ::unlink(path.c_str());
-    return errno_error("cannot_write", "cannot write '" + path + "'", err, "password_file");
+    return errno_error(engine::ErrorCode::cannot_write, "cannot write '" + path + "'", err,
+                       "password_file");
   }
   // The directory entry too (best effort: some file systems refuse fsync on directories).
   std::filesystem::path dir = std::filesystem::path(path).parent_path();
@@ -357,7 +361,7 @@ Result<UserRecord> AccountStore::create_user(const std::string& username, const 
   auto existing = find_user_by_name(db, username);
   if (!existing) return existing.error();
   if (*existing) {
-    return Error{"conflict", "user '" + username + "' exists already", "username"};
+    return Error{engine::ErrorCode::conflict, "user '" + username + "' exists already", "username"};
   }
   UserRecord user;
   user.username = username;
@@ -490,7 +494,8 @@ Result<IssuedToken> AccountStore::issue_token(std::int64_t user_id, const TokenP
   auto user = find_user_by_id(db, user_id);
   if (!user) return user.error();
   if (!*user) {
-    return Error{"not_found", "user " + std::to_string(user_id) + " does not exist", "user_id"};
+    return Error{engine::ErrorCode::not_found,
+                 "user " + std::to_string(user_id) + " does not exist", "user_id"};
   }
   if ((*user)->disabled) return unauthorized();
 

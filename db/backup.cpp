@@ -49,7 +49,7 @@ class TemporaryFile {
 Status sync_path(const std::string& path, bool directory) {
   const int fd = ::open(path.c_str(), O_RDONLY | (directory ? O_DIRECTORY : 0));
   if (fd < 0) {
-    return Error{"db_error",
+    return Error{engine::ErrorCode::db_error,
                  "cannot open '" + path +
                      "' to sync it: " + std::error_code(errno, std::generic_category()).message(),
                  ""};
@@ -59,7 +59,7 @@ Status sync_path(const std::string& path, bool directory) {
   ::close(fd);
   if (rc != 0) {
     return Error{
-        "db_error",
+        engine::ErrorCode::db_error,
         "cannot sync '" + path + "': " + std::error_code(saved, std::generic_category()).message(),
         ""};
   }
@@ -73,14 +73,14 @@ Status move_into_place(const std::string& from, const std::string& to, bool over
     if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0)
       return engine::Ok{};
     if (errno == EEXIST) {
-      return Error{"output_exists",
+      return Error{engine::ErrorCode::output_exists,
                    "'" + to +
                        "' appeared while the backup ran and was left unchanged; choose "
                        "another file, or replace it with --force",
                    "out"};
     }
     if (errno != EINVAL && errno != ENOSYS) {
-      return Error{"db_error",
+      return Error{engine::ErrorCode::db_error,
                    "cannot rename '" + from + "' to '" + to +
                        "': " + std::error_code(errno, std::generic_category()).message(),
                    "out"};
@@ -89,8 +89,8 @@ Status move_into_place(const std::string& from, const std::string& to, bool over
   std::error_code ec;
   fs::rename(from, to, ec);
   if (ec) {
-    return Error{"db_error", "cannot rename '" + from + "' to '" + to + "': " + ec.message(),
-                 "out"};
+    return Error{engine::ErrorCode::db_error,
+                 "cannot rename '" + from + "' to '" + to + "': " + ec.message(), "out"};
   }
   return engine::Ok{};
 }
@@ -112,14 +112,14 @@ Status check_destination(const std::string& source, const std::string& destinati
                                         "file");
     }
     if (!overwrite) {
-      return Error{"output_exists",
+      return Error{engine::ErrorCode::output_exists,
                    "'" + destination +
                        "' already exists and was left unchanged; choose another file, or "
                        "replace it with --force",
                    "out"};
     }
     if (fs::exists(destination + "-wal", ec)) {
-      return Error{"output_in_use",
+      return Error{engine::ErrorCode::output_in_use,
                    "'" + destination +
                        "-wal' exists: the file may be open in a running bead serve, or was not "
                        "closed cleanly; stop that server or choose another file (nothing was "
@@ -129,7 +129,7 @@ Status check_destination(const std::string& source, const std::string& destinati
   }
   const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec)) {
-    return Error{"db_cannot_open",
+    return Error{engine::ErrorCode::db_cannot_open,
                  "the directory '" + dir.string() + "' of the backup file '" + destination +
                      "' does not exist; create it first",
                  "out"};
@@ -202,20 +202,20 @@ Result<BackupSummary> backup_database(const std::string& source, const std::stri
   auto mode = dest->exec("PRAGMA journal_mode = DELETE", "switching the copy to a journal file");
   if (!mode) return mode.error();
   if (auto bead = check_bead_file(*dest, tmp.path(), false); !bead) {
-    return Error{"db_corrupt", "the copy does not read as a Bead database: " + bead.error().message,
-                 ""};
+    return Error{engine::ErrorCode::db_corrupt,
+                 "the copy does not read as a Bead database: " + bead.error().message, ""};
   }
   auto report = check_integrity(*dest);
   if (!report) return report.error();
   if (!report->ok()) {
-    return Error{"db_corrupt",
+    return Error{engine::ErrorCode::db_corrupt,
                  "the copy of '" + source + "' failed its integrity check (" +
                      report->problems.front() +
                      "); the source may be damaged: run bead check --db on it",
                  ""};
   }
   if (report->schema_version != summary.schema_version) {
-    return Error{"db_corrupt",
+    return Error{engine::ErrorCode::db_corrupt,
                  "the copy has schema version " + std::to_string(report->schema_version) +
                      ", the source " + std::to_string(summary.schema_version),
                  ""};

@@ -15,29 +15,30 @@ using engine::Status;
 
 Error sqlite_error(sqlite3* db, int rc, std::string_view context) {
   const int primary = rc & 0xff;
-  std::string code = "db_error";
+  engine::ErrorCode code = engine::ErrorCode::db_error;
   switch (primary) {
     case SQLITE_BUSY:
     case SQLITE_LOCKED:
-      code = "db_busy";
+      code = engine::ErrorCode::db_busy;
       break;
     case SQLITE_CONSTRAINT:
-      code = rc == SQLITE_CONSTRAINT_FOREIGNKEY ? "db_foreign_key" : "db_constraint";
+      code = rc == SQLITE_CONSTRAINT_FOREIGNKEY ? engine::ErrorCode::db_foreign_key
+                                                : engine::ErrorCode::db_constraint;
       break;
     case SQLITE_READONLY:
-      code = "db_read_only";
+      code = engine::ErrorCode::db_read_only;
       break;
     case SQLITE_CANTOPEN:
-      code = "db_cannot_open";
+      code = engine::ErrorCode::db_cannot_open;
       break;
     case SQLITE_NOTADB:
-      code = "db_not_a_database";
+      code = engine::ErrorCode::db_not_a_database;
       break;
     case SQLITE_CORRUPT:
-      code = "db_corrupt";
+      code = engine::ErrorCode::db_corrupt;
       break;
     case SQLITE_FULL:
-      code = "db_full";
+      code = engine::ErrorCode::db_full;
       break;
     default:
       break;
@@ -139,7 +140,8 @@ Result<std::int64_t> Connection::query_int64(std::string_view sql) {
   if (!stmt) return stmt.error();
   auto row = stmt->step();
   if (!row) return row.error();
-  if (!*row) return Error{"db_error", "\"" + std::string(sql) + "\" returned no row", ""};
+  if (!*row)
+    return Error{engine::ErrorCode::db_error, "\"" + std::string(sql) + "\" returned no row", ""};
   return stmt->column_int64(0);
 }
 

@@ -16,7 +16,8 @@ namespace {
 
 Error with_context(Error error, const std::string& what) {
   error.message = what + ": " + error.message;
-  if (error.code == "db_cannot_open" || error.code == "db_read_only") {
+  if (error.code == engine::ErrorCode::db_cannot_open ||
+      error.code == engine::ErrorCode::db_read_only) {
     error.message +=
         " (bead needs to read and write the file, and to create the -wal and -shm files next to "
         "it: does the directory exist, and is it writable?)";
@@ -27,7 +28,7 @@ Error with_context(Error error, const std::string& what) {
 // The steps of open() that only read the file. Nothing may write before these pass.
 Status check_before_writing(Connection& connection, const std::string& path) {
   if (sqlite3_db_readonly(connection.handle(), "main") == 1) {
-    return Error{"db_read_only",
+    return Error{engine::ErrorCode::db_read_only,
                  "database '" + path +
                      "' is read-only; bead needs to write to the file and to its directory "
                      "(check the permissions, or copy the file somewhere writable)",
@@ -43,8 +44,8 @@ Status check_bead_file(Connection& connection, const std::string& path, bool all
   // The first read of the file: fails with SQLITE_NOTADB when it is not a database.
   auto tables = connection.query_int64("SELECT count(*) FROM sqlite_schema");
   if (!tables) {
-    if (tables.error().code == "db_not_a_database") {
-      return Error{"db_not_a_database",
+    if (tables.error().code == engine::ErrorCode::db_not_a_database) {
+      return Error{engine::ErrorCode::db_not_a_database,
                    "'" + path +
                        "' is not an SQLite database (it was left unchanged); pass the path of a "
                        "Bead database" +
@@ -65,7 +66,7 @@ Status check_bead_file(Connection& connection, const std::string& path, bool all
                                  ? "an empty SQLite database, not a Bead database"
                                  : "an SQLite database of another application (application_id " +
                                        std::to_string(*application_id) + ")";
-    return Error{"db_not_bead",
+    return Error{engine::ErrorCode::db_not_bead,
                  "'" + path + "' is " + what +
                      "; it was left unchanged. Pass the path of a Bead database" + instead,
                  ""};
@@ -79,7 +80,7 @@ Status check_bead_file(Connection& connection, const std::string& path, bool all
 Result<Connection> open_read_only(const std::string& path, int busy_timeout_ms) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
-    return Error{"db_cannot_open",
+    return Error{engine::ErrorCode::db_cannot_open,
                  "database '" + path +
                      "' does not exist; pass the path of a Bead database (the "
                      "--db of bead serve)",
@@ -93,7 +94,7 @@ Result<Connection> open_read_only(const std::string& path, int busy_timeout_ms) 
   }
   Connection connection = std::move(opened.value());
   if (sqlite3_busy_timeout(connection.handle(), busy_timeout_ms) != SQLITE_OK) {
-    return Error{"db_error", "cannot set the busy timeout on '" + path + "'", ""};
+    return Error{engine::ErrorCode::db_error, "cannot set the busy timeout on '" + path + "'", ""};
   }
   auto checked = check_bead_file(connection, path, false);
   if (!checked) return checked.error();
@@ -109,13 +110,14 @@ Result<Database> Database::open(const std::string& path, const OpenOptions& opti
 
   // Connection settings first (they do not touch the file).
   if (sqlite3_busy_timeout(connection.handle(), options.busy_timeout_ms) != SQLITE_OK) {
-    return Error{"db_error", "cannot set the busy timeout on '" + path + "'", ""};
+    return Error{engine::ErrorCode::db_error, "cannot set the busy timeout on '" + path + "'", ""};
   }
   auto status = connection.exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
   if (!status) return status.error();
   auto fk = connection.query_int64("PRAGMA foreign_keys");
   if (!fk || *fk != 1) {
-    return Error{"db_error", "this SQLite library does not enforce foreign keys", ""};
+    return Error{engine::ErrorCode::db_error, "this SQLite library does not enforce foreign keys",
+                 ""};
   }
 
   status = check_before_writing(connection, path);
@@ -129,7 +131,7 @@ Result<Database> Database::open(const std::string& path, const OpenOptions& opti
     if (!row) return with_context(row.error(), "switching '" + path + "' to WAL mode");
     const std::string journal_mode = *row ? mode->column_text(0) : std::string();
     if (journal_mode != "wal") {
-      return Error{"db_error",
+      return Error{engine::ErrorCode::db_error,
                    "cannot switch '" + path + "' to WAL mode (journal_mode is '" + journal_mode +
                        "'); is it on a file system without shared-memory support?",
                    ""};

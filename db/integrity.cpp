@@ -25,7 +25,7 @@ Status collect_problems(Connection& connection, const std::string& sql,
   for (;;) {
     auto row = stmt->step();
     if (!row) {
-      if (row.error().code != "db_corrupt") return row.error();
+      if (row.error().code != engine::ErrorCode::db_corrupt) return row.error();
       out.push_back(row.error().message);
       return engine::Ok{};
     }
@@ -60,7 +60,7 @@ Result<IntegrityReport> check_integrity(Connection& connection, int max_problems
   if (!tx) return tx.error();
   auto version = schema_version(connection);
   if (!version) {
-    if (version.error().code != "db_corrupt") return version.error();
+    if (version.error().code != engine::ErrorCode::db_corrupt) return version.error();
     report.problems.push_back(version.error().message);
     return report;
   }
@@ -86,7 +86,7 @@ Result<IntegrityReport> check_integrity(Connection& connection, int max_problems
 Result<IntegrityReport> check_database_file(const std::string& path, int busy_timeout_ms) {
   auto connection = open_read_only(path, busy_timeout_ms);
   if (!connection) {
-    if (connection.error().code != "db_corrupt") return connection.error();
+    if (connection.error().code != engine::ErrorCode::db_corrupt) return connection.error();
     IntegrityReport report;
     report.problems.push_back(connection.error().message);
     return report;

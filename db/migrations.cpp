@@ -221,7 +221,7 @@ Result<int> schema_version(Connection& connection) {
 }
 
 Error newer_version_error(const std::string& path, int file_version, int known_version) {
-  return Error{"db_newer_version",
+  return Error{engine::ErrorCode::db_newer_version,
                "database '" + path + "' has schema version " + std::to_string(file_version) +
                    ", but this build of bead knows schema versions up to " +
                    std::to_string(known_version) +
@@ -233,7 +233,7 @@ Error newer_version_error(const std::string& path, int file_version, int known_v
 Status apply_migrations(Connection& connection, const std::vector<Migration>& list) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (list[i].version != static_cast<int>(i) + 1) {
-      return Error{"db_error",
+      return Error{engine::ErrorCode::db_error,
                    "migration list is not numbered 1, 2, 3, ...: entry " + std::to_string(i) +
                        " has version " + std::to_string(list[i].version),
                    ""};

@@ -15,6 +15,7 @@
 #include "db/statement.hpp"
 #include "db/telemetry_codec.hpp"
 #include "db/transaction.hpp"
+#include "db/trial_columns.hpp"
 #include "engine/core/thread_name.hpp"
 
 namespace bead::db {
@@ -38,10 +39,7 @@ struct SamplesItem {
   std::vector<Sample> samples;
 };
 struct TrialItem {
-  std::int64_t session_id;
-  engine::TrialRecord trial;
-  std::string metrics_json;
-  int analysis_version;
+  TrialRow row;
 };
 struct EventItem {
   std::int64_t session_id;
@@ -77,7 +75,8 @@ constexpr std::size_t kSamplesPerBuffer = 2048;
 constexpr std::size_t kMaxPooledBuffers = 128;
 
 bool is_rejection(const Error& error) {
-  return error.code == "db_constraint" || error.code == "db_foreign_key";
+  return error.code == engine::ErrorCode::db_constraint ||
+         error.code == engine::ErrorCode::db_foreign_key;
 }
 
 }  // namespace
@@ -141,14 +140,7 @@ struct RecordingWriter::Impl {
         {&insert_block,
          "INSERT INTO telemetry (session_id, seq, t0_s, sample_count, data) "
          "VALUES (?1, ?2, ?3, ?4, ?5)"},
-        {&insert_trial,
-         "INSERT INTO trials (session_id, idx, exercise_index, repetition, is_return, from_x, "
-         "from_y, from_z, target_x, target_y, target_z, start_s, end_s, planned_duration_s, "
-         "movement_time_s, rms_hand_bead_m, max_hand_bead_m, endpoint_error_m, "
-         "peak_speed_m_per_s, completed, kind, mode, outcome, selected_target, intended_target, "
-         "robot_initiated, initiation_s, stalls, assist_impulse_ns, metrics_json, "
-         "analysis_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
-         "?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31)"},
+        {&insert_trial, trial_insert_sql()},
         {&insert_event,
          "INSERT INTO events (session_id, t_s, kind, state, value, created_at) "
          "VALUES (?1, ?2, ?3, ?4, ?5, ?6)"},
@@ -264,40 +256,10 @@ struct RecordingWriter::Impl {
   }
 
   Status apply(TrialItem& item) {
-    const engine::TrialRecord& t = item.trial;
+    const engine::TrialRecord& t = item.row.trial;
     Statement& s = insert_trial;
     s.reset();
-    s.bind_int64(1, item.session_id);
-    s.bind_int64(2, t.index);
-    s.bind_int64(3, t.exercise_index);
-    s.bind_int64(4, t.repetition);
-    s.bind_bool(5, t.is_return);
-    s.bind_double(6, t.from.x());
-    s.bind_double(7, t.from.y());
-    s.bind_double(8, t.from.z());
-    s.bind_double(9, t.target.x());
-    s.bind_double(10, t.target.y());
-    s.bind_double(11, t.target.z());
-    s.bind_double(12, t.start_s);
-    s.bind_double(13, t.end_s);
-    s.bind_double(14, t.planned_duration_s);
-    s.bind_double(15, t.movement_time_s);
-    s.bind_double(16, t.rms_hand_bead_m);
-    s.bind_double(17, t.max_hand_bead_m);
-    s.bind_double(18, t.endpoint_error_m);
-    s.bind_double(19, t.peak_speed_m_per_s);
-    s.bind_bool(20, t.completed);
-    s.bind_text(21, engine::to_string(t.kind));
-    s.bind_text(22, engine::to_string(t.mode));
-    s.bind_text(23, engine::to_string(t.outcome));
-    s.bind_int64(24, t.selected_target);
-    s.bind_int64(25, t.intended_target);
-    s.bind_bool(26, t.robot_initiated);
-    s.bind_double(27, t.initiation_s);
-    s.bind_int64(28, t.stalls);
-    s.bind_double(29, t.assist_impulse_ns);
-    s.bind_text(30, item.metrics_json);
-    s.bind_int64(31, item.analysis_version);
+    bind_trial(s, item.row);
     auto status = s.run();
     s.reset();
     if (status) {
@@ -306,7 +268,7 @@ struct RecordingWriter::Impl {
     }
     Error error = status.error();
     error.message = "trial " + std::to_string(t.index) + " of session " +
-                    std::to_string(item.session_id) + ": " + error.message;
+                    std::to_string(item.row.session_id) + ": " + error.message;
     return tolerate(error);
   }
 
@@ -500,7 +462,8 @@ struct RecordingWriter::Impl {
           continue;
         }
         // Give up: what is still pending is lost; answer anyone still waiting.
-        fail_waiters(Error{"db_error", "the recording writer stopped before committing", ""});
+        fail_waiters(Error{engine::ErrorCode::db_error,
+                           "the recording writer stopped before committing", ""});
         return;
       }
       if (stopping) {
@@ -611,7 +574,8 @@ void RecordingWriter::submit_trial(std::int64_t session_id, const engine::TrialR
   Impl& d = *impl_;
   if (d.open_error) return;
   std::lock_guard lock(d.mutex);
-  d.queue.push_back(TrialItem{session_id, trial, std::move(metrics_json), analysis_version});
+  d.queue.push_back(
+      TrialItem{TrialRow{session_id, trial, std::move(metrics_json), analysis_version}});
 }
 
 void RecordingWriter::submit_event(std::int64_t session_id, const SessionEvent& event) {

@@ -9,6 +9,7 @@
 #include "db/statement.hpp"
 #include "db/telemetry_codec.hpp"
 #include "db/transaction.hpp"
+#include "db/trial_columns.hpp"
 
 namespace bead::db {
 
@@ -29,11 +30,12 @@ bool one_of(const std::array<std::string_view, N>& names, std::string_view value
 }
 
 Error not_found(std::string what, std::int64_t id, std::string field) {
-  return Error{"not_found", what + " " + std::to_string(id) + " does not exist", std::move(field)};
+  return Error{engine::ErrorCode::not_found, what + " " + std::to_string(id) + " does not exist",
+               std::move(field)};
 }
 
 Error corrupt_row(std::string message) {
-  return Error{"db_corrupt", std::move(message), ""};
+  return Error{engine::ErrorCode::db_corrupt, std::move(message), ""};
 }
 
 // Binds the one parameter (an id) and returns whether the query yields a row.
@@ -305,7 +307,7 @@ Result<PlanRecord> Store::create_plan(const NewPlan& plan) {
   stmt->bind_text(4, record.created_at);
   auto status = stmt->run();
   if (!status) {
-    if (status.error().code == "db_foreign_key")
+    if (status.error().code == engine::ErrorCode::db_foreign_key)
       return not_found("patient", plan.patient_id, "patient_id");
     return status.error();
   }
@@ -357,7 +359,7 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
     auto row = owner->step();
     if (!row) return row.error();
     if (!*row) {
-      return Error{"not_found",
+      return Error{engine::ErrorCode::not_found,
                    "plan " + std::to_string(*session.plan_id) + " does not exist for patient " +
                        std::to_string(session.patient_id),
                    "plan_id"};
@@ -372,7 +374,7 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
     plan->bind_text(3, now);
     status = plan->run();
     if (!status) {
-      if (status.error().code == "db_foreign_key") {
+      if (status.error().code == engine::ErrorCode::db_foreign_key) {
         return not_found("patient", session.patient_id, "patient_id");
       }
       return status.error();
@@ -392,7 +394,7 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
   insert->bind_int64(6, session.trials_total);
   status = insert->run();
   if (!status) {
-    if (status.error().code == "db_foreign_key") {
+    if (status.error().code == engine::ErrorCode::db_foreign_key) {
       return not_found("patient", session.patient_id, "patient_id");
     }
     return status.error();
@@ -463,7 +465,7 @@ Status Store::set_trial_metrics(std::int64_t session_id, std::int32_t index,
   auto status = stmt->run();
   if (!status) return status;
   if (db.changes() == 0) {
-    return Error{"not_found",
+    return Error{engine::ErrorCode::not_found,
                  "trial " + std::to_string(index) + " of session " + std::to_string(session_id) +
                      " does not exist",
                  "index"};
@@ -476,52 +478,10 @@ Result<std::vector<TrialRow>> Store::list_trials(std::int64_t session_id) {
   auto tx = Transaction::begin(db, Transaction::Mode::deferred);
   if (!tx) return tx.error();
   if (auto known = require_session(db, session_id); !known) return known.error();
-  auto stmt = db.prepare(
-      "SELECT session_id, idx, exercise_index, repetition, is_return, from_x, from_y, from_z, "
-      "target_x, target_y, target_z, start_s, end_s, planned_duration_s, movement_time_s, "
-      "rms_hand_bead_m, max_hand_bead_m, endpoint_error_m, peak_speed_m_per_s, completed, "
-      "metrics_json, analysis_version, kind, mode, outcome, selected_target, intended_target, "
-      "robot_initiated, initiation_s, stalls, assist_impulse_ns FROM trials "
-      "WHERE session_id = ?1 ORDER BY idx");
+  auto stmt = db.prepare(trial_select_sql() + "WHERE session_id = ?1 ORDER BY idx");
   if (!stmt) return stmt.error();
   stmt->bind_int64(1, session_id);
-  return collect<TrialRow>(*stmt, [](const Statement& s) -> Result<TrialRow> {
-    TrialRow row;
-    row.session_id = s.column_int64(0);
-    engine::TrialRecord& t = row.trial;
-    t.index = static_cast<std::int32_t>(s.column_int64(1));
-    t.exercise_index = static_cast<std::int32_t>(s.column_int64(2));
-    t.repetition = static_cast<std::int32_t>(s.column_int64(3));
-    t.is_return = s.column_int64(4) != 0;
-    t.from = {s.column_double(5), s.column_double(6), s.column_double(7)};
-    t.target = {s.column_double(8), s.column_double(9), s.column_double(10)};
-    t.start_s = s.column_double(11);
-    t.end_s = s.column_double(12);
-    t.planned_duration_s = s.column_double(13);
-    t.movement_time_s = s.column_double(14);
-    t.rms_hand_bead_m = s.column_double(15);
-    t.max_hand_bead_m = s.column_double(16);
-    t.endpoint_error_m = s.column_double(17);
-    t.peak_speed_m_per_s = s.column_double(18);
-    t.completed = s.column_int64(19) != 0;
-    row.metrics_json = s.column_text(20);
-    row.analysis_version = static_cast<int>(s.column_int64(21));
-    const std::string kind = s.column_text(22), mode = s.column_text(23),
-                      outcome = s.column_text(24);
-    if (!engine::exercise_kind_from_string(kind, t.kind) ||
-        !engine::therapy_mode_from_string(mode, t.mode) ||
-        !engine::trial_outcome_from_string(outcome, t.outcome)) {
-      return corrupt_row("trial " + std::to_string(t.index) + " has an unknown kind, mode or " +
-                         "outcome ('" + kind + "', '" + mode + "', '" + outcome + "')");
-    }
-    t.selected_target = static_cast<std::int32_t>(s.column_int64(25));
-    t.intended_target = static_cast<std::int32_t>(s.column_int64(26));
-    t.robot_initiated = s.column_int64(27) != 0;
-    t.initiation_s = s.column_double(28);
-    t.stalls = static_cast<std::int32_t>(s.column_int64(29));
-    t.assist_impulse_ns = s.column_double(30);
-    return row;
-  });
+  return collect<TrialRow>(*stmt, read_trial);
 }
 
 Result<std::vector<EventRow>> Store::list_events(std::int64_t session_id) {
@@ -575,7 +535,7 @@ Result<std::int64_t> deliver_blocks(Statement& stmt, std::int64_t session_id,
     const auto blob = stmt.column_blob(2);
     auto count = packed_sample_count(blob);
     if (count && static_cast<std::int64_t>(*count) != stmt.column_int64(1)) {
-      count = Error{"telemetry_corrupt",
+      count = Error{engine::ErrorCode::telemetry_corrupt,
                     "holds " + std::to_string(*count) + " samples, the row says " +
                         std::to_string(stmt.column_int64(1)),
                     ""};

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "db/database.hpp"
+#include "db/trial_row.hpp"
 #include "engine/core/result.hpp"
 #include "engine/therapy/sample.hpp"
 #include "engine/therapy/session_state.hpp"
@@ -112,13 +113,6 @@ struct SessionStateUpdate {
   std::optional<std::string> ended_at;
   std::optional<double> end_t_s;
   std::optional<int> deadline_misses;
-};
-
-struct TrialRow {
-  std::int64_t session_id = 0;
-  engine::TrialRecord trial;
-  std::string metrics_json = "{}";
-  int analysis_version = 0;  // 0: no analysis stored yet
 };
 
 struct EventRow {

@@ -91,7 +91,7 @@ inline Eigen::Vector3d get_vec3(const std::uint8_t* p) {
 }
 
 Error corrupt(std::string message) {
-  return Error{"telemetry_corrupt", "telemetry block: " + std::move(message), ""};
+  return Error{engine::ErrorCode::telemetry_corrupt, "telemetry block: " + std::move(message), ""};
 }
 
 std::uint32_t clamp_count(std::size_t n) {

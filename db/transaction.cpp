@@ -22,7 +22,8 @@ Transaction::~Transaction() {
 }
 
 Status Transaction::commit() {
-  if (connection_ == nullptr) return engine::Error{"db_error", "no transaction to commit", ""};
+  if (connection_ == nullptr)
+    return engine::Error{engine::ErrorCode::db_error, "no transaction to commit", ""};
   auto status = connection_->exec("COMMIT", "committing a transaction");
   if (!status) {
     // A failed COMMIT may leave the transaction open (e.g. SQLITE_BUSY); end it.

@@ -17,6 +17,11 @@ bead_unit_tests(bead_engine_tests engine bead_engine)
 bead_unit_tests(bead_db_tests db bead_db)
 bead_unit_tests(bead_server_tests server bead_server)
 
+# The server's rooms include only the rooms below them (docs/architecture.md).
+add_test(NAME lint.server_rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/server_rooms.sh
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(lint.server_rooms PROPERTIES LABELS unit)
+
 # Integration and browser suites: node:test against the real `bead` binary on a loopback port.
 find_program(NODE_EXECUTABLE node REQUIRED)
 # The dashboard's pure modules (web/js) have node:test unit tests under tests/unit/web.

@@ -46,7 +46,7 @@ Result<MovementMetrics> analyze_movement(const SampledPath& path, const Movement
                                          const AnalysisConfig& config) {
   const std::size_t n = path.positions.size();
   if (n < kMinSamples) {
-    return Error{"no_movement",
+    return Error{engine::ErrorCode::no_movement,
                  "no movement found: " + std::to_string(n) + " samples, at least " +
                      std::to_string(kMinSamples) + " are needed",
                  ""};
@@ -55,7 +55,7 @@ Result<MovementMetrics> analyze_movement(const SampledPath& path, const Movement
   const auto speed = norms(velocity);
   const MovementSpan span = movement_span(speed, config.onset_fraction);
   if (span.empty() || speed[span.peak] < config.min_peak_speed_m_per_s) {
-    return Error{"no_movement",
+    return Error{engine::ErrorCode::no_movement,
                  "no movement found: the peak speed is " + std::to_string(speed[span.peak]) +
                      " m/s, below " + std::to_string(config.min_peak_speed_m_per_s) + " m/s",
                  ""};

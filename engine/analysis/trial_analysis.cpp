@@ -30,7 +30,8 @@ TrialMetrics TrialAnalyzer::analyze(const TrialRecord& trial) {
     samples_.erase(samples_.begin(), last);
   }
   if (mine.size() < 2) {
-    out.movement = Error{"no_samples", "no movement found: no samples of the trial", ""};
+    out.movement =
+        Error{engine::ErrorCode::no_samples, "no movement found: no samples of the trial", ""};
     return out;
   }
   SampledPath path;
@@ -38,7 +39,7 @@ TrialMetrics TrialAnalyzer::analyze(const TrialRecord& trial) {
   path.dt_s = mine[1].t_s - mine[0].t_s;
   for (std::size_t k = 1; k < mine.size(); ++k) {
     if (std::abs(mine[k].t_s - mine[k - 1].t_s - path.dt_s) > 0.5 * path.dt_s) {
-      out.movement = Error{"telemetry_gap",
+      out.movement = Error{engine::ErrorCode::telemetry_gap,
                            "no analysis: the telemetry of the trial has a gap at t = " +
                                std::to_string(mine[k - 1].t_s) + " s (samples were lost)",
                            ""};

@@ -13,7 +13,7 @@ namespace bead::engine {
 // A trial's metrics: its movement's (DESIGN.md "Analysis"; an Error when it did not move), the
 // work the robot and the patient did on the end effector, and for a fork the choice.
 struct TrialMetrics {
-  Result<MovementMetrics> movement = Error{"no_movement", "not analysed", ""};
+  Result<MovementMetrics> movement = Error{engine::ErrorCode::no_movement, "not analysed", ""};
   double robot_work_j = 0.0;    // integral of commanded force . hand velocity
   double patient_work_j = 0.0;  // integral of measured interaction force . hand velocity
   // The robot's share of the positive work done on the end effector (0 with no work at all).

@@ -4,12 +4,14 @@
 #include <utility>
 #include <variant>
 
+#include "engine/core/error_code.hpp"
+
 namespace bead::engine {
 
 // An error at a boundary: a stable code, a message a user can act on, and the offending field
 // (a JSON-pointer-like path such as "plan.exercises[0].duration_s"), empty when none applies.
 struct Error {
-  std::string code;
+  ErrorCode code = ErrorCode::internal_error;
   std::string message;
   std::string field;
 };
@@ -40,7 +42,7 @@ struct Ok {};
 using Status = Result<Ok>;
 
 inline Error invalid(std::string field, std::string message) {
-  return Error{"invalid_field", std::move(message), std::move(field)};
+  return Error{engine::ErrorCode::invalid_field, std::move(message), std::move(field)};
 }
 
 }  // namespace bead::engine

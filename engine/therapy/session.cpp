@@ -56,7 +56,7 @@ Status Session::request(SessionCommand command,
   const SessionState from = is_terminal(actual) ? actual : target_state();
   const auto next = transition(from, command);
   if (!next) {
-    return Error{"invalid_transition",
+    return Error{engine::ErrorCode::invalid_transition,
                  "cannot " + std::string(to_string(command)) + " a session that is " +
                      std::string(to_string(from)),
                  ""};

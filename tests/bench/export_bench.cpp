@@ -12,8 +12,8 @@
 
 #include "db/recording_writer.hpp"
 #include "db/store.hpp"
-#include "server/plan_json.hpp"
-#include "server/session_export.hpp"
+#include "server/json/plan_json.hpp"
+#include "server/report/session_export.hpp"
 #include "tests/unit/db/test_support.hpp"
 
 using namespace bead;

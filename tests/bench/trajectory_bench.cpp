@@ -10,7 +10,7 @@
 
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/trajectory/trajectory.hpp"
-#include "server/plan_json.hpp"
+#include "server/json/plan_json.hpp"
 
 namespace bead::engine {
 namespace {

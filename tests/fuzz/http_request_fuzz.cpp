@@ -2,7 +2,7 @@
 // limits, to the routes of the REST API and the static files (docs/fuzzing.md).
 //
 // The input is read as up to kMaxRequests pipelined requests. Each one that parses goes where
-// HttpServer sends it (server/http_server.hpp): /api to Router::dispatch as an admin, /ws is
+// HttpServer sends it (server/http/http_server.hpp): /api to Router::dispatch as an admin, /ws is
 // looked up and left (the WebSocket itself is not fuzzed here), anything else to a route such
 // as /healthz or to the files of web/. The response is then serialised, and a streamed body
 // (an export) read to its end. A 5xx other than 503 is a finding: a handler threw on client
@@ -26,14 +26,14 @@
 #include <system_error>
 
 #include "db/accounts.hpp"
-#include "server/api_routes.hpp"
-#include "server/authenticator.hpp"
-#include "server/http_server.hpp"
-#include "server/http_types.hpp"
-#include "server/plan_json.hpp"
-#include "server/router.hpp"
-#include "server/session_service.hpp"
-#include "server/static_files.hpp"
+#include "server/api/api_routes.hpp"
+#include "server/api/session_service.hpp"
+#include "server/http/authenticator.hpp"
+#include "server/http/http_server.hpp"
+#include "server/http/http_types.hpp"
+#include "server/http/router.hpp"
+#include "server/http/static_files.hpp"
+#include "server/json/plan_json.hpp"
 
 namespace {
 
@@ -190,12 +190,14 @@ bool runs_a_session(const server::Request& request) {
 server::Reply handle(Fixture& f, const server::Request& request) {
   switch (area_of(request.target())) {
     case Area::malformed:
-      return server::error_response(http::status::bad_request, "bad_request", "malformed path");
+      return server::error_response(http::status::bad_request, engine::ErrorCode::bad_request,
+                                    "malformed path");
     case Area::api:
       return dispatch(f, request);
     case Area::ws:
       (void)f.router->match_websocket(request.target());
-      return server::error_response(http::status::upgrade_required, "upgrade_required", "");
+      return server::error_response(http::status::upgrade_required,
+                                    engine::ErrorCode::upgrade_required, "");
     case Area::other:
       break;
   }

@@ -21,11 +21,11 @@
 #include "engine/sim/robot_config.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/trajectory/sample_times.hpp"
-#include "server/http_types.hpp"
-#include "server/json_document.hpp"
-#include "server/patient_model_json.hpp"
-#include "server/plan_json.hpp"
-#include "server/trajectory_json.hpp"
+#include "server/http/http_types.hpp"
+#include "server/json/json_document.hpp"
+#include "server/json/patient_model_json.hpp"
+#include "server/json/plan_json.hpp"
+#include "server/json/trajectory_json.hpp"
 
 namespace {
 

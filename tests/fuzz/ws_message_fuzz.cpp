@@ -20,9 +20,9 @@
 
 #include "engine/core/result.hpp"
 #include "engine/therapy/session_state.hpp"
-#include "server/http_types.hpp"
-#include "server/json_document.hpp"
-#include "server/ws_command_message.hpp"
+#include "server/http/http_types.hpp"
+#include "server/json/json_document.hpp"
+#include "server/json/ws_command_message.hpp"
 
 namespace {
 

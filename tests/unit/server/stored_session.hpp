@@ -11,7 +11,7 @@
 
 #include "db/recording_writer.hpp"
 #include "db/store.hpp"
-#include "server/plan_json.hpp"
+#include "server/json/plan_json.hpp"
 #include "tests/unit/db/test_support.hpp"
 
 namespace bead::server::testing {

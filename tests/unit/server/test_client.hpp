@@ -18,9 +18,9 @@
 #include <string>
 #include <thread>
 
-#include "server/authenticator.hpp"
-#include "server/http_server.hpp"
-#include "server/router.hpp"
+#include "server/http/authenticator.hpp"
+#include "server/http/http_server.hpp"
+#include "server/http/router.hpp"
 
 namespace bead::server::test {
 
@@ -210,7 +210,7 @@ class WsClient {
 class DenyAuthenticator final : public Authenticator {
  public:
   engine::Result<Principal> authenticate(const Request&) override {
-    return engine::Error{"unauthorized", "authentication required", ""};
+    return engine::Error{engine::ErrorCode::unauthorized, "authentication required", ""};
   }
 };
 

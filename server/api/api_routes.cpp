@@ -1,0 +1,310 @@
+#include "server/api/api_routes.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <map>
+#include <mutex>
+
+#include "server/api/access_policy.hpp"
+#include "server/api/export_routes.hpp"
+#include "server/api/route_helpers.hpp"
+#include "server/http/internal_error.hpp"
+#include "server/http/own_host.hpp"
+#include "server/http/request_id.hpp"
+#include "server/json/json_reader.hpp"
+#include "server/json/plan_json.hpp"
+#include "server/json/trajectory_json.hpp"
+#include "server/json/ws_command_message.hpp"
+#include "server/live/live_view_registry.hpp"
+
+namespace bead::server {
+namespace {
+
+using engine::Error;
+using engine::Result;
+using nlohmann::json;
+
+// Pause, stop and e-stop of a live session are answered on the io thread, from memory (the
+// E-STOP's way never waits for the database, the disk or the work pool); the rest, and every
+// command of a session not on a worker (start), on the work pool.
+bool makes_safer(engine::SessionCommand command) {
+  return command == engine::SessionCommand::pause || command == engine::SessionCommand::stop ||
+         command == engine::SessionCommand::estop;
+}
+
+void add_command(Router& router, SessionService& service, engine::SessionCommand command) {
+  const std::string path = "/api/sessions/{id}/" + std::string(to_string(command));
+  router.add(http::verb::post, path,
+             with_id([&service, command](const RequestContext& c, std::int64_t id) -> Reply {
+               if (auto answered = service.command_live(id, command, c.received_at)) {
+                 if (!*answered) return error_reply(answered->error());
+                 return text_response(http::status::ok, **answered, "application/json");
+               }
+               return Reply::defer([&service, command, id](const RequestContext& later) -> Reply {
+                 return reply(service.command(id, command, later.received_at));
+               });
+             }),
+             makes_safer(command) ? RouteThread::io : RouteThread::pool);
+}
+
+// Runs `work` on the pool when there is one, else here; false when the pool is full.
+bool run_blocking(WorkPool* pool, std::function<void()> work) {
+  if (pool == nullptr) {
+    work();
+    return true;
+  }
+  return pool->try_post(std::move(work));
+}
+
+json command_result(const std::string& name, const std::optional<engine::Error>& error) {
+  json result = {{"type", "command_result"}, {"command", name}, {"ok", !error}};
+  if (!error) return result;
+  // The same error as over HTTP: a 500's detail stays in the log under a request id.
+  const Reply shown = without_internal_detail(error_reply(*error), next_request_id(), "WS",
+                                              "/ws/sessions/{id} " + name);
+  result["error"] = json::parse(shown.body(), nullptr, false).value("error", json::object());
+  return result;
+}
+
+template <class T>
+json command_result(const std::string& name, const engine::Result<T>& done) {
+  return command_result(name, done ? std::nullopt : std::optional<engine::Error>(done.error()));
+}
+
+Response health_reply(const ServiceHealth& health) {
+  if (health.ok) return json_response(http::status::ok, {{"status", "ok"}});
+  return json_response(http::status::service_unavailable,
+                       {{"status", "degraded"}, {"reason", health.reason}});
+}
+
+// A preview is drawn by a browser: a few hundred thousand samples at most.
+constexpr std::size_t kMaxPreviewSamples = 200'000;
+
+Result<json> trajectory_preview(const json& body) {
+  JsonReader r(body, "");
+  r.only({"spec", "rate_hz"});
+  const double rate_hz = r.finite_number("rate_hz", 100.0);
+  if (!r.ok()) return *r.error();
+  if (!r.has("spec")) return Error{engine::ErrorCode::missing_field, "spec is required", "spec"};
+  auto trajectory = trajectory_from_json(body.at("spec"), "spec");
+  if (!trajectory) return trajectory.error();
+  auto times =
+      engine::SampleTimes::make(trajectory->duration_s(), rate_hz, "rate_hz", kMaxPreviewSamples);
+  if (!times) return times.error();
+  return trajectory_preview_json(*trajectory, *times);
+}
+
+bool origin_allowed(const Request& request, const ApiRoutesConfig& config) {
+  const auto origin = request.find(http::field::origin);
+  if (origin == request.end()) return true;
+  const std::string_view value = origin->value();
+  const auto& allowed = config.allowed_origins;
+  if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return true;
+  const auto host = request.find(http::field::host);
+  if (host == request.end()) return false;
+  // The server's own origin, as long as the Host is a name of this server's.
+  std::vector<std::string> names = config.public_hosts;
+  for (const auto& o : allowed) names.push_back(origin_host(o));
+  if (!host_is_ours(host->value(), names)) return false;
+  const std::string own(host->value());
+  return value == "http://" + own || value == "https://" + own;
+}
+
+void add_websocket(Router& router, SessionService& service, const ApiRoutesConfig& config) {
+  auto views = std::make_shared<LiveViewRegistry>();
+  if (config.auth != nullptr) {
+    config.auth->set_revocation_listener(
+        [views](const std::string& user, const std::string& token_id) {
+          views->close_for(user, token_id);
+        });
+  }
+  WsHandlers ws;
+  ws.accept = [&service, config, views](const RequestContext& c) -> std::optional<Response> {
+    const auto note = [&](int status) {
+      if (config.auth != nullptr)
+        config.auth->audit(c.principal, "WS /ws/sessions/{id}", std::string(c.request.target()),
+                           c.remote_address, status);
+    };
+    const auto refuse = [&](Response res) {
+      note(static_cast<int>(res.result_int()));
+      return res;
+    };
+    if (!origin_allowed(c.request, config)) {
+      return refuse(error_response(http::status::forbidden, engine::ErrorCode::forbidden,
+                                   "WebSocket connections from this Origin are not allowed (see "
+                                   "bead serve --allowed-origin)",
+                                   "Origin"));
+    }
+    auto id = id_param(c);
+    if (!id) return refuse(error_reply(id.error()));
+    if (auto allowed = service.check_session_access(*id, *c.principal); !allowed)
+      return refuse(error_reply(allowed.error()));
+    if (!views->reserve(c.principal->user, config.max_websockets_per_user)) {
+      Response busy =
+          error_response(http::status::too_many_requests, engine::ErrorCode::too_many_requests,
+                         "at most " + std::to_string(config.max_websockets_per_user) +
+                             " live views per user at once; close one first");
+      busy.set(http::field::retry_after, "5");
+      return refuse(std::move(busy));
+    }
+    note(101);  // the upgrade goes ahead
+    return std::nullopt;
+  };
+  ws.on_open = [&service, views, max = config.max_websockets_per_user, pool = config.pool](
+                   std::shared_ptr<WsConnection> connection, const RouteParams& params) {
+    // Takes the place reserved in accept.
+    if (!views->add(connection, max)) {
+      connection->close();
+      return;
+    }
+    std::int64_t id = 0;
+    const auto text = params.path_param("id");
+    std::from_chars(text.data(), text.data() + text.size(), id);
+    // Subscribe first: a state change between the hello and the subscription would be lost.
+    service.hub().subscribe(id, connection);
+    std::weak_ptr<WsConnection> weak = connection;
+    const bool queued = run_blocking(pool, [&service, weak, id] {
+      auto session = service.get_session(id);  // reads the database
+      if (auto open = weak.lock())
+        open->send_text(dump_json({{"type", "hello"}, {"session", session ? *session : json()}}));
+    });
+    if (!queued) connection->close();
+  };
+  ws.on_message = [&service, pool = config.pool](std::shared_ptr<WsConnection> connection,
+                                                 const std::string& text) {
+    const auto arrived = std::chrono::steady_clock::now();  // an e-stop's latency starts here
+    std::int64_t id = 0;
+    const auto param = connection->params().path_param("id");
+    std::from_chars(param.data(), param.data() + param.size(), id);
+    auto command = parse_ws_command(text);
+    if (!command) {
+      connection->send_text(dump_json(command_result("", command.error())));
+      return;
+    }
+    const std::string name(to_string(*command));
+    // A live session takes it here, from memory; anything else needs the database.
+    if (auto answered = service.command_live(id, *command, arrived, SessionService::Answer::none)) {
+      connection->send_text(dump_json(command_result(name, *answered)));
+      return;
+    }
+    std::weak_ptr<WsConnection> weak = connection;
+    const bool queued = run_blocking(pool, [&service, weak, id, command = *command, name, arrived] {
+      auto done = service.command(id, command, arrived);
+      if (auto open = weak.lock()) open->send_text(dump_json(command_result(name, done)));
+    });
+    if (!queued)
+      connection->send_text(dump_json(
+          command_result(name, engine::Error{engine::ErrorCode::busy,
+                                             "the server is busy; send the command again", ""})));
+  };
+  ws.on_close = [&service, views](std::shared_ptr<WsConnection> connection) {
+    service.hub().unsubscribe_all(*connection);
+    views->remove(*connection);
+  };
+  router.add_websocket("/ws/sessions/{id}", std::move(ws));
+}
+
+}  // namespace
+
+void add_api_routes(Router& router, SessionService& service, const ApiRoutesConfig& config) {
+  router.add(
+      http::verb::get, "/healthz",
+      [&service](const RequestContext&) { return health_reply(service.health()); },
+      RouteThread::io);
+  router.add(http::verb::get, "/api/demo-plan", [](const RequestContext&) {
+    return json_response(http::status::ok, {{"plan", demo_plan_json()},
+                                            {"patient_model", demo_patient_model_json()}});
+  });
+
+  router.add(http::verb::post, "/api/trajectories/preview", [](const RequestContext& c) {
+    auto body = body_json(c);
+    if (!body) return error_reply(body.error());
+    return reply(trajectory_preview(*body));
+  });
+
+  router.add(http::verb::post, "/api/plans/preview", [&service](const RequestContext& c) {
+    auto body = body_json(c);
+    if (!body) return error_reply(body.error());
+    return reply(service.preview_plan(*body));
+  });
+
+  router.add(http::verb::post, "/api/patients", [&service](const RequestContext& c) {
+    auto body = body_json(c);
+    if (!body) return error_reply(body.error());
+    return reply(service.create_patient(*body, *c.principal), http::status::created);
+  });
+  router.add(http::verb::get, "/api/patients", [&service](const RequestContext& c) {
+    return reply(service.list_patients(*c.principal, c.params));
+  });
+  router.add(http::verb::get, "/api/patients/{id}",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.get_patient(id));
+             }));
+  router.add(http::verb::patch, "/api/patients/{id}",
+             with_id([&service](const RequestContext& c, std::int64_t id) {
+               auto body = body_json(c);
+               if (!body) return error_reply(body.error());
+               return reply(service.update_patient(id, *body));
+             }));
+  router.add(http::verb::post, "/api/patients/{id}/disable",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.set_patient_disabled(id, true));
+             }));
+  router.add(http::verb::post, "/api/patients/{id}/enable",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.set_patient_disabled(id, false));
+             }));
+  router.add(http::verb::post, "/api/patients/{id}/plans",
+             with_id([&service](const RequestContext& c, std::int64_t id) {
+               auto body = body_json(c);
+               if (!body) return error_reply(body.error());
+               return reply(service.save_plan(id, *body), http::status::created);
+             }));
+  router.add(http::verb::get, "/api/patients/{id}/plans",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.list_plans(id));
+             }));
+  router.add(http::verb::get, "/api/patients/{id}/sessions",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.list_patient_sessions(id));
+             }));
+  router.add(http::verb::get, "/api/patients/{id}/progress",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.patient_progress(id));
+             }));
+
+  router.add(http::verb::post, "/api/sessions", [&service](const RequestContext& c) {
+    auto body = body_json(c);
+    if (!body) return error_reply(body.error());
+    return reply(service.create_session(*body, *c.principal), http::status::created);
+  });
+  router.add(http::verb::get, "/api/sessions/{id}",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.get_session(id));
+             }));
+  for (auto command : {engine::SessionCommand::start, engine::SessionCommand::pause,
+                       engine::SessionCommand::resume, engine::SessionCommand::stop,
+                       engine::SessionCommand::estop})
+    add_command(router, service, command);
+  router.add(http::verb::get, "/api/sessions/{id}/trials",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.trials(id));
+             }));
+  router.add(http::verb::get, "/api/sessions/{id}/trials/{index}/path",
+             with_id([&service](const RequestContext& c, std::int64_t id) {
+               auto index = index_param(c, "index");
+               if (!index) return error_reply(index.error());
+               return reply(service.trial_path(id, *index, c.params));
+             }));
+  router.add(http::verb::get, "/api/sessions/{id}/events",
+             with_id([&service](const RequestContext&, std::int64_t id) {
+               return reply(service.events(id));
+             }));
+  add_export_routes(router, service, config.report_limits);
+  add_websocket(router, service, config);
+  if (config.auth != nullptr) add_auth_routes(router, *config.auth, config.auth_routes);
+  guard_api_routes(router, service, config.auth);
+}
+
+}  // namespace bead::server

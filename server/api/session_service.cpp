@@ -1,0 +1,716 @@
+#include "server/api/session_service.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <optional>
+#include <thread>
+
+#include "db/clock.hpp"
+#include "engine/core/thread_name.hpp"
+#include "server/api/plan_preview.hpp"
+#include "server/api/trial_path.hpp"
+#include "server/http/log.hpp"
+#include "server/http/router.hpp"
+#include "server/json/json_reader.hpp"
+#include "server/json/patient_input.hpp"
+#include "server/json/plan_json.hpp"
+#include "server/json/progress_json.hpp"
+#include "server/json/record_json.hpp"
+#include "server/json/telemetry_frames.hpp"
+#include "server/live/realtime_boost.hpp"
+#include "server/report/patient_report.hpp"
+#include "server/report/session_report.hpp"
+
+namespace bead::server {
+namespace {
+
+using engine::Error;
+using engine::Result;
+using nlohmann::json;
+
+// The plan of a session request or a saved plan, as in its stored normal form.
+struct CheckedPlan {
+  engine::Plan plan;
+  int trials_total = 0;
+};
+
+Result<CheckedPlan> check_plan(const json& j, const std::string& field,
+                               const engine::RobotConfig& robot) {
+  auto plan = plan_from_json(j, field, robot);
+  if (!plan) return plan.error();
+  const auto schedule = engine::MovementSchedule::from_plan(*plan, robot);
+  return CheckedPlan{std::move(*plan), static_cast<int>(schedule.movements.size())};
+}
+
+}  // namespace
+
+Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig config) {
+  auto store = db::Store::open(config.db_path);
+  if (!store) return store.error();
+  auto interrupted = store->mark_running_sessions_interrupted();
+  if (!interrupted) return interrupted.error();
+  auto pump_store = db::Store::open(config.db_path);
+  if (!pump_store) return pump_store.error();
+  auto writer = db::RecordingWriter::open(config.db_path, config.recorder);
+  if (!writer) return writer.error();
+  std::unique_ptr<SessionService> service(
+      new SessionService(std::move(config), std::move(*store), *interrupted));
+  service->pump_store_ = std::make_unique<db::Store>(std::move(*pump_store));
+  service->writer_ = std::move(*writer);
+  service->runner_ = std::make_unique<engine::SessionRunner>(service->config_.runner);
+  service->pump_ =
+      std::make_unique<TelemetryPump>(*service->writer_, service->hub_, service->config_.pump);
+  service->finisher_ = std::make_unique<WorkPool>(WorkPoolConfig{1, 100'000, "bead-finish"});
+  service->pump_->on_finished([s = service.get()](std::int64_t id, const engine::Session& session) {
+    // In memory first: the metric shows an e-stop at once, whatever the database does.
+    if (const auto latency = session.estop_latency()) s->estop_latency_.record(latency->count());
+    if (auto entry = s->live_entry(id)) s->finish(id, entry->session);
+  });
+  service->watchdog_ = std::thread([s = service.get()] {
+    engine::name_this_thread("bead-watch");
+    s->watch_storage();
+  });
+  return service;
+}
+
+SessionService::SessionService(ServiceConfig config, db::Store store, int interrupted)
+    : config_(std::move(config)), store_(std::move(store)), interrupted_at_start_(interrupted) {
+  config_.runner.rate_hz = config_.session.control_rate_hz;
+}
+
+SessionService::~SessionService() {
+  shutdown();
+}
+
+void SessionService::finish(std::int64_t id, std::shared_ptr<engine::Session> session) {
+  // The final state and time once more, through a connection of its own: they are right even
+  // if the session's last state event did not reach the writer. Then everything it recorded is
+  // committed before reads of it stop waiting; while that fails (the disk full) the session
+  // stays unsettled, so that replies go on showing its live state, and it is tried again.
+  const bool queued = finisher_->try_post([this, id, session] {
+    db::SessionStateUpdate update;
+    update.end_t_s = session->t_s();
+    if (session->config().pacing == engine::Pacing::realtime)
+      update.deadline_misses = static_cast<int>(session->deadline_misses());
+    const bool stored =
+        static_cast<bool>(pump_store_->set_session_state(id, session->state(), update));
+    const bool flushed = stored && static_cast<bool>(writer_->flush());
+    auto entry = live_entry(id);
+    if (!entry) return;
+    if (flushed) {
+      std::lock_guard lock(entry->mutex);
+      entry->settled.store(true);
+      entry->settled_cv.notify_all();
+      return;
+    }
+    std::unique_lock lock(watchdog_mutex_);
+    if (!watchdog_wake_.wait_for(lock, std::chrono::milliseconds(500),
+                                 [this] { return watchdog_stop_; }))
+      finish(id, session);
+  });
+  if (!queued)
+    log_error("the finisher's queue is full: session " + std::to_string(id) + " stays unsettled");
+}
+
+void SessionService::watch_storage() {
+  std::unique_lock lock(watchdog_mutex_);
+  while (!watchdog_wake_.wait_for(lock, std::chrono::milliseconds(100),
+                                  [this] { return watchdog_stop_; })) {
+    const auto waited = writer_ ? writer_->uncommitted_for() : std::nullopt;
+    const bool fault = waited && *waited > config_.storage_fault_after;
+    if (fault == storage_degraded_.load()) continue;
+    storage_degraded_.store(fault);
+    if (!fault) {
+      log_event(LogLevel::info, "storage_recovered",
+                {{"msg", "telemetry is being stored again; what was queued is being committed"}});
+      continue;
+    }
+    storage_faults_.fetch_add(1);
+    const double seconds = std::chrono::duration<double>(*waited).count();
+    const auto error = writer_->last_error();
+    int stopped = 0;
+    std::vector<std::pair<std::int64_t, std::shared_ptr<engine::Session>>> sessions;
+    {
+      std::lock_guard live_lock(live_mutex_);
+      for (const auto& [id, entry] : live_) sessions.emplace_back(id, entry->session);
+    }
+    for (const auto& [id, session] : sessions) {
+      if (engine::is_terminal(session->state()) || !session->request(engine::SessionCommand::stop))
+        continue;
+      ++stopped;
+      engine::SessionEvent event;
+      event.t_s = session->t_s();
+      event.kind = engine::SessionEventKind::storage_fault;
+      event.state = engine::SessionState::stopped;
+      event.value = seconds;
+      writer_->submit_event(id, event);
+    }
+    log_event(LogLevel::error, "storage_fault",
+              {{"uncommitted_s", std::to_string(seconds)},
+               {"sessions_stopped", std::to_string(stopped)},
+               {"error", error ? error->message : std::string()},
+               {"msg", "telemetry could not be stored; running sessions were stopped safely"}});
+  }
+}
+
+ServiceHealth SessionService::health() const {
+  if (!storage_degraded_.load()) return {};
+  return ServiceHealth{false,
+                       "telemetry cannot be stored (the disk is full or the database is locked "
+                       "by another program); running sessions were stopped safely and new ones "
+                       "should not be started until it is fixed"};
+}
+
+int SessionService::shutdown() {
+  {
+    std::lock_guard lock(watchdog_mutex_);
+    watchdog_stop_ = true;
+  }
+  watchdog_wake_.notify_all();
+  if (watchdog_.joinable()) watchdog_.join();
+  int stopped = 0;
+  {
+    std::lock_guard lock(live_mutex_);
+    if (shutting_down_) return 0;
+    shutting_down_ = true;  // from now on, start is refused
+    for (auto& [id, entry] : live_)
+      if (entry->session->request(engine::SessionCommand::stop)) ++stopped;
+  }
+  pump_->wait_idle(std::chrono::seconds(10));
+  // Taken out under the lock, so that metrics() never sees one half destroyed. The pump goes
+  // first: its last callbacks still use the writer.
+  std::unique_ptr<TelemetryPump> pump;
+  {
+    std::lock_guard lock(live_mutex_);
+    pump = std::move(pump_);
+  }
+  pump.reset();  // drains what is left, then joins
+  // The sessions' final rows (a storage that is still failing does not hold the exit for long).
+  finisher_->wait_idle(std::chrono::seconds(10));
+  finisher_->shutdown();
+  std::unique_ptr<engine::SessionRunner> runner;
+  std::unique_ptr<db::RecordingWriter> writer;
+  {
+    std::lock_guard lock(live_mutex_);
+    runner = std::move(runner_);
+    writer = std::move(writer_);
+  }
+  runner.reset();  // joins the control workers
+  if (writer) writer->flush();
+  writer.reset();
+  return stopped;
+}
+
+std::shared_ptr<SessionService::LiveSession> SessionService::live_entry(std::int64_t id) {
+  std::lock_guard lock(live_mutex_);
+  auto it = live_.find(id);
+  return it == live_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<engine::Session> SessionService::live(std::int64_t id) {
+  auto entry = live_entry(id);
+  return entry ? entry->session : nullptr;
+}
+
+void SessionService::settle(std::int64_t id) {
+  auto entry = live_entry(id);
+  if (!entry || entry->settled.load() || !engine::is_terminal(entry->session->state())) return;
+  // The pump settles an ended session within its run-out (0.2 s) and one writer batch.
+  std::unique_lock lock(entry->mutex);
+  entry->settled_cv.wait_for(lock, std::chrono::seconds(2), [&] { return entry->settled.load(); });
+}
+
+engine::Status SessionService::check_patient_access(std::int64_t patient_id,
+                                                    const Principal& actor) {
+  std::lock_guard lock(store_mutex_);
+  auto patient = store_.get_patient(patient_id);
+  if (!patient) return patient.error();
+  return visible(*patient, actor, "id");
+}
+
+namespace {
+
+Error foreign_session(std::int64_t session_id) {
+  return Error{engine::ErrorCode::not_found,
+               "session " + std::to_string(session_id) + " does not exist", "id"};
+}
+
+}  // namespace
+
+std::optional<engine::Status> SessionService::check_live_session_access(std::int64_t session_id,
+                                                                        const Principal& actor) {
+  // A patient's owner never changes, so a live session is checked from memory: an e-stop's
+  // request reads nothing from the database on its way to the robot.
+  auto entry = live_entry(session_id);
+  if (!entry) return std::nullopt;
+  if (actor.role == "admin" || (entry->owner_id && *entry->owner_id == actor.user_id))
+    return engine::Status{engine::Ok{}};
+  return engine::Status{foreign_session(session_id)};
+}
+
+engine::Status SessionService::check_session_access(std::int64_t session_id,
+                                                    const Principal& actor) {
+  if (auto known = check_live_session_access(session_id, actor)) return *known;
+  const auto foreign = [session_id] { return foreign_session(session_id); };
+  std::lock_guard lock(store_mutex_);
+  auto session = store_.get_session(session_id);
+  if (!session) return session.error();
+  if (actor.role == "admin") return engine::Ok{};
+  auto patient = store_.get_patient(session->patient_id);
+  if (!patient || !visible(*patient, actor, "id")) return foreign();
+  return engine::Ok{};
+}
+
+// Admins see every patient; a therapist only their own (others, and patients from before
+// accounts, which have no owner, look as if they did not exist).
+engine::Status SessionService::visible(const db::PatientRecord& patient, const Principal& actor,
+                                       const std::string& field) {
+  if (actor.role == "admin") return engine::Ok{};
+  if (patient.owner_id && *patient.owner_id == actor.user_id) return engine::Ok{};
+  // The same answer as for a patient that does not exist (db::Store's not_found).
+  return Error{engine::ErrorCode::not_found,
+               "patient " + std::to_string(patient.id) + " does not exist", field};
+}
+
+Result<json> SessionService::create_patient(const json& body, const Principal& actor) {
+  auto p = new_patient_from_json(body);
+  if (!p) return p.error();
+  if (actor.user_id > 0) p->owner_id = actor.user_id;
+  std::lock_guard lock(store_mutex_);
+  auto created = store_.create_patient(*p);
+  if (!created) return created.error();
+  return patient_json(*created);
+}
+
+Result<json> SessionService::list_patients(const Principal& actor, const RouteParams& query) {
+  auto filter = patient_filter_from_query(query);
+  if (!filter) return filter.error();
+  if (actor.role != "admin") filter->owner_id = actor.user_id;
+  std::lock_guard lock(store_mutex_);
+  auto patients = store_.list_patients(*filter);
+  if (!patients) return patients.error();
+  json list = json::array();
+  for (const auto& p : *patients) list.push_back(patient_json(p));
+  return json{{"patients", list}};
+}
+
+Result<json> SessionService::get_patient(std::int64_t id) {
+  std::lock_guard lock(store_mutex_);
+  auto p = store_.get_patient(id);
+  if (!p) return p.error();
+  return patient_json(*p);
+}
+
+Result<json> SessionService::update_patient(std::int64_t id, const json& body) {
+  auto update = patient_update_from_json(body);
+  if (!update) return update.error();
+  std::lock_guard lock(store_mutex_);
+  auto p = store_.update_patient(id, *update);
+  if (!p) return p.error();
+  return patient_json(*p);
+}
+
+Result<json> SessionService::set_patient_disabled(std::int64_t id, bool disabled) {
+  std::lock_guard lock(store_mutex_);
+  auto p = store_.set_patient_disabled(id, disabled);
+  if (!p) return p.error();
+  return patient_json(*p);
+}
+
+Result<json> SessionService::save_plan(std::int64_t patient_id, const json& body) {
+  JsonReader r(body, "");
+  r.only({"name", "plan"});
+  db::NewPlan n;
+  n.patient_id = patient_id;
+  n.name = r.string("name", std::nullopt, 100, true);
+  if (!r.ok()) return *r.error();
+  if (!r.has("plan")) return Error{engine::ErrorCode::missing_field, "plan is required", "plan"};
+  auto checked = check_plan(body.at("plan"), "plan", config_.session.robot);
+  if (!checked) return checked.error();
+  n.spec_json = dump_json(plan_to_json(checked->plan));
+  std::lock_guard lock(store_mutex_);
+  auto created = store_.create_plan(n);
+  if (!created) return created.error();
+  return saved_plan_json(*created, config_.session.robot);
+}
+
+Result<json> SessionService::list_plans(std::int64_t patient_id) {
+  std::vector<db::PlanRecord> records;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto plans = store_.list_plans(patient_id);
+    if (!plans) return plans.error();
+    records = std::move(*plans);
+  }
+  json list = json::array();
+  for (const auto& p : records) list.push_back(saved_plan_json(p, config_.session.robot));
+  return json{{"plans", list}};
+}
+
+Result<json> SessionService::preview_plan(const json& body) {
+  return plan_preview(body, config_.session.robot);
+}
+
+Result<json> SessionService::list_patient_sessions(std::int64_t patient_id) {
+  std::vector<db::SessionRecord> records;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto sessions = store_.list_sessions_for_patient(patient_id);
+    if (!sessions) return sessions.error();
+    records = std::move(*sessions);
+  }
+  json list = json::array();
+  for (const auto& s : records) list.push_back(session_json(s));
+  return json{{"sessions", list}};
+}
+
+Result<json> SessionService::patient_progress(std::int64_t patient_id) {
+  std::vector<SessionTrials> sessions;
+  {
+    std::lock_guard lock(store_mutex_);
+    if (auto p = store_.get_patient(patient_id); !p) return p.error();
+    auto records = store_.list_sessions_for_patient(patient_id);
+    if (!records) return records.error();
+    for (auto it = records->rbegin(); it != records->rend(); ++it) {  // oldest first
+      auto trials = store_.list_trials(it->id);
+      if (!trials) return trials.error();
+      SessionTrials s{it->id, it->created_at, std::string(to_string(it->state)), {}};
+      for (const auto& row : *trials) {
+        if (row.trial.is_return || row.analysis_version == 0) continue;
+        json m = json::parse(row.metrics_json, nullptr, false);
+        if (m.is_object() && !m.contains("error")) s.metrics.push_back(std::move(m));
+      }
+      sessions.push_back(std::move(s));
+    }
+  }
+  return progress_json(patient_id, sessions);
+}
+
+json SessionService::session_json(const db::SessionRecord& s) {
+  json j = stored_session_json(s, config_.session.robot);
+  if (auto entry = live_entry(s.id); entry && !entry->settled.load())
+    overlay_live(j, *entry, s.pacing);
+  return j;
+}
+
+void SessionService::overlay_live(json& j, LiveSession& entry, const std::string& pacing) {
+  const auto& session = entry.session;
+  const engine::SessionState state = session->state();
+  j["state"] = std::string(to_string(state));
+  if (engine::is_terminal(state) && j["ended_at"].is_null()) {
+    std::lock_guard lock(entry.mutex);
+    if (entry.ended_at.empty()) entry.ended_at = db::utc_now_iso8601();
+    j["ended_at"] = entry.ended_at;
+  }
+  j["t_s"] = session->t_s();
+  j["trials_completed"] = session->trials_completed();
+  if (pacing == "realtime") j["deadline_misses"] = session->deadline_misses();
+}
+
+Result<json> SessionService::create_session(const json& body, const Principal& actor) {
+  JsonReader r(body, "");
+  r.only({"patient_id", "plan", "plan_id", "patient_model", "pacing"});
+  const auto patient_id = r.integer("patient_id", std::nullopt, 1, (1LL << 62));
+  std::optional<std::int64_t> plan_id;
+  if (r.has("plan_id")) plan_id = r.integer("plan_id", std::nullopt, 1, (1LL << 62));
+  const std::string pacing = r.one_of("pacing", "realtime", {"realtime", "fast"});
+  if (!r.ok()) return *r.error();
+  if (r.has("plan") == plan_id.has_value()) {
+    return Error{plan_id ? engine::ErrorCode::invalid_field : engine::ErrorCode::missing_field,
+                 plan_id ? "give either plan or plan_id, not both"
+                         : "plan is required (or the plan_id of a saved plan)",
+                 "plan"};
+  }
+  db::NewSession n;
+  n.patient_id = patient_id;
+  n.plan_id = plan_id;
+  if (!plan_id) {
+    auto checked = check_plan(body.at("plan"), "plan", config_.session.robot);
+    if (!checked) return checked.error();
+    n.plan_json = dump_json(plan_to_json(checked->plan));
+    n.trials_total = checked->trials_total;
+  }
+  auto model =
+      patient_model_from_json(body.value("patient_model", json::object()), "patient_model");
+  if (!model) return model.error();
+  n.patient_model_json = dump_json(patient_model_to_json(*model));
+  n.pacing = pacing;
+  // The patient may have a session (store_mutex_ held): it exists, actor may see it, and it is
+  // not disabled.
+  const auto patient_allows = [&]() -> engine::Status {
+    auto patient = store_.get_patient(patient_id);
+    if (!patient) return Error{patient.error().code, patient.error().message, "patient_id"};
+    if (auto ok = visible(*patient, actor, "patient_id"); !ok) return ok.error();
+    if (patient->disabled_at) {
+      return Error{engine::ErrorCode::patient_disabled,
+                   "patient " + std::to_string(patient_id) + " is disabled (since " +
+                       *patient->disabled_at + "); enable them first (POST /api/patients/" +
+                       std::to_string(patient_id) + "/enable) to start a session",
+                   "patient_id"};
+    }
+    return engine::Ok{};
+  };
+  if (plan_id) {
+    // A saved plan of this patient, checked again for this server's robot. The check samples
+    // every path, so it runs without the store lock (which commands, e-stop included, take).
+    std::string spec;
+    {
+      std::lock_guard lock(store_mutex_);
+      if (auto ok = patient_allows(); !ok) return ok.error();
+      auto stored = store_.get_plan(*plan_id);
+      if (!stored && stored.error().code != engine::ErrorCode::not_found) return stored.error();
+      if (!stored || stored->patient_id != patient_id) {
+        return Error{engine::ErrorCode::not_found,
+                     "plan " + std::to_string(*plan_id) + " does not exist for patient " +
+                         std::to_string(patient_id),
+                     "plan_id"};
+      }
+      spec = stored->spec_json;
+    }
+    auto checked = check_plan(json::parse(spec, nullptr, false), "plan", config_.session.robot);
+    if (!checked) return checked.error();
+    n.trials_total = checked->trials_total;
+  }
+  db::SessionRecord record;
+  {
+    std::lock_guard lock(store_mutex_);
+    if (auto ok = patient_allows(); !ok) return ok.error();
+    auto created = store_.create_session(n);  // checks again that the plan is the patient's
+    if (!created) return created.error();
+    record = std::move(*created);
+  }
+  return session_json(record);
+}
+
+Result<json> SessionService::get_session(std::int64_t id) {
+  settle(id);
+  return read_session(id);
+}
+
+Result<json> SessionService::read_session(std::int64_t id) {
+  db::SessionRecord record;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto s = store_.get_session(id);
+    if (!s) return s.error();
+    record = std::move(*s);
+  }
+  return session_json(record);
+}
+
+Result<std::shared_ptr<engine::Session>> SessionService::build_session(
+    const db::SessionRecord& record) {
+  auto plan =
+      plan_from_json(json::parse(record.plan_json, nullptr, false), "plan", config_.session.robot);
+  if (!plan) return plan.error();
+  auto model = patient_model_from_json(json::parse(record.patient_model_json, nullptr, false),
+                                       "patient_model");
+  if (!model) return model.error();
+  engine::SessionConfig config = config_.session;
+  config.pacing = record.pacing == "fast" ? engine::Pacing::fast : engine::Pacing::realtime;
+  return std::make_shared<engine::Session>(
+      config, engine::MovementSchedule::from_plan(*plan, config.robot), *model);
+}
+
+namespace {
+
+// The command is honoured at the next tick; wait for it briefly so the reply shows it.
+void wait_until_honoured(const engine::Session& session) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+  while (session.state() != session.target_state() && !engine::is_terminal(session.state()) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+}
+
+}  // namespace
+
+std::optional<Result<std::string>> SessionService::command_live(
+    std::int64_t id, engine::SessionCommand command,
+    std::chrono::steady_clock::time_point requested_at, Answer answer) {
+  // Raised above the pump, so that an e-stop never waits for other work on this core: while it
+  // reaches the session, and while this thread waits for the tick and makes the answer (each
+  // wake-up from the wait would otherwise queue behind the machine's other work).
+  std::optional<RealtimeBoost> boost;
+  if (command == engine::SessionCommand::estop) boost.emplace(config_.estop_priority);
+  auto entry = live_entry(id);
+  if (!entry) return std::nullopt;
+  auto requested = entry->session->request(command, requested_at);
+  if (!requested) return Result<std::string>{requested.error()};
+  wait_until_honoured(*entry->session);
+  if (answer == Answer::none) return Result<std::string>{std::string()};
+  return Result<std::string>{live_text(*entry)};
+}
+
+std::string SessionService::live_text(LiveSession& entry) {
+  json live = {{"ended_at", nullptr}};
+  overlay_live(live, entry, entry.pacing);
+  std::string text = dump_json(live);  // {"ended_at":…,"state":…,…}
+  text.pop_back();
+  text += ',';
+  text.append(entry.record_text, 1);  // without its '{'
+  return text;
+}
+
+Result<json> SessionService::command(std::int64_t id, engine::SessionCommand command,
+                                     std::chrono::steady_clock::time_point requested_at) {
+  // A session on a control worker takes the command before anything is read from the database.
+  if (auto answered = command_live(id, command, requested_at)) {
+    if (!*answered) return answered->error();
+    return json::parse(**answered, nullptr, false);
+  }
+  auto started = start_session(id, command, requested_at);
+  if (!started) return started.error();
+  wait_until_honoured(**started);
+  return read_session(id);
+}
+
+Result<std::shared_ptr<engine::Session>> SessionService::start_session(
+    std::int64_t id, engine::SessionCommand command,
+    std::chrono::steady_clock::time_point requested_at) {
+  db::SessionRecord record;
+  std::optional<std::int64_t> owner_id;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto s = store_.get_session(id);
+    if (!s) return s.error();
+    record = std::move(*s);
+    if (auto patient = store_.get_patient(record.patient_id)) owner_id = patient->owner_id;
+  }
+  if (command != engine::SessionCommand::start || record.state != engine::SessionState::created) {
+    return Error{engine::ErrorCode::invalid_transition,
+                 "cannot " + std::string(to_string(command)) + " a session that is " +
+                     std::string(to_string(record.state)),
+                 ""};
+  }
+  // Built outside live_mutex_, which every command's lookup takes: an e-stop of another session
+  // must not wait for this one's plan to be checked and its device to be made.
+  auto built = build_session(record);
+  if (!built) return built.error();
+  db::SessionStateUpdate update;
+  update.started_at = db::utc_now_iso8601();
+  record.state = engine::SessionState::running;
+  record.started_at = update.started_at;
+  json stored = stored_session_json(record, config_.session.robot);
+  for (const char* member : {"state", "ended_at", "t_s", "trials_completed", "deadline_misses"})
+    stored.erase(member);
+  std::string stored_text = dump_json(stored);
+  // Starts one at a time, and live_mutex_ (which every command's lookup takes) never across the
+  // database: the store may wait for its lock for seconds, and an e-stop must not.
+  std::lock_guard starting(start_mutex_);
+  const auto already_live = [&]() -> std::optional<Result<std::shared_ptr<engine::Session>>> {
+    std::lock_guard lock(live_mutex_);
+    if (shutting_down_)
+      return Error{engine::ErrorCode::shutting_down,
+                   "the server is shutting down; start the session later", ""};
+    if (auto it = live_.find(id); it != live_.end()) {
+      // Started by another request meanwhile: this command goes to that one.
+      auto requested = it->second->session->request(command, requested_at);
+      if (!requested) return requested.error();
+      return it->second->session;
+    }
+    return std::nullopt;
+  };
+  if (auto answer = already_live()) return *std::move(answer);
+  auto requested = (*built)->request(engine::SessionCommand::start);
+  if (!requested) return requested.error();
+  {
+    std::lock_guard store_lock(store_mutex_);
+    if (auto written = store_.set_session_state(id, engine::SessionState::running, update);
+        !written)
+      return written.error();
+  }
+  auto entry = std::make_shared<LiveSession>();
+  entry->session = *built;
+  entry->owner_id = owner_id;
+  entry->record_text = std::move(stored_text);
+  entry->pacing = record.pacing;
+  {
+    std::lock_guard lock(live_mutex_);
+    if (!shutting_down_) {
+      live_[id] = entry;
+      pump_->add(id, *built);
+      runner_->run(*built);
+      return *built;
+    }
+  }
+  std::lock_guard store_lock(store_mutex_);
+  (void)store_.set_session_state(id, engine::SessionState::created, {});
+  return Error{engine::ErrorCode::shutting_down,
+               "the server is shutting down; start the session later", ""};
+}
+
+Result<json> SessionService::trials(std::int64_t id) {
+  settle(id);
+  std::lock_guard lock(store_mutex_);
+  auto rows = store_.list_trials(id);
+  if (!rows) return rows.error();
+  json list = json::array();
+  for (const auto& row : *rows) list.push_back(trial_row_json(row));
+  return json{{"trials", list}};
+}
+
+Result<json> SessionService::events(std::int64_t id) {
+  settle(id);
+  std::lock_guard lock(store_mutex_);
+  auto rows = store_.list_events(id);
+  if (!rows) return rows.error();
+  json list = json::array();
+  for (const auto& row : *rows) list.push_back(event_row_json(row));
+  return json{{"events", list}};
+}
+
+Result<json> SessionService::trial_path(std::int64_t id, std::int64_t index,
+                                        const RouteParams& query) {
+  auto rate_hz = trial_path_rate_from_query(query);
+  if (!rate_hz) return rate_hz.error();
+  settle(id);
+  // A connection of its own: a long trial's samples do not hold up the other requests.
+  auto store = db::Store::open(config_.db_path);
+  if (!store) return store.error();
+  auto session = store->get_session(id);
+  if (!session) return session.error();
+  auto trials = store->list_trials(id);
+  if (!trials) return trials.error();
+  const auto row = std::find_if(trials->begin(), trials->end(),
+                                [&](const db::TrialRow& t) { return t.trial.index == index; });
+  if (row == trials->end()) {
+    return Error{engine::ErrorCode::not_found,
+                 "session " + std::to_string(id) + " has no stored trial " + std::to_string(index) +
+                     " (" + std::to_string(trials->size()) + " stored so far)",
+                 "index"};
+  }
+  auto events = store->list_events(id);
+  if (!events) return events.error();
+  engine::MovementSchedule schedule;
+  if (auto plan = plan_from_json(json::parse(session->plan_json, nullptr, false), "plan",
+                                 config_.session.robot))
+    schedule = engine::MovementSchedule::from_plan(*plan, config_.session.robot);
+  TrialPathBuilder builder(schedule, row->trial, *rate_hz);
+  auto read = store->for_each_sample_between(id, row->trial.start_s, row->trial.end_s,
+                                             [&](const engine::Sample& s) { builder.add(s); });
+  if (!read) return read.error();
+  return builder.finish(id, *events);
+}
+
+Result<std::unique_ptr<BodyStream>> SessionService::export_session(const ExportRequest& request) {
+  settle(request.session_id);
+  return open_session_export(config_.db_path, request, config_.session.robot);
+}
+
+Result<std::string> SessionService::session_report(std::int64_t id) {
+  settle(id);
+  return render_session_report(config_.db_path, id, config_.session.robot);
+}
+
+Result<std::string> SessionService::patient_report(std::int64_t patient_id) {
+  auto patient = get_patient(patient_id);
+  if (!patient) return patient.error();
+  auto sessions = list_patient_sessions(patient_id);
+  if (!sessions) return sessions.error();
+  auto progress = patient_progress(patient_id);
+  if (!progress) return progress.error();
+  return patient_report_html(*patient, sessions->at("sessions"), *progress);
+}
+
+}  // namespace bead::server

@@ -1,0 +1,132 @@
+#include "server/cli/simulate_command.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+
+#include "server/http/http_types.hpp"
+#include "server/json/analysis_json.hpp"
+#include "server/json/device_config_json.hpp"
+#include "server/json/json_input.hpp"
+#include "server/json/plan_json.hpp"
+#include "server/json/telemetry_frames.hpp"
+
+namespace bead::server {
+
+using nlohmann::json;
+
+engine::Result<json> simulate_session(const json& plan_json, const json& patient_json,
+                                      engine::SessionConfig config) {
+  auto plan = plan_from_json(plan_json, "plan", config.robot);
+  if (!plan) return plan.error();
+  auto model = patient_model_from_json(patient_json, "patient_model");
+  if (!model) return model.error();
+  config.pacing = engine::Pacing::fast;
+  engine::Session session(config, engine::MovementSchedule::from_plan(*plan, config.robot), *model);
+  session.attach();
+  if (auto started = session.request(engine::SessionCommand::start); !started)
+    return started.error();
+
+  json trials = json::array();
+  json events = json::array();
+  engine::TrialAnalyzer analyzer(session.schedule());
+  engine::Sample sample;
+  engine::TrialRecord trial;
+  engine::SessionEvent event;
+  std::uint64_t samples = 0;
+  const auto wall_start = std::chrono::steady_clock::now();
+  while (!session.finished()) {
+    session.tick();
+    while (session.samples().pop(sample)) {
+      analyzer.add(sample);
+      ++samples;
+    }
+    while (session.trials().pop(trial)) {
+      json t = trial_to_json(trial);
+      t["metrics"] = trial_metrics_to_json(analyzer.analyze(trial));
+      trials.push_back(std::move(t));
+    }
+    while (session.events().pop(event)) events.push_back(event_to_json(event));
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return json{{"state", std::string(to_string(session.state()))},
+              {"session_time_s", session.t_s()},
+              {"ticks", session.ticks()},
+              {"samples", samples},
+              {"wall_time_s", wall_s},
+              {"mean_tick_us",
+               1e6 * wall_s / static_cast<double>(std::max<std::uint64_t>(1, session.ticks()))},
+              {"device", device_config_to_json(config)},
+              {"plan", plan_to_json(*plan)},
+              {"patient_model", patient_model_to_json(*model)},
+              {"trials", trials},
+              {"events", events}};
+}
+
+int run_simulate(const SimulateOptions& options) {
+  auto plan = read_json_input(options.plan_path, "plan");
+  if (!plan) {
+    std::cerr << "bead simulate: " << plan.error().message << "\n";
+    return 2;
+  }
+  json patient = json::object();
+  if (!options.patient_path.empty()) {
+    auto p = read_json_input(options.patient_path, "patient");
+    if (!p) {
+      std::cerr << "bead simulate: " << p.error().message << "\n";
+      return 2;
+    }
+    patient = *p;
+  }
+  // A plan file may hold the plan itself or a whole session request {"plan": ...}.
+  const bool request = plan->contains("plan");
+  const json& plan_body = request ? (*plan)["plan"] : *plan;
+  if (options.patient_path.empty() && request && plan->contains("patient_model"))
+    patient = (*plan)["patient_model"];
+  engine::SessionConfig config;
+  if (auto device = read_device_config(options.device_path, config); !device) {
+    std::cerr << "bead simulate: " << device.error().message << "\n";
+    return 2;
+  }
+  if (options.control_rate_hz) config.control_rate_hz = *options.control_rate_hz;
+  auto result = simulate_session(plan_body, patient, config);
+  if (!result) {
+    const auto& e = result.error();
+    std::cerr << "bead simulate: " << e.message
+              << (e.field.empty() ? "" : " (field " + e.field + ")") << "\n";
+    return 2;
+  }
+  const std::string text = result->dump(2) + "\n";
+  if (options.out_path.empty() || options.out_path == "-") {
+    std::cout << text;
+  } else {
+    std::ofstream out(options.out_path);
+    out << text;
+    if (!out) {
+      std::cerr << "bead simulate: cannot write " << options.out_path << "\n";
+      return 2;
+    }
+  }
+  return 0;
+}
+
+Command add_simulate_command(CLI::App& bead) {
+  return make_command<SimulateOptions>(
+      bead, "simulate", "Run a session plan headless in fast pacing and write the result as JSON",
+      [](CLI::App& app, SimulateOptions& o) {
+        app.add_option("--plan", o.plan_path, "Plan JSON file ({\"exercises\": [...]})")
+            ->required();
+        app.add_option("--patient", o.patient_path,
+                       "Patient model JSON file (default: limp arm, seed 0)");
+        app.add_option("--out", o.out_path, "Result JSON file ('-' for stdout)")
+            ->capture_default_str();
+        app.add_option("--rate", o.control_rate_hz, "Control rate in Hz (default 1000)")
+            ->check(CLI::Range(100.0, 2500.0));
+        app.add_option("--device", o.device_path,
+                       "Device JSON file: virtual mass, caps, arm (docs/api.md \"Device\")");
+      },
+      run_simulate);
+}
+
+}  // namespace bead::server

@@ -1,0 +1,117 @@
+#include "server/json/record_json.hpp"
+
+#include <string>
+
+#include "engine/therapy/movement_schedule.hpp"
+#include "server/json/json_reader.hpp"
+#include "server/json/plan_json.hpp"
+#include "server/json/telemetry_frames.hpp"
+
+namespace bead::server {
+
+using nlohmann::json;
+
+namespace {
+
+json optional_json(const std::optional<std::string>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+}  // namespace
+
+json patient_json(const db::PatientRecord& p) {
+  return {{"id", p.id},
+          {"display_name", p.display_name},
+          {"birth_year", p.birth_year ? json(*p.birth_year) : json(nullptr)},
+          {"affected_side", p.affected_side},
+          {"notes", p.notes},
+          {"created_at", p.created_at},
+          {"owner_id", p.owner_id ? json(*p.owner_id) : json(nullptr)},
+          {"disabled", p.disabled_at.has_value()},
+          {"disabled_at", optional_json(p.disabled_at)}};
+}
+
+json user_json(const db::UserRecord& user) {
+  return {{"id", user.id},
+          {"username", user.username},
+          {"role", user.role},
+          {"disabled", user.disabled},
+          {"created_at", user.created_at},
+          {"password_changed_at", user.password_changed_at}};
+}
+
+json audit_entry_json(const db::AuditEntry& e) {
+  return {{"id", e.id},
+          {"at", e.at},
+          {"user_id", e.user_id ? json(*e.user_id) : json(nullptr)},
+          {"username", e.username},
+          {"action", e.action},
+          {"resource", e.resource},
+          {"remote_address", e.remote_address},
+          {"status", e.status}};
+}
+
+json stored_session_json(const db::SessionRecord& s, const engine::RobotConfig& robot) {
+  json plan = json::parse(s.plan_json, nullptr, false);
+  json model = json::parse(s.patient_model_json, nullptr, false);
+  json movements = json::array();
+  double duration = 0.0;
+  if (auto parsed = plan_from_json(plan, "plan", robot)) {
+    const auto schedule = engine::MovementSchedule::from_plan(*parsed, robot);
+    duration = schedule.duration_s;
+    for (const auto& m : schedule.movements) movements.push_back(movement_to_json(m));
+  }
+  json j = {{"id", s.id},
+            {"patient_id", s.patient_id},
+            {"plan_id", s.plan_id},
+            {"plan_name", optional_json(s.plan_name)},
+            {"state", std::string(to_string(s.state))},
+            {"pacing", s.pacing},
+            {"plan", plan},
+            {"patient_model", model},
+            {"created_at", s.created_at},
+            {"started_at", optional_json(s.started_at)},
+            {"ended_at", optional_json(s.ended_at)},
+            {"t_s", s.end_t_s.value_or(0.0)},
+            {"trials_completed", s.trials_completed},
+            {"trials_total", s.trials_total},
+            {"duration_s", duration},
+            {"movements", movements}};
+  if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
+  return j;
+}
+
+json saved_plan_json(const db::PlanRecord& p, const engine::RobotConfig& robot) {
+  json plan = json::parse(p.spec_json, nullptr, false);
+  std::size_t trials = 0;
+  double duration = 0.0;
+  if (auto parsed = plan_from_json(plan, "plan", robot)) {
+    const auto schedule = engine::MovementSchedule::from_plan(*parsed, robot);
+    trials = schedule.movements.size();
+    duration = schedule.duration_s;
+  }
+  return {{"id", p.id},
+          {"patient_id", p.patient_id},
+          {"name", optional_json(p.name)},
+          {"plan", plan},
+          {"created_at", p.created_at},
+          {"trials_total", trials},
+          {"duration_s", duration}};
+}
+
+json trial_row_json(const db::TrialRow& row) {
+  json t = trial_to_json(row.trial);
+  t["metrics"] = json::parse(row.metrics_json, nullptr, false);
+  t["analysis_version"] = row.analysis_version;
+  return t;
+}
+
+json event_row_json(const db::EventRow& row) {
+  json e = event_to_json(engine::SessionEvent{
+      row.t_s, row.kind, row.state.value_or(engine::SessionState::created), row.value});
+  e["state"] = row.state ? json(std::string(to_string(*row.state))) : json(nullptr);
+  e["created_at"] = row.created_at;
+  return e;
+}
+
+}  // namespace bead::server

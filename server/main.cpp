@@ -1,5 +1,0 @@
-#include "server/cli.hpp"
-
-int main(int argc, char** argv) {
-  return bead::server::run_cli(argc, argv);
-}

@@ -1,0 +1,243 @@
+#include "server/report/session_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/therapy/movement_schedule.hpp"
+#include "server/json/plan_json.hpp"
+#include "server/json/record_json.hpp"
+#include "server/report/html_text.hpp"
+#include "server/report/report_page.hpp"
+#include "server/report/svg_plot.hpp"
+
+namespace bead::server {
+namespace {
+
+using engine::Result;
+using nlohmann::json;
+
+const json& member(const json& j, const char* name) {
+  static const json null_value;
+  return j.is_object() && j.contains(name) ? j.at(name) : null_value;
+}
+
+std::string text_of(const json& j, const char* name) {
+  const json& v = member(j, name);
+  return v.is_string() ? html_escape(v.get<std::string>()) : cell_text(v);
+}
+
+std::string point_cell(const json& p) {
+  if (!p.is_array() || p.size() != 3) return cell_text(p);
+  return "(" + cell_text(p[0], 3) + ", " + cell_text(p[1], 3) + ", " + cell_text(p[2], 3) + ")";
+}
+
+std::string facts(const std::vector<std::pair<std::string, std::string>>& items) {
+  std::string out = "<dl class=\"facts\">";
+  for (const auto& [k, v] : items) out += "<dt>" + k + "</dt><dd>" + v + "</dd>";
+  return out + "</dl>";
+}
+
+std::string plan_section(const json& session) {
+  const json& plan = member(session, "plan");
+  std::vector<std::vector<std::string>> rows;
+  const json& exercises = member(plan, "exercises");
+  for (std::size_t i = 0; exercises.is_array() && i < exercises.size(); ++i) {
+    const json& e = exercises[i];
+    std::string where;
+    if (e.contains("targets")) {
+      for (const auto& t : e.at("targets")) where += (where.empty() ? "" : " ") + point_cell(t);
+    } else if (e.contains("to")) {
+      where = point_cell(member(e, "from")) + " \u2192 " + point_cell(e.at("to"));
+    } else if (e.contains("target")) {
+      where = point_cell(e.at("target"));
+    } else if (e.contains("launch")) {
+      where = "ball from " + point_cell(member(e.at("launch"), "position"));
+    }
+    rows.push_back({std::to_string(i), text_of(e, "kind"), text_of(e, "mode"), where,
+                    cell_text(member(e, "repetitions"), 0), cell_text(member(e, "duration_s"), 2),
+                    cell_text(member(e, "rest_s"), 2)});
+  }
+  std::string out = "<section><h2>Plan</h2>";
+  out += html_table({"#", "Kind", "Mode", "Targets (m)", "Repetitions", "Duration (s)", "Rest (s)"},
+                    rows);
+  out += "<details><summary>Plan JSON</summary><pre>" + html_escape(plan.dump(1)) +
+         "</pre></details></section>";
+  return out;
+}
+
+std::string trials_section(const json& trials) {
+  std::vector<std::vector<std::string>> rows;
+  for (const json& t : trials) {
+    const json& m = member(t, "metrics");
+    const std::string error = member(m, "error").is_string()
+                                  ? "<span class=\"warn\">" + text_of(m, "error") + "</span>"
+                                  : "";
+    rows.push_back(
+        {cell_text(member(t, "index")), cell_text(member(t, "exercise")), text_of(t, "kind"),
+         text_of(t, "mode"), text_of(t, "outcome") + (error.empty() ? "" : "<br>" + error),
+         cell_text(member(m, "movement_time_s"), 2), cell_text(member(m, "reaction_time_s"), 2),
+         cell_text(member(m, "peak_speed_m_per_s"), 3), cell_text(member(m, "endpoint_error_m"), 4),
+         cell_text(member(m, "rms_deviation_m"), 4), cell_text(member(m, "path_length_ratio"), 3),
+         cell_text(member(m, "sparc"), 2), cell_text(member(m, "ldlj"), 2),
+         cell_text(member(member(m, "min_jerk_fit"), "adequate")),
+         cell_text(member(m, "assistance_ratio"), 2)});
+  }
+  std::string out = "<section><h2>Trials</h2>";
+  if (rows.empty()) return out + "<p>No trials were recorded.</p></section>";
+  out +=
+      html_table({"#", "Ex.", "Kind", "Mode", "Outcome", "Movement time (s)", "Reaction time (s)",
+                  "Peak speed (m/s)", "Endpoint error (m)", "RMS deviation (m)",
+                  "Path length ratio", "SPARC", "LDLJ", "Min-jerk fit", "Assistance ratio"},
+                 rows);
+  return out + "</section>";
+}
+
+std::string plots_section(const SessionReportInput& in) {
+  PlotSeries top_hand, side_hand, speed;
+  top_hand.label = side_hand.label = "hand";
+  speed.label = "hand speed";
+  for (std::size_t i = 0; i < in.telemetry.hand.size(); ++i) {
+    const Eigen::Vector3d& p = in.telemetry.hand[i];
+    top_hand.x.push_back(p.y());
+    top_hand.y.push_back(p.x());
+    side_hand.x.push_back(p.x());
+    side_hand.y.push_back(p.z());
+  }
+  speed.x = in.telemetry.t_s;
+  speed.y = in.telemetry.speed_m_per_s;
+  std::vector<PlotSeries> top, side;
+  for (const auto& path : in.planned_paths) {
+    PlotSeries t, s;
+    t.color = s.color = "#c0392b";
+    t.dashed = s.dashed = true;
+    for (const Eigen::Vector3d& p : path) {
+      t.x.push_back(p.y());
+      t.y.push_back(p.x());
+      s.x.push_back(p.x());
+      s.y.push_back(p.z());
+    }
+    top.push_back(std::move(t));
+    side.push_back(std::move(s));
+  }
+  if (!top.empty()) top.front().label = side.front().label = "planned";
+  top.push_back(std::move(top_hand));
+  side.push_back(std::move(side_hand));
+
+  PlotConfig top_config{"Path, top view", "y, to the right (m)", "x, forward (m)", 460, 360, true};
+  PlotConfig side_config{"Path, side view", "x, forward (m)", "z, up (m)", 460, 360, true};
+  PlotConfig speed_config{"Hand speed", "session time (s)", "speed (m/s)", 940, 260, false};
+  std::string out = "<section><h2>Path and speed</h2><div class=\"plots\">";
+  out += svg_line_plot(top_config, top);
+  out += svg_line_plot(side_config, side);
+  out += svg_line_plot(speed_config, {speed});
+  out += "</div><p>" + std::to_string(in.telemetry.samples) + " samples recorded";
+  if (in.telemetry.samples > static_cast<std::int64_t>(in.telemetry.t_s.size()))
+    out += "; " + std::to_string(in.telemetry.t_s.size()) + " of them plotted";
+  return out + ".</p></section>";
+}
+
+std::string events_section(const json& events) {
+  std::vector<std::vector<std::string>> safety, states;
+  for (const json& e : events) {
+    const std::string kind = member(e, "kind").is_string() ? e.at("kind").get<std::string>() : "";
+    if (kind == "state_changed") {
+      states.push_back(
+          {cell_text(member(e, "t_s"), 3), text_of(e, "state"), text_of(e, "created_at")});
+    } else {
+      safety.push_back({cell_text(member(e, "t_s"), 3), html_escape(kind),
+                        cell_text(member(e, "value"), 3), text_of(e, "created_at")});
+    }
+  }
+  std::string out = "<section><h2>Safety events</h2>";
+  out += safety.empty() ? "<p>None: no limit acted during the session.</p>"
+                        : html_table({"Time (s)", "Event", "Value", "At (UTC)"}, safety);
+  out += "<h2>State changes</h2>";
+  out += html_table({"Time (s)", "State", "At (UTC)"}, states);
+  return out + "</section>";
+}
+
+}  // namespace
+
+Result<TelemetryDigest> digest_telemetry(db::Store& store, std::int64_t session_id,
+                                         std::size_t max_points) {
+  TelemetryDigest d;
+  auto count = store.count_samples(session_id);
+  if (!count) return count.error();
+  d.samples = *count;
+  const std::int64_t stride = std::max<std::int64_t>(
+      1, (d.samples + static_cast<std::int64_t>(max_points) - 1) /
+             static_cast<std::int64_t>(std::max<std::size_t>(1, max_points)));
+  std::int64_t k = 0;
+  auto read = store.for_each_sample(session_id, [&](const engine::Sample& s) {
+    if (k++ % stride != 0) return;
+    d.t_s.push_back(s.t_s);
+    d.hand.push_back(s.hand_position);
+    d.speed_m_per_s.push_back(s.hand_velocity.norm());
+  });
+  if (!read) return read.error();
+  return d;
+}
+
+std::string session_report_html(const SessionReportInput& in) {
+  const json& s = in.session;
+  const std::string title =
+      "Session " + cell_text(member(s, "id")) + " \u2014 " + text_of(in.patient, "display_name");
+  std::string body = "<h1>" + title + "</h1>";
+  body += facts({{"Patient", text_of(in.patient, "display_name") + " (id " +
+                                 cell_text(member(in.patient, "id")) + ", affected side " +
+                                 text_of(in.patient, "affected_side") + ")"},
+                 {"Session", cell_text(member(s, "id")) + ", " + text_of(s, "pacing")},
+                 {"State", text_of(s, "state")},
+                 {"Created", text_of(s, "created_at")},
+                 {"Started", text_of(s, "started_at")},
+                 {"Ended", text_of(s, "ended_at")},
+                 {"Session time", cell_text(member(s, "t_s"), 1) + " s of " +
+                                      cell_text(member(s, "duration_s"), 1) + " s planned"},
+                 {"Trials", cell_text(member(s, "trials_completed")) + " completed of " +
+                                cell_text(member(s, "trials_total"))}});
+  body += plan_section(s);
+  body += trials_section(in.trials);
+  body += plots_section(in);
+  body += events_section(in.events);
+  return report_page(title, body);
+}
+
+Result<std::string> render_session_report(const std::string& db_path, std::int64_t session_id,
+                                          const engine::RobotConfig& robot) {
+  auto store = db::Store::open(db_path);
+  if (!store) return store.error();
+  auto session = store->get_session(session_id);
+  if (!session) return session.error();
+  auto patient = store->get_patient(session->patient_id);
+  if (!patient) return patient.error();
+  auto trials = store->list_trials(session_id);
+  if (!trials) return trials.error();
+  auto events = store->list_events(session_id);
+  if (!events) return events.error();
+  auto telemetry = digest_telemetry(*store, session_id);
+  if (!telemetry) return telemetry.error();
+
+  SessionReportInput in;
+  in.session = stored_session_json(*session, robot);
+  in.patient = patient_json(*patient);
+  in.trials = json::array();
+  for (const auto& row : *trials) in.trials.push_back(trial_row_json(row));
+  in.events = json::array();
+  for (const auto& row : *events) in.events.push_back(event_row_json(row));
+  in.telemetry = std::move(*telemetry);
+  if (auto plan = plan_from_json(in.session.at("plan"), "plan", robot)) {
+    const auto schedule = engine::MovementSchedule::from_plan(*plan, robot);
+    for (const auto& m : schedule.movements) {
+      for (std::size_t o = 0; o < m.option_count(); ++o) {
+        const auto& path = m.option_path(o);
+        std::vector<Eigen::Vector3d> points;
+        const double T = path.duration_s();
+        for (int i = 0; i <= 40; ++i) points.push_back(path.at(T * i / 40.0).position);
+        in.planned_paths.push_back(std::move(points));
+      }
+    }
+  }
+  return session_report_html(in);
+}
+
+}  // namespace bead::server

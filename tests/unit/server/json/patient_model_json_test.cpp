@@ -1,0 +1,71 @@
+#include "server/json/patient_model_json.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bead::server {
+namespace {
+
+using nlohmann::json;
+
+engine::Error model_error(const std::string& text) {
+  auto r = patient_model_from_json(json::parse(text), "patient_model");
+  EXPECT_FALSE(r.ok()) << text;
+  return r.ok() ? engine::Error{} : r.error();
+}
+
+TEST(PatientModelJson, DefaultsAreALimpArmWithFullWeightSupport) {
+  auto m = patient_model_from_json(json::parse(R"({"strength": 0, "seed": 7})"), "patient_model");
+  ASSERT_TRUE(m.ok());
+  EXPECT_EQ(m->seed, 7u);
+  EXPECT_DOUBLE_EQ(m->weight_support, 1.0);
+  EXPECT_DOUBLE_EQ(m->tone_ns_per_m, 0.0);
+  EXPECT_DOUBLE_EQ(m->tremor.amplitude_n, 0.0);
+  EXPECT_DOUBLE_EQ(m->reaction_time_s, 0.3);
+  EXPECT_FALSE(m->intent.random);
+  EXPECT_TRUE(m->intent.targets.empty());
+}
+
+TEST(PatientModelJson, ReadsEveryFieldAndWritesItBack) {
+  const json in = json::parse(R"({"strength": 0.6, "seed": 3, "weight_support": 0.8,
+      "tone_ns_per_m": 4, "tremor": {"amplitude_n": 1.5, "frequency_hz": 6},
+      "reaction_time_s": 0.4, "fatigue_per_min": 0.05, "intent": [1, 0, 1]})");
+  auto m = patient_model_from_json(in, "patient_model");
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_DOUBLE_EQ(m->strength, 0.6);
+  EXPECT_DOUBLE_EQ(m->tremor.frequency_hz, 6.0);
+  EXPECT_EQ(m->intent.targets, (std::vector<std::int32_t>{1, 0, 1}));
+  EXPECT_EQ(patient_model_to_json(*m), in);
+  auto random = patient_model_from_json(json::parse(R"({"intent": "random"})"), "p");
+  ASSERT_TRUE(random.ok());
+  EXPECT_TRUE(random->intent.random);
+  EXPECT_EQ(patient_model_to_json(*random)["intent"], "random");
+}
+
+TEST(PatientModelJson, RejectionsNameTheField) {
+  EXPECT_EQ(model_error(R"({"strength": 2})").field, "patient_model.strength");
+  EXPECT_EQ(model_error(R"({"seed": "x"})").field, "patient_model.seed");
+  EXPECT_EQ(model_error(R"({"tone_ns_per_m": -1})").field, "patient_model.tone_ns_per_m");
+  EXPECT_EQ(model_error(R"({"reaction_time_s": 9})").field, "patient_model.reaction_time_s");
+  EXPECT_EQ(model_error(R"({"fatigue_per_min": 2})").field, "patient_model.fatigue_per_min");
+  EXPECT_EQ(model_error(R"({"tremor": {"amplitude_n": 1}})").field,
+            "patient_model.tremor.frequency_hz");
+  EXPECT_EQ(model_error(R"({"tremor": {"amplitude_n": 1, "frequency_hz": 40}})").field,
+            "patient_model.tremor.frequency_hz");
+  EXPECT_EQ(model_error(R"({"tremor": {"amplitude_n": 1, "frequency_hz": 5, "x": 1}})").field,
+            "patient_model.tremor.x");
+  EXPECT_EQ(model_error(R"({"intent": "sometimes"})").field, "patient_model.intent");
+  EXPECT_EQ(model_error(R"({"intent": []})").field, "patient_model.intent");
+  const auto index = model_error(R"({"intent": [0, -1]})");
+  EXPECT_EQ(index.field, "patient_model.intent[1]");
+  EXPECT_NE(index.message.find("target index"), std::string::npos) << index.message;
+  EXPECT_EQ(model_error(R"({"mass_kg": 3})").field, "patient_model.mass_kg");
+}
+
+TEST(PatientModelJson, AHugeIntentEntryGivesAShortMessage) {
+  const auto e = model_error(R"({"intent": [0, ")" + std::string(500'000, '7') + R"("]})");
+  EXPECT_EQ(e.field, "patient_model.intent[1]");
+  EXPECT_LT(e.message.size(), 160u) << e.message;
+}
+
+}  // namespace
+}  // namespace bead::server
