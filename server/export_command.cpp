@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 #include "server/session_export.hpp"
 
 namespace bead::server {

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "engine/control/workspace.hpp"
 #include "engine/control/workspace_wall.hpp"
 #include "engine/core/number_text.hpp"
+#include "engine/device/workspace.hpp"
 #include "engine/therapy/intercept_plan.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "server/json_reader.hpp"

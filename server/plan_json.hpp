@@ -4,7 +4,7 @@
 #include <string>
 
 #include "engine/core/result.hpp"
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/therapy/plan.hpp"
 #include "server/patient_model_json.hpp"

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <optional>
 
-#include "engine/control/workspace.hpp"
 #include "engine/core/number_text.hpp"
+#include "engine/device/workspace.hpp"
 #include "server/json_reader.hpp"
 
 namespace bead::server {

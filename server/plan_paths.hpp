@@ -3,7 +3,7 @@
 #include <string>
 
 #include "engine/core/result.hpp"
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/therapy/plan.hpp"
 

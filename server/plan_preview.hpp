@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/result.hpp"
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 #include "engine/therapy/plan.hpp"
 #include "engine/trajectory/sample_times.hpp"
 #include "engine/trajectory/trajectory.hpp"

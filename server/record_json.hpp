@@ -6,7 +6,7 @@
 
 #include "db/accounts.hpp"
 #include "db/store.hpp"
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 
 namespace bead::server {
 

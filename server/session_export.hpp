@@ -15,7 +15,7 @@
 #include <string_view>
 
 #include "engine/core/result.hpp"
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 #include "server/body_stream.hpp"
 
 namespace bead::server {

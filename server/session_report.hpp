@@ -11,7 +11,7 @@
 
 #include "db/store.hpp"
 #include "engine/core/result.hpp"
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 
 namespace bead::server {
 

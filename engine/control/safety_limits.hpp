@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/sim/device_state.hpp"
+#include "engine/device/device_state.hpp"
 
 namespace bead::engine {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/control/workspace.hpp"
+#include "engine/device/workspace.hpp"
 
 namespace bead::engine {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 
 namespace bead::engine {
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/control/workspace.hpp"
+#include "engine/device/workspace.hpp"
 #include "engine/sim/arm_placement.hpp"
 
 namespace bead::engine {
@@ -31,7 +31,7 @@ Eigen::Vector3d to_eigen(const dReal* v) {
 }
 
 // The nearest workspace point in cylinder coordinates (each one clamped to its range), with the
-// mapping of engine/control/workspace.hpp. A non-finite point maps to the workspace centre.
+// mapping of engine/device/workspace.hpp. A non-finite point maps to the workspace centre.
 CylinderCoordinates clamp_to_workspace(const RobotConfig& robot, const Eigen::Vector3d& p) {
   CylinderCoordinates c = to_cylinder(robot, p.allFinite() ? p : Eigen::Vector3d::Zero());
   c.radius_m = std::clamp(c.radius_m, robot.radial_min_m, robot.radial_max_m);

@@ -2,9 +2,9 @@
 
 #include <memory>
 
-#include "engine/sim/haptic_device.hpp"
+#include "engine/device/haptic_device.hpp"
+#include "engine/device/robot_config.hpp"
 #include "engine/sim/patient_arm_config.hpp"
-#include "engine/sim/robot_config.hpp"
 
 namespace bead::engine {
 

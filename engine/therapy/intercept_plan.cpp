@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/control/workspace.hpp"
+#include "engine/device/workspace.hpp"
 
 namespace bead::engine {
 

@@ -3,8 +3,8 @@
 #include <Eigen/Core>
 #include <optional>
 
+#include "engine/device/robot_config.hpp"
 #include "engine/sim/ball.hpp"
-#include "engine/sim/robot_config.hpp"
 
 namespace bead::engine {
 

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 #include "engine/therapy/plan.hpp"
 #include "engine/trajectory/trajectory.hpp"
 

@@ -3,8 +3,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "engine/device/device_state.hpp"
 #include "engine/sim/ball.hpp"
-#include "engine/sim/device_state.hpp"
 #include "engine/sim/patient_motor.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/therapy/sample.hpp"

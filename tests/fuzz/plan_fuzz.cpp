@@ -18,7 +18,7 @@
 #include <string_view>
 
 #include "engine/core/result.hpp"
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/trajectory/sample_times.hpp"
 #include "server/http_types.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "engine/control/workspace.hpp"
+#include "engine/device/workspace.hpp"
 
 namespace bead::engine {
 namespace {

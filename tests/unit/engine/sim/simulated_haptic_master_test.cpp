@@ -12,7 +12,7 @@
 #include "allocation_counter.hpp"
 #include "engine/control/bead_spring.hpp"
 #include "engine/control/safety_limits.hpp"
-#include "engine/control/workspace.hpp"
+#include "engine/device/workspace.hpp"
 #include "engine/trajectory/trajectory.hpp"
 
 namespace bead::engine {

@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "engine/sim/robot_config.hpp"
+#include "engine/device/robot_config.hpp"
 
 namespace bead::engine {
 

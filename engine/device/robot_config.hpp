@@ -7,7 +7,7 @@ namespace bead::engine {
 // vertical column axis stands radial_centre_m() (0.46 m) in front of it, at x = +radial_centre_m(),
 // and the arm extends from the column toward -x, the patient. The end effector at radius r from
 // the column axis, base rotation theta and height z is at
-//   (radial_centre_m() - r cos(theta), r sin(theta), z)    (engine/control/workspace.hpp).
+//   (radial_centre_m() - r cos(theta), r sin(theta), z)    (engine/device/workspace.hpp).
 struct RobotConfig {
   double base_rotation_limit_rad = 0.5;  // +- about the vertical axis
   double vertical_travel_m = 0.2;        // +- from the centre

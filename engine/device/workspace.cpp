@@ -1,4 +1,4 @@
-#include "engine/control/workspace.hpp"
+#include "engine/device/workspace.hpp"
 
 #include <cmath>
 #include <cstdio>
