@@ -50,8 +50,6 @@ engine::Status device_config_from_json(const nlohmann::json& j, const std::strin
                                   nlohmann::json(c.robot.force_cap_n).dump() +
                                   " N: the orthosis would never break away from the robot");
   }
-  c.limits.force_cap_n = c.robot.force_cap_n;
-  c.limits.speed_cap_m_per_s = c.robot.speed_cap_m_per_s;
   config = c;
   return engine::Ok{};
 }

@@ -13,7 +13,7 @@ namespace bead::engine {
 // from the onset to the PMV with the boundary states measured there (velocity and acceleration
 // from a least-squares parabola over +-25 ms), compared with the hand
 // over the same samples. residual_area_m2 = sum over time-matched samples of
-// 0.5 (d_k + d_k+1) |m_k+1 - m_k| (d: hand to model distance, m: model positions), DESIGN.md.
+// 0.5 (d_k + d_k+1) |m_k+1 - m_k| (d: hand to model distance, m: model positions).
 struct MinJerkFit {
   static constexpr double kAdequateAreaM2 = 0.005;
   double residual_area_m2 = 0.0;

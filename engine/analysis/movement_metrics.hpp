@@ -28,7 +28,8 @@ struct PointOfMinimalVelocity {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
 };
 
-// The metrics of DESIGN.md "Analysis" for one movement (names as in the JSON of docs/api.md).
+// The metrics of one movement (docs/architecture.md "Analysis"; names as in the JSON of
+// docs/api.md).
 struct MovementMetrics {
   double onset_s = 0.0;
   double offset_s = 0.0;

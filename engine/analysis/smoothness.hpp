@@ -2,11 +2,12 @@
 
 #include <cstddef>
 
-// Movement smoothness from a sampled speed profile (DESIGN.md "Analysis"), as in the reference
-// code of Balasubramanian, Melendez-Calderon, Roby-Brami and Burdet ("On the analysis of movement
-// smoothness", JNER 2015; SPARC first in "A robust and sensitive metric for quantifying movement
-// smoothness", IEEE TBME 2012; Python module smoothness.py of github.com/siva82kb/smoothness).
-// Both metrics are negative and larger (closer to zero) for smoother movements.
+// Movement smoothness from a sampled speed profile (docs/architecture.md "Analysis"), as in the
+// reference code of Balasubramanian, Melendez-Calderon, Roby-Brami and Burdet ("On the analysis of
+// movement smoothness", JNER 2015; SPARC first in "A robust and sensitive metric for quantifying
+// movement smoothness", IEEE TBME 2012; Python module smoothness.py of
+// github.com/siva82kb/smoothness). Both metrics are negative and larger (closer to zero) for
+// smoother movements.
 //
 // Degenerate input gives NaN, which the caller reports as "no movement found": fewer samples than
 // the metric needs (SPARC n < 2, LDLJ n < 3), a speed that is zero throughout, a non-finite sample

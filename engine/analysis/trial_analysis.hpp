@@ -10,8 +10,8 @@
 
 namespace bead::engine {
 
-// A trial's metrics: its movement's (DESIGN.md "Analysis"; an Error when it did not move), the
-// work the robot and the patient did on the end effector, and for a fork the choice.
+// A trial's metrics: its movement's (docs/architecture.md "Analysis"; an Error when it did not
+// move), the work the robot and the patient did on the end effector, and for a fork the choice.
 struct TrialMetrics {
   Result<MovementMetrics> movement = Error{"no_movement", "not analysed", ""};
   double robot_work_j = 0.0;    // integral of commanded force . hand velocity

@@ -8,8 +8,6 @@ namespace bead::engine {
 
 namespace {
 
-constexpr double kHardwareForceCapN = 250.0;
-
 // A non-negative limit; NaN counts as the most restrictive value, zero.
 double sane_limit(double value, double upper) {
   return std::isnan(value) ? 0.0 : std::clamp(value, 0.0, upper);
@@ -24,10 +22,17 @@ double magnitude(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-SafeCommand apply_safety_limits(const SafetyLimitsConfig& limits, const DeviceState& state,
+SafetyLimits device_safety_limits(const RobotConfig& robot) {
+  SafetyLimits limits;
+  limits.force_cap_n = robot.device_force_cap_n();
+  limits.speed_cap_m_per_s = robot.speed_cap_m_per_s;
+  return limits;
+}
+
+SafeCommand apply_safety_limits(const SafetyLimits& limits, const DeviceState& state,
                                 const Eigen::Vector3d& requested_force_n) {
   SafeCommand out;
-  const double force_cap = sane_limit(limits.force_cap_n, kHardwareForceCapN);
+  const double force_cap = sane_limit(limits.force_cap_n, std::numeric_limits<double>::max());
   const double speed_cap = sane_limit(limits.speed_cap_m_per_s, std::numeric_limits<double>::max());
   const double brake = sane_limit(limits.speed_brake_ns_per_m, std::numeric_limits<double>::max());
 

@@ -3,14 +3,19 @@
 #include <Eigen/Core>
 
 #include "engine/device/device_state.hpp"
+#include "engine/device/robot_config.hpp"
 
 namespace bead::engine {
 
-struct SafetyLimitsConfig {
-  double force_cap_n = 100.0;  // never above the hardware cap (250 N)
-  double speed_cap_m_per_s = 1.0;
+// What one command is held to. Zero caps let nothing through.
+struct SafetyLimits {
+  double force_cap_n = 0.0;
+  double speed_cap_m_per_s = 0.0;
   double speed_brake_ns_per_m = 200.0;  // extra damping applied while above the speed cap
 };
+
+// The device's own: its force cap (never above the hardware's) and its speed cap.
+SafetyLimits device_safety_limits(const RobotConfig& robot);
 
 // Which limits acted on this tick (bit flags, stored with every telemetry sample).
 enum SafetyFlag : unsigned {
@@ -27,7 +32,7 @@ struct SafeCommand {
 
 // Applies the speed brake, then caps the force magnitude. The result never exceeds the cap,
 // whatever the inputs (NaN or infinite requests give zero force and kForceClamped).
-SafeCommand apply_safety_limits(const SafetyLimitsConfig& limits, const DeviceState& state,
+SafeCommand apply_safety_limits(const SafetyLimits& limits, const DeviceState& state,
                                 const Eigen::Vector3d& requested_force_n);
 
 }  // namespace bead::engine

@@ -6,8 +6,10 @@
 
 namespace bead::engine {
 
-// The seam between the control loop and a robot. The simulated HapticMaster implements it; a
-// hardware adapter (the HapticMaster's string protocol over IP) can implement it later.
+// The seam between the control loop and a robot. The simulated HapticMaster
+// (engine/sim/simulated_haptic_master) and the replay of a recording (replay_device) implement
+// it; a hardware adapter (the HapticMaster's string protocol over IP) can implement it later.
+// What only a simulation has, the simulated patient's arm, is apart (SimulatedPatientArm).
 // Every method is called from the control tick: none may block, allocate or do I/O.
 class HapticDevice {
  public:

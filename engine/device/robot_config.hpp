@@ -1,8 +1,10 @@
 #pragma once
 
+#include <algorithm>
+
 namespace bead::engine {
 
-// HapticMaster-class cylindrical 3-DOF robot (DESIGN.md "Device"). The base frame's origin is
+// HapticMaster-class cylindrical 3-DOF robot (docs/api.md "Device"). The base frame's origin is
 // the workspace centre (x forward, away from the patient; y to the patient's right; z up). The
 // vertical column axis stands radial_centre_m() (0.46 m) in front of it, at x = +radial_centre_m(),
 // and the arm extends from the column toward -x, the patient. The end effector at radius r from
@@ -21,11 +23,15 @@ struct RobotConfig {
   // Disabled (the safe state after a stop or an e-stop): no commanded force, and the brakes
   // hold the end effector like a stiff damper (time constant (m + arm) / b of ~20 ms).
   double brake_damping_ns_per_m = 300.0;
-  double hardware_force_cap_n = 250.0;
-  double force_cap_n = 100.0;  // default device cap; a session may set it lower
+  double hardware_force_cap_n = 250.0;  // the hardware's own limit, not a setting
+  // The device's caps (the device file's force_cap_n and speed_cap_m_per_s); a session's
+  // exercises may set lower force caps.
+  double force_cap_n = 100.0;
   double speed_cap_m_per_s = 1.0;
 
   double radial_centre_m() const { return 0.5 * (radial_min_m + radial_max_m); }
+  // What the device holds every command to.
+  double device_force_cap_n() const { return std::min(force_cap_n, hardware_force_cap_n); }
 };
 
 }  // namespace bead::engine

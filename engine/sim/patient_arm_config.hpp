@@ -4,7 +4,7 @@
 
 namespace bead::engine {
 
-// Simulated patient's arm (DESIGN.md "Simulated patient"): upper arm and forearm+hand, shoulder
+// Simulated patient's arm (docs/api.md "Device", its arm): upper arm and forearm+hand, shoulder
 // ball joint fixed to the torso, elbow hinge, wrist coupled to the end effector (orthosis).
 struct PatientArmConfig {
   double upper_arm_mass_kg = 2.0;

@@ -25,7 +25,7 @@ struct PatientCue {
   double ball_launch_s = 0.0;
 };
 
-// The simulated patient's motor behaviour (DESIGN.md "Simulated patient"): after its reaction
+// The simulated patient's motor behaviour (docs/architecture.md "Simulation"): after its reaction
 // time it plans its own minimum-jerk movement from where its hand is (a general quintic, Fligge
 // eq 6, when the hand is already moving) to the target it intends, and follows it with a push
 // bounded by its strength, which fatigue wears down; tone resists velocity; tremor adds a

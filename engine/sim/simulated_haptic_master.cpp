@@ -339,7 +339,7 @@ DeviceState SimulatedHapticMaster::read() const {
 void SimulatedHapticMaster::command_force(const Eigen::Vector3d& force_n) {
   // Defence in depth behind apply_safety_limits: the device never exceeds its own cap and
   // treats a non-finite command as zero.
-  const double cap = std::min(world_->robot.force_cap_n, world_->robot.hardware_force_cap_n);
+  const double cap = world_->robot.device_force_cap_n();
   const double magnitude = force_n.norm();
   if (!std::isfinite(magnitude) || !(cap > 0.0)) {
     world_->command_n.setZero();

@@ -4,6 +4,7 @@
 
 #include "engine/device/haptic_device.hpp"
 #include "engine/device/robot_config.hpp"
+#include "engine/device/simulated_patient_arm.hpp"
 #include "engine/sim/patient_arm_config.hpp"
 
 namespace bead::engine {
@@ -16,11 +17,11 @@ struct ArmPose {
 };
 
 // HapticMaster-class admittance robot and a limp patient arm, simulated together in one ODE
-// world (see DESIGN.md "Simulation notes": implicit admittance, joint feedback as the sensor).
+// world (docs/architecture.md "Simulation": implicit admittance, joint feedback as the sensor).
 // Every thread that constructs or steps it calls ode_thread_init() once first (ODE's per-thread
 // data); it may be stepped by one thread at a time, not always the same one (a covering worker:
 // engine/therapy/worker_group.hpp). Each world has its own threading implementation.
-class SimulatedHapticMaster final : public HapticDevice {
+class SimulatedHapticMaster final : public HapticDevice, public SimulatedPatientArm {
  public:
   SimulatedHapticMaster(const RobotConfig& robot, const PatientArmConfig& arm,
                         const Eigen::Vector3d& start_position_m);
@@ -35,9 +36,10 @@ class SimulatedHapticMaster final : public HapticDevice {
 
   // Force on the wrist the patient's own muscles produce (engine/sim/patient_motor; zero for a
   // limp arm).
-  void set_patient_force(const Eigen::Vector3d& force_n);
+  void set_patient_force(const Eigen::Vector3d& force_n) override;
+  bool broke_away() const override;  // the orthosis released during the last step
+
   Eigen::Vector3d hand_position() const;  // patient's wrist, for tracking metrics
-  bool broke_away() const;                // the orthosis released during the last step
   // The arm's joint positions; all zero when no patient is attached.
   ArmPose arm_pose() const;
   // The benchmarks' baseline: one bare dWorldStep of the same bodies and joints (with only the

@@ -3,18 +3,26 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/sim/simulated_haptic_master.hpp"
+
 namespace bead::engine {
+// No device yet: attach() builds the simulated one.
 Session::Session(SessionConfig config, MovementSchedule schedule, PatientModel patient)
+    : Session(std::move(config), std::move(schedule), std::unique_ptr<HapticDevice>()) {
+  patient_motor_.emplace(patient);
+  config_.arm.weight_support = patient.weight_support;
+}
+
+Session::Session(SessionConfig config, MovementSchedule schedule,
+                 std::unique_ptr<HapticDevice> device)
     : config_(std::move(config)),
       schedule_(std::move(schedule)),
-      patient_(patient),
-      patient_motor_(patient_),
       runner_(schedule_),
       dt_s_(1.0 / config_.control_rate_hz),
+      device_(std::move(device)),
       samples_(std::make_unique<SampleRing>()),
       trials_(std::make_unique<TrialRing>()),
       events_(std::make_unique<EventRing>()) {
-  config_.arm.weight_support = patient_.weight_support;
   bead_.position = schedule_.home;
 }
 
@@ -28,11 +36,17 @@ void Session::release_rings() {
 }
 
 void Session::attach() {
-  if (device_) return;
-  ode_thread_init();
-  device_ = std::make_unique<SimulatedHapticMaster>(config_.robot, config_.arm, schedule_.home);
+  if (attached_) return;
+  if (!device_) {
+    ode_thread_init();
+    auto simulated =
+        std::make_unique<SimulatedHapticMaster>(config_.robot, config_.arm, schedule_.home);
+    patient_arm_ = simulated.get();
+    device_ = std::move(simulated);
+  }
   device_->set_enabled(true);
   runner_.reserve(dt_s_);
+  attached_ = true;
 }
 
 namespace {
@@ -143,7 +157,8 @@ void Session::report_safety(unsigned flags, double requested_n, double speed, do
 }
 
 void Session::tick() {
-  if (!device_ || finished()) return;
+  if (!attached_ || finished()) return;
+  HapticDevice& device = *device_;
   const bool was_terminal = is_terminal(state());
   apply_commands();
   const SessionState current = state();
@@ -155,7 +170,7 @@ void Session::tick() {
     estop_honoured_ns_.store(steady_ns(std::chrono::steady_clock::now()),
                              std::memory_order_release);
 
-  const DeviceState before = device_->read();
+  const DeviceState before = device.read();
   const double now_s = static_cast<double>(ticks_.load(std::memory_order_relaxed)) * dt_s_;
   Guidance guidance;
   if (!terminal) {
@@ -165,20 +180,25 @@ void Session::tick() {
     bead_ = guidance.bead;
     if (guidance.new_cue) {
       const Movement& m = schedule_.movements[static_cast<std::size_t>(guidance.trial_index)];
-      // The simulated patient's intent among a fork's targets; a single target is meant.
-      runner_.set_intended(m.option_count() > 1
-                               ? patient_motor_.choose(static_cast<std::int32_t>(m.option_count()))
-                               : 0);
+      // A single target is meant; of a fork's, the simulated patient's intent (unknown without
+      // one).
+      std::int32_t intended = 0;
+      if (m.option_count() > 1)
+        intended = patient_motor_
+                       ? patient_motor_->choose(static_cast<std::int32_t>(m.option_count()))
+                       : -1;
+      runner_.set_intended(intended);
     }
     if (guidance.stall_s > 0.0)
       emit(SessionEvent{now_s, SessionEventKind::stall, current, guidance.stall_s});
   }
-  device_->set_patient_force(
-      patient_motor_.force(now_s, dt_s_, before.position, before.velocity, runner_.cue()));
+  if (patient_arm_ != nullptr)
+    patient_arm_->set_patient_force(
+        patient_motor_->force(now_s, dt_s_, before.position, before.velocity, runner_.cue()));
   Eigen::Vector3d requested = terminal ? Eigen::Vector3d::Zero() : guidance.force_n;
-  SafetyLimitsConfig limits = config_.limits;
-  limits.force_cap_n =
-      std::min({limits.force_cap_n, guidance.force_cap_n, config_.robot.force_cap_n});
+  // The device's limits, its force cap lowered by the exercise's.
+  SafetyLimits limits = device_safety_limits(config_.robot);
+  limits.force_cap_n = std::min(limits.force_cap_n, guidance.force_cap_n);
   // The soft wall pushes back within its margin of a workspace limit, before the force cap.
   const WallForce wall =
       workspace_wall_force(config_.robot, config_.wall, before.position, before.velocity);
@@ -186,9 +206,9 @@ void Session::tick() {
   SafeCommand command = apply_safety_limits(limits, before, requested);
   if (wall.penetration_m > 0.0) command.flags |= kWorkspaceWall;
   const Eigen::Vector3d force = terminal ? Eigen::Vector3d::Zero() : command.force_n;
-  device_->command_force(force);
-  device_->step(dt_s_);
-  const DeviceState after = device_->read();
+  device.command_force(force);
+  device.step(dt_s_);
+  const DeviceState after = device.read();
 
   Sample sample;
   sample.t_s = now_s;
@@ -220,7 +240,7 @@ void Session::tick() {
   if (!terminal) {
     if (runner_.done()) {
       enter(SessionState::completed);
-    } else if (device_->broke_away()) {
+    } else if (patient_arm_ != nullptr && patient_arm_->broke_away()) {
       emit(SessionEvent{sample.t_s, SessionEventKind::breakaway, current,
                         after.interaction_force.norm()});
       enter(SessionState::aborted);

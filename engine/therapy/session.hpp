@@ -7,15 +7,15 @@
 #include <mutex>
 #include <optional>
 
-#include "engine/control/bead_spring.hpp"
 #include "engine/control/safety_limits.hpp"
 #include "engine/control/workspace_wall.hpp"
 #include "engine/core/result.hpp"
 #include "engine/core/spsc_ring.hpp"
+#include "engine/device/haptic_device.hpp"
 #include "engine/device/robot_config.hpp"
+#include "engine/device/simulated_patient_arm.hpp"
 #include "engine/sim/patient_arm_config.hpp"
 #include "engine/sim/patient_motor.hpp"
-#include "engine/sim/simulated_haptic_master.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/therapy/period_claim.hpp"
 #include "engine/therapy/plan.hpp"
@@ -33,7 +33,6 @@ struct SessionConfig {
   Pacing pacing = Pacing::realtime;
   RobotConfig robot;
   PatientArmConfig arm;
-  SafetyLimitsConfig limits;
   WorkspaceWallConfig wall;
   // After a stop or an e-stop the robot is disabled (braked) and telemetry goes on this long,
   // so the record shows the arm coming to rest. A completed session ends at rest already.
@@ -52,7 +51,12 @@ using EventRing = SpscRing<SessionEvent, 512>;
 // rings have exactly one consumer (the telemetry pump).
 class Session {
  public:
+  // On the simulated HapticMaster (built by attach()) with the simulated patient's arm in it,
+  // moved by `patient`.
   Session(SessionConfig config, MovementSchedule schedule, PatientModel patient);
+  // On `device` (not null), which config.robot describes, without a simulated patient: nothing
+  // pushes but the device's own patient, nothing breaks away, a fork's intended target is -1.
+  Session(SessionConfig config, MovementSchedule schedule, std::unique_ptr<HapticDevice> device);
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -63,9 +67,10 @@ class Session {
     return finished() || samples_->size_approx() + 64 < SampleRing::capacity();
   }
 
-  // Builds the simulated device and reserves every buffer; on the ticking thread, before tick().
+  // Builds the simulated device (unless the session was given one), enables the device and
+  // reserves every buffer; on the ticking thread, before tick().
   void attach();
-  bool attached() const { return device_ != nullptr; }
+  bool attached() const { return attached_; }
   // One control period. Never blocks, allocates or does I/O.
   void tick();
   // Terminal and the run-out elapsed: the worker drops the session.
@@ -130,11 +135,12 @@ class Session {
 
   SessionConfig config_;
   MovementSchedule schedule_;
-  PatientModel patient_;
-  PatientMotor patient_motor_;
-  TrialRunner runner_;  // over schedule_
+  std::optional<PatientMotor> patient_motor_;  // the simulated patient's muscles
+  TrialRunner runner_;                         // over schedule_
   double dt_s_;
-  std::unique_ptr<SimulatedHapticMaster> device_;
+  std::unique_ptr<HapticDevice> device_;
+  SimulatedPatientArm* patient_arm_ = nullptr;  // the simulated device's, moved by patient_motor_
+  bool attached_ = false;
   std::unique_ptr<SampleRing> samples_;
   std::unique_ptr<TrialRing> trials_;
   std::unique_ptr<EventRing> events_;

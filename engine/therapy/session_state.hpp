@@ -6,7 +6,7 @@
 
 namespace bead::engine {
 
-// Session lifecycle (DESIGN.md "Therapy"):
+// Session lifecycle:
 //   created -> running <-> paused -> completed | stopped | aborted; interrupted is set at the
 //   next start for a session that was running when the process died.
 enum class SessionState : std::uint8_t {

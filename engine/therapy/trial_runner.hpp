@@ -24,7 +24,7 @@ struct Guidance {
   bool trial_finished = false;  // finished_trial() holds it
 };
 
-// Runs a schedule's movements in order in their therapy modes (DESIGN.md "Therapy",
+// Runs a schedule's movements in order in their therapy modes (docs/architecture.md "Therapy",
 // Amirabdollahian section VII): each is a rest, then in the active modes a wait for the patient
 // to initiate, the movement, and (with the robot guiding) a settling at the target. Measures
 // each trial. Runs on the tick: allocates nothing after reserve().

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/control/safety_limits.hpp"
+
 namespace bead::server {
 namespace {
 
@@ -29,8 +31,9 @@ TEST(DeviceConfigJson, AnEmptyObjectKeepsTheDefaultsAndEveryFieldRoundTrips) {
               "forearm_length_m": 0.3, "breakaway_force_n": 50, "attached": true}})");
   ASSERT_TRUE(device_config_from_json(in, "device", config).ok());
   EXPECT_DOUBLE_EQ(config.robot.virtual_mass_kg, 3.0);
-  EXPECT_DOUBLE_EQ(config.limits.force_cap_n, 80.0);
-  EXPECT_DOUBLE_EQ(config.limits.speed_cap_m_per_s, 0.5);
+  const engine::SafetyLimits limits = engine::device_safety_limits(config.robot);
+  EXPECT_DOUBLE_EQ(limits.force_cap_n, 80.0);
+  EXPECT_DOUBLE_EQ(limits.speed_cap_m_per_s, 0.5);
   EXPECT_EQ(device_config_to_json(config), in);
 }
 

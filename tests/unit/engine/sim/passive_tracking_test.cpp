@@ -27,7 +27,7 @@ TrackingResult track_there_and_back(const PatientArmConfig& arm) {
   const Trajectory out = Trajectory::min_jerk(start, target, 1.5);
   const Trajectory back = Trajectory::min_jerk(target, start, 1.5);
   const BeadSpringConfig spring;  // 1000 N/m, 40 N s/m
-  const SafetyLimitsConfig limits;
+  const SafetyLimits limits = device_safety_limits(RobotConfig{});
 
   SimulatedHapticMaster device(RobotConfig{}, arm, start);
   device.set_enabled(true);

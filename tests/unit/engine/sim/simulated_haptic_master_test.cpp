@@ -148,7 +148,7 @@ double past_the_limits(const RobotConfig& robot, const Eigen::Vector3d& p) {
 // it back; pressed against the stop it then stays on it.
 TEST(SimulatedHapticMaster, JointStopsHoldTheWorkspaceLimits) {
   const RobotConfig robot;
-  const SafetyLimitsConfig limits;
+  const SafetyLimits limits = device_safety_limits(robot);
   const std::vector<Eigen::Vector3d> pushes = {{100, 0, 0},  {-100, 0, 0}, {0, 100, 0},
                                                {0, -100, 0}, {0, 0, 100},  {0, 0, -100},
                                                {70, 50, -50}};
@@ -183,8 +183,9 @@ TEST(SimulatedHapticMaster, BaseRotationFollowsTheWorkspaceConvention) {
   EXPECT_NEAR(c.rotation_rad, robot.base_rotation_limit_rad, 2e-3);
 }
 
-// Second differences of the sensor over a run: a period-2 oscillation of the kind DESIGN.md warns
-// about shows up as large second differences and as alternating first differences.
+// Second differences of the sensor over a run: a period-2 oscillation (what a stiff coupling
+// integrated explicitly rings with) shows up as large second differences and as alternating
+// first differences.
 struct Smoothness {
   double max_second_difference_n = 0.0;
   int alternations = 0;  // ticks whose first difference flips sign against the previous one
@@ -300,7 +301,8 @@ TEST(SimulatedHapticMaster, ElbowDoesNotHyperextendWhenTheArmIsPulledStraight) {
   double min_flexion = 10.0;
   for (int i = 0; i < 3000 && device.read().coupled; ++i) {
     device.command_force(
-        apply_safety_limits(SafetyLimitsConfig{}, device.read(), 40.0 * dir).force_n);
+        apply_safety_limits(device_safety_limits(RobotConfig{}), device.read(), 40.0 * dir)
+            .force_n);
     device.step(kDt);
     const ArmPose p = device.arm_pose();
     const Eigen::Vector3d u1 = p.elbow - p.shoulder;

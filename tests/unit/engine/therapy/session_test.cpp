@@ -332,7 +332,7 @@ TEST(Session, TheSoftWallActsNearAWorkspaceLimitAndIsASafetyEvent) {
   for (const Sample& sample : run.samples) {
     if (sample.safety_flags & kWorkspaceWall) ++flagged;
     furthest_x = std::max(furthest_x, sample.hand_position.x());
-    ASSERT_LE(sample.command_force.norm(), config.limits.force_cap_n + 1e-9);
+    ASSERT_LE(sample.command_force.norm(), config.robot.force_cap_n + 1e-9);
   }
   EXPECT_GT(flagged, 100u);
   std::size_t events = 0;

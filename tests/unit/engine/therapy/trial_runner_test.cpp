@@ -6,23 +6,22 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "mixed_session.hpp"
 #include "session_recording.hpp"
 
 // The therapy modes and exercise kinds, run through whole sessions with simulated patients.
 namespace bead::engine {
 namespace {
 
+using bead::testing::fork_exercise;
+using bead::testing::intercept_exercise;
+using bead::testing::mixed_plan;
+using bead::testing::patient;
 using bead::testing::Recording;
 using bead::testing::run_session;
+using bead::testing::trembling_patient;
 
 constexpr std::uint64_t kManyTicks = 2'000'000;
-
-PatientModel patient(double strength, std::uint64_t seed) {
-  PatientModel p;
-  p.strength = strength;
-  p.seed = seed;
-  return p;
-}
 
 Recording run(const Plan& plan, const PatientModel& model, std::uint64_t max_ticks = kManyTicks) {
   Session s(SessionConfig{}, MovementSchedule::from_plan(plan), model);
@@ -30,20 +29,6 @@ Recording run(const Plan& plan, const PatientModel& model, std::uint64_t max_tic
       s, [](Session&, std::uint64_t) {}, max_ticks);
   EXPECT_TRUE(s.finished());
   return r;
-}
-
-Exercise fork_exercise(TherapyMode mode, int repetitions) {
-  Exercise e;
-  e.kind = ExerciseKind::fork;
-  e.mode = mode;
-  e.targets = {Eigen::Vector3d(0.1, 0.1, 0), Eigen::Vector3d(0.12, -0.06, 0),
-               Eigen::Vector3d(-0.08, 0.06, 0.05)};
-  e.return_to_start = true;
-  e.repetitions = repetitions;
-  e.duration_s = 1.0;
-  e.rest_s = 0.2;
-  e.initiation_timeout_s = 3.0;
-  return e;
 }
 
 std::vector<TrialRecord> outbound(const Recording& r) {
@@ -212,18 +197,6 @@ TEST(TherapyModes, TargetSwitchingReachesTheNewTarget) {
   EXPECT_EQ(r.trials[0].outcome, TrialOutcome::reached);
 }
 
-Exercise intercept_exercise(TherapyMode mode) {
-  Exercise e;
-  e.kind = ExerciseKind::intercept;
-  e.mode = mode;
-  // Tossed up from below the workspace, it peaks inside it about 0.47 s after the launch.
-  e.launch.position = Eigen::Vector3d(0.05, 0.35, -1.0);
-  e.launch.velocity = Eigen::Vector3d(0.0, -0.5, 4.65);
-  e.duration_s = 1.5;
-  e.corridor_m = 0.1;
-  return e;
-}
-
 TEST(TherapyModes, AHealthyPatientCatchesAReachableBall) {
   PatientModel healthy = patient(1.0, 8);
   healthy.reaction_time_s = 0.15;
@@ -303,42 +276,6 @@ TEST(TherapyModes, PauseInActiveModeHoldsTheHandAndResumesWithoutAJump) {
 
 namespace bead::engine {
 namespace {
-
-// Every kind and mode in one plan, with a patient that trembles, tires and chooses at random.
-Plan mixed_plan() {
-  Exercise reach;
-  reach.targets = {Eigen::Vector3d(0.1, 0.05, 0.0)};
-  reach.return_to_start = true;
-  reach.duration_s = 1.0;
-  Exercise over;
-  over.kind = ExerciseKind::up_and_over;
-  over.targets = {Eigen::Vector3d(0.0, 0.12, 0.0)};
-  over.height_m = 0.08;
-  over.mode = TherapyMode::active_assisted;
-  Exercise fork = fork_exercise(TherapyMode::active_assisted, 2);
-  Exercise active_fork = fork_exercise(TherapyMode::active, 1);
-  active_fork.time_map.kind = TimeMapKind::progress;
-  Exercise shelf;
-  shelf.kind = ExerciseKind::superposition;
-  shelf.mode = TherapyMode::active;
-  shelf.time_map.kind = TimeMapKind::progress;
-  shelf.targets = {Eigen::Vector3d(0.1, 0.0, 0.0)};
-  shelf.parts = {SuperpositionPart{Eigen::Vector3d(0, 0, 0.08), 0.7, 1.2}};
-  shelf.return_to_start = true;
-  Exercise ball = intercept_exercise(TherapyMode::active_assisted);
-  return Plan{{reach, over, fork, active_fork, shelf, ball}};
-}
-
-PatientModel trembling_patient() {
-  PatientModel p = patient(0.6, 42);
-  p.intent.random = true;
-  p.tremor.amplitude_n = 1.5;
-  p.tremor.frequency_hz = 5.0;
-  p.tone_ns_per_m = 5.0;
-  p.fatigue_per_min = 0.1;
-  p.weight_support = 0.8;
-  return p;
-}
 
 // Box2D-style golden test: a change that alters any sample of this run changes the hash. When a
 // change is meant to alter the simulation, update the constant and say so in the commit.
