@@ -68,7 +68,7 @@ TEST(PassiveTracking, WithoutWeightSupportTheHandSags) {
   arm.weight_support = 0.0;
   const TrackingResult r = track_there_and_back(arm);
   std::cout << "[ passive tracking, no weight support ] rms " << r.rms_error_m * 1e3 << " mm\n";
-  // DESIGN.md measured ~11 mm of sag at K = 1000 N/m: the spring alone carries the arm.
+  // The spring alone carries the arm: at K = 1000 N/m the hand sags about 11 mm RMS.
   EXPECT_GT(r.rms_error_m, 0.005);
 }
 
