@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/control/workspace.hpp"
+#include "engine/device/workspace.hpp"
 #include "engine/sim/arm_placement.hpp"
 
 namespace bead::engine {
@@ -31,7 +31,7 @@ Eigen::Vector3d to_eigen(const dReal* v) {
 }
 
 // The nearest workspace point in cylinder coordinates (each one clamped to its range), with the
-// mapping of engine/control/workspace.hpp. A non-finite point maps to the workspace centre.
+// mapping of engine/device/workspace.hpp. A non-finite point maps to the workspace centre.
 CylinderCoordinates clamp_to_workspace(const RobotConfig& robot, const Eigen::Vector3d& p) {
   CylinderCoordinates c = to_cylinder(robot, p.allFinite() ? p : Eigen::Vector3d::Zero());
   c.radius_m = std::clamp(c.radius_m, robot.radial_min_m, robot.radial_max_m);
@@ -339,7 +339,7 @@ DeviceState SimulatedHapticMaster::read() const {
 void SimulatedHapticMaster::command_force(const Eigen::Vector3d& force_n) {
   // Defence in depth behind apply_safety_limits: the device never exceeds its own cap and
   // treats a non-finite command as zero.
-  const double cap = std::min(world_->robot.force_cap_n, world_->robot.hardware_force_cap_n);
+  const double cap = world_->robot.device_force_cap_n();
   const double magnitude = force_n.norm();
   if (!std::isfinite(magnitude) || !(cap > 0.0)) {
     world_->command_n.setZero();
