@@ -13,6 +13,7 @@
 #include "server/live_view_registry.hpp"
 #include "server/own_host.hpp"
 #include "server/plan_json.hpp"
+#include "server/plan_schema.hpp"
 #include "server/request_id.hpp"
 #include "server/route_helpers.hpp"
 #include "server/trajectory_json.hpp"
@@ -213,6 +214,12 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
   router.add(http::verb::get, "/api/demo-plan", [](const RequestContext&) {
     return json_response(http::status::ok, {{"plan", demo_plan_json()},
                                             {"patient_model", demo_patient_model_json()}});
+  });
+
+  // In the field tables' order, which the dashboard's plan form follows.
+  router.add(http::verb::get, "/api/schema/plan", [](const RequestContext&) {
+    static const std::string text = plan_json_schema().dump();
+    return text_response(http::status::ok, text, "application/schema+json");
   });
 
   router.add(http::verb::post, "/api/trajectories/preview", [](const RequestContext& c) {

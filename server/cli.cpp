@@ -373,6 +373,8 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   reanalyze_cmd->add_option("--session", reanalyze.session_id, "Only this session");
   reanalyze_cmd->add_flag("--all", reanalyze.all, "Also trials already at the current version");
+  reanalyze_cmd->add_option("--device", reanalyze.device_path,
+                            "Device JSON file the server runs with (docs/api.md \"Device\")");
 
   BackupOptions backup;
   CLI::App* backup_cmd = app.add_subcommand(

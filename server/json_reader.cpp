@@ -162,6 +162,11 @@ std::string JsonReader::string(std::string_view name, std::optional<std::string>
 
 std::string JsonReader::one_of(std::string_view name, std::optional<std::string> fallback,
                                std::initializer_list<std::string_view> choices) {
+  return one_of(name, std::move(fallback), std::vector<std::string_view>(choices));
+}
+
+std::string JsonReader::one_of(std::string_view name, std::optional<std::string> fallback,
+                               const std::vector<std::string_view>& choices) {
   const nlohmann::json* v = find(name, !fallback);
   if (!v) return fallback.value_or("");
   std::string list;

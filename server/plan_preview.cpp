@@ -94,7 +94,15 @@ json path_samples_json(const engine::Trajectory& path, const engine::SampleTimes
 
 Result<json> plan_preview_json(const engine::Plan& plan, const engine::RobotConfig& robot,
                                double rate_hz, std::size_t max_samples) {
-  const auto schedule = engine::MovementSchedule::from_plan(plan, robot);
+  return plan_preview_json(
+      engine::LoadedPlan{plan, engine::MovementSchedule::from_plan(plan, robot)}, robot, rate_hz,
+      max_samples);
+}
+
+Result<json> plan_preview_json(const engine::LoadedPlan& loaded, const engine::RobotConfig& robot,
+                               double rate_hz, std::size_t max_samples) {
+  const engine::Plan& plan = loaded.plan;
+  const engine::MovementSchedule& schedule = loaded.schedule;
   if (const std::size_t n = preview_samples(schedule, rate_hz); n > max_samples) {
     return engine::invalid("rate_hz", "rate_hz: the preview at " + json(rate_hz).dump() +
                                           " Hz would have " + std::to_string(n) +
@@ -118,7 +126,7 @@ Result<json> plan_preview(const json& body, const engine::RobotConfig& robot) {
   const double rate_hz = r.number("rate_hz", kDefaultPlanPreviewRateHz, 1.0, 200.0);
   if (!r.ok()) return *r.error();
   if (!r.has("plan")) return Error{"missing_field", "plan is required", "plan"};
-  auto plan = plan_from_json(body.at("plan"), "plan", robot);
+  auto plan = load_plan_json(body.at("plan"), "plan", robot);
   if (!plan) return plan.error();
   return plan_preview_json(*plan, robot, rate_hz);
 }

@@ -8,6 +8,7 @@
 
 #include "engine/core/result.hpp"
 #include "engine/sim/robot_config.hpp"
+#include "engine/therapy/loaded_plan.hpp"
 #include "engine/therapy/plan.hpp"
 #include "engine/trajectory/sample_times.hpp"
 #include "engine/trajectory/trajectory.hpp"
@@ -23,8 +24,12 @@ constexpr double kDefaultPlanPreviewRateHz = 50.0;
 engine::Result<nlohmann::json> plan_preview(const nlohmann::json& body,
                                             const engine::RobotConfig& robot);
 
-// The preview of a plan that plan_from_json accepted, sampled at rate_hz; an Error on rate_hz
+// The preview of a plan that load_plan_json accepted, sampled at rate_hz; an Error on rate_hz
 // when it would take more than max_samples samples.
+engine::Result<nlohmann::json> plan_preview_json(const engine::LoadedPlan& plan,
+                                                 const engine::RobotConfig& robot, double rate_hz,
+                                                 std::size_t max_samples = kMaxPlanPreviewSamples);
+// The same for a plan that plan_from_json accepted, expanding it.
 engine::Result<nlohmann::json> plan_preview_json(const engine::Plan& plan,
                                                  const engine::RobotConfig& robot, double rate_hz,
                                                  std::size_t max_samples = kMaxPlanPreviewSamples);

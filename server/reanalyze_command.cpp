@@ -5,25 +5,25 @@
 
 #include "engine/analysis/trial_analysis.hpp"
 #include "server/analysis_json.hpp"
+#include "server/device_config_json.hpp"
 #include "server/http_types.hpp"
 #include "server/plan_json.hpp"
 
 namespace bead::server {
 namespace {
 
-engine::Result<int> reanalyze_session(db::Store& store, const db::SessionRecord& session,
-                                      bool all) {
+engine::Result<int> reanalyze_session(db::Store& store, const db::SessionRecord& session, bool all,
+                                      const engine::RobotConfig& robot) {
   auto rows = store.list_trials(session.id);
   if (!rows) return rows.error();
   std::vector<engine::TrialRecord> stale;
   for (const auto& row : *rows)
     if (all || row.analysis_version < engine::kAnalysisVersion) stale.push_back(row.trial);
   if (stale.empty()) return 0;
-  auto plan = plan_from_json(nlohmann::json::parse(session.plan_json, nullptr, false), "plan",
-                             engine::RobotConfig{});
+  auto plan =
+      load_plan_json(nlohmann::json::parse(session.plan_json, nullptr, false), "plan", robot);
   if (!plan) return plan.error();
-  const auto schedule = engine::MovementSchedule::from_plan(*plan);
-  engine::TrialAnalyzer analyzer(schedule);
+  engine::TrialAnalyzer analyzer(plan->schedule);
 
   std::vector<std::pair<std::int32_t, std::string>> results;
   std::size_t next = 0;
@@ -53,7 +53,8 @@ engine::Result<int> reanalyze_session(db::Store& store, const db::SessionRecord&
 
 }  // namespace
 
-engine::Result<ReanalyzeCounts> reanalyze(db::Store& store, const ReanalyzeOptions& options) {
+engine::Result<ReanalyzeCounts> reanalyze(db::Store& store, const ReanalyzeOptions& options,
+                                          const engine::RobotConfig& robot) {
   std::vector<db::SessionRecord> sessions;
   if (options.session_id) {
     auto s = store.get_session(*options.session_id);
@@ -71,7 +72,7 @@ engine::Result<ReanalyzeCounts> reanalyze(db::Store& store, const ReanalyzeOptio
   ReanalyzeCounts counts;
   for (const auto& s : sessions) {
     if (!engine::is_terminal(s.state)) continue;  // still recording
-    auto n = reanalyze_session(store, s, options.all);
+    auto n = reanalyze_session(store, s, options.all, robot);
     if (!n) {
       // One session's problem (e.g. a plan this build refuses) does not stop the others.
       std::cerr << "bead reanalyze: session " << s.id << ": " << n.error().message << "\n";
@@ -85,6 +86,11 @@ engine::Result<ReanalyzeCounts> reanalyze(db::Store& store, const ReanalyzeOptio
 }
 
 int run_reanalyze(const ReanalyzeOptions& options) {
+  engine::SessionConfig device;
+  if (auto read = read_device_config(options.device_path, device); !read) {
+    std::cerr << "bead reanalyze: " << read.error().message << "\n";
+    return 2;
+  }
   db::OpenOptions open;
   open.create_if_missing = false;
   auto store = db::Store::open(options.db_path, open);
@@ -93,7 +99,7 @@ int run_reanalyze(const ReanalyzeOptions& options) {
               << "\n";
     return 2;
   }
-  auto counts = reanalyze(*store, options);
+  auto counts = reanalyze(*store, options, device.robot);
   if (!counts) {
     std::cerr << "bead reanalyze: " << counts.error().message << "\n";
     return 2;

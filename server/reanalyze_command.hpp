@@ -6,6 +6,7 @@
 
 #include "db/store.hpp"
 #include "engine/core/result.hpp"
+#include "engine/sim/robot_config.hpp"
 
 namespace bead::server {
 
@@ -13,6 +14,7 @@ struct ReanalyzeOptions {
   std::string db_path = "data/bead.db";
   std::optional<std::int64_t> session_id;  // one session; otherwise every session
   bool all = false;                        // also trials already at the current version
+  std::string device_path;                 // the device file, as bead serve's; empty: the default
 };
 
 struct ReanalyzeCounts {
@@ -23,11 +25,13 @@ struct ReanalyzeCounts {
 
 // Recomputes the stored trials' metrics from their stored telemetry with the current analysis
 // (engine::kAnalysisVersion): those analysed with an older version (or not at all), or every
-// one with `all`. One session's telemetry is streamed block by block.
-engine::Result<ReanalyzeCounts> reanalyze(db::Store& store, const ReanalyzeOptions& options);
+// one with `all`. One session's telemetry is streamed block by block. Plans are laid out for
+// `robot`, the device the server runs with.
+engine::Result<ReanalyzeCounts> reanalyze(db::Store& store, const ReanalyzeOptions& options,
+                                          const engine::RobotConfig& robot);
 
-// `bead reanalyze --db FILE [--session N] [--all]`: prints what it recomputed; errors on stderr,
-// exit status 2.
+// `bead reanalyze --db FILE [--session N] [--all] [--device DEVICE.json]`: prints what it
+// recomputed; errors on stderr, exit status 2.
 int run_reanalyze(const ReanalyzeOptions& options);
 
 }  // namespace bead::server

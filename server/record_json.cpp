@@ -2,7 +2,6 @@
 
 #include <string>
 
-#include "engine/therapy/movement_schedule.hpp"
 #include "server/json_reader.hpp"
 #include "server/plan_json.hpp"
 #include "server/telemetry_frames.hpp"
@@ -51,52 +50,43 @@ json audit_entry_json(const db::AuditEntry& e) {
           {"status", e.status}};
 }
 
-json stored_session_json(const db::SessionRecord& s, const engine::RobotConfig& robot) {
-  json plan = json::parse(s.plan_json, nullptr, false);
-  json model = json::parse(s.patient_model_json, nullptr, false);
-  json movements = json::array();
-  double duration = 0.0;
-  if (auto parsed = plan_from_json(plan, "plan", robot)) {
-    const auto schedule = engine::MovementSchedule::from_plan(*parsed, robot);
-    duration = schedule.duration_s;
-    for (const auto& m : schedule.movements) movements.push_back(movement_to_json(m));
-  }
+json session_summary_json(const db::SessionRecord& s) {
   json j = {{"id", s.id},
             {"patient_id", s.patient_id},
             {"plan_id", s.plan_id},
             {"plan_name", optional_json(s.plan_name)},
             {"state", std::string(to_string(s.state))},
             {"pacing", s.pacing},
-            {"plan", plan},
-            {"patient_model", model},
+            {"plan", json::parse(s.plan_json, nullptr, false)},
+            {"patient_model", json::parse(s.patient_model_json, nullptr, false)},
             {"created_at", s.created_at},
             {"started_at", optional_json(s.started_at)},
             {"ended_at", optional_json(s.ended_at)},
             {"t_s", s.end_t_s.value_or(0.0)},
             {"trials_completed", s.trials_completed},
-            {"trials_total", s.trials_total},
-            {"duration_s", duration},
-            {"movements", movements}};
+            {"trials_total", s.trials_total}};
   if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
   return j;
 }
 
-json saved_plan_json(const db::PlanRecord& p, const engine::RobotConfig& robot) {
-  json plan = json::parse(p.spec_json, nullptr, false);
-  std::size_t trials = 0;
-  double duration = 0.0;
-  if (auto parsed = plan_from_json(plan, "plan", robot)) {
-    const auto schedule = engine::MovementSchedule::from_plan(*parsed, robot);
-    trials = schedule.movements.size();
-    duration = schedule.duration_s;
-  }
+json stored_session_json(const db::SessionRecord& s, const engine::MovementSchedule* schedule) {
+  json j = session_summary_json(s);
+  json movements = json::array();
+  if (schedule)
+    for (const auto& m : schedule->movements) movements.push_back(movement_to_json(m));
+  j["duration_s"] = schedule ? schedule->duration_s : 0.0;
+  j["movements"] = std::move(movements);
+  return j;
+}
+
+json saved_plan_json(const db::PlanRecord& p, const engine::MovementSchedule* schedule) {
   return {{"id", p.id},
           {"patient_id", p.patient_id},
           {"name", optional_json(p.name)},
-          {"plan", plan},
+          {"plan", json::parse(p.spec_json, nullptr, false)},
           {"created_at", p.created_at},
-          {"trials_total", trials},
-          {"duration_s", duration}};
+          {"trials_total", schedule ? schedule->movements.size() : 0},
+          {"duration_s", schedule ? schedule->duration_s : 0.0}};
 }
 
 json trial_row_json(const db::TrialRow& row) {

@@ -6,7 +6,7 @@
 
 #include "db/accounts.hpp"
 #include "db/store.hpp"
-#include "engine/sim/robot_config.hpp"
+#include "engine/therapy/movement_schedule.hpp"
 
 namespace bead::server {
 
@@ -15,14 +15,21 @@ nlohmann::json patient_json(const db::PatientRecord& patient);
 nlohmann::json user_json(const db::UserRecord& user);
 nlohmann::json audit_entry_json(const db::AuditEntry& entry);
 
-// A session as stored: plan, patient model, state and times, and its movement list (the plan
-// laid out for `robot`). The live overlay of a session still running is SessionService's.
+// A session as a list shows it: what its row keeps (plan, patient model, state, times, trial
+// counts), without the plan's movements, so that listing sessions expands no plan.
+nlohmann::json session_summary_json(const db::SessionRecord& session);
+
+// A session as stored: the summary with the plan's nominal duration and its movement list from
+// `schedule`, the plan laid out for the server's robot (null for a plan this build refuses:
+// no movements). The live overlay of a session still running is SessionService's.
 nlohmann::json stored_session_json(const db::SessionRecord& session,
-                                   const engine::RobotConfig& robot);
+                                   const engine::MovementSchedule* schedule);
 
 // A saved plan: {"id", "patient_id", "name", "plan", "created_at", "trials_total",
-// "duration_s"} (the plan laid out for `robot`: its number of movements and nominal duration).
-nlohmann::json saved_plan_json(const db::PlanRecord& plan, const engine::RobotConfig& robot);
+// "duration_s"} (from `schedule`, the plan laid out for the robot: its number of movements and
+// nominal duration; null: 0).
+nlohmann::json saved_plan_json(const db::PlanRecord& plan,
+                               const engine::MovementSchedule* schedule);
 
 // A trial with its stored "metrics" object and "analysis_version".
 nlohmann::json trial_row_json(const db::TrialRow& row);

@@ -8,6 +8,7 @@
 #include "server/analysis_json.hpp"
 #include "server/http_types.hpp"
 #include "server/json_csv.hpp"
+#include "server/plan_cache.hpp"
 #include "server/record_json.hpp"
 #include "server/telemetry_frames.hpp"
 #include "server/telemetry_rows.hpp"
@@ -218,8 +219,10 @@ Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_pa
   for (const auto name : telemetry_columns()) columns.push_back(std::string(name));
   // The document up to the telemetry rows, written member by member so that the samples
   // come last and their array can be left open for the rows.
+  const auto plan = PlanCache(robot, 1).get(session->plan_id, session->plan_json);
+  const engine::MovementSchedule* schedule = schedule_of(plan);
   std::string head = "{\"format\":\"bead-session-export\",\"version\":1,\"session\":" +
-                     dump_json(stored_session_json(*session, robot)) +
+                     dump_json(stored_session_json(*session, schedule)) +
                      ",\"patient\":" + dump_json(patient_json(*patient)) +
                      ",\"trials\":" + dump_json(trial_list) +
                      ",\"events\":" + dump_json(event_list) +

@@ -5,7 +5,7 @@
 
 #include "engine/therapy/movement_schedule.hpp"
 #include "server/html_text.hpp"
-#include "server/plan_json.hpp"
+#include "server/plan_cache.hpp"
 #include "server/record_json.hpp"
 #include "server/report_page.hpp"
 #include "server/svg_plot.hpp"
@@ -217,17 +217,18 @@ Result<std::string> render_session_report(const std::string& db_path, std::int64
   auto telemetry = digest_telemetry(*store, session_id);
   if (!telemetry) return telemetry.error();
 
+  const auto plan = PlanCache(robot, 1).get(session->plan_id, session->plan_json);
+  const engine::MovementSchedule* schedule = schedule_of(plan);
   SessionReportInput in;
-  in.session = stored_session_json(*session, robot);
+  in.session = stored_session_json(*session, schedule);
   in.patient = patient_json(*patient);
   in.trials = json::array();
   for (const auto& row : *trials) in.trials.push_back(trial_row_json(row));
   in.events = json::array();
   for (const auto& row : *events) in.events.push_back(event_row_json(row));
   in.telemetry = std::move(*telemetry);
-  if (auto plan = plan_from_json(in.session.at("plan"), "plan", robot)) {
-    const auto schedule = engine::MovementSchedule::from_plan(*plan, robot);
-    for (const auto& m : schedule.movements) {
+  if (schedule) {
+    for (const auto& m : schedule->movements) {
       for (std::size_t o = 0; o < m.option_count(); ++o) {
         const auto& path = m.option_path(o);
         std::vector<Eigen::Vector3d> points;

@@ -29,20 +29,6 @@ using engine::Error;
 using engine::Result;
 using nlohmann::json;
 
-// The plan of a session request or a saved plan, as in its stored normal form.
-struct CheckedPlan {
-  engine::Plan plan;
-  int trials_total = 0;
-};
-
-Result<CheckedPlan> check_plan(const json& j, const std::string& field,
-                               const engine::RobotConfig& robot) {
-  auto plan = plan_from_json(j, field, robot);
-  if (!plan) return plan.error();
-  const auto schedule = engine::MovementSchedule::from_plan(*plan, robot);
-  return CheckedPlan{std::move(*plan), static_cast<int>(schedule.movements.size())};
-}
-
 }  // namespace
 
 Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig config) {
@@ -75,7 +61,10 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
 }
 
 SessionService::SessionService(ServiceConfig config, db::Store store, int interrupted)
-    : config_(std::move(config)), store_(std::move(store)), interrupted_at_start_(interrupted) {
+    : config_(std::move(config)),
+      plans_(config_.session.robot),
+      store_(std::move(store)),
+      interrupted_at_start_(interrupted) {
   config_.runner.rate_hz = config_.session.control_rate_hz;
 }
 
@@ -324,13 +313,19 @@ Result<json> SessionService::save_plan(std::int64_t patient_id, const json& body
   n.name = r.string("name", std::nullopt, 100, true);
   if (!r.ok()) return *r.error();
   if (!r.has("plan")) return Error{"missing_field", "plan is required", "plan"};
-  auto checked = check_plan(body.at("plan"), "plan", config_.session.robot);
-  if (!checked) return checked.error();
-  n.spec_json = dump_json(plan_to_json(checked->plan));
-  std::lock_guard lock(store_mutex_);
-  auto created = store_.create_plan(n);
-  if (!created) return created.error();
-  return saved_plan_json(*created, config_.session.robot);
+  auto loaded = load_plan_json(body.at("plan"), "plan", config_.session.robot);
+  if (!loaded) return loaded.error();
+  n.spec_json = dump_json(plan_to_json(loaded->plan));
+  db::PlanRecord created;
+  {
+    std::lock_guard lock(store_mutex_);
+    auto stored = store_.create_plan(n);
+    if (!stored) return stored.error();
+    created = std::move(*stored);
+  }
+  json saved = saved_plan_json(created, &loaded->schedule);
+  plans_.put(created.id, std::move(*loaded));
+  return saved;
 }
 
 Result<json> SessionService::list_plans(std::int64_t patient_id) {
@@ -342,7 +337,8 @@ Result<json> SessionService::list_plans(std::int64_t patient_id) {
     records = std::move(*plans);
   }
   json list = json::array();
-  for (const auto& p : records) list.push_back(saved_plan_json(p, config_.session.robot));
+  for (const auto& p : records)
+    list.push_back(saved_plan_json(p, schedule_of(plans_.get(p.id, p.spec_json))));
   return json{{"plans", list}};
 }
 
@@ -359,7 +355,7 @@ Result<json> SessionService::list_patient_sessions(std::int64_t patient_id) {
     records = std::move(*sessions);
   }
   json list = json::array();
-  for (const auto& s : records) list.push_back(session_json(s));
+  for (const auto& s : records) list.push_back(session_list_entry(s));
   return json{{"sessions", list}};
 }
 
@@ -386,10 +382,22 @@ Result<json> SessionService::patient_progress(std::int64_t patient_id) {
 }
 
 json SessionService::session_json(const db::SessionRecord& s) {
-  json j = stored_session_json(s, config_.session.robot);
+  const auto entry = live_entry(s.id);
+  json j = entry ? stored_session_json(s, &entry->plan->schedule)
+                 : stored_session_json(s, schedule_of(plans_.get(s.plan_id, s.plan_json)));
+  overlay_if_live(j, s);
+  return j;
+}
+
+json SessionService::session_list_entry(const db::SessionRecord& s) {
+  json j = session_summary_json(s);
+  overlay_if_live(j, s);
+  return j;
+}
+
+void SessionService::overlay_if_live(json& j, const db::SessionRecord& s) {
   if (auto entry = live_entry(s.id); entry && !entry->settled.load())
     overlay_live(j, *entry, s.pacing);
-  return j;
 }
 
 void SessionService::overlay_live(json& j, LiveSession& entry, const std::string& pacing) {
@@ -423,11 +431,13 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
   db::NewSession n;
   n.patient_id = patient_id;
   n.plan_id = plan_id;
+  std::optional<engine::LoadedPlan> inline_plan;
   if (!plan_id) {
-    auto checked = check_plan(body.at("plan"), "plan", config_.session.robot);
-    if (!checked) return checked.error();
-    n.plan_json = dump_json(plan_to_json(checked->plan));
-    n.trials_total = checked->trials_total;
+    auto loaded = load_plan_json(body.at("plan"), "plan", config_.session.robot);
+    if (!loaded) return loaded.error();
+    n.plan_json = dump_json(plan_to_json(loaded->plan));
+    n.trials_total = static_cast<int>(loaded->schedule.movements.size());
+    inline_plan = std::move(*loaded);
   }
   auto model =
       patient_model_from_json(body.value("patient_model", json::object()), "patient_model");
@@ -466,9 +476,9 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
       }
       spec = stored->spec_json;
     }
-    auto checked = check_plan(json::parse(spec, nullptr, false), "plan", config_.session.robot);
-    if (!checked) return checked.error();
-    n.trials_total = checked->trials_total;
+    auto loaded = plans_.get(*plan_id, spec);
+    if (!loaded) return loaded.error();
+    n.trials_total = static_cast<int>((*loaded)->schedule.movements.size());
   }
   db::SessionRecord record;
   {
@@ -478,6 +488,7 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
     if (!created) return created.error();
     record = std::move(*created);
   }
+  if (inline_plan) plans_.put(record.plan_id, std::move(*inline_plan));
   return session_json(record);
 }
 
@@ -498,17 +509,13 @@ Result<json> SessionService::read_session(std::int64_t id) {
 }
 
 Result<std::shared_ptr<engine::Session>> SessionService::build_session(
-    const db::SessionRecord& record) {
-  auto plan =
-      plan_from_json(json::parse(record.plan_json, nullptr, false), "plan", config_.session.robot);
-  if (!plan) return plan.error();
+    const db::SessionRecord& record, const engine::LoadedPlan& plan) {
   auto model = patient_model_from_json(json::parse(record.patient_model_json, nullptr, false),
                                        "patient_model");
   if (!model) return model.error();
   engine::SessionConfig config = config_.session;
   config.pacing = record.pacing == "fast" ? engine::Pacing::fast : engine::Pacing::realtime;
-  return std::make_shared<engine::Session>(
-      config, engine::MovementSchedule::from_plan(*plan, config.robot), *model);
+  return std::make_shared<engine::Session>(config, plan.schedule, *model);
 }
 
 namespace {
@@ -581,13 +588,15 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
   }
   // Built outside live_mutex_, which every command's lookup takes: an e-stop of another session
   // must not wait for this one's plan to be checked and its device to be made.
-  auto built = build_session(record);
+  auto plan = plans_.get(record.plan_id, record.plan_json);
+  if (!plan) return plan.error();
+  auto built = build_session(record, **plan);
   if (!built) return built.error();
   db::SessionStateUpdate update;
   update.started_at = db::utc_now_iso8601();
   record.state = engine::SessionState::running;
   record.started_at = update.started_at;
-  json stored = stored_session_json(record, config_.session.robot);
+  json stored = stored_session_json(record, &(*plan)->schedule);
   for (const char* member : {"state", "ended_at", "t_s", "trials_completed", "deadline_misses"})
     stored.erase(member);
   std::string stored_text = dump_json(stored);
@@ -617,6 +626,7 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
   }
   auto entry = std::make_shared<LiveSession>();
   entry->session = *built;
+  entry->plan = *plan;
   entry->owner_id = owner_id;
   entry->record_text = std::move(stored_text);
   entry->pacing = record.pacing;
@@ -676,11 +686,9 @@ Result<json> SessionService::trial_path(std::int64_t id, std::int64_t index,
   }
   auto events = store->list_events(id);
   if (!events) return events.error();
-  engine::MovementSchedule schedule;
-  if (auto plan = plan_from_json(json::parse(session->plan_json, nullptr, false), "plan",
-                                 config_.session.robot))
-    schedule = engine::MovementSchedule::from_plan(*plan, config_.session.robot);
-  TrialPathBuilder builder(schedule, row->trial, *rate_hz);
+  const auto plan = plans_.get(session->plan_id, session->plan_json);
+  const engine::MovementSchedule none;
+  TrialPathBuilder builder(plan ? (*plan)->schedule : none, row->trial, *rate_hz);
   auto read = store->for_each_sample_between(id, row->trial.start_s, row->trial.end_s,
                                              [&](const engine::Sample& s) { builder.add(s); });
   if (!read) return read.error();

@@ -18,6 +18,7 @@
 #include "engine/therapy/session_runner.hpp"
 #include "server/authenticator.hpp"
 #include "server/http_types.hpp"
+#include "server/plan_cache.hpp"
 #include "server/service_metrics.hpp"
 #include "server/session_export.hpp"
 #include "server/telemetry_pump.hpp"
@@ -125,12 +126,17 @@ class SessionService {
  private:
   explicit SessionService(ServiceConfig config, db::Store store, int interrupted);
   std::shared_ptr<engine::Session> live(std::int64_t id);
+  // A session as GET /api/sessions/{id} shows it (with its plan's movements), and as a list
+  // does (without them: a list expands no plan); both with the live figures of a live one.
   nlohmann::json session_json(const db::SessionRecord& record);
+  nlohmann::json session_list_entry(const db::SessionRecord& record);
   static engine::Status visible(const db::PatientRecord& patient, const Principal& actor,
                                 const std::string& field);
-  engine::Result<std::shared_ptr<engine::Session>> build_session(const db::SessionRecord& record);
+  engine::Result<std::shared_ptr<engine::Session>> build_session(const db::SessionRecord& record,
+                                                                 const engine::LoadedPlan& plan);
 
   ServiceConfig config_;
+  PlanCache plans_;         // the stored plans, loaded for this server's robot
   std::mutex store_mutex_;  // the HTTP threads share one read/write connection
   db::Store store_;
   int interrupted_at_start_ = 0;
@@ -142,6 +148,7 @@ class SessionService {
   // that replies can show its live figures until the database has everything.
   struct LiveSession {
     std::shared_ptr<engine::Session> session;
+    PlanCache::Loaded plan;                // the plan it runs
     std::optional<std::int64_t> owner_id;  // the patient's therapist (fixed once created)
     std::atomic<bool> settled{false};      // ended, and the writer has committed all it recorded
     std::mutex mutex;
@@ -157,6 +164,7 @@ class SessionService {
   std::string live_text(LiveSession& entry);
   // The live figures (state, times, trials) over the stored ones of `j`.
   void overlay_live(nlohmann::json& j, LiveSession& entry, const std::string& pacing);
+  void overlay_if_live(nlohmann::json& j, const db::SessionRecord& record);
   std::shared_ptr<LiveSession> live_entry(std::int64_t id);
   // The session as stored (with its live state), without waiting for it to settle.
   engine::Result<nlohmann::json> read_session(std::int64_t id);

@@ -17,12 +17,12 @@ using nlohmann::json;
 
 engine::Result<json> simulate_session(const json& plan_json, const json& patient_json,
                                       engine::SessionConfig config) {
-  auto plan = plan_from_json(plan_json, "plan", config.robot);
+  auto plan = load_plan_json(plan_json, "plan", config.robot);
   if (!plan) return plan.error();
   auto model = patient_model_from_json(patient_json, "patient_model");
   if (!model) return model.error();
   config.pacing = engine::Pacing::fast;
-  engine::Session session(config, engine::MovementSchedule::from_plan(*plan, config.robot), *model);
+  engine::Session session(config, std::move(plan->schedule), *model);
   session.attach();
   if (auto started = session.request(engine::SessionCommand::start); !started)
     return started.error();
@@ -58,7 +58,7 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
               {"mean_tick_us",
                1e6 * wall_s / static_cast<double>(std::max<std::uint64_t>(1, session.ticks()))},
               {"device", device_config_to_json(config)},
-              {"plan", plan_to_json(*plan)},
+              {"plan", plan_to_json(plan->plan)},
               {"patient_model", patient_model_to_json(*model)},
               {"trials", trials},
               {"events", events}};

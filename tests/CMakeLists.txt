@@ -19,12 +19,14 @@ bead_unit_tests(bead_server_tests server bead_server)
 
 # Integration and browser suites: node:test against the real `bead` binary on a loopback port.
 find_program(NODE_EXECUTABLE node REQUIRED)
-# The dashboard's pure modules (web/js) have node:test unit tests under tests/unit/web.
+# The dashboard's pure modules (web/js) have node:test unit tests under tests/unit/web; those
+# reading what the server serves (the plan schema) start the real `bead serve`.
 file(GLOB web_unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/web/*.test.mjs)
 foreach(t ${web_unit_tests})
   get_filename_component(n ${t} NAME_WE)
   add_test(NAME unit.web.${n} COMMAND ${NODE_EXECUTABLE} --test ${t})
-  set_tests_properties(unit.web.${n} PROPERTIES LABELS unit)
+  set_tests_properties(unit.web.${n} PROPERTIES LABELS unit
+                       ENVIRONMENT "BEAD_BIN=$<TARGET_FILE:bead>;BEAD_WEB=${CMAKE_SOURCE_DIR}/web")
 endforeach()
 file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.test.mjs)
 foreach(t ${integration_tests})

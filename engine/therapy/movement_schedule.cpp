@@ -1,6 +1,7 @@
 #include "engine/therapy/movement_schedule.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <optional>
 
 #include "engine/therapy/intercept_plan.hpp"
@@ -8,7 +9,9 @@
 namespace bead::engine {
 namespace {
 
-// A plan from plan_from_json always builds; anything else falls back to a linear minimum jerk.
+std::atomic<std::uint64_t> expansion_count{0};
+
+// A plan that passed check_plan always builds; anything else falls back to a linear minimum jerk.
 Trajectory build_or_line(const TrajectorySpec& spec) {
   auto path = Trajectory::build(spec);
   return path ? std::move(*path) : Trajectory::min_jerk(spec.from.p, spec.to.p, spec.duration_s);
@@ -62,6 +65,7 @@ void copy_settings(const Plan& plan, const Exercise& e, Movement& m) {
 
 MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig& robot,
                                              std::size_t max_movements) {
+  expansion_count.fetch_add(1, std::memory_order_relaxed);
   MovementSchedule schedule;
   if (!plan.exercises.empty()) schedule.home = plan.exercises.front().start;
   double t = 0.0;
@@ -164,6 +168,10 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig
   }
   schedule.duration_s = t;
   return schedule;
+}
+
+std::uint64_t MovementSchedule::expansions() {
+  return expansion_count.load(std::memory_order_relaxed);
 }
 
 }  // namespace bead::engine

@@ -62,6 +62,9 @@ struct MovementSchedule {
   // Stops expanding once it has more than max_movements (for a caller that refuses such plans).
   static MovementSchedule from_plan(const Plan& plan, const RobotConfig& robot = {},
                                     std::size_t max_movements = SIZE_MAX);
+  // How many times from_plan has run in this process: tests count the expansions a request
+  // costs.
+  static std::uint64_t expansions();
 };
 
 }  // namespace bead::engine

@@ -82,6 +82,34 @@ inline bool waits_for_initiation(ExerciseKind kind, TherapyMode mode) {
          (mode == TherapyMode::active && kind == ExerciseKind::fork);
 }
 
+// A fork needs the patient to choose (the robot cannot move the arm passively to a choice it does
+// not know); every other kind runs in every mode.
+inline bool kind_takes_mode(ExerciseKind kind, TherapyMode mode) {
+  return kind != ExerciseKind::fork || mode != TherapyMode::passive;
+}
+
+// The time map a mode runs on unless the exercise gives one: the active bead follows the
+// patient's progress, the others run on the linear clock.
+inline TimeMapSpec default_time_map(TherapyMode mode) {
+  TimeMapSpec map;
+  if (mode == TherapyMode::active) map.kind = TimeMapKind::progress;
+  return map;
+}
+
+// The time maps a mode runs on: passive on the clock (linear or quadratic), an assisted movement
+// is replanned on the linear clock, an active bead follows the patient's progress.
+inline bool mode_allows_time_map(TherapyMode mode, TimeMapKind kind) {
+  switch (mode) {
+    case TherapyMode::passive:
+      return kind != TimeMapKind::progress;
+    case TherapyMode::active_assisted:
+      return kind == TimeMapKind::linear;
+    case TherapyMode::active:
+      return kind == TimeMapKind::progress;
+  }
+  return false;
+}
+
 struct Plan {
   std::vector<Exercise> exercises;
   // The session's own force cap: every exercise's force_cap_n is limited to it.

@@ -85,6 +85,8 @@ export const api = {
   previewPlan: (plan, rateHz = 50) => request('POST', '/api/plans/preview', { plan, rate_hz: rateHz }),
   patientSessions: (id) => request('GET', `/api/patients/${id}/sessions`).then((r) => r.sessions || []),
   demoPlan: () => request('GET', '/api/demo-plan'),
+  /** The plan's JSON Schema (draft 2020-12): every field with its default, range and help. */
+  planSchema: () => request('GET', '/api/schema/plan'),
   /** spec: a trajectory spec (docs/api.md) → samples, duration_s, jerk_cost, path_length_m. */
   previewTrajectory: (spec, rateHz = 50) => request('POST', '/api/trajectories/preview', { spec, rate_hz: rateHz }),
   createSession: (body) => request('POST', '/api/sessions', body),

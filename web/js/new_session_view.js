@@ -4,6 +4,7 @@
 import { api } from './api.js';
 import { $, prettyJson, parseJsonField } from './dom.js';
 import { PlanBuilder } from './plan_builder.js';
+import { loadPlanFields } from './plan_fields.js';
 import { PlanPreview } from './plan_preview.js';
 
 export class NewSessionView {
@@ -64,6 +65,15 @@ export class NewSessionView {
     $('#ns-cancel').href = `#/patients/${patient.id}`;
     $('#ns-patient-name').textContent = patient.display_name;
     $('#save-plan-status').textContent = '';
+    if (!this.builder.fields) {
+      try {
+        this.builder.useFields(await loadPlanFields(api));
+      } catch (err) {
+        this.forms.showFieldError(this.form, { message: `Could not load the plan's fields: ${err.message}`, code: err.code, status: err.status });
+        return;
+      }
+      this.hooks.planSchemaLoaded = true;
+    }
     if (this.patientId !== patient.id) {
       this.patientId = patient.id;
       await this.fillDemo();

@@ -1,10 +1,10 @@
-// The plan builder: a form for every exercise kind and mode (web/js/plan_schema.js), edited in
-// place on a plan object with the JSON field names of docs/api.md. An empty number field means
-// the server's default (shown as its placeholder). Every input's wrapper carries data-field, the
-// path the server uses in its errors (plan.exercises[0].targets[1]), so showError() puts a
-// server message beside the field it names.
+// The plan builder: a form for every exercise kind and mode, built from the server's plan schema
+// (web/js/plan_fields.js reads GET /api/schema/plan), edited in place on a plan object with the
+// JSON field names of docs/api.md. Each field shows its label, unit and help; an empty number
+// field means the server's default (shown as its placeholder). Every input's wrapper carries
+// data-field, the path the server uses in its errors (plan.exercises[0].targets[1]), so
+// showError() puts a server message beside the field it names.
 import { $$, el } from './dom.js';
-import { KINDS, MODES, modesFor, fieldGroups, timeMapsFor, newExercise, conform } from './plan_schema.js';
 
 const MAX_EXERCISES = 20;
 const AXES = ['x', 'y', 'z'];
@@ -16,12 +16,26 @@ function numberOrUndefined(input) {
   return Number.isFinite(n) ? n : v; // the server names a non-number as such
 }
 
+/** A field's help, in the therapist's words the schema gives. */
+const help = (f) => (f.help ? el('p', { class: 'pb-help', dataset: { testid: 'pb-help' } }, f.help) : null);
+
+/** The wrapper's data: the error path, and the default the server fills in (JSON). */
+const fieldData = (path, f) => ({ field: path, ...(f.default !== undefined ? { default: JSON.stringify(f.default) } : {}) });
+
 export class PlanBuilder {
   /** root: the builder's element; onChange(plan) after every edit. */
   constructor(root, onChange) {
     this.root = root;
     this.onChange = onChange;
-    this.plan = { exercises: [newExercise()] };
+    this.fields = null; // a PlanFields (web/js/plan_fields.js), once the schema is loaded
+    this.plan = { exercises: [] };
+  }
+
+  /** The fields to build the form from (PlanFields); starts with one new exercise. */
+  useFields(fields) {
+    this.fields = fields;
+    if (!this.plan.exercises.length) this.plan = { exercises: [fields.newExercise()] };
+    this.render();
   }
 
   /** Replaces the plan being edited (e.g. a saved plan, or the JSON editor's text). */
@@ -38,18 +52,19 @@ export class PlanBuilder {
   }
 
   render() {
+    if (!this.fields) return;
     const list = this.plan.exercises.map((ex, i) => this.exerciseCard(ex, i));
     const addKind = el('select', { class: 'pb-add-kind', 'aria-label': 'Kind of exercise to add', dataset: { testid: 'pb-add-kind' } },
-      ...Object.entries(KINDS).map(([k, label]) => el('option', { value: k }, label)));
+      ...this.fields.kinds.map((k) => el('option', { value: k.name, title: k.help }, k.label)));
     const add = el('button', {
       type: 'button', class: 'btn', dataset: { testid: 'pb-add' },
       disabled: this.plan.exercises.length >= MAX_EXERCISES,
-      onclick: () => { this.plan.exercises.push(newExercise(addKind.value)); this.changed(true); this.focusExercise(this.plan.exercises.length - 1); },
+      onclick: () => { this.plan.exercises.push(this.fields.newExercise(addKind.value)); this.changed(true); this.focusExercise(this.plan.exercises.length - 1); },
     }, '+ Add exercise');
-    const cap = this.numberInput({ label: 'Session force cap', unit: 'N', min: 1, max: 100, step: 1, default: 100 },
-      this.plan.force_cap_n, (v) => { if (v === undefined) delete this.plan.force_cap_n; else this.plan.force_cap_n = v; }, 'plan.force_cap_n');
+    const planFields = this.fields.planFields().filter((f) => f.type === 'number' || f.type === 'integer').map((f) => this.numberInput(f,
+      this.plan[f.key], (v) => { if (v === undefined) delete this.plan[f.key]; else this.plan[f.key] = v; }, `plan.${f.key}`));
     this.root.replaceChildren(
-      el('div', { class: 'pb-plan-fields' }, cap),
+      el('div', { class: 'pb-plan-fields' }, ...planFields),
       el('ol', { class: 'pb-exercises' }, ...list),
       el('div', { class: 'pb-add-row', dataset: { field: 'plan.exercises' } }, addKind, add,
         el('p', { class: 'field-error', hidden: true })));
@@ -69,18 +84,20 @@ export class PlanBuilder {
       this.changed(true);
       this.focusExercise(to);
     };
+    const fields = this.fields;
     const kind = el('select', { 'aria-label': `Exercise ${i + 1} kind`, dataset: { testid: 'pb-kind' } },
-      ...Object.entries(KINDS).map(([k, label]) => el('option', { value: k, selected: k === ex.kind }, label)));
+      ...fields.kinds.map((k) => el('option', { value: k.name, title: k.help, selected: k.name === ex.kind }, k.label)));
     kind.addEventListener('change', () => {
-      const mode = modesFor(kind.value).includes(ex.mode) ? ex.mode : modesFor(kind.value)[0];
-      this.plan.exercises[i] = conform(ex, kind.value, mode);
+      const modes = fields.modesFor(kind.value);
+      const mode = modes.includes(ex.mode) ? ex.mode : modes[0];
+      this.plan.exercises[i] = fields.conform(ex, kind.value, mode);
       this.changed(true);
       this.focusExercise(i);
     });
     const mode = el('select', { 'aria-label': `Exercise ${i + 1} mode`, dataset: { testid: 'pb-mode' } },
-      ...modesFor(ex.kind).map((m) => el('option', { value: m, selected: m === (ex.mode || 'passive') }, MODES[m])));
+      ...fields.modesFor(ex.kind).map((m) => el('option', { value: m, title: fields.modes.find((x) => x.name === m)?.help, selected: m === (ex.mode || 'passive') }, fields.modeLabel(m))));
     mode.addEventListener('change', () => {
-      this.plan.exercises[i] = conform(ex, ex.kind, mode.value);
+      this.plan.exercises[i] = fields.conform(ex, ex.kind, mode.value);
       this.changed(true);
       this.root.querySelectorAll('.pb-exercise')[i]?.querySelectorAll('select')[1]?.focus();
     });
@@ -93,9 +110,11 @@ export class PlanBuilder {
         tool('Move down', '↓', () => move(i + 1), i === n - 1),
         tool('Duplicate', 'Copy', () => { this.plan.exercises.splice(i + 1, 0, structuredClone(ex)); this.changed(true); }, n >= MAX_EXERCISES),
         tool('Remove', '✕', () => { this.plan.exercises.splice(i, 1); this.changed(true); }, n <= 1)));
-    const groups = fieldGroups(ex.kind, ex.mode || 'passive').map((g) => el('fieldset', { class: 'pb-group' },
+    // A target switch is edited with the later movements it replaces.
+    const groups = fields.fieldGroups(ex.kind, ex.mode || 'passive').map((g) => el('fieldset', { class: 'pb-group' },
       el('legend', {}, g.title),
-      ...g.fields.map((f) => this.fieldInput(ex, f, `${path}.${f.key}`))));
+      ...g.fields.filter((f) => f.key !== 'switch_at_s' && f.key !== 'new_target')
+        .map((f) => (f.type === 'parts' ? this.partsField(ex, `${path}.${f.key}`, f, g.fields) : this.fieldInput(ex, f, `${path}.${f.key}`)))));
     return el('li', { class: 'pb-exercise', dataset: { testid: 'pb-exercise', field: path, kind: ex.kind } },
       head, el('p', { class: 'field-error pb-exercise-error', hidden: true }), el('div', { class: 'pb-groups' }, ...groups));
   }
@@ -107,20 +126,18 @@ export class PlanBuilder {
       case 'integer':
         return this.numberInput(f, ex[f.key], set, path);
       case 'bool': {
-        const box = el('input', { type: 'checkbox', checked: !!ex[f.key] });
-        box.addEventListener('change', () => { set(box.checked ? true : undefined); this.changed(false); });
-        return el('div', { class: 'pb-field pb-bool', dataset: { field: path } }, el('label', {}, box, ` ${f.label}`), el('p', { class: 'field-error', hidden: true }));
+        const box = el('input', { type: 'checkbox', checked: ex[f.key] ?? !!f.default });
+        box.addEventListener('change', () => { set(box.checked === !!f.default ? undefined : box.checked); this.changed(false); });
+        return el('div', { class: 'pb-field pb-bool', dataset: fieldData(path, f) }, el('label', {}, box, ` ${f.label}`), help(f), el('p', { class: 'field-error', hidden: true }));
       }
       case 'point':
-        return this.pointField(f.label, ex[f.key] ?? f.default, (p) => set(p), path, f.default);
+        return this.pointField(f, ex[f.key] ?? f.default, (p) => set(p), path);
       case 'points':
         return this.pointsField(ex, f, path);
       case 'time_map':
-        return this.timeMapField(ex, path);
-      case 'parts':
-        return this.partsField(ex, path);
+        return this.timeMapField(ex, f, path);
       case 'launch':
-        return this.launchField(ex, path);
+        return this.launchField(ex, f, path);
       default:
         return el('p', {}, `unsupported field ${f.key}`);
     }
@@ -133,16 +150,19 @@ export class PlanBuilder {
       'aria-label': f.label,
     });
     input.addEventListener('input', () => { set(numberOrUndefined(input)); this.changed(false); });
-    return el('div', { class: 'pb-field', dataset: { field: path } },
+    return el('div', { class: 'pb-field', dataset: fieldData(path, f) },
       el('label', {}, el('span', { class: 'pb-label' }, f.label, f.unit ? el('span', { class: 'pb-unit' }, ` (${f.unit})`) : null), input),
-      el('p', { class: 'field-error', hidden: true }));
+      help(f), el('p', { class: 'field-error', hidden: true }));
   }
 
-  /** Three number inputs in metres; `onSet` gets the new point. */
-  pointField(label, point, onSet, path, placeholder) {
+  /** Three number inputs (f.unit, metres by default); `onSet` gets the new point. */
+  pointField(f, point, onSet, path) {
+    const { label } = f;
+    const unit = f.unit || 'm';
+    const placeholder = f.default;
     const p = Array.isArray(point) ? [...point] : [0, 0, 0];
     const inputs = AXES.map((a, k) => {
-      const input = el('input', { type: 'number', step: 0.01, value: Array.isArray(point) ? p[k] : '', placeholder: placeholder ? placeholder[k] : '', 'aria-label': `${label} ${a} (m)`, class: 'pb-coord' });
+      const input = el('input', { type: 'number', step: 0.01, value: Array.isArray(point) ? p[k] : '', placeholder: placeholder ? placeholder[k] : '', 'aria-label': `${label} ${a} (${unit})`, class: 'pb-coord' });
       input.addEventListener('input', () => {
         const v = numberOrUndefined(input);
         p[k] = v === undefined ? 0 : v;
@@ -151,24 +171,24 @@ export class PlanBuilder {
       });
       return el('label', { class: 'pb-axis' }, el('span', {}, a), input);
     });
-    return el('div', { class: 'pb-field pb-point', dataset: { field: path } },
-      el('span', { class: 'pb-label' }, label, el('span', { class: 'pb-unit' }, ' (m)')), el('div', { class: 'pb-coords' }, ...inputs),
-      el('p', { class: 'field-error', hidden: true }));
+    return el('div', { class: 'pb-field pb-point', dataset: fieldData(path, f) },
+      el('span', { class: 'pb-label' }, label, el('span', { class: 'pb-unit' }, ` (${unit})`)), el('div', { class: 'pb-coords' }, ...inputs),
+      help(f), el('p', { class: 'field-error', hidden: true }));
   }
 
   pointsField(ex, f, path) {
     const list = ex[f.key] || (ex[f.key] = []);
     const rows = list.map((pt, j) => el('div', { class: 'pb-list-row' },
-      this.pointField(`${f.key === 'targets' ? 'Target' : 'Point'} ${j + 1}`, pt, (p) => { list[j] = p; }, `${path}[${j}]`),
+      this.pointField({ label: `${f.key === 'targets' ? 'Target' : 'Point'} ${j + 1}`, unit: f.unit }, pt, (p) => { list[j] = p; }, `${path}[${j}]`),
       el('button', { type: 'button', class: 'btn btn-small btn-icon', 'aria-label': `Remove target ${j + 1}`, title: 'Remove', disabled: list.length <= f.min,
         onclick: () => { list.splice(j, 1); this.changed(true); } }, '✕')));
     const add = el('button', { type: 'button', class: 'btn btn-small', dataset: { testid: 'pb-add-target' }, disabled: list.length >= f.max,
       onclick: () => { const last = list[list.length - 1] || [0.1, 0, 0]; list.push([last[0], Number((last[1] + 0.05).toFixed(3)), last[2]]); this.changed(true); } }, '+ Target');
-    return el('div', { class: 'pb-field pb-list', dataset: { field: path } }, el('span', { class: 'pb-label' }, f.label), ...rows, add, el('p', { class: 'field-error', hidden: true }));
+    return el('div', { class: 'pb-field pb-list', dataset: fieldData(path, f) }, el('span', { class: 'pb-label' }, f.label), help(f), ...rows, add, el('p', { class: 'field-error', hidden: true }));
   }
 
-  timeMapField(ex, path) {
-    const kinds = timeMapsFor(ex.mode || 'passive');
+  timeMapField(ex, f, path) {
+    const kinds = this.fields.timeMapsFor(ex.mode || 'passive');
     const select = el('select', { 'aria-label': 'Time map' },
       el('option', { value: '' }, `Default (${kinds[0]})`),
       ...kinds.map((k) => el('option', { value: k, selected: ex.time_map?.kind === k }, k === 'quadratic' ? 'Quadratic (eqs 24–27)' : k === 'progress' ? 'Progress-driven' : 'Linear (eq 23)')));
@@ -183,32 +203,63 @@ export class PlanBuilder {
     };
     select.addEventListener('change', update);
     b.addEventListener('input', update);
-    return el('div', { class: 'pb-field', dataset: { field: path } }, el('label', {}, el('span', { class: 'pb-label' }, 'Time map'), select), bBox, el('p', { class: 'field-error', hidden: true }));
+    return el('div', { class: 'pb-field', dataset: fieldData(path, f) }, el('label', {}, el('span', { class: 'pb-label' }, f.label), select), bBox, help(f), el('p', { class: 'field-error', hidden: true }));
   }
 
-  partsField(ex, path) {
-    if (!Array.isArray(ex.parts)) { delete ex.switch_at_s; delete ex.new_target; ex.parts = ex.parts || []; }
+  /**
+   * A superposition's later movements, or the target switch that replaces them (switch_at_s
+   * and new_target among `groupFields`): a choice between the two, then its fields.
+   */
+  partsField(ex, path, f, groupFields) {
+    const base = path.slice(0, path.lastIndexOf('.'));
+    const switchAt = groupFields.find((x) => x.key === 'switch_at_s');
+    const newTarget = groupFields.find((x) => x.key === 'new_target');
+    const switching = !Array.isArray(ex.parts) && (ex.switch_at_s !== undefined || ex.new_target !== undefined);
+    const form = el('select', { 'aria-label': 'How the reach goes on', dataset: { testid: 'pb-superposition-form' } },
+      el('option', { value: 'parts', selected: !switching }, f.label),
+      el('option', { value: 'switch', selected: switching }, 'Target switch'));
+    form.addEventListener('change', () => {
+      if (form.value === 'switch') {
+        delete ex.parts;
+        ex.switch_at_s = ex.switch_at_s ?? Math.min(0.5, (ex.duration_s ?? 2) / 2);
+        ex.new_target = ex.new_target ?? [0, 0.1, 0];
+      } else {
+        delete ex.switch_at_s;
+        delete ex.new_target;
+        ex.parts = structuredClone(f.initial);
+      }
+      this.changed(true);
+    });
+    const chooser = el('label', {}, el('span', { class: 'pb-label' }, 'The reach goes on by'), form);
+    if (switching) {
+      return el('div', { class: 'pb-field pb-list', dataset: { field: `${base}.switch` } }, chooser,
+        this.numberInput(switchAt, ex.switch_at_s, (v) => { if (v === undefined) delete ex.switch_at_s; else ex.switch_at_s = v; }, `${base}.switch_at_s`),
+        this.pointField(newTarget, ex.new_target, (p) => { ex.new_target = p; }, `${base}.new_target`));
+    }
+    if (!Array.isArray(ex.parts)) ex.parts = structuredClone(f.initial);
     const parts = ex.parts;
+    const [displacement, startS, durationS] = ['displacement', 'start_s', 'duration_s'].map((k) => this.fields.partFields().find((x) => x.key === k));
     const rows = parts.map((part, j) => {
       const p = `${path}[${j}]`;
       return el('div', { class: 'pb-part' },
-        this.pointField(`Displacement ${j + 1}`, part.displacement, (d) => { part.displacement = d; }, `${p}.displacement`),
-        this.numberInput({ label: 'Starts after', unit: 's', min: 0, max: 60, step: 0.1 }, part.start_s, (v) => { part.start_s = v; }, `${p}.start_s`),
-        this.numberInput({ label: 'Duration', unit: 's', min: 0.2, max: 30, step: 0.1, default: ex.duration_s ?? 2 }, part.duration_s,
+        this.pointField({ ...displacement, label: `${displacement.label} ${j + 1}` }, part.displacement, (d) => { part.displacement = d; }, `${p}.displacement`),
+        this.numberInput(startS, part.start_s, (v) => { part.start_s = v; }, `${p}.start_s`),
+        this.numberInput({ ...durationS, default: ex.duration_s ?? this.fields.fields(ex.kind, ex.mode || 'passive').find((x) => x.key === 'duration_s')?.default }, part.duration_s,
           (v) => { if (v === undefined) delete part.duration_s; else part.duration_s = v; }, `${p}.duration_s`),
-        el('button', { type: 'button', class: 'btn btn-small', disabled: parts.length <= 1, onclick: () => { parts.splice(j, 1); this.changed(true); } }, 'Remove'));
+        el('button', { type: 'button', class: 'btn btn-small', disabled: parts.length <= (f.min ?? 1), onclick: () => { parts.splice(j, 1); this.changed(true); } }, 'Remove'));
     });
-    const add = el('button', { type: 'button', class: 'btn btn-small', disabled: parts.length >= 8,
-      onclick: () => { parts.push({ displacement: [0, 0.05, 0], start_s: 0.5 }); this.changed(true); } }, '+ Displacement');
-    return el('div', { class: 'pb-field pb-list', dataset: { field: path } }, el('span', { class: 'pb-label' }, 'Later displacements (eqs 16–18)'), ...rows, add, el('p', { class: 'field-error', hidden: true }));
+    const add = el('button', { type: 'button', class: 'btn btn-small', disabled: parts.length >= (f.max ?? 8),
+      onclick: () => { parts.push({ displacement: [0, 0.05, 0], start_s: 0.5 }); this.changed(true); } }, '+ Movement');
+    return el('div', { class: 'pb-field pb-list', dataset: fieldData(path, f) }, chooser, el('span', { class: 'pb-label' }, f.label), help(f), ...rows, add, el('p', { class: 'field-error', hidden: true }));
   }
 
-  launchField(ex, path) {
-    const launch = ex.launch || (ex.launch = { position: [-1, 0, 0.1], velocity: [2, 0, 2.5] });
-    return el('div', { class: 'pb-field pb-list', dataset: { field: path } },
-      el('span', { class: 'pb-label' }, 'Ball launch'),
-      this.pointField('Position', launch.position, (p) => { launch.position = p; }, `${path}.position`),
-      this.pointField('Velocity (m/s)', launch.velocity, (v) => { launch.velocity = v; }, `${path}.velocity`),
+  launchField(ex, f, path) {
+    const launch = ex.launch || (ex.launch = structuredClone(f.initial));
+    const [position, velocity] = this.fields.launchFields();
+    return el('div', { class: 'pb-field pb-list', dataset: fieldData(path, f) },
+      el('span', { class: 'pb-label' }, f.label), help(f),
+      this.pointField(position, launch.position, (p) => { launch.position = p; }, `${path}.position`),
+      this.pointField(velocity, launch.velocity, (v) => { launch.velocity = v; }, `${path}.velocity`),
       el('p', { class: 'field-error', hidden: true }));
   }
 

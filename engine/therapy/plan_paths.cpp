@@ -1,4 +1,4 @@
-#include "server/plan_paths.hpp"
+#include "engine/therapy/plan_paths.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,15 +6,9 @@
 
 #include "engine/control/workspace.hpp"
 #include "engine/core/number_text.hpp"
-#include "server/json_reader.hpp"
 
-namespace bead::server {
+namespace bead::engine {
 namespace {
-
-using engine::Exercise;
-using engine::ExerciseKind;
-using engine::fixed_text;
-using engine::point_text;
 
 // Planned paths are checked against the workspace at samples this far apart (at least 100 and at
 // most 1500 samples per path).
@@ -23,15 +17,15 @@ constexpr int kMinPathSamples = 100;
 constexpr int kMaxPathSamples = 1500;
 
 // The first sample of `path` outside the workspace, as "leaves the workspace at t = ...".
-std::optional<std::string> path_violation(const engine::RobotConfig& robot, double margin_m,
-                                          const engine::Trajectory& path) {
+std::optional<std::string> path_violation(const RobotConfig& robot, double margin_m,
+                                          const Trajectory& path) {
   const double d = path.duration_s();
   const int n = std::clamp(static_cast<int>(std::ceil(d / kPathSampleStepS)), kMinPathSamples,
                            kMaxPathSamples);
   for (int k = 0; k <= n; ++k) {
     const double t = d * static_cast<double>(k) / static_cast<double>(n);
     const Eigen::Vector3d p = path.at(t).position;
-    if (const std::string why = engine::workspace_violation(robot, p, margin_m); !why.empty())
+    if (const std::string why = workspace_violation(robot, p, margin_m); !why.empty())
       return "leaves the workspace at t = " + fixed_text(t, 2) + " s: " + point_text(p) + " " + why;
   }
   return std::nullopt;
@@ -39,9 +33,9 @@ std::optional<std::string> path_violation(const engine::RobotConfig& robot, doub
 
 // What movement `index` of the schedule is, for a message: "the path to targets[1]".
 // A movement planned live names where it starts from (`from`).
-std::string movement_text(const engine::MovementSchedule& schedule, std::size_t index,
-                          std::size_t option, const std::string& from = "") {
-  const engine::Movement& m = schedule.movements[index];
+std::string movement_text(const MovementSchedule& schedule, std::size_t index, std::size_t option,
+                          const std::string& from = "") {
+  const Movement& m = schedule.movements[index];
   const bool over = m.kind == ExerciseKind::up_and_over && !m.starts_where_previous_ended;
   if (m.is_return) {
     const bool first =
@@ -60,7 +54,7 @@ std::string movement_text(const engine::MovementSchedule& schedule, std::size_t 
     case ExerciseKind::point_to_point: {
       std::size_t k = 0;
       for (std::size_t i = index; i-- > 0;) {
-        const engine::Movement& before = schedule.movements[i];
+        const Movement& before = schedule.movements[i];
         if (before.exercise_index != m.exercise_index || before.repetition != m.repetition) break;
         if (!before.is_return) ++k;
       }
@@ -83,34 +77,32 @@ std::string movement_text(const engine::MovementSchedule& schedule, std::size_t 
 // Every planned path stays in the workspace: each movement's path, each path a fork offers, and
 // a movement planned live from where the previous one ended (a fork's return) from each of the
 // previous movement's possible ends.
-engine::Status check_plan_paths(const engine::Plan& plan, const engine::MovementSchedule& schedule,
-                                const engine::RobotConfig& robot, double margin_m,
-                                const std::string& list_field) {
-  auto refuse = [&](const engine::Movement& m, const std::string& text, const std::string& why) {
-    const std::string f = index_field(list_field, static_cast<std::size_t>(m.exercise_index));
-    return engine::invalid(f, f + ": " + text + " " + why);
+Status check_plan_paths(const Plan& plan, const MovementSchedule& schedule,
+                        const RobotConfig& robot, double margin_m, const std::string& list_field) {
+  auto refuse = [&](const Movement& m, const std::string& text, const std::string& why) {
+    const std::string f = list_field + "[" + std::to_string(m.exercise_index) + "]";
+    return invalid(f, f + ": " + text + " " + why);
   };
   for (std::size_t index = 0; index < schedule.movements.size(); ++index) {
-    const engine::Movement& m = schedule.movements[index];
+    const Movement& m = schedule.movements[index];
     for (std::size_t i = 0; i < m.option_count(); ++i) {
       if (auto why = path_violation(robot, margin_m, m.option_path(i)))
         return refuse(m, movement_text(schedule, index, i), *why);
     }
     if (!m.starts_where_previous_ended || index == 0) continue;
-    const engine::Movement& previous = schedule.movements[index - 1];
+    const Movement& previous = schedule.movements[index - 1];
     const Exercise& e = plan.exercises[static_cast<std::size_t>(m.exercise_index)];
     for (std::size_t i = 0; i < previous.option_count(); ++i) {
       if ((previous.option(i) - m.path.start()).norm() < 1e-12) continue;  // checked above
       // As MovementSchedule plans it: a reach of the exercise's duration and time map.
-      engine::TrajectorySpec spec;
+      TrajectorySpec spec;
       spec.from.p = previous.option(i);
       spec.to.p = m.path.end();
       spec.duration_s = e.duration_s;
       spec.time_map = e.time_map;
-      auto path = engine::Trajectory::build(spec);
-      const engine::Trajectory line =
-          path ? std::move(*path)
-               : engine::Trajectory::min_jerk(spec.from.p, spec.to.p, spec.duration_s);
+      auto path = Trajectory::build(spec);
+      const Trajectory line =
+          path ? std::move(*path) : Trajectory::min_jerk(spec.from.p, spec.to.p, spec.duration_s);
       if (auto why = path_violation(robot, margin_m, line)) {
         std::string from = "targets[" + std::to_string(i) + "]";
         if (previous.kind != ExerciseKind::fork) from = "the interception point";
@@ -120,7 +112,7 @@ engine::Status check_plan_paths(const engine::Plan& plan, const engine::Movement
       }
     }
   }
-  return engine::Ok{};
+  return Ok{};
 }
 
-}  // namespace bead::server
+}  // namespace bead::engine

@@ -1,0 +1,230 @@
+// plan_json_schema(): the field tables of plan_schema.cpp as a JSON Schema (draft 2020-12).
+#include <string>
+
+#include "server/plan_schema.hpp"
+
+namespace bead::server {
+namespace {
+
+using engine::ExerciseKind;
+using engine::TherapyMode;
+using engine::TimeMapKind;
+using json = nlohmann::ordered_json;
+
+constexpr TimeMapKind kTimeMapKinds[] = {TimeMapKind::linear, TimeMapKind::quadratic,
+                                         TimeMapKind::progress};
+
+std::string_view group_name(PlanFieldGroup group) {
+  switch (group) {
+    case PlanFieldGroup::exercise:
+      return "exercise";
+    case PlanFieldGroup::where:
+      return "where";
+    case PlanFieldGroup::timing:
+      return "timing";
+    case PlanFieldGroup::mode:
+      return "mode";
+    case PlanFieldGroup::guidance:
+      return "guidance";
+  }
+  return "exercise";
+}
+
+// The name of the field's definition: its name, or with its kind when two kinds' fields share
+// the name (a point-to-point's targets and a fork's).
+std::string definition_name(const PlanField& field) {
+  int same = 0;
+  for (const PlanField& f : exercise_fields()) same += f.name == field.name ? 1 : 0;
+  if (same < 2) return std::string(field.name);
+  for (ExerciseKind kind : kExerciseKinds) {
+    if (field.kinds & kind_bit(kind))
+      return std::string(field.name) + "_" + std::string(engine::to_string(kind));
+  }
+  return std::string(field.name);
+}
+
+std::string ref(const std::string& definition) {
+  return "#/$defs/" + definition;
+}
+
+json value_schema(const PlanField& field) {
+  switch (field.type) {
+    case PlanFieldType::number:
+    case PlanFieldType::integer:
+      return {{"type", field.type == PlanFieldType::number ? "number" : "integer"},
+              {"minimum", field.min},
+              {"maximum", field.max}};
+    case PlanFieldType::boolean:
+      return {{"type", "boolean"}};
+    case PlanFieldType::point:
+      return {{"$ref", ref("point")}};
+    case PlanFieldType::points:
+      return {{"type", "array"},
+              {"items", {{"$ref", ref("point")}}},
+              {"minItems", field.min},
+              {"maxItems", field.max}};
+    case PlanFieldType::time_map:
+      return {{"$ref", ref("time_map")}};
+    case PlanFieldType::parts:
+      return {{"type", "array"},
+              {"items", {{"$ref", ref("part")}}},
+              {"minItems", field.min},
+              {"maxItems", field.max}};
+    case PlanFieldType::launch:
+      return {{"$ref", ref("launch")}};
+    case PlanFieldType::exercises:
+      return {{"type", "array"},
+              {"items", {{"$ref", ref("exercise")}}},
+              {"minItems", field.min},
+              {"maxItems", field.max}};
+    case PlanFieldType::choice:
+      break;
+  }
+  return json::object();
+}
+
+// A field's schema with its annotations: label, help, unit, group, step, default, example.
+json field_schema(const PlanField& field, TherapyMode mode = TherapyMode::passive) {
+  json j = value_schema(field);
+  j["title"] = field.label;
+  j["description"] = field.help;
+  if (!field.unit.empty()) j["x-unit"] = field.unit;
+  if (field.group != PlanFieldGroup::exercise) j["x-group"] = group_name(field.group);
+  if (field.step > 0.0) j["x-step"] = field.step;
+  if (const auto d = field_default(field, mode); !d.is_null()) j["default"] = json(d);
+  if (!field.example.empty()) j["examples"] = json::array({json::parse(field.example)});
+  return j;
+}
+
+json object_schema(const std::vector<PlanField>& fields) {
+  json properties = json::object();
+  json required = json::array();
+  for (const PlanField& f : fields) {
+    properties[std::string(f.name)] = field_schema(f);
+    if (f.required) required.push_back(f.name);
+  }
+  return {{"type", "object"},
+          {"properties", std::move(properties)},
+          {"required", std::move(required)},
+          {"additionalProperties", false}};
+}
+
+json choices_schema(const std::vector<std::pair<std::string_view, PlanChoice>>& choices) {
+  json one_of = json::array();
+  for (const auto& [name, choice] : choices)
+    one_of.push_back({{"const", name}, {"title", choice.label}, {"description", choice.help}});
+  return {{"type", "string"}, {"oneOf", std::move(one_of)}};
+}
+
+json time_map_schema() {
+  json kinds = json::array();
+  for (TimeMapKind k : kTimeMapKinds) kinds.push_back(engine::to_string(k));
+  return {{"type", "object"},
+          {"properties",
+           {{"kind", {{"enum", kinds}, {"default", "linear"}}},
+            {"b_per_s",
+             {{"type", "number"},
+              {"minimum", 0},
+              {"title", "Speed-up"},
+              {"x-unit", "1/s"},
+              {"description",
+               "quadratic only: how fast the movement speeds up (0 to 4 / duration_s); with "
+               "0 it runs evenly"}}}}},
+          {"required", json::array({"kind"})},
+          {"additionalProperties", false}};
+}
+
+// The exercise of one kind and mode: its fields, what it requires, nothing else.
+json variant_schema(ExerciseKind kind, TherapyMode mode) {
+  json properties = json::object();
+  json required = json::array({"kind"});
+  if (mode != TherapyMode::passive) required.push_back("mode");
+  for (const PlanField& f : exercise_fields()) {
+    if (!takes_field(f, kind, mode)) continue;
+    const std::string name(f.name);
+    if (name == "kind") {
+      properties[name] = {{"const", engine::to_string(kind)}};
+    } else if (name == "mode") {
+      properties[name] = {{"const", engine::to_string(mode)}};
+    } else if (f.type == PlanFieldType::time_map) {
+      json allowed = json::array();
+      for (TimeMapKind k : kTimeMapKinds)
+        if (engine::mode_allows_time_map(mode, k)) allowed.push_back(engine::to_string(k));
+      properties[name] = {{"$ref", ref(definition_name(f))},
+                          {"default", json(field_default(f, mode))},
+                          {"properties", {{"kind", {{"enum", std::move(allowed)}}}}}};
+    } else {
+      properties[name] = {{"$ref", ref(definition_name(f))}};
+    }
+    if (f.required && name != "kind") required.push_back(name);
+  }
+  json j = {{"title", std::string(kind_choice(kind).label) + " (" +
+                          std::string(mode_choice(mode).label) + ")"},
+            {"type", "object"},
+            {"properties", std::move(properties)},
+            {"required", std::move(required)},
+            {"additionalProperties", false}};
+  if (kind == ExerciseKind::superposition) {
+    // Later movements, or a target switch: one of the two.
+    j["oneOf"] =
+        json::array({{{"required", json::array({"parts"})},
+                      {"not",
+                       {{"anyOf", json::array({{{"required", json::array({"switch_at_s"})}},
+                                               {{"required", json::array({"new_target"})}}})}}}},
+                     {{"required", json::array({"switch_at_s", "new_target"})},
+                      {"not", {{"required", json::array({"parts"})}}}}});
+  }
+  return j;
+}
+
+json build_schema() {
+  json defs = json::object();
+  defs["point"] = {{"type", "array"},
+                   {"items", {{"type", "number"}}},
+                   {"minItems", 3},
+                   {"maxItems", 3},
+                   {"description",
+                    "[x, y, z] from the centre of the workspace: x forward, y to "
+                    "the left, z up"}};
+  defs["time_map"] = time_map_schema();
+  defs["part"] = object_schema(part_fields());
+  defs["launch"] = object_schema(launch_fields());
+  std::vector<std::pair<std::string_view, PlanChoice>> kinds, modes;
+  for (ExerciseKind k : kExerciseKinds) kinds.emplace_back(engine::to_string(k), kind_choice(k));
+  for (TherapyMode m : kTherapyModes) modes.emplace_back(engine::to_string(m), mode_choice(m));
+  for (const PlanField& f : exercise_fields()) {
+    json schema = f.name == "kind"   ? choices_schema(kinds)
+                  : f.name == "mode" ? choices_schema(modes)
+                                     : json::object();
+    const json annotated = field_schema(f);
+    for (const auto& [key, value] : annotated.items()) schema[key] = value;
+    defs[definition_name(f)] = std::move(schema);
+  }
+  json variants = json::array();
+  for (ExerciseKind k : kExerciseKinds) {
+    for (TherapyMode m : kTherapyModes)
+      if (engine::kind_takes_mode(k, m)) variants.push_back(variant_schema(k, m));
+  }
+  defs["exercise"] = {
+      {"type", "object"}, {"required", json::array({"kind"})}, {"oneOf", std::move(variants)}};
+
+  json root = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+               {"$id", "/api/schema/plan"},
+               {"title", "Bead session plan"},
+               {"description",
+                "A therapy session's plan (docs/api.md \"Plans\"). Beyond these fields the "
+                "server checks every point and planned path against the robot's workspace."}};
+  json plan = object_schema(plan_fields());
+  for (const auto& [key, value] : plan.items()) root[key] = value;
+  root["$defs"] = std::move(defs);
+  return root;
+}
+
+}  // namespace
+
+const nlohmann::ordered_json& plan_json_schema() {
+  static const json schema = build_schema();
+  return schema;
+}
+
+}  // namespace bead::server

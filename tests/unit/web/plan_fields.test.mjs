@@ -1,0 +1,110 @@
+// Unit tests of web/js/plan_fields.js (the plan builder's fields by kind and mode), run by node
+// on the schema the real server serves (GET /api/schema/plan from `bead serve`, BEAD_BIN).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+
+import { startServer } from '../../integration/lib/server.mjs';
+import { PlanFields } from '../../../web/js/plan_fields.js';
+
+let server;
+let schema;
+let fields;
+
+before(async () => {
+  server = await startServer();
+  const res = await server.get('/api/schema/plan');
+  assert.equal(res.status, 200, `GET /api/schema/plan: ${res.status} ${res.text.slice(0, 200)}`);
+  assert.match(res.headers['content-type'], /^application\/schema\+json/);
+  schema = JSON.parse(res.text);
+  fields = new PlanFields(schema);
+});
+
+after(async () => {
+  if (server) await server.stop();
+});
+
+test('the schema is a draft 2020-12 JSON Schema of the plan', () => {
+  assert.equal(schema.$schema, 'https://json-schema.org/draft/2020-12/schema');
+  assert.deepEqual(schema.required, ['exercises']);
+  assert.equal(schema.properties.force_cap_n.default, 100);
+  assert.equal(schema.properties.exercises.maxItems, 20);
+});
+
+test('a fork cannot be passive; the other kinds take every mode', () => {
+  assert.deepEqual(fields.kinds.map((k) => k.name), ['point_to_point', 'up_and_over', 'superposition', 'fork', 'intercept']);
+  assert.deepEqual(fields.modesFor('fork'), ['active_assisted', 'active']);
+  for (const kind of fields.kinds.map((k) => k.name).filter((k) => k !== 'fork')) {
+    assert.deepEqual(fields.modesFor(kind), ['passive', 'active_assisted', 'active']);
+  }
+  assert.equal(fields.kindLabel('fork'), 'Fork (target choice)');
+});
+
+test('each kind and mode has its fields (docs/api.md "Plans")', () => {
+  assert.deepEqual([...fields.allowedKeys('up_and_over', 'passive')].filter((k) => ['from', 'to', 'height_m', 'targets', 'start'].includes(k)), ['from', 'to', 'height_m']);
+  assert.ok(fields.allowedKeys('point_to_point', 'active_assisted').has('initiation_timeout_s'));
+  assert.ok(fields.allowedKeys('fork', 'active').has('force_threshold_n'), 'an active fork takes the initiation force');
+  assert.ok(!fields.allowedKeys('point_to_point', 'active').has('force_threshold_n'));
+  assert.ok(!fields.allowedKeys('intercept', 'active').has('movement_timeout_s'), 'an intercept lasts the ball\u2019s flight');
+  assert.ok(fields.allowedKeys('intercept', 'passive').has('launch'));
+  assert.equal(fields.fieldGroups('superposition', 'passive')[0].fields.map((f) => f.key).join(), 'start,target,parts,switch_at_s,new_target');
+  assert.deepEqual(fields.fieldGroups('point_to_point', 'active').map((g) => g.title), ['Where', 'Timing', 'Active', 'Guidance']);
+});
+
+test('defaults, ranges, units and help come from the server', () => {
+  const byKey = Object.fromEntries(fields.fields('point_to_point', 'active').map((f) => [f.key, f]));
+  assert.deepEqual([byKey.duration_s.default, byKey.duration_s.min, byKey.duration_s.max, byKey.duration_s.unit], [2, 0.2, 30, 's']);
+  assert.deepEqual([byKey.corridor_m.default, byKey.stall_s.default, byKey.movement_timeout_s.default], [0.02, 3, 120]);
+  assert.deepEqual(byKey.start.default, [0, 0, 0]);
+  assert.equal(byKey.targets.type, 'points');
+  assert.deepEqual([byKey.targets.min, byKey.targets.max], [1, 50]);
+  assert.deepEqual(fields.fields('fork', 'active').find((f) => f.key === 'targets').min, 2);
+  for (const f of Object.values(byKey)) assert.ok(f.help.length > 10, `${f.key} has help: "${f.help}"`);
+  assert.deepEqual(byKey.time_map.default, { kind: 'progress' });
+  assert.deepEqual(fields.planFields().map((f) => [f.key, f.default]), [['force_cap_n', 100]]);
+  assert.deepEqual(fields.partFields().map((f) => f.key), ['displacement', 'start_s', 'duration_s']);
+  assert.deepEqual(fields.launchFields().map((f) => [f.key, f.unit]), [['position', 'm'], ['velocity', 'm/s']]);
+});
+
+test('time maps by mode', () => {
+  assert.deepEqual(fields.timeMapsFor('passive'), ['linear', 'quadratic']);
+  assert.deepEqual(fields.timeMapsFor('active_assisted'), ['linear']);
+  assert.deepEqual(fields.timeMapsFor('active'), ['progress']);
+});
+
+test('a new exercise has its required fields', () => {
+  assert.deepEqual(fields.newExercise('point_to_point'), { kind: 'point_to_point', mode: 'passive', targets: [[0.12, 0, 0]] });
+  const fork = fields.newExercise('fork');
+  assert.equal(fork.mode, 'active_assisted');
+  assert.equal(fork.targets.length, 2);
+  assert.ok(fields.newExercise('intercept').launch.velocity);
+  assert.equal(fields.newExercise('up_and_over').height_m, 0.06);
+  assert.deepEqual(fields.newExercise('superposition').parts, [{ displacement: [0, 0, 0.08], start_s: 1 }]);
+});
+
+test('changing kind or mode keeps the shared fields and drops the others', () => {
+  const p2p = { kind: 'point_to_point', mode: 'active', targets: [[0.1, 0, 0], [0, 0.1, 0]], duration_s: 1.5, corridor_m: 0.03, time_map: { kind: 'progress' } };
+  const fork = fields.conform(p2p, 'fork', 'active');
+  assert.deepEqual(fork.targets, p2p.targets, 'the targets carry over to a fork');
+  assert.equal(fork.corridor_m, 0.03);
+  assert.equal(fork.duration_s, 1.5);
+  const passive = fields.conform(p2p, 'point_to_point', 'passive');
+  assert.equal(passive.corridor_m, undefined, 'no corridor in passive');
+  assert.equal(passive.time_map, undefined, 'progress is not a passive time map');
+  const over = fields.conform(p2p, 'up_and_over', 'passive');
+  assert.equal(over.targets, undefined);
+  assert.deepEqual(over.to, [0.12, 0, 0]);
+  const oneTarget = fields.conform({ kind: 'point_to_point', mode: 'active', targets: [[0.1, 0, 0]] }, 'fork', 'active');
+  assert.equal(oneTarget.targets.length, 2, 'a fork gets two targets');
+  const switching = fields.conform({ kind: 'superposition', target: [0.1, 0, 0], switch_at_s: 0.4, new_target: [0, 0.1, 0] }, 'superposition', 'active');
+  assert.equal(switching.parts, undefined, 'a target switch is kept, not given parts');
+});
+
+test('every new exercise the fields make is accepted by the server as it is', async () => {
+  for (const { name } of fields.kinds) {
+    for (const mode of fields.modesFor(name)) {
+      const plan = { exercises: [fields.newExercise(name, mode)] };
+      const res = await server.post('/api/plans/preview', { plan, rate_hz: 5 });
+      assert.equal(res.status, 200, `${name} ${mode}: ${JSON.stringify(plan)} → ${res.status} ${res.text.slice(0, 300)}`);
+    }
+  }
+});

@@ -1,0 +1,157 @@
+// The fields of a plan's exercises by kind and mode, read from the server's JSON Schema
+// (GET /api/schema/plan, built from the server's one field table): what the plan builder shows,
+// with each field's label, unit, help, default (as placeholder), range (as input limits) and a
+// first value for the required ones. The server has the last word: every plan is validated by
+// POST /api/plans/preview, whose errors name the field (plan.exercises[i].field).
+
+const GROUPS = ['where', 'timing', 'mode', 'guidance'];
+const GROUP_TITLES = { where: 'Where', timing: 'Timing', guidance: 'Guidance' };
+
+const refName = (schema) => (schema && typeof schema.$ref === 'string' ? schema.$ref.replace('#/$defs/', '') : null);
+
+/** The builder's type of a field schema: number | integer | bool | point | points | time_map | parts | launch. */
+function fieldType(def) {
+  const ref = refName(def);
+  if (ref === 'point' || ref === 'time_map' || ref === 'launch') return ref;
+  if (def.type === 'boolean') return 'bool';
+  if (def.type === 'number' || def.type === 'integer') return def.type;
+  if (def.type === 'array') {
+    const item = refName(def.items);
+    if (item === 'point') return 'points';
+    if (item === 'part') return 'parts';
+  }
+  return 'unknown';
+}
+
+/** A field as the builder uses it, from its schema (`key`: its JSON name). */
+function fieldSpec(key, def, required) {
+  const array = def.type === 'array';
+  return {
+    key,
+    name: key,
+    type: fieldType(def),
+    label: def.title || key,
+    unit: def['x-unit'] || '',
+    help: def.description || '',
+    group: def['x-group'] || null,
+    step: def['x-step'],
+    min: array ? def.minItems : def.minimum,
+    max: array ? def.maxItems : def.maximum,
+    default: def.default,
+    required,
+    initial: Array.isArray(def.examples) ? def.examples[0] : undefined,
+  };
+}
+
+export class PlanFields {
+  /** schema: the JSON Schema GET /api/schema/plan answers. */
+  constructor(schema) {
+    this.schema = schema;
+    const defs = schema.$defs || {};
+    this.defs = defs;
+    const choices = (def) => (def?.oneOf || []).map((c) => ({ name: c.const, label: c.title || c.const, help: c.description || '' }));
+    this.kinds = choices(defs.kind);
+    this.modes = choices(defs.mode);
+    this.variants = new Map();
+    for (const v of defs.exercise?.oneOf || []) {
+      this.variants.set(`${v.properties.kind.const}/${v.properties.mode.const}`, v);
+    }
+  }
+
+  kindLabel(kind) { return this.kinds.find((k) => k.name === kind)?.label || kind; }
+  modeLabel(mode) { return this.modes.find((m) => m.name === mode)?.label || mode; }
+
+  /** The modes an exercise of `kind` may run in (a fork is never passive). */
+  modesFor(kind) { return this.modes.map((m) => m.name).filter((m) => this.variants.has(`${kind}/${m}`)); }
+
+  /** Every field an exercise of this kind and mode takes, in the server's order (kind and mode left out). */
+  fields(kind, mode) {
+    const v = this.variants.get(`${kind}/${mode}`);
+    if (!v) return [];
+    const required = new Set(v.required || []);
+    const out = [];
+    for (const [key, prop] of Object.entries(v.properties)) {
+      if (key === 'kind' || key === 'mode') continue;
+      // The field's definition, with the default of this mode where it has one (the time map).
+      const def = { ...(this.defs[refName(prop)] || {}) };
+      if (prop.default !== undefined) def.default = prop.default;
+      const spec = fieldSpec(key, def, required.has(key));
+      if (spec.type === 'time_map') spec.choices = prop.properties?.kind?.enum || [];
+      out.push(spec);
+    }
+    return out;
+  }
+
+  /** The field groups an exercise of this kind and mode takes: [{title, fields: [...]}]. */
+  fieldGroups(kind, mode) {
+    const fields = this.fields(kind, mode);
+    return GROUPS.map((g) => ({ title: g === 'mode' ? this.modeLabel(mode) : GROUP_TITLES[g], fields: fields.filter((f) => f.group === g) }))
+      .filter((g) => g.fields.length);
+  }
+
+  /** The JSON keys an exercise of this kind and mode may have. */
+  allowedKeys(kind, mode) { return new Set(['kind', 'mode', ...this.fields(kind, mode).map((f) => f.key)]); }
+
+  /** The time maps a mode allows (its first is the default). */
+  timeMapsFor(mode) {
+    const kind = this.kinds[0]?.name;
+    const field = this.fields(kind, mode).find((f) => f.type === 'time_map');
+    const choices = field?.choices || [];
+    const first = field?.default?.kind;
+    return first ? [first, ...choices.filter((c) => c !== first)] : choices;
+  }
+
+  /** The plan's own fields (force_cap_n), exercises left out. */
+  planFields() {
+    const required = new Set(this.schema.required || []);
+    return Object.entries(this.schema.properties || {}).filter(([k]) => k !== 'exercises')
+      .map(([k, def]) => fieldSpec(k, def, required.has(k)));
+  }
+
+  /** The fields of a superposition's part and of an intercept's launch. */
+  partFields() { return this.objectFields('part'); }
+  launchFields() { return this.objectFields('launch'); }
+
+  objectFields(name) {
+    const def = this.defs[name] || {};
+    const required = new Set(def.required || []);
+    return Object.entries(def.properties || {}).map(([k, d]) => fieldSpec(k, d, required.has(k)));
+  }
+
+  /** A new exercise of `kind`: its required fields filled with a first value. */
+  newExercise(kind = this.kinds[0]?.name, mode) {
+    const modes = this.modesFor(kind);
+    const m = mode && modes.includes(mode) ? mode : modes[0];
+    return this.conform({ kind, mode: m }, kind, m);
+  }
+
+  /**
+   * The exercise changed to `kind` and `mode`: keeps the fields both share, drops the others, and
+   * fills the new kind's required ones (a point list carries over when it has enough points).
+   */
+  conform(ex, kind, mode) {
+    const fields = this.fields(kind, mode);
+    const keep = this.allowedKeys(kind, mode);
+    const out = { kind, mode };
+    for (const [k, v] of Object.entries(ex)) if (keep.has(k) && k !== 'kind' && k !== 'mode') out[k] = v;
+    const timeMap = fields.find((f) => f.type === 'time_map');
+    if (out.time_map && !(timeMap?.choices || []).includes(out.time_map.kind)) delete out.time_map;
+    for (const f of fields) {
+      if (f.type === 'points' && Array.isArray(out[f.key]) && out[f.key].length < (f.min || 0)) delete out[f.key];
+      if (f.required && out[f.key] === undefined && f.initial !== undefined) out[f.key] = structuredClone(f.initial);
+    }
+    // A superposition moves on by later parts or by a target switch: parts unless it switches.
+    const parts = fields.find((f) => f.type === 'parts');
+    if (parts && out.parts === undefined && out.switch_at_s === undefined && out.new_target === undefined) {
+      out.parts = structuredClone(parts.initial);
+    }
+    return out;
+  }
+}
+
+/** Fetches the schema once (api.planSchema) and reads it. */
+let loading = null;
+export function loadPlanFields(api) {
+  if (!loading) loading = api.planSchema().then((schema) => new PlanFields(schema)).catch((err) => { loading = null; throw err; });
+  return loading;
+}
