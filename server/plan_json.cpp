@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <optional>
-#include <type_traits>
 #include <utility>
-#include <variant>
 #include <vector>
 
 #include "engine/core/number_text.hpp"
@@ -21,21 +19,6 @@ using engine::Exercise;
 using engine::ExerciseKind;
 using engine::number_text;
 using engine::TherapyMode;
-
-template <class T, class Variant>
-struct is_alternative;
-template <class T, class... Ts>
-struct is_alternative<T, std::variant<Ts...>> : std::bool_constant<(std::is_same_v<T, Ts> || ...)> {
-};
-
-// The field's member as a `T` (e.g. double Exercise::*), or null.
-template <class T>
-const T* member_as(const PlanField& field) {
-  if constexpr (is_alternative<T, PlanFieldMember>::value)
-    return std::get_if<T>(&field.member);
-  else
-    return nullptr;
-}
 
 const PlanField& exercise_field(std::string_view name) {
   for (const PlanField& f : exercise_fields())

@@ -404,7 +404,8 @@ const std::vector<PlanField> kPartFields = {
      .member = &engine::SuperpositionPart::duration_s,
      .min = 0.2,
      .max = 30.0,
-     .step = 0.1},
+     .step = 0.1,
+     .default_field = "duration_s"},
 };
 
 const std::vector<PlanField> kLaunchFields = {
@@ -424,28 +425,18 @@ const std::vector<PlanField> kLaunchFields = {
      .required = true},
 };
 
-json number_json(double v) {
-  return json(v);
-}
-
 json point_json(const Eigen::Vector3d& p) {
   return json::array({p.x(), p.y(), p.z()});
 }
 
+// The field's member in a default-constructed Owner, null for a field of another struct.
 template <class Owner>
-json member_default(const PlanFieldMember& member) {
+json member_default(const PlanField& field) {
   const Owner owner{};
-  if (auto m = std::get_if<double Owner::*>(&member)) return number_json(owner.**m);
-  if (auto m = std::get_if<Eigen::Vector3d Owner::*>(&member)) return point_json(owner.**m);
-  return nullptr;
-}
-
-json exercise_member_default(const PlanField& field) {
-  const Exercise e{};
-  if (auto m = std::get_if<double Exercise::*>(&field.member)) return e.**m;
-  if (auto m = std::get_if<int Exercise::*>(&field.member)) return e.**m;
-  if (auto m = std::get_if<bool Exercise::*>(&field.member)) return e.**m;
-  if (auto m = std::get_if<Eigen::Vector3d Exercise::*>(&field.member)) return point_json(e.**m);
+  if (auto m = member_as<double Owner::*>(field)) return owner.**m;
+  if (auto m = member_as<int Owner::*>(field)) return owner.**m;
+  if (auto m = member_as<bool Owner::*>(field)) return owner.**m;
+  if (auto m = member_as<Eigen::Vector3d Owner::*>(field)) return point_json(owner.**m);
   return nullptr;
 }
 
@@ -476,23 +467,16 @@ bool takes_field(const PlanField& field, ExerciseKind kind, TherapyMode mode) {
 }
 
 nlohmann::json field_default(const PlanField& field, TherapyMode mode) {
-  if (field.required) return nullptr;
-  json j = nullptr;
-  if (field.type == PlanFieldType::time_map) {
-    j = time_map_json(engine::default_time_map(mode));
-  } else if (field.name == "mode") {
-    j = std::string(engine::to_string(Exercise{}.mode));
-  } else if (std::holds_alternative<double engine::Plan::*>(field.member)) {
-    j = engine::Plan{}.*std::get<double engine::Plan::*>(field.member);
-  } else if (std::holds_alternative<double engine::SuperpositionPart::*>(field.member) ||
-             std::holds_alternative<Eigen::Vector3d engine::SuperpositionPart::*>(field.member)) {
-    j = member_default<engine::SuperpositionPart>(field.member);
-  } else if (std::holds_alternative<Eigen::Vector3d engine::BallConfig::*>(field.member)) {
-    j = member_default<engine::BallConfig>(field.member);
-  } else {
-    j = exercise_member_default(field);
+  if (field.required || !field.default_field.empty()) return nullptr;
+  if (field.type == PlanFieldType::time_map)
+    return nlohmann::json(time_map_json(engine::default_time_map(mode)));
+  if (field.name == "mode") return std::string(engine::to_string(Exercise{}.mode));
+  for (json d : {member_default<Exercise>(field), member_default<engine::Plan>(field),
+                 member_default<engine::SuperpositionPart>(field),
+                 member_default<engine::BallConfig>(field)}) {
+    if (!d.is_null()) return nlohmann::json(d);
   }
-  return nlohmann::json(j);
+  return nullptr;
 }
 
 }  // namespace bead::server

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -73,9 +74,15 @@ struct PlanField {
   std::string_view lower_limit_note;
   // A first value for a new exercise's required field (JSON text).
   std::string_view example;
+  // The exercise's field whose value is this one's default (a part's duration_s), if any.
+  std::string_view default_field;
   // Read but written as another field: target switching is written as its one part.
   bool written = true;
 };
+
+// The field's member as a `T` (e.g. double engine::Exercise::*), or null.
+template <class T>
+const T* member_as(const PlanField& field);
 
 // Bit of `kind` in PlanField::kinds.
 constexpr std::uint8_t kind_bit(engine::ExerciseKind kind) {
@@ -112,5 +119,19 @@ nlohmann::json field_default(const PlanField& field, engine::TherapyMode mode);
 // help ("description"), unit ("x-unit"), form group ("x-group") and step ("x-step"); one
 // variant per exercise kind and mode.
 const nlohmann::ordered_json& plan_json_schema();
+
+template <class T, class Variant>
+struct is_plan_field_member;
+template <class T, class... Ts>
+struct is_plan_field_member<T, std::variant<Ts...>>
+    : std::bool_constant<(std::is_same_v<T, Ts> || ...)> {};
+
+template <class T>
+const T* member_as(const PlanField& field) {
+  if constexpr (is_plan_field_member<T, PlanFieldMember>::value)
+    return std::get_if<T>(&field.member);
+  else
+    return nullptr;
+}
 
 }  // namespace bead::server

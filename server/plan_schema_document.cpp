@@ -1,6 +1,7 @@
 // plan_json_schema(): the field tables of plan_schema.cpp as a JSON Schema (draft 2020-12).
 #include <string>
 
+#include "engine/core/enum_names.hpp"
 #include "server/plan_schema.hpp"
 
 namespace bead::server {
@@ -14,21 +15,8 @@ using json = nlohmann::ordered_json;
 constexpr TimeMapKind kTimeMapKinds[] = {TimeMapKind::linear, TimeMapKind::quadratic,
                                          TimeMapKind::progress};
 
-std::string_view group_name(PlanFieldGroup group) {
-  switch (group) {
-    case PlanFieldGroup::exercise:
-      return "exercise";
-    case PlanFieldGroup::where:
-      return "where";
-    case PlanFieldGroup::timing:
-      return "timing";
-    case PlanFieldGroup::mode:
-      return "mode";
-    case PlanFieldGroup::guidance:
-      return "guidance";
-  }
-  return "exercise";
-}
+constexpr engine::EnumNames<PlanFieldGroup, 5> kGroups{
+    {"exercise", "where", "timing", "mode", "guidance"}};
 
 // The name of the field's definition: its name, or with its kind when two kinds' fields share
 // the name (a point-to-point's targets and a fork's).
@@ -64,14 +52,14 @@ json value_schema(const PlanField& field) {
               {"minItems", field.min},
               {"maxItems", field.max}};
     case PlanFieldType::time_map:
-      return {{"$ref", ref("time_map")}};
+      return {{"$ref", ref("time_map_spec")}};
     case PlanFieldType::parts:
       return {{"type", "array"},
               {"items", {{"$ref", ref("part")}}},
               {"minItems", field.min},
               {"maxItems", field.max}};
     case PlanFieldType::launch:
-      return {{"$ref", ref("launch")}};
+      return {{"$ref", ref("launch_spec")}};
     case PlanFieldType::exercises:
       return {{"type", "array"},
               {"items", {{"$ref", ref("exercise")}}},
@@ -89,9 +77,10 @@ json field_schema(const PlanField& field, TherapyMode mode = TherapyMode::passiv
   j["title"] = field.label;
   j["description"] = field.help;
   if (!field.unit.empty()) j["x-unit"] = field.unit;
-  if (field.group != PlanFieldGroup::exercise) j["x-group"] = group_name(field.group);
+  if (field.group != PlanFieldGroup::exercise) j["x-group"] = kGroups.name(field.group);
   if (field.step > 0.0) j["x-step"] = field.step;
   if (const auto d = field_default(field, mode); !d.is_null()) j["default"] = json(d);
+  if (!field.default_field.empty()) j["x-default-field"] = field.default_field;
   if (!field.example.empty()) j["examples"] = json::array({json::parse(field.example)});
   return j;
 }
@@ -186,9 +175,10 @@ json build_schema() {
                    {"description",
                     "[x, y, z] from the centre of the workspace: x forward, y to "
                     "the left, z up"}};
-  defs["time_map"] = time_map_schema();
+  // The shapes fields share; each field's own definition is under its name.
+  defs["time_map_spec"] = time_map_schema();
   defs["part"] = object_schema(part_fields());
-  defs["launch"] = object_schema(launch_fields());
+  defs["launch_spec"] = object_schema(launch_fields());
   std::vector<std::pair<std::string_view, PlanChoice>> kinds, modes;
   for (ExerciseKind k : kExerciseKinds) kinds.emplace_back(engine::to_string(k), kind_choice(k));
   for (TherapyMode m : kTherapyModes) modes.emplace_back(engine::to_string(m), mode_choice(m));

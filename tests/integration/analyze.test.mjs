@@ -109,4 +109,32 @@ describe('bead reanalyze', () => {
     assert.equal(missing.status, 2);
     assert.ok(missing.stderr.includes('cannot open'), missing.stderr);
   });
+
+  test('lays the plans out for the device file the server runs with (--device)', async () => {
+    const dbPath = path.join(tmp.dir, 'device.db');
+    const server = await startServer({ dbPath, dir: tmp.dir });
+    let id;
+    try {
+      const patient = await createPatient(server);
+      // The patient initiates with 3 N (the default force_threshold_n), below the default device's cap.
+      const plan = { exercises: [{ kind: 'point_to_point', mode: 'active_assisted', targets: [[0.1, 0, 0]], initiation_timeout_s: 0.5 }] };
+      id = (await createSession(server, patient.id, { plan })).id;
+      await command(server, id, 'start');
+      await waitForState(server, id, 'completed', 30_000);
+    } finally {
+      await server.stop();
+    }
+    const device = path.join(tmp.dir, 'device.json');
+    fs.writeFileSync(device, JSON.stringify({ force_cap_n: 2 }));
+    const capped = runBead(['reanalyze', '--db', dbPath, '--all', '--device', device]);
+    assert.equal(capped.status, 1, `a device whose cap is below the plan's threshold: ${capped.stdout} ${capped.stderr}`);
+    assert.match(capped.stderr, new RegExp(`session ${id}: .*force_threshold_n.*the device's cap`), capped.stderr);
+    fs.writeFileSync(device, JSON.stringify({ virtual_mass_kg: -2 }));
+    const bad = runBead(['reanalyze', '--db', dbPath, '--device', device]);
+    assert.equal(bad.status, 2);
+    assert.ok(bad.stderr.includes('device.virtual_mass_kg'), bad.stderr);
+    const fine = runBead(['reanalyze', '--db', dbPath, '--all']);
+    assert.equal(fine.status, 0, fine.stderr);
+    assert.match(fine.stdout, /of 1 session\(s\)/, fine.stdout);
+  });
 });

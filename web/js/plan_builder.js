@@ -232,7 +232,7 @@ export class PlanBuilder {
     });
     const chooser = el('label', {}, el('span', { class: 'pb-label' }, 'The reach goes on by'), form);
     if (switching) {
-      return el('div', { class: 'pb-field pb-list', dataset: { field: `${base}.switch` } }, chooser,
+      return el('div', { class: 'pb-field pb-list', dataset: { testid: 'pb-switch' } }, chooser,
         this.numberInput(switchAt, ex.switch_at_s, (v) => { if (v === undefined) delete ex.switch_at_s; else ex.switch_at_s = v; }, `${base}.switch_at_s`),
         this.pointField(newTarget, ex.new_target, (p) => { ex.new_target = p; }, `${base}.new_target`));
     }

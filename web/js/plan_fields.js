@@ -12,7 +12,9 @@ const refName = (schema) => (schema && typeof schema.$ref === 'string' ? schema.
 /** The builder's type of a field schema: number | integer | bool | point | points | time_map | parts | launch. */
 function fieldType(def) {
   const ref = refName(def);
-  if (ref === 'point' || ref === 'time_map' || ref === 'launch') return ref;
+  if (ref === 'point') return 'point';
+  if (ref === 'time_map_spec') return 'time_map';
+  if (ref === 'launch_spec') return 'launch';
   if (def.type === 'boolean') return 'bool';
   if (def.type === 'number' || def.type === 'integer') return def.type;
   if (def.type === 'array') {
@@ -110,7 +112,7 @@ export class PlanFields {
 
   /** The fields of a superposition's part and of an intercept's launch. */
   partFields() { return this.objectFields('part'); }
-  launchFields() { return this.objectFields('launch'); }
+  launchFields() { return this.objectFields('launch_spec'); }
 
   objectFields(name) {
     const def = this.defs[name] || {};
