@@ -57,21 +57,22 @@ bool read_member(JsonReader& r, const PlanField& f, Owner& owner) {
   const bool required = f.required;
   if (auto m = member_as<double Owner::*>(f)) {
     if (refuse_not_above_zero(r, f)) return true;
-    owner.** m = r.number(f.name, required ? std::nullopt : std::optional(owner.**m), f.min, f.max);
+    owner.*(*m) =
+        r.number(f.name, required ? std::nullopt : std::optional(owner.*(*m)), f.min, f.max);
     return true;
   }
   if (auto m = member_as<int Owner::*>(f)) {
-    owner.** m = static_cast<int>(
-        r.integer(f.name, required ? std::nullopt : std::optional<long long>(owner.**m),
+    owner.*(*m) = static_cast<int>(
+        r.integer(f.name, required ? std::nullopt : std::optional<long long>(owner.*(*m)),
                   static_cast<long long>(f.min), static_cast<long long>(f.max)));
     return true;
   }
   if (auto m = member_as<bool Owner::*>(f)) {
-    owner.** m = r.boolean(f.name, required ? std::nullopt : std::optional(owner.**m));
+    owner.*(*m) = r.boolean(f.name, required ? std::nullopt : std::optional(owner.*(*m)));
     return true;
   }
   if (auto m = member_as<Eigen::Vector3d Owner::*>(f)) {
-    owner.** m = r.point(f.name, required ? std::nullopt : std::optional(owner.**m));
+    owner.*(*m) = r.point(f.name, required ? std::nullopt : std::optional(owner.*(*m)));
     return true;
   }
   return false;
@@ -79,11 +80,11 @@ bool read_member(JsonReader& r, const PlanField& f, Owner& owner) {
 
 template <class Owner>
 void write_member(nlohmann::json& j, const PlanField& f, const Owner& owner) {
-  if (auto m = member_as<double Owner::*>(f)) j[std::string(f.name)] = owner.**m;
-  if (auto m = member_as<int Owner::*>(f)) j[std::string(f.name)] = owner.**m;
-  if (auto m = member_as<bool Owner::*>(f)) j[std::string(f.name)] = owner.**m;
+  if (auto m = member_as<double Owner::*>(f)) j[std::string(f.name)] = owner.*(*m);
+  if (auto m = member_as<int Owner::*>(f)) j[std::string(f.name)] = owner.*(*m);
+  if (auto m = member_as<bool Owner::*>(f)) j[std::string(f.name)] = owner.*(*m);
   if (auto m = member_as<Eigen::Vector3d Owner::*>(f))
-    j[std::string(f.name)] = point_to_json(owner.**m);
+    j[std::string(f.name)] = point_to_json(owner.*(*m));
 }
 
 template <class Owner>

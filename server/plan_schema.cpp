@@ -2,14 +2,16 @@
 
 #include <string>
 
+#include "server/json_reader.hpp"
+#include "server/trajectory_json.hpp"
+
 namespace bead::server {
 namespace {
 
 using engine::Exercise;
 using engine::ExerciseKind;
 using engine::TherapyMode;
-using engine::TimeMapKind;
-using json = nlohmann::ordered_json;
+using nlohmann::json;
 
 constexpr std::uint8_t kPointToPoint = kind_bit(ExerciseKind::point_to_point);
 constexpr std::uint8_t kUpAndOver = kind_bit(ExerciseKind::up_and_over);
@@ -425,25 +427,15 @@ const std::vector<PlanField> kLaunchFields = {
      .required = true},
 };
 
-json point_json(const Eigen::Vector3d& p) {
-  return json::array({p.x(), p.y(), p.z()});
-}
-
 // The field's member in a default-constructed Owner, null for a field of another struct.
 template <class Owner>
 json member_default(const PlanField& field) {
   const Owner owner{};
-  if (auto m = member_as<double Owner::*>(field)) return owner.**m;
-  if (auto m = member_as<int Owner::*>(field)) return owner.**m;
-  if (auto m = member_as<bool Owner::*>(field)) return owner.**m;
-  if (auto m = member_as<Eigen::Vector3d Owner::*>(field)) return point_json(owner.**m);
+  if (auto m = member_as<double Owner::*>(field)) return owner.*(*m);
+  if (auto m = member_as<int Owner::*>(field)) return owner.*(*m);
+  if (auto m = member_as<bool Owner::*>(field)) return owner.*(*m);
+  if (auto m = member_as<Eigen::Vector3d Owner::*>(field)) return point_to_json(owner.*(*m));
   return nullptr;
-}
-
-json time_map_json(const engine::TimeMapSpec& map) {
-  json j = {{"kind", engine::to_string(map.kind)}};
-  if (map.kind == TimeMapKind::quadratic) j["b_per_s"] = map.b_per_s;
-  return j;
 }
 
 }  // namespace
@@ -469,12 +461,12 @@ bool takes_field(const PlanField& field, ExerciseKind kind, TherapyMode mode) {
 nlohmann::json field_default(const PlanField& field, TherapyMode mode) {
   if (field.required || !field.default_field.empty()) return nullptr;
   if (field.type == PlanFieldType::time_map)
-    return nlohmann::json(time_map_json(engine::default_time_map(mode)));
+    return time_map_to_json(engine::default_time_map(mode));
   if (field.name == "mode") return std::string(engine::to_string(Exercise{}.mode));
-  for (json d : {member_default<Exercise>(field), member_default<engine::Plan>(field),
-                 member_default<engine::SuperpositionPart>(field),
-                 member_default<engine::BallConfig>(field)}) {
-    if (!d.is_null()) return nlohmann::json(d);
+  for (const json& d : {member_default<Exercise>(field), member_default<engine::Plan>(field),
+                        member_default<engine::SuperpositionPart>(field),
+                        member_default<engine::BallConfig>(field)}) {
+    if (!d.is_null()) return d;
   }
   return nullptr;
 }
