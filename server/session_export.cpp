@@ -176,6 +176,13 @@ Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_pa
                                                         const ExportRequest& request,
                                                         const engine::RobotConfig& robot,
                                                         bool read_only) {
+  PlanCache plans(robot, 1);
+  return open_session_export(db_path, request, plans, read_only);
+}
+
+Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_path,
+                                                        const ExportRequest& request,
+                                                        PlanCache& plans, bool read_only) {
   Result<db::Store> store = Error{"db_error", "not opened", ""};
   if (read_only) {
     auto database = db::Database::open_existing_read_only(db_path);
@@ -219,7 +226,7 @@ Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_pa
   for (const auto name : telemetry_columns()) columns.push_back(std::string(name));
   // The document up to the telemetry rows, written member by member so that the samples
   // come last and their array can be left open for the rows.
-  const auto plan = PlanCache(robot, 1).get(session->plan_id, session->plan_json);
+  const auto plan = plans.get(session->plan_id, session->plan_json);
   const engine::MovementSchedule* schedule = schedule_of(plan);
   std::string head = "{\"format\":\"bead-session-export\",\"version\":1,\"session\":" +
                      dump_json(stored_session_json(*session, schedule)) +

@@ -17,6 +17,7 @@
 #include "engine/core/result.hpp"
 #include "engine/sim/robot_config.hpp"
 #include "server/body_stream.hpp"
+#include "server/plan_cache.hpp"
 
 namespace bead::server {
 
@@ -42,6 +43,11 @@ std::string export_content_type(const ExportRequest& request);
 // Opens `db_path` with a connection of its own and reads the session ("not_found", field "id",
 // when there is none) and what is small; the telemetry follows as the stream is read.
 // `read_only`: the file must exist and is never migrated or written (`bead export`).
+// The session's plan comes from `plans` (or is loaded for `robot`).
+engine::Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_path,
+                                                                const ExportRequest& request,
+                                                                PlanCache& plans,
+                                                                bool read_only = false);
 engine::Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_path,
                                                                 const ExportRequest& request,
                                                                 const engine::RobotConfig& robot,

@@ -204,6 +204,12 @@ std::string session_report_html(const SessionReportInput& in) {
 
 Result<std::string> render_session_report(const std::string& db_path, std::int64_t session_id,
                                           const engine::RobotConfig& robot) {
+  PlanCache plans(robot, 1);
+  return render_session_report(db_path, session_id, plans);
+}
+
+Result<std::string> render_session_report(const std::string& db_path, std::int64_t session_id,
+                                          PlanCache& plans) {
   auto store = db::Store::open(db_path);
   if (!store) return store.error();
   auto session = store->get_session(session_id);
@@ -217,7 +223,7 @@ Result<std::string> render_session_report(const std::string& db_path, std::int64
   auto telemetry = digest_telemetry(*store, session_id);
   if (!telemetry) return telemetry.error();
 
-  const auto plan = PlanCache(robot, 1).get(session->plan_id, session->plan_json);
+  const auto plan = plans.get(session->plan_id, session->plan_json);
   const engine::MovementSchedule* schedule = schedule_of(plan);
   SessionReportInput in;
   in.session = stored_session_json(*session, schedule);

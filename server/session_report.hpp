@@ -12,6 +12,7 @@
 #include "db/store.hpp"
 #include "engine/core/result.hpp"
 #include "engine/sim/robot_config.hpp"
+#include "server/plan_cache.hpp"
 
 namespace bead::server {
 
@@ -38,7 +39,10 @@ struct SessionReportInput {
 
 std::string session_report_html(const SessionReportInput& input);
 
-// Gathers the input from the database (a connection of its own) and renders the report.
+// Gathers the input from the database (a connection of its own) and renders the report, with
+// the session's plan from `plans` (or loaded for `robot`).
+engine::Result<std::string> render_session_report(const std::string& db_path,
+                                                  std::int64_t session_id, PlanCache& plans);
 engine::Result<std::string> render_session_report(const std::string& db_path,
                                                   std::int64_t session_id,
                                                   const engine::RobotConfig& robot);

@@ -697,12 +697,12 @@ Result<json> SessionService::trial_path(std::int64_t id, std::int64_t index,
 
 Result<std::unique_ptr<BodyStream>> SessionService::export_session(const ExportRequest& request) {
   settle(request.session_id);
-  return open_session_export(config_.db_path, request, config_.session.robot);
+  return open_session_export(config_.db_path, request, plans_);
 }
 
 Result<std::string> SessionService::session_report(std::int64_t id) {
   settle(id);
-  return render_session_report(config_.db_path, id, config_.session.robot);
+  return render_session_report(config_.db_path, id, plans_);
 }
 
 Result<std::string> SessionService::patient_report(std::int64_t patient_id) {
