@@ -38,10 +38,11 @@ std::string ref(const std::string& definition) {
 json value_schema(const PlanField& field) {
   switch (field.type) {
     case PlanFieldType::number:
+      return {{"type", "number"}, {"minimum", field.min}, {"maximum", field.max}};
     case PlanFieldType::integer:
-      return {{"type", field.type == PlanFieldType::number ? "number" : "integer"},
-              {"minimum", field.min},
-              {"maximum", field.max}};
+      return {{"type", "integer"},
+              {"minimum", static_cast<long long>(field.min)},
+              {"maximum", static_cast<long long>(field.max)}};
     case PlanFieldType::boolean:
       return {{"type", "boolean"}};
     case PlanFieldType::point:
@@ -49,22 +50,22 @@ json value_schema(const PlanField& field) {
     case PlanFieldType::points:
       return {{"type", "array"},
               {"items", {{"$ref", ref("point")}}},
-              {"minItems", field.min},
-              {"maxItems", field.max}};
+              {"minItems", static_cast<std::size_t>(field.min)},
+              {"maxItems", static_cast<std::size_t>(field.max)}};
     case PlanFieldType::time_map:
       return {{"$ref", ref("time_map_spec")}};
     case PlanFieldType::parts:
       return {{"type", "array"},
               {"items", {{"$ref", ref("part")}}},
-              {"minItems", field.min},
-              {"maxItems", field.max}};
+              {"minItems", static_cast<std::size_t>(field.min)},
+              {"maxItems", static_cast<std::size_t>(field.max)}};
     case PlanFieldType::launch:
       return {{"$ref", ref("launch_spec")}};
     case PlanFieldType::exercises:
       return {{"type", "array"},
               {"items", {{"$ref", ref("exercise")}}},
-              {"minItems", field.min},
-              {"maxItems", field.max}};
+              {"minItems", static_cast<std::size_t>(field.min)},
+              {"maxItems", static_cast<std::size_t>(field.max)}};
     case PlanFieldType::choice:
       break;
   }
