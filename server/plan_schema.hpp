@@ -53,12 +53,12 @@ using TakesField = bool (*)(engine::ExerciseKind, engine::TherapyMode);
 
 struct PlanField {
   std::string_view name;
-  PlanFieldType type;
+  PlanFieldType type = PlanFieldType::number;
   PlanFieldGroup group = PlanFieldGroup::exercise;
-  std::string_view label;  // a form's label
-  std::string_view unit;   // "s", "N/m", … ("" for none)
-  std::string_view help;   // what it does, in a therapist's words
-  PlanFieldMember member;
+  std::string_view label{};  // a form's label
+  std::string_view unit{};   // "s", "N/m", … ("" for none)
+  std::string_view help{};   // what it does, in a therapist's words
+  PlanFieldMember member{};
   bool required = false;
   double min = 0.0;  // numbers: the range; lists: the number of entries
   double max = 0.0;
@@ -68,14 +68,14 @@ struct PlanField {
   std::uint8_t kinds = 0;
   TakesField takes = nullptr;
   // Who takes it, for an unknown-field message ("for mode \"active\""); "" for no hint.
-  std::string_view for_whom;
+  std::string_view for_whom{};
   // Why the range's lower end is what it is, for a value at or below 0 (a number) or a list
   // shorter than min.
-  std::string_view lower_limit_note;
+  std::string_view lower_limit_note{};
   // A first value for a new exercise's required field (JSON text).
-  std::string_view example;
+  std::string_view example{};
   // The exercise's field whose value is this one's default (a part's duration_s), if any.
-  std::string_view default_field;
+  std::string_view default_field{};
   // Read but written as another field: target switching is written as its one part.
   bool written = true;
 };

@@ -31,7 +31,7 @@ std::string definition_name(const PlanField& field) {
   return std::string(field.name);
 }
 
-std::string ref(const std::string& definition) {
+std::string def_ref(const std::string& definition) {
   return "#/$defs/" + definition;
 }
 
@@ -46,24 +46,24 @@ json value_schema(const PlanField& field) {
     case PlanFieldType::boolean:
       return {{"type", "boolean"}};
     case PlanFieldType::point:
-      return {{"$ref", ref("point")}};
+      return {{"$ref", def_ref("point")}};
     case PlanFieldType::points:
       return {{"type", "array"},
-              {"items", {{"$ref", ref("point")}}},
+              {"items", {{"$ref", def_ref("point")}}},
               {"minItems", static_cast<std::size_t>(field.min)},
               {"maxItems", static_cast<std::size_t>(field.max)}};
     case PlanFieldType::time_map:
-      return {{"$ref", ref("time_map_spec")}};
+      return {{"$ref", def_ref("time_map_spec")}};
     case PlanFieldType::parts:
       return {{"type", "array"},
-              {"items", {{"$ref", ref("part")}}},
+              {"items", {{"$ref", def_ref("part")}}},
               {"minItems", static_cast<std::size_t>(field.min)},
               {"maxItems", static_cast<std::size_t>(field.max)}};
     case PlanFieldType::launch:
-      return {{"$ref", ref("launch_spec")}};
+      return {{"$ref", def_ref("launch_spec")}};
     case PlanFieldType::exercises:
       return {{"type", "array"},
-              {"items", {{"$ref", ref("exercise")}}},
+              {"items", {{"$ref", def_ref("exercise")}}},
               {"minItems", static_cast<std::size_t>(field.min)},
               {"maxItems", static_cast<std::size_t>(field.max)}};
     case PlanFieldType::choice:
@@ -140,11 +140,11 @@ json variant_schema(ExerciseKind kind, TherapyMode mode) {
       json allowed = json::array();
       for (TimeMapKind k : kTimeMapKinds)
         if (engine::mode_allows_time_map(mode, k)) allowed.push_back(engine::to_string(k));
-      properties[name] = {{"$ref", ref(definition_name(f))},
+      properties[name] = {{"$ref", def_ref(definition_name(f))},
                           {"default", json(field_default(f, mode))},
                           {"properties", {{"kind", {{"enum", std::move(allowed)}}}}}};
     } else {
-      properties[name] = {{"$ref", ref(definition_name(f))}};
+      properties[name] = {{"$ref", def_ref(definition_name(f))}};
     }
     if (f.required && name != "kind") required.push_back(name);
   }
