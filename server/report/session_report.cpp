@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "engine/therapy/movement_schedule.hpp"
-#include "server/json/plan_json.hpp"
+#include "server/json/plan_cache.hpp"
 #include "server/json/record_json.hpp"
 #include "server/report/html_text.hpp"
 #include "server/report/report_page.hpp"
@@ -204,6 +204,12 @@ std::string session_report_html(const SessionReportInput& in) {
 
 Result<std::string> render_session_report(const std::string& db_path, std::int64_t session_id,
                                           const engine::RobotConfig& robot) {
+  PlanCache plans(robot, 1);
+  return render_session_report(db_path, session_id, plans);
+}
+
+Result<std::string> render_session_report(const std::string& db_path, std::int64_t session_id,
+                                          PlanCache& plans) {
   auto store = db::Store::open(db_path);
   if (!store) return store.error();
   auto session = store->get_session(session_id);
@@ -217,17 +223,18 @@ Result<std::string> render_session_report(const std::string& db_path, std::int64
   auto telemetry = digest_telemetry(*store, session_id);
   if (!telemetry) return telemetry.error();
 
+  const auto plan = plans.get(session->plan_id, session->plan_json);
+  const engine::MovementSchedule* schedule = schedule_of(plan);
   SessionReportInput in;
-  in.session = stored_session_json(*session, robot);
+  in.session = stored_session_json(*session, schedule);
   in.patient = patient_json(*patient);
   in.trials = json::array();
   for (const auto& row : *trials) in.trials.push_back(trial_row_json(row));
   in.events = json::array();
   for (const auto& row : *events) in.events.push_back(event_row_json(row));
   in.telemetry = std::move(*telemetry);
-  if (auto plan = plan_from_json(in.session.at("plan"), "plan", robot)) {
-    const auto schedule = engine::MovementSchedule::from_plan(*plan, robot);
-    for (const auto& m : schedule.movements) {
+  if (schedule) {
+    for (const auto& m : schedule->movements) {
       for (std::size_t o = 0; o < m.option_count(); ++o) {
         const auto& path = m.option_path(o);
         std::vector<Eigen::Vector3d> points;

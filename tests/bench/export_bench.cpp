@@ -1,5 +1,5 @@
 // Export rate: a stored 10-minute session (600,000 samples at 1 kHz) read back as the telemetry
-// CSV and as the JSON export through server/session_export (what GET .../export streams),
+// CSV and as the JSON export through server/report/session_export (what GET .../export streams),
 // beside the bare read of the same samples with db::Store::for_each_sample, in one run.
 // Run: build/tests/bench/export_bench [samples]
 #include <chrono>

@@ -1,5 +1,5 @@
-// The per-client connection cap: the counter (server/connection_limit) and the Listener's use of
-// it over real connections, HTTP and WebSocket.
+// The per-client connection cap: the counter (server/http/connection_limit) and the Listener's use
+// of it over real connections, HTTP and WebSocket.
 #include "server/http/connection_limit.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The security headers (server/security_headers): the policy itself, and that every kind of
+// The security headers (server/http/security_headers): the policy itself, and that every kind of
 // response of a running plain server carries it (the TLS side is in http_server_tls_test).
 #include "server/http/security_headers.hpp"
 
