@@ -7,6 +7,7 @@
 #include "db/store.hpp"
 #include "engine/core/result.hpp"
 #include "engine/device/robot_config.hpp"
+#include "server/cli/command.hpp"
 
 namespace bead::server {
 
