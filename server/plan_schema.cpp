@@ -108,8 +108,9 @@ const std::vector<PlanField> kExerciseFields = {
      .group = PlanFieldGroup::where,
      .label = "Start",
      .unit = "m",
-     .help = "Where each movement starts, from the centre of the workspace (x forward, y to "
-             "the left, z up); a later repetition first moves back here.",
+     .help = "Where each movement starts, in metres from the centre of the workspace (x toward "
+             "the robot, y to the patient's right, z up); a later repetition first moves back "
+             "here.",
      .member = &Exercise::start,
      .kinds = kPointToPoint | kSuperposition | kFork | kIntercept},
     {.name = "from",

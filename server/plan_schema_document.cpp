@@ -174,8 +174,8 @@ json build_schema() {
                    {"minItems", 3},
                    {"maxItems", 3},
                    {"description",
-                    "[x, y, z] from the centre of the workspace: x forward, y to "
-                    "the left, z up"}};
+                    "[x, y, z] in metres from the centre of the workspace: x toward the robot, "
+                    "y to the patient's right, z up"}};
   // The shapes fields share; each field's own definition is under its name.
   defs["time_map_spec"] = time_map_schema();
   defs["part"] = object_schema(part_fields());

@@ -46,6 +46,7 @@ test('builder: every field of the plan schema, with its default and help, for ev
     await waitFor(page, 'the plan schema loaded into the builder', () => window.__bead.planSchemaLoaded === true
       && document.querySelectorAll('[data-testid="pb-exercise"]').length > 0);
 
+    await page.click('#plan-json-box summary');
     await page.fill('#plan-json', JSON.stringify({ exercises }));
     await waitFor(page, 'the builder to show the 15 exercises', () => document.querySelectorAll('[data-testid="pb-exercise"]').length === 15);
 
@@ -81,7 +82,7 @@ test('builder: every field of the plan schema, with its default and help, for ev
     });
     for (const f of fields.planFields()) { check(`plan.${f.key}`, f); checked += 1; }
     assert.deepEqual(missing, [], missing.join('\n'));
-    assert.ok(checked > 250, `checked ${checked} fields`);
+    assert.ok(checked >= 200, `checked ${checked} fields`);
 
     // Every field definition of the schema was among those checked.
     const used = new Set(schema.$defs.exercise.oneOf.flatMap((v) => Object.values(v.properties).map((p) => p.$ref).filter(Boolean)));

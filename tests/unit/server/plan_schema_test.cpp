@@ -88,8 +88,9 @@ TEST(PlanSchema, TheDefaultsAreTheEngineStructs) {
   EXPECT_EQ(defs["force_threshold_n"]["default"], e.force_threshold_n);
   EXPECT_EQ(defs["movement_timeout_s"]["default"], e.movement_timeout_s);
   EXPECT_EQ(defs["start"]["default"], json::parse("[0, 0, 0]"));
-  EXPECT_EQ(defs["part"]["properties"]["duration_s"]["default"],
-            engine::SuperpositionPart{}.duration_s);
+  // A part lasts as long as the exercise's movements unless it says otherwise.
+  EXPECT_FALSE(defs["part"]["properties"]["duration_s"].contains("default"));
+  EXPECT_EQ(defs["part"]["properties"]["duration_s"]["x-default-field"], "duration_s");
   EXPECT_FALSE(defs["height_m"].contains("default")) << "a required field has no default";
 }
 
@@ -110,7 +111,9 @@ TEST(PlanSchema, ReaderWriterAndSchemaAgreeOnEveryVariant) {
       const json fallback = property.contains("default")
                                 ? property.at("default")
                                 : definition(property).value("default", json());
-      if (!fallback.is_null()) EXPECT_EQ(written.at(key), fallback) << key;
+      if (!fallback.is_null()) {
+        EXPECT_EQ(written.at(key), fallback) << key;
+      }
     }
     for (const auto& [key, value] : written.items()) got.insert(key);
     EXPECT_EQ(got, expected);
