@@ -96,6 +96,8 @@ test('builder: every field of the plan schema, with its default and help, for ev
     assert.equal(await page.getAttribute('[data-field="plan.exercises[0].corridor_m"] input', 'placeholder'), '0.02');
 
     await page.locator('#plan-builder').screenshot({ path: artifact('plan_builder.png') });
+    await first.screenshot({ path: artifact('plan_builder_active_reach.png') });
+    await page.locator('[data-testid="pb-exercise"]').nth(14).screenshot({ path: artifact('plan_builder_target_switch.png') });
     assert.deepEqual(watched.errors, [], `page errors: ${watched.errors.join('\n')}`);
     assert.deepEqual(watched.failed, [], `failed requests: ${watched.failed.join('\n')}`);
   } finally {
