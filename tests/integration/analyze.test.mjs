@@ -111,21 +111,23 @@ describe('bead reanalyze', () => {
   });
 
   test('lays the plans out for the device file the server runs with (--device)', async () => {
-    const dbPath = path.join(tmp.dir, 'device.db');
-    const server = await startServer({ dbPath, dir: tmp.dir });
+    const dir = path.join(tmp.dir, 'device');  // a first start of its own
+    fs.mkdirSync(dir);
+    const dbPath = path.join(dir, 'bead.db');
+    const server = await startServer({ dbPath, dir });
     let id;
     try {
       const patient = await createPatient(server);
-      // The patient initiates with 3 N (the default force_threshold_n), below the default device's cap.
-      const plan = { exercises: [{ kind: 'point_to_point', mode: 'active_assisted', targets: [[0.1, 0, 0]], initiation_timeout_s: 0.5 }] };
+      // The patient initiates with 8 N, below the default device's cap (100 N).
+      const plan = { exercises: [{ kind: 'point_to_point', mode: 'active_assisted', targets: [[0.1, 0, 0]], force_threshold_n: 8, initiation_timeout_s: 0.5 }] };
       id = (await createSession(server, patient.id, { plan })).id;
       await command(server, id, 'start');
       await waitForState(server, id, 'completed', 30_000);
     } finally {
       await server.stop();
     }
-    const device = path.join(tmp.dir, 'device.json');
-    fs.writeFileSync(device, JSON.stringify({ force_cap_n: 2 }));
+    const device = path.join(dir, 'device.json');
+    fs.writeFileSync(device, JSON.stringify({ force_cap_n: 6, arm: { breakaway_force_n: 5 } }));
     const capped = runBead(['reanalyze', '--db', dbPath, '--all', '--device', device]);
     assert.equal(capped.status, 1, `a device whose cap is below the plan's threshold: ${capped.stdout} ${capped.stderr}`);
     assert.match(capped.stderr, new RegExp(`session ${id}: .*force_threshold_n.*the device's cap`), capped.stderr);
