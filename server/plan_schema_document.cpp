@@ -35,6 +35,14 @@ std::string def_ref(const std::string& definition) {
   return "#/$defs/" + definition;
 }
 
+// An array of min..max entries of the shape `item`.
+json array_schema(const std::string& item, const PlanField& field) {
+  return {{"type", "array"},
+          {"items", {{"$ref", def_ref(item)}}},
+          {"minItems", static_cast<std::size_t>(field.min)},
+          {"maxItems", static_cast<std::size_t>(field.max)}};
+}
+
 json value_schema(const PlanField& field) {
   switch (field.type) {
     case PlanFieldType::number:
@@ -48,24 +56,15 @@ json value_schema(const PlanField& field) {
     case PlanFieldType::point:
       return {{"$ref", def_ref("point")}};
     case PlanFieldType::points:
-      return {{"type", "array"},
-              {"items", {{"$ref", def_ref("point")}}},
-              {"minItems", static_cast<std::size_t>(field.min)},
-              {"maxItems", static_cast<std::size_t>(field.max)}};
+      return array_schema("point", field);
     case PlanFieldType::time_map:
       return {{"$ref", def_ref("time_map_spec")}};
     case PlanFieldType::parts:
-      return {{"type", "array"},
-              {"items", {{"$ref", def_ref("part")}}},
-              {"minItems", static_cast<std::size_t>(field.min)},
-              {"maxItems", static_cast<std::size_t>(field.max)}};
+      return array_schema("part", field);
     case PlanFieldType::launch:
       return {{"$ref", def_ref("launch_spec")}};
     case PlanFieldType::exercises:
-      return {{"type", "array"},
-              {"items", {{"$ref", def_ref("exercise")}}},
-              {"minItems", static_cast<std::size_t>(field.min)},
-              {"maxItems", static_cast<std::size_t>(field.max)}};
+      return array_schema("exercise", field);
     case PlanFieldType::choice:
       break;
   }
