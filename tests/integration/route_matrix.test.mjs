@@ -2,7 +2,7 @@
 // therapist, the owning therapist, admin} → the expected status, from ONE table (ROUTES below).
 //
 // So that a new route cannot be forgotten, the table is compared both ways with
-//   - the routes the server registers (parsed from server/*.cpp: Router::add / add_public /
+//   - the routes the server registers (parsed from server/**/*.cpp: Router::add / add_public /
 //     add_websocket and the helpers add_command and add_report_route), and
 //   - the routes docs/api.md documents (every "`VERB /path`" and "`/ws/...`" mention).
 // A route in either list but not in the table fails, and so does a table route in neither.
@@ -229,7 +229,8 @@ export function routesFromSources(serverDir = path.join(REPO, 'server')) {
   const add = (method, pattern, where) => {
     if (!found.has(routeKey(method, pattern))) found.set(routeKey(method, pattern), where);
   };
-  for (const name of fs.readdirSync(serverDir).filter((f) => f.endsWith('.cpp')).sort()) {
+  const sources = fs.readdirSync(serverDir, { recursive: true }).filter((f) => f.endsWith('.cpp')).sort();
+  for (const name of sources) {
     const text = fs.readFileSync(path.join(serverDir, name), 'utf8');
     const helpers = ['add_command', 'add_report_route'].map((f) => functionBody(text, f)).filter(Boolean);
     const inHelper = (offset) => helpers.some(([a, b]) => offset >= a && offset < b);
@@ -329,10 +330,10 @@ describe('route matrix: the table lists every route, and only real ones', () => 
     }
   });
 
-  test('every route the server registers (server/*.cpp) is in the table, and every table route is registered', () => {
+  test('every route the server registers (server/**/*.cpp) is in the table, and every table route is registered', () => {
     const { routes, problems } = routesFromSources();
-    assert.ok(routes.size >= 20, `expected to find the server's routes in server/*.cpp, found ${routes.size}: ${[...routes.keys()].join(', ')}`);
-    const lines = [...problems, ...compare(tableKeys, routes, 'server/*.cpp')];
+    assert.ok(routes.size >= 20, `expected to find the server's routes in server/**/*.cpp, found ${routes.size}: ${[...routes.keys()].join(', ')}`);
+    const lines = [...problems, ...compare(tableKeys, routes, 'server/**/*.cpp')];
     assert.deepEqual(lines, [], lines.join('\n'));
   });
 
@@ -340,11 +341,8 @@ describe('route matrix: the table lists every route, and only real ones', () => 
     const tmp = makeTempDir('bead-it-matrix-src-');
     try {
       const dir = path.join(tmp.dir, 'server');
-      fs.mkdirSync(dir);
-      for (const f of fs.readdirSync(path.join(REPO, 'server')).filter((x) => x.endsWith('.cpp'))) {
-        fs.copyFileSync(path.join(REPO, 'server', f), path.join(dir, f));
-      }
-      fs.appendFileSync(path.join(dir, 'api_routes.cpp'), [
+      fs.cpSync(path.join(REPO, 'server'), dir, { recursive: true, filter: (f) => !f.endsWith('.hpp') });
+      fs.appendFileSync(path.join(dir, 'api', 'api_routes.cpp'), [
         'void more(Router& router) {',
         '  router.add(http::verb::delete_, "/api/patients/{id}", h);',
         '  router.add_public(',
