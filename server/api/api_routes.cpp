@@ -14,6 +14,7 @@
 #include "server/http/request_id.hpp"
 #include "server/json/json_reader.hpp"
 #include "server/json/plan_json.hpp"
+#include "server/json/plan_schema.hpp"
 #include "server/json/trajectory_json.hpp"
 #include "server/json/ws_command_message.hpp"
 #include "server/live/live_view_registry.hpp"
@@ -215,6 +216,12 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
   router.add(http::verb::get, "/api/demo-plan", [](const RequestContext&) {
     return json_response(http::status::ok, {{"plan", demo_plan_json()},
                                             {"patient_model", demo_patient_model_json()}});
+  });
+
+  // In the field tables' order, which the dashboard's plan form follows.
+  router.add(http::verb::get, "/api/schema/plan", [](const RequestContext&) {
+    static const std::string text = plan_json_schema().dump();
+    return text_response(http::status::ok, text, "application/schema+json");
   });
 
   router.add(http::verb::post, "/api/trajectories/preview", [](const RequestContext& c) {

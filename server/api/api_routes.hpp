@@ -14,7 +14,7 @@
 namespace bead::server {
 
 // Registers /healthz, the REST API under /api and the WebSocket /ws/sessions/{id}
-// (docs/api.md) on the router, every /api route guarded by server/access_policy.
+// (docs/api.md) on the router, every /api route guarded by server/api/access_policy.
 struct ApiRoutesConfig {
   // Reports and exports being made at once (each beyond is refused 503 busy with Retry-After
   // before any work): they hold a work pool thread for seconds, the PDFs a chromium each.
