@@ -190,14 +190,14 @@ bool runs_a_session(const server::Request& request) {
 server::Reply handle(Fixture& f, const server::Request& request) {
   switch (area_of(request.target())) {
     case Area::malformed:
-      return server::error_response(http::status::bad_request, engine::ErrorCode::bad_request,
+      return server::error_response(http::status::bad_request, bead::engine::ErrorCode::bad_request,
                                     "malformed path");
     case Area::api:
       return dispatch(f, request);
     case Area::ws:
       (void)f.router->match_websocket(request.target());
       return server::error_response(http::status::upgrade_required,
-                                    engine::ErrorCode::upgrade_required, "");
+                                    bead::engine::ErrorCode::upgrade_required, "");
     case Area::other:
       break;
   }

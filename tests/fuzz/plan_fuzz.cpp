@@ -47,7 +47,7 @@ constexpr std::size_t kMaxErrorBytes = 1000;
 
 // Errors are values a user acts on: they always have a code and a message.
 void check_error(const engine::Error& e, const char* reader) {
-  if (e.code.empty() || e.message.empty())
+  if (to_string(e.code).empty() || e.message.empty())
     finding(std::string(reader) + " returned an error without code or message (field \"" + e.field +
             "\")");
   if (e.message.size() > kMaxErrorBytes || e.field.size() > kMaxErrorBytes)

@@ -39,7 +39,7 @@ constexpr std::size_t kMaxErrorBytes = 600;
 }
 
 void check_error(const engine::Error& e, const char* where) {
-  if (e.code.empty() || e.message.empty())
+  if (to_string(e.code).empty() || e.message.empty())
     finding(std::string(where) + ": an error without code or message");
   if (e.message.size() > kMaxErrorBytes || e.field.size() > kMaxErrorBytes)
     finding(std::string(where) + ": an error of " + std::to_string(e.message.size()) +
@@ -82,7 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } else {
     const engine::Error& e = document.error();
     check_error(e, "parse_json_document");
-    if (e.code != "malformed_json") finding("parse_json_document's code is " + e.code);
+    if (e.code != engine::ErrorCode::malformed_json)
+      finding("parse_json_document's code is " + std::string(to_string(e.code)));
     if (contains(e.message, "is not valid JSON") && !reference.is_discarded())
       finding("refused as not JSON a document nlohmann reads: " + e.message);
     if (contains(e.message, "nested deeper") && !reference.is_discarded() &&
