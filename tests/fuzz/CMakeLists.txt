@@ -2,13 +2,13 @@
 # CMakeLists.txt builds every library with clang, -fsanitize=fuzzer-no-link,address,undefined;
 # scripts/fuzz builds and runs them.
 
-# bead_server without what no target reaches: the command line (cli, *_command) and the
+# bead_server without what no target reaches: the command line (server/cli) and the
 # socket layer (listener, HTTP and WebSocket sessions, TLS). With the sanitizers these are the
 # slowest files to compile (http_session and websocket_session alone take a quarter of the
 # whole fuzz build), about 40% of it.
 get_target_property(server_sources bead_server SOURCES)
 list(FILTER server_sources EXCLUDE REGEX
-     "/server/(cli|[a-z_]+_command|http_server|http_session|listener|websocket_session|tls_context)\\.cpp$")
+     "/server/(cli/[a-z_]+|http/(http_server|http_session|listener|websocket_session|tls_context))\\.cpp$")
 get_target_property(server_includes bead_server INCLUDE_DIRECTORIES)
 get_target_property(server_definitions bead_server COMPILE_DEFINITIONS)
 get_target_property(server_libraries bead_server LINK_LIBRARIES)
