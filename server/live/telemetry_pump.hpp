@@ -27,9 +27,10 @@ struct TelemetryPumpConfig {
   TelemetryFrameConfig frames;
 };
 
-// Drains every live session's rings (DESIGN.md "Runtime"): full-rate samples, trials and events
-// to the database writer; decimated telemetry frames, trials and state/safety events to the
-// session's WebSocket subscribers. Runs on its own thread; never touches a control tick.
+// Drains every live session's rings (docs/architecture.md "Threads and data flow"): full-rate
+// samples, trials and events to the database writer; decimated telemetry frames, trials and
+// state/safety events to the session's WebSocket subscribers. Runs on its own thread; never touches
+// a control tick.
 class TelemetryPump {
  public:
   // Called on the pump thread once a session is finished and everything it produced has been
