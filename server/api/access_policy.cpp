@@ -26,7 +26,7 @@ Reply forbidden() {
 
 // The rule decided from memory when it can be (a live session's owner, a role), nullopt when
 // only the database can tell.
-std::optional<engine::Status> check_from_memory(RouteAccess access, SessionService& service,
+std::optional<engine::Status> check_from_memory(RouteAccess access, Services& services,
                                                 const RequestContext& c) {
   const Principal& who = *c.principal;
   switch (access) {
@@ -43,18 +43,19 @@ std::optional<engine::Status> check_from_memory(RouteAccess access, SessionServi
     case RouteAccess::session: {
       auto id = id_param(c);
       if (!id) return engine::Status{id.error()};
-      return service.check_live_session_access(*id, who);
+      return services.sessions->check_live_session_access(*id, who);
     }
   }
   return engine::Status{engine::Ok{}};
 }
 
-engine::Status check(RouteAccess access, SessionService& service, const RequestContext& c) {
-  if (auto known = check_from_memory(access, service, c)) return *known;
+engine::Status check(RouteAccess access, Services& services, const RequestContext& c) {
+  if (auto known = check_from_memory(access, services, c)) return *known;
   auto id = id_param(c);
   if (!id) return id.error();
-  return access == RouteAccess::patient ? service.check_patient_access(*id, *c.principal)
-                                        : service.check_session_access(*id, *c.principal);
+  return access == RouteAccess::patient
+             ? services.patients.check_patient_access(*id, *c.principal)
+             : services.sessions->check_session_access(*id, *c.principal);
 }
 
 // Runs what is left of a reply on this (pool) thread.
@@ -77,9 +78,9 @@ RouteAccess access_for(std::string_view pattern) {
   return RouteAccess::any_user;
 }
 
-void guard_api_routes(Router& router, SessionService& service, AuthService* auth) {
+void guard_api_routes(Router& router, Services& services, AuthService* auth) {
   router.wrap(
-      [&service, auth](const std::string& pattern, http::verb verb, Handler inner) -> Handler {
+      [&services, auth](const std::string& pattern, http::verb verb, Handler inner) -> Handler {
         const RouteAccess access = access_for(pattern);
         if (access == RouteAccess::open) return inner;
         const bool audited = access != RouteAccess::any_user || under(pattern, "/api/patients") ||
@@ -113,13 +114,13 @@ void guard_api_routes(Router& router, SessionService& service, AuthService* auth
             return done;
           });
         };
-        return [&service, access, decided](const RequestContext& c) -> Reply {
+        return [&services, access, decided](const RequestContext& c) -> Reply {
           if (!c.principal)
             return error_response(http::status::unauthorized, engine::ErrorCode::unauthorized,
                                   "authentication required");
-          if (auto known = check_from_memory(access, service, c)) return decided(*known, c);
-          return Reply::defer([&service, access, decided](const RequestContext& r) {
-            return completed(decided(check(access, service, r), r), r);
+          if (auto known = check_from_memory(access, services, c)) return decided(*known, c);
+          return Reply::defer([&services, access, decided](const RequestContext& r) {
+            return completed(decided(check(access, services, r), r), r);
           });
         };
       });

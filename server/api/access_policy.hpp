@@ -15,7 +15,7 @@
 
 #include <string_view>
 
-#include "server/api/session_service.hpp"
+#include "server/api/services.hpp"
 #include "server/auth/auth_service.hpp"
 #include "server/http/router.hpp"
 
@@ -27,6 +27,6 @@ RouteAccess access_for(std::string_view pattern);
 
 // Wraps every /api route of `router` with its access rule and the audit log. `auth` null: no
 // audit (tests of the routes alone).
-void guard_api_routes(Router& router, SessionService& service, AuthService* auth);
+void guard_api_routes(Router& router, Services& services, AuthService* auth);
 
 }  // namespace bead::server

@@ -9,6 +9,7 @@
 #include "server/api/access_policy.hpp"
 #include "server/api/export_routes.hpp"
 #include "server/api/route_helpers.hpp"
+#include "server/api/stored_records.hpp"
 #include "server/http/internal_error.hpp"
 #include "server/http/own_host.hpp"
 #include "server/http/request_id.hpp"
@@ -208,10 +209,10 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
 
 }  // namespace
 
-void add_api_routes(Router& router, SessionService& service, const ApiRoutesConfig& config) {
+void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& config) {
   router.add(
       http::verb::get, "/healthz",
-      [&service](const RequestContext&) { return health_reply(service.health()); },
+      [&services](const RequestContext&) { return health_reply(services.sessions->health()); },
       RouteThread::io);
   router.add(http::verb::get, "/api/demo-plan", [](const RequestContext&) {
     return json_response(http::status::ok, {{"plan", demo_plan_json()},
@@ -230,88 +231,92 @@ void add_api_routes(Router& router, SessionService& service, const ApiRoutesConf
     return reply(trajectory_preview(*body));
   });
 
-  router.add(http::verb::post, "/api/plans/preview", [&service](const RequestContext& c) {
+  router.add(http::verb::post, "/api/plans/preview", [&services](const RequestContext& c) {
     auto body = body_json(c);
     if (!body) return error_reply(body.error());
-    return reply(service.preview_plan(*body));
+    return reply(services.patients.preview_plan(*body));
   });
 
-  router.add(http::verb::post, "/api/patients", [&service](const RequestContext& c) {
+  router.add(http::verb::post, "/api/patients", [&services](const RequestContext& c) {
     auto body = body_json(c);
     if (!body) return error_reply(body.error());
-    return reply(service.create_patient(*body, *c.principal), http::status::created);
+    return reply(services.patients.create_patient(*body, *c.principal), http::status::created);
   });
-  router.add(http::verb::get, "/api/patients", [&service](const RequestContext& c) {
-    return reply(service.list_patients(*c.principal, c.params));
+  router.add(http::verb::get, "/api/patients", [&services](const RequestContext& c) {
+    return reply(services.patients.list_patients(*c.principal, c.params));
   });
   router.add(http::verb::get, "/api/patients/{id}",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.get_patient(id));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               return reply(services.patients.get_patient(id));
              }));
   router.add(http::verb::patch, "/api/patients/{id}",
-             with_id([&service](const RequestContext& c, std::int64_t id) {
+             with_id([&services](const RequestContext& c, std::int64_t id) {
                auto body = body_json(c);
                if (!body) return error_reply(body.error());
-               return reply(service.update_patient(id, *body));
+               return reply(services.patients.update_patient(id, *body));
              }));
   router.add(http::verb::post, "/api/patients/{id}/disable",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.set_patient_disabled(id, true));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               return reply(services.patients.set_patient_disabled(id, true));
              }));
   router.add(http::verb::post, "/api/patients/{id}/enable",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.set_patient_disabled(id, false));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               return reply(services.patients.set_patient_disabled(id, false));
              }));
   router.add(http::verb::post, "/api/patients/{id}/plans",
-             with_id([&service](const RequestContext& c, std::int64_t id) {
+             with_id([&services](const RequestContext& c, std::int64_t id) {
                auto body = body_json(c);
                if (!body) return error_reply(body.error());
-               return reply(service.save_plan(id, *body), http::status::created);
+               return reply(services.patients.save_plan(id, *body), http::status::created);
              }));
   router.add(http::verb::get, "/api/patients/{id}/plans",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.list_plans(id));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               return reply(services.patients.list_plans(id));
              }));
   router.add(http::verb::get, "/api/patients/{id}/sessions",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.list_patient_sessions(id));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               return reply(services.sessions->list_patient_sessions(id));
              }));
   router.add(http::verb::get, "/api/patients/{id}/progress",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.patient_progress(id));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               return reply(patient_progress(services.store, id));
              }));
 
-  router.add(http::verb::post, "/api/sessions", [&service](const RequestContext& c) {
+  router.add(http::verb::post, "/api/sessions", [&services](const RequestContext& c) {
     auto body = body_json(c);
     if (!body) return error_reply(body.error());
-    return reply(service.create_session(*body, *c.principal), http::status::created);
+    return reply(services.sessions->create_session(*body, *c.principal), http::status::created);
   });
   router.add(http::verb::get, "/api/sessions/{id}",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.get_session(id));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               return reply(services.sessions->get_session(id));
              }));
   for (auto command : {engine::SessionCommand::start, engine::SessionCommand::pause,
                        engine::SessionCommand::resume, engine::SessionCommand::stop,
                        engine::SessionCommand::estop})
-    add_command(router, service, command);
+    add_command(router, *services.sessions, command);
   router.add(http::verb::get, "/api/sessions/{id}/trials",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.trials(id));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               services.sessions->settle(id);
+               return reply(stored_trials(services.store, id));
              }));
-  router.add(http::verb::get, "/api/sessions/{id}/trials/{index}/path",
-             with_id([&service](const RequestContext& c, std::int64_t id) {
-               auto index = index_param(c, "index");
-               if (!index) return error_reply(index.error());
-               return reply(service.trial_path(id, *index, c.params));
-             }));
+  router.add(
+      http::verb::get, "/api/sessions/{id}/trials/{index}/path",
+      with_id([&services](const RequestContext& c, std::int64_t id) {
+        auto index = index_param(c, "index");
+        if (!index) return error_reply(index.error());
+        services.sessions->settle(id);
+        return reply(stored_trial_path(services.db_path, services.plans, id, *index, c.params));
+      }));
   router.add(http::verb::get, "/api/sessions/{id}/events",
-             with_id([&service](const RequestContext&, std::int64_t id) {
-               return reply(service.events(id));
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               services.sessions->settle(id);
+               return reply(stored_events(services.store, id));
              }));
-  add_export_routes(router, service, config.report_limits);
-  add_websocket(router, service, config);
+  add_export_routes(router, services, config.report_limits);
+  add_websocket(router, *services.sessions, config);
   if (config.auth != nullptr) add_auth_routes(router, *config.auth, config.auth_routes);
-  guard_api_routes(router, service, config.auth);
+  guard_api_routes(router, services, config.auth);
 }
 
 }  // namespace bead::server

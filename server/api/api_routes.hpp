@@ -6,7 +6,7 @@
 #include "server/api/auth_routes.hpp"
 #include "server/api/export_routes.hpp"
 #include "server/api/route_helpers.hpp"
-#include "server/api/session_service.hpp"
+#include "server/api/services.hpp"
 #include "server/auth/auth_service.hpp"
 #include "server/http/router.hpp"
 #include "server/http/work_pool.hpp"
@@ -36,6 +36,6 @@ struct ApiRoutesConfig {
   int max_websockets_per_user = 16;  // more at once: 429
 };
 
-void add_api_routes(Router& router, SessionService& service, const ApiRoutesConfig& config = {});
+void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& config = {});
 
 }  // namespace bead::server

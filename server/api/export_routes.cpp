@@ -4,9 +4,12 @@
 #include <optional>
 
 #include "server/api/route_helpers.hpp"
+#include "server/api/stored_records.hpp"
 #include "server/http/concurrency_limit.hpp"
+#include "server/report/patient_report.hpp"
 #include "server/report/pdf_renderer.hpp"
 #include "server/report/session_export.hpp"
+#include "server/report/session_report.hpp"
 
 namespace bead::server {
 namespace {
@@ -44,14 +47,15 @@ Response attachment(Response r, const std::string& file_name) {
   return r;
 }
 
-Reply export_reply(SessionService& service, std::int64_t id, std::string_view format,
+Reply export_reply(Services& services, std::int64_t id, std::string_view format,
                    std::optional<std::string_view> table, const Limit& limit) {
   auto request = parse_export_request(id, format, table);
   if (!request) return error_reply(request.error());
   auto slot = std::make_unique<ConcurrencyLimit::Slot>(limit);
   if (!slot->taken())
     return busy("at most " + std::to_string(limit->max()) + " exports are made at once");
-  auto opened = service.export_session(*request);
+  services.sessions->settle(id);
+  auto opened = open_session_export(services.db_path, *request, services.plans);
   if (!opened) return error_reply(opened.error());
   auto stream = std::make_unique<LimitedStream>(std::move(*opened), std::move(slot));
   Response head{http::status::ok, 11};
@@ -104,28 +108,42 @@ void add_report_route(Router& router, std::string_view pattern, std::string file
              }));
 }
 
+// The patient, their sessions and their progress, as one printable page.
+Result<std::string> patient_report(Services& services, std::int64_t patient_id) {
+  auto patient = services.patients.get_patient(patient_id);
+  if (!patient) return patient.error();
+  auto sessions = services.sessions->list_patient_sessions(patient_id);
+  if (!sessions) return sessions.error();
+  auto progress = patient_progress(services.store, patient_id);
+  if (!progress) return progress.error();
+  return patient_report_html(*patient, sessions->at("sessions"), *progress);
+}
+
 }  // namespace
 
-void add_export_routes(Router& router, SessionService& service, const ReportLimits& limits) {
+void add_export_routes(Router& router, Services& services, const ReportLimits& limits) {
   const Limits shared{std::make_shared<ConcurrencyLimit>(limits.pdf),
                       std::make_shared<ConcurrencyLimit>(limits.html),
                       std::make_shared<ConcurrencyLimit>(limits.export_)};
   router.add(http::verb::get, "/api/sessions/{id}/export",
-             with_id([&service, shared](const RequestContext& c, std::int64_t id) {
-               return export_reply(service, id, c.params.query_param("format").value_or("json"),
+             with_id([&services, shared](const RequestContext& c, std::int64_t id) {
+               return export_reply(services, id, c.params.query_param("format").value_or("json"),
                                    c.params.query_param("table"), shared.exports);
              }));
   router.add(http::verb::get, "/api/sessions/{id}/telemetry",
-             with_id([&service, shared](const RequestContext& c, std::int64_t id) {
+             with_id([&services, shared](const RequestContext& c, std::int64_t id) {
                if (c.params.query_param("format").value_or("csv") != "csv")
                  return Reply(error_reply(
                      Error{engine::ErrorCode::invalid_field, "format must be \"csv\"", "format"}));
-               return export_reply(service, id, "csv", "telemetry", shared.exports);
+               return export_reply(services, id, "csv", "telemetry", shared.exports);
              }));
   add_report_route(router, "/api/sessions/{id}/report", "session-", shared,
-                   [&service](std::int64_t id) { return service.session_report(id); });
+                   [&services](std::int64_t id) {
+                     services.sessions->settle(id);
+                     return render_session_report(services.db_path, id, services.plans);
+                   });
   add_report_route(router, "/api/patients/{id}/report", "patient-", shared,
-                   [&service](std::int64_t id) { return service.patient_report(id); });
+                   [&services](std::int64_t id) { return patient_report(services, id); });
 }
 
 }  // namespace bead::server

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "server/api/session_service.hpp"
+#include "server/api/services.hpp"
 #include "server/http/router.hpp"
 
 namespace bead::server {
@@ -15,6 +15,6 @@ struct ReportLimits {
   int export_ = 4;  // exports being streamed (JSON, CSV), for the length of the download
 };
 
-void add_export_routes(Router& router, SessionService& service, const ReportLimits& limits = {});
+void add_export_routes(Router& router, Services& services, const ReportLimits& limits = {});
 
 }  // namespace bead::server

@@ -14,14 +14,11 @@ ServiceMetrics SessionService::metrics() {
   std::map<std::string, std::int64_t, std::less<>> by_state;
   for (int i = 0; i <= static_cast<int>(engine::SessionState::interrupted); ++i)
     by_state.emplace(std::string(to_string(static_cast<engine::SessionState>(i))), 0);
-  {
-    std::lock_guard lock(store_mutex_);
-    auto counts = store_.count_sessions_by_state();
-    if (counts) {
-      for (const auto& [state, n] : *counts) by_state[state] = n;
-    } else {
-      m.sessions_by_state_ok = false;
-    }
+  auto counts = store_.with([](db::Store& store) { return store.count_sessions_by_state(); });
+  if (counts) {
+    for (const auto& [state, n] : *counts) by_state[state] = n;
+  } else {
+    m.sessions_by_state_ok = false;
   }
   m.sessions_by_state.assign(by_state.begin(), by_state.end());
 

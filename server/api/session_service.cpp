@@ -8,19 +8,14 @@
 
 #include "db/clock.hpp"
 #include "engine/core/thread_name.hpp"
-#include "server/api/plan_preview.hpp"
-#include "server/api/trial_path.hpp"
+#include "server/api/patient_access.hpp"
 #include "server/http/log.hpp"
 #include "server/http/router.hpp"
 #include "server/json/json_reader.hpp"
-#include "server/json/patient_input.hpp"
 #include "server/json/plan_json.hpp"
-#include "server/json/progress_json.hpp"
 #include "server/json/record_json.hpp"
 #include "server/json/telemetry_frames.hpp"
 #include "server/live/realtime_boost.hpp"
-#include "server/report/patient_report.hpp"
-#include "server/report/session_report.hpp"
 
 namespace bead::server {
 namespace {
@@ -31,17 +26,13 @@ using nlohmann::json;
 
 }  // namespace
 
-Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig config) {
-  auto store = db::Store::open(config.db_path);
-  if (!store) return store.error();
-  auto interrupted = store->mark_running_sessions_interrupted();
-  if (!interrupted) return interrupted.error();
+Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig config,
+                                                             SharedStore& store, PlanCache& plans) {
   auto pump_store = db::Store::open(config.db_path);
   if (!pump_store) return pump_store.error();
   auto writer = db::RecordingWriter::open(config.db_path, config.recorder);
   if (!writer) return writer.error();
-  std::unique_ptr<SessionService> service(
-      new SessionService(std::move(config), std::move(*store), *interrupted));
+  std::unique_ptr<SessionService> service(new SessionService(std::move(config), store, plans));
   service->pump_store_ = std::make_unique<db::Store>(std::move(*pump_store));
   service->writer_ = std::move(*writer);
   service->runner_ = std::make_unique<engine::SessionRunner>(service->config_.runner);
@@ -60,11 +51,8 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
   return service;
 }
 
-SessionService::SessionService(ServiceConfig config, db::Store store, int interrupted)
-    : config_(std::move(config)),
-      plans_(config_.session.robot),
-      store_(std::move(store)),
-      interrupted_at_start_(interrupted) {
+SessionService::SessionService(ServiceConfig config, SharedStore& store, PlanCache& plans)
+    : config_(std::move(config)), store_(store), plans_(plans) {
   config_.runner.rate_hz = config_.session.control_rate_hz;
 }
 
@@ -210,14 +198,6 @@ void SessionService::settle(std::int64_t id) {
   entry->settled_cv.wait_for(lock, std::chrono::seconds(2), [&] { return entry->settled.load(); });
 }
 
-engine::Status SessionService::check_patient_access(std::int64_t patient_id,
-                                                    const Principal& actor) {
-  std::lock_guard lock(store_mutex_);
-  auto patient = store_.get_patient(patient_id);
-  if (!patient) return patient.error();
-  return visible(*patient, actor, "id");
-}
-
 namespace {
 
 Error foreign_session(std::int64_t session_id) {
@@ -242,145 +222,23 @@ engine::Status SessionService::check_session_access(std::int64_t session_id,
                                                     const Principal& actor) {
   if (auto known = check_live_session_access(session_id, actor)) return *known;
   const auto foreign = [session_id] { return foreign_session(session_id); };
-  std::lock_guard lock(store_mutex_);
-  auto session = store_.get_session(session_id);
-  if (!session) return session.error();
-  if (actor.role == "admin") return engine::Ok{};
-  auto patient = store_.get_patient(session->patient_id);
-  if (!patient || !visible(*patient, actor, "id")) return foreign();
-  return engine::Ok{};
-}
-
-// Admins see every patient; a therapist only their own (others, and patients from before
-// accounts, which have no owner, look as if they did not exist).
-engine::Status SessionService::visible(const db::PatientRecord& patient, const Principal& actor,
-                                       const std::string& field) {
-  if (actor.role == "admin") return engine::Ok{};
-  if (patient.owner_id && *patient.owner_id == actor.user_id) return engine::Ok{};
-  // The same answer as for a patient that does not exist (db::Store's not_found).
-  return Error{engine::ErrorCode::not_found,
-               "patient " + std::to_string(patient.id) + " does not exist", field};
-}
-
-Result<json> SessionService::create_patient(const json& body, const Principal& actor) {
-  auto p = new_patient_from_json(body);
-  if (!p) return p.error();
-  if (actor.user_id > 0) p->owner_id = actor.user_id;
-  std::lock_guard lock(store_mutex_);
-  auto created = store_.create_patient(*p);
-  if (!created) return created.error();
-  return patient_json(*created);
-}
-
-Result<json> SessionService::list_patients(const Principal& actor, const RouteParams& query) {
-  auto filter = patient_filter_from_query(query);
-  if (!filter) return filter.error();
-  if (actor.role != "admin") filter->owner_id = actor.user_id;
-  std::lock_guard lock(store_mutex_);
-  auto patients = store_.list_patients(*filter);
-  if (!patients) return patients.error();
-  json list = json::array();
-  for (const auto& p : *patients) list.push_back(patient_json(p));
-  return json{{"patients", list}};
-}
-
-Result<json> SessionService::get_patient(std::int64_t id) {
-  std::lock_guard lock(store_mutex_);
-  auto p = store_.get_patient(id);
-  if (!p) return p.error();
-  return patient_json(*p);
-}
-
-Result<json> SessionService::update_patient(std::int64_t id, const json& body) {
-  auto update = patient_update_from_json(body);
-  if (!update) return update.error();
-  std::lock_guard lock(store_mutex_);
-  auto p = store_.update_patient(id, *update);
-  if (!p) return p.error();
-  return patient_json(*p);
-}
-
-Result<json> SessionService::set_patient_disabled(std::int64_t id, bool disabled) {
-  std::lock_guard lock(store_mutex_);
-  auto p = store_.set_patient_disabled(id, disabled);
-  if (!p) return p.error();
-  return patient_json(*p);
-}
-
-Result<json> SessionService::save_plan(std::int64_t patient_id, const json& body) {
-  JsonReader r(body, "");
-  r.only({"name", "plan"});
-  db::NewPlan n;
-  n.patient_id = patient_id;
-  n.name = r.string("name", std::nullopt, 100, true);
-  if (!r.ok()) return *r.error();
-  if (!r.has("plan")) return Error{engine::ErrorCode::missing_field, "plan is required", "plan"};
-  auto loaded = load_plan_json(body.at("plan"), "plan", config_.session.robot);
-  if (!loaded) return loaded.error();
-  n.spec_json = dump_json(plan_to_json(loaded->plan));
-  db::PlanRecord created;
-  {
-    std::lock_guard lock(store_mutex_);
-    auto stored = store_.create_plan(n);
-    if (!stored) return stored.error();
-    created = std::move(*stored);
-  }
-  json saved = saved_plan_json(created, &loaded->schedule);
-  plans_.put(created.id, std::move(*loaded));
-  return saved;
-}
-
-Result<json> SessionService::list_plans(std::int64_t patient_id) {
-  std::vector<db::PlanRecord> records;
-  {
-    std::lock_guard lock(store_mutex_);
-    auto plans = store_.list_plans(patient_id);
-    if (!plans) return plans.error();
-    records = std::move(*plans);
-  }
-  json list = json::array();
-  for (const auto& p : records)
-    list.push_back(saved_plan_json(p, schedule_of(plans_.get(p.id, p.spec_json))));
-  return json{{"plans", list}};
-}
-
-Result<json> SessionService::preview_plan(const json& body) {
-  return plan_preview(body, config_.session.robot);
+  return store_.with([&](db::Store& store) -> engine::Status {
+    auto session = store.get_session(session_id);
+    if (!session) return session.error();
+    if (actor.role == "admin") return engine::Ok{};
+    auto patient = store.get_patient(session->patient_id);
+    if (!patient || !patient_visible(*patient, actor, "id")) return foreign();
+    return engine::Ok{};
+  });
 }
 
 Result<json> SessionService::list_patient_sessions(std::int64_t patient_id) {
-  std::vector<db::SessionRecord> records;
-  {
-    std::lock_guard lock(store_mutex_);
-    auto sessions = store_.list_sessions_for_patient(patient_id);
-    if (!sessions) return sessions.error();
-    records = std::move(*sessions);
-  }
+  auto records =
+      store_.with([&](db::Store& store) { return store.list_sessions_for_patient(patient_id); });
+  if (!records) return records.error();
   json list = json::array();
-  for (const auto& s : records) list.push_back(session_list_entry(s));
+  for (const auto& s : *records) list.push_back(session_list_entry(s));
   return json{{"sessions", list}};
-}
-
-Result<json> SessionService::patient_progress(std::int64_t patient_id) {
-  std::vector<SessionTrials> sessions;
-  {
-    std::lock_guard lock(store_mutex_);
-    if (auto p = store_.get_patient(patient_id); !p) return p.error();
-    auto records = store_.list_sessions_for_patient(patient_id);
-    if (!records) return records.error();
-    for (auto it = records->rbegin(); it != records->rend(); ++it) {  // oldest first
-      auto trials = store_.list_trials(it->id);
-      if (!trials) return trials.error();
-      SessionTrials s{it->id, it->created_at, std::string(to_string(it->state)), {}};
-      for (const auto& row : *trials) {
-        if (row.trial.is_return || row.analysis_version == 0) continue;
-        json m = json::parse(row.metrics_json, nullptr, false);
-        if (m.is_object() && !m.contains("error")) s.metrics.push_back(std::move(m));
-      }
-      sessions.push_back(std::move(s));
-    }
-  }
-  return progress_json(patient_id, sessions);
 }
 
 json SessionService::session_json(const db::SessionRecord& s) {
@@ -446,12 +304,12 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
   if (!model) return model.error();
   n.patient_model_json = dump_json(patient_model_to_json(*model));
   n.pacing = pacing;
-  // The patient may have a session (store_mutex_ held): it exists, actor may see it, and it is
-  // not disabled.
-  const auto patient_allows = [&]() -> engine::Status {
-    auto patient = store_.get_patient(patient_id);
+  // The patient may have a session (the store's lock held): it exists, actor may see it, and it
+  // is not disabled.
+  const auto patient_allows = [&](db::Store& store) -> engine::Status {
+    auto patient = store.get_patient(patient_id);
     if (!patient) return Error{patient.error().code, patient.error().message, "patient_id"};
-    if (auto ok = visible(*patient, actor, "patient_id"); !ok) return ok.error();
+    if (auto ok = patient_visible(*patient, actor, "patient_id"); !ok) return ok.error();
     if (patient->disabled_at) {
       return Error{engine::ErrorCode::patient_disabled,
                    "patient " + std::to_string(patient_id) + " is disabled (since " +
@@ -464,11 +322,9 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
   if (plan_id) {
     // A saved plan of this patient, checked again for this server's robot. The check samples
     // every path, so it runs without the store lock (which commands, e-stop included, take).
-    std::string spec;
-    {
-      std::lock_guard lock(store_mutex_);
-      if (auto ok = patient_allows(); !ok) return ok.error();
-      auto stored = store_.get_plan(*plan_id);
+    auto spec = store_.with([&](db::Store& store) -> Result<std::string> {
+      if (auto ok = patient_allows(store); !ok) return ok.error();
+      auto stored = store.get_plan(*plan_id);
       if (!stored && stored.error().code != engine::ErrorCode::not_found) return stored.error();
       if (!stored || stored->patient_id != patient_id) {
         return Error{engine::ErrorCode::not_found,
@@ -476,22 +332,20 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
                          std::to_string(patient_id),
                      "plan_id"};
       }
-      spec = stored->spec_json;
-    }
-    auto loaded = plans_.get(*plan_id, spec);
+      return std::move(stored->spec_json);
+    });
+    if (!spec) return spec.error();
+    auto loaded = plans_.get(*plan_id, *spec);
     if (!loaded) return loaded.error();
     n.trials_total = static_cast<int>((*loaded)->schedule.movements.size());
   }
-  db::SessionRecord record;
-  {
-    std::lock_guard lock(store_mutex_);
-    if (auto ok = patient_allows(); !ok) return ok.error();
-    auto created = store_.create_session(n);  // checks again that the plan is the patient's
-    if (!created) return created.error();
-    record = std::move(*created);
-  }
-  if (inline_plan) plans_.put(record.plan_id, std::move(*inline_plan));
-  return session_json(record);
+  auto record = store_.with([&](db::Store& store) -> Result<db::SessionRecord> {
+    if (auto ok = patient_allows(store); !ok) return ok.error();
+    return store.create_session(n);  // checks again that the plan is the patient's
+  });
+  if (!record) return record.error();
+  if (inline_plan) plans_.put(record->plan_id, std::move(*inline_plan));
+  return session_json(*record);
 }
 
 Result<json> SessionService::get_session(std::int64_t id) {
@@ -500,14 +354,9 @@ Result<json> SessionService::get_session(std::int64_t id) {
 }
 
 Result<json> SessionService::read_session(std::int64_t id) {
-  db::SessionRecord record;
-  {
-    std::lock_guard lock(store_mutex_);
-    auto s = store_.get_session(id);
-    if (!s) return s.error();
-    record = std::move(*s);
-  }
-  return session_json(record);
+  auto record = store_.with([&](db::Store& store) { return store.get_session(id); });
+  if (!record) return record.error();
+  return session_json(*record);
 }
 
 Result<std::shared_ptr<engine::Session>> SessionService::build_session(
@@ -577,13 +426,15 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
     std::chrono::steady_clock::time_point requested_at) {
   db::SessionRecord record;
   std::optional<std::int64_t> owner_id;
-  {
-    std::lock_guard lock(store_mutex_);
-    auto s = store_.get_session(id);
-    if (!s) return s.error();
-    record = std::move(*s);
-    if (auto patient = store_.get_patient(record.patient_id)) owner_id = patient->owner_id;
-  }
+  if (auto read = store_.with([&](db::Store& store) -> engine::Status {
+        auto s = store.get_session(id);
+        if (!s) return s.error();
+        record = std::move(*s);
+        if (auto patient = store.get_patient(record.patient_id)) owner_id = patient->owner_id;
+        return engine::Ok{};
+      });
+      !read)
+    return read.error();
   if (command != engine::SessionCommand::start || record.state != engine::SessionState::created) {
     return Error{engine::ErrorCode::invalid_transition,
                  "cannot " + std::string(to_string(command)) + " a session that is " +
@@ -624,10 +475,10 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
   auto requested = (*built)->request(engine::SessionCommand::start);
   if (!requested) return requested.error();
   {
-    std::lock_guard store_lock(store_mutex_);
-    if (auto written = store_.set_session_state(id, engine::SessionState::running, update);
-        !written)
-      return written.error();
+    auto written = store_.with([&](db::Store& store) {
+      return store.set_session_state(id, engine::SessionState::running, update);
+    });
+    if (!written) return written.error();
   }
   auto entry = std::make_shared<LiveSession>();
   entry->session = *built;
@@ -644,81 +495,11 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
       return *built;
     }
   }
-  std::lock_guard store_lock(store_mutex_);
-  (void)store_.set_session_state(id, engine::SessionState::created, {});
+  (void)store_.with([&](db::Store& store) {
+    return store.set_session_state(id, engine::SessionState::created, {});
+  });
   return Error{engine::ErrorCode::shutting_down,
                "the server is shutting down; start the session later", ""};
-}
-
-Result<json> SessionService::trials(std::int64_t id) {
-  settle(id);
-  std::lock_guard lock(store_mutex_);
-  auto rows = store_.list_trials(id);
-  if (!rows) return rows.error();
-  json list = json::array();
-  for (const auto& row : *rows) list.push_back(trial_row_json(row));
-  return json{{"trials", list}};
-}
-
-Result<json> SessionService::events(std::int64_t id) {
-  settle(id);
-  std::lock_guard lock(store_mutex_);
-  auto rows = store_.list_events(id);
-  if (!rows) return rows.error();
-  json list = json::array();
-  for (const auto& row : *rows) list.push_back(event_row_json(row));
-  return json{{"events", list}};
-}
-
-Result<json> SessionService::trial_path(std::int64_t id, std::int64_t index,
-                                        const RouteParams& query) {
-  auto rate_hz = trial_path_rate_from_query(query);
-  if (!rate_hz) return rate_hz.error();
-  settle(id);
-  // A connection of its own: a long trial's samples do not hold up the other requests.
-  auto store = db::Store::open(config_.db_path);
-  if (!store) return store.error();
-  auto session = store->get_session(id);
-  if (!session) return session.error();
-  auto trials = store->list_trials(id);
-  if (!trials) return trials.error();
-  const auto row = std::find_if(trials->begin(), trials->end(),
-                                [&](const db::TrialRow& t) { return t.trial.index == index; });
-  if (row == trials->end()) {
-    return Error{engine::ErrorCode::not_found,
-                 "session " + std::to_string(id) + " has no stored trial " + std::to_string(index) +
-                     " (" + std::to_string(trials->size()) + " stored so far)",
-                 "index"};
-  }
-  auto events = store->list_events(id);
-  if (!events) return events.error();
-  const auto plan = plans_.get(session->plan_id, session->plan_json);
-  const engine::MovementSchedule none;
-  TrialPathBuilder builder(plan ? (*plan)->schedule : none, row->trial, *rate_hz);
-  auto read = store->for_each_sample_between(id, row->trial.start_s, row->trial.end_s,
-                                             [&](const engine::Sample& s) { builder.add(s); });
-  if (!read) return read.error();
-  return builder.finish(id, *events);
-}
-
-Result<std::unique_ptr<BodyStream>> SessionService::export_session(const ExportRequest& request) {
-  settle(request.session_id);
-  return open_session_export(config_.db_path, request, plans_);
-}
-
-Result<std::string> SessionService::session_report(std::int64_t id) {
-  settle(id);
-  return render_session_report(config_.db_path, id, plans_);
-}
-
-Result<std::string> SessionService::patient_report(std::int64_t patient_id) {
-  auto patient = get_patient(patient_id);
-  if (!patient) return patient.error();
-  auto sessions = list_patient_sessions(patient_id);
-  if (!sessions) return sessions.error();
-  auto progress = patient_progress(patient_id);
-  if (!progress) return progress.error();
-  return patient_report_html(*patient, sessions->at("sessions"), *progress);
 }
 
 }  // namespace bead::server

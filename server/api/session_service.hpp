@@ -17,13 +17,13 @@
 #include "engine/therapy/session.hpp"
 #include "engine/therapy/session_runner.hpp"
 #include "server/api/service_metrics.hpp"
+#include "server/api/shared_store.hpp"
 #include "server/http/authenticator.hpp"
 #include "server/http/http_types.hpp"
 #include "server/http/work_pool.hpp"
 #include "server/json/plan_cache.hpp"
 #include "server/live/telemetry_pump.hpp"
 #include "server/live/ws_hub.hpp"
-#include "server/report/session_export.hpp"
 
 namespace bead::server {
 
@@ -47,43 +47,28 @@ struct ServiceHealth {
   std::string reason;
 };
 
-// Bead's application layer behind the HTTP routes and the WebSocket: patients and sessions in
-// the store, live sessions on the control workers, their telemetry through the pump. Every
-// method is safe to call from any io thread and returns JSON as docs/api.md shows it, or an
-// Error whose code the routes map to a status.
+// Sessions: created in the store, run on the control workers, their telemetry through the pump,
+// and what a session on a worker shows until the database has everything it recorded. Patients
+// and plans are PatientService's; reads of what a session recorded are free functions
+// (server/api/stored_records.hpp). Every method is safe to call from any thread and returns
+// JSON as docs/api.md shows it, or an Error whose code the routes map to a status.
 class SessionService {
  public:
-  static engine::Result<std::unique_ptr<SessionService>> open(ServiceConfig config);
+  // `store` and `plans` are shared with the rest of the application and outlive the service.
+  static engine::Result<std::unique_ptr<SessionService>> open(ServiceConfig config,
+                                                              SharedStore& store, PlanCache& plans);
   ~SessionService();
 
-  // Who may see what: admins every patient and session, a therapist those of the patients
-  // they own. "not_found" (as for an id that does not exist) otherwise.
-  engine::Status check_patient_access(std::int64_t patient_id, const Principal& actor);
+  // Who may see a session: that of its patient (PatientService::check_patient_access).
   engine::Status check_session_access(std::int64_t session_id, const Principal& actor);
   // The same for a session on a control worker, from memory; nullopt for any other session
   // (only the database can tell). Never waits.
   std::optional<engine::Status> check_live_session_access(std::int64_t session_id,
                                                           const Principal& actor);
 
-  // The patient is owned by `actor` (none for user_id 0); the list holds what actor may see,
-  // filtered by the query (?q, ?include_disabled: server/json/patient_input.hpp).
-  engine::Result<nlohmann::json> create_patient(const nlohmann::json& body, const Principal& actor);
-  engine::Result<nlohmann::json> list_patients(const Principal& actor, const RouteParams& query);
-  engine::Result<nlohmann::json> get_patient(std::int64_t id);
-  // PATCH: any non-empty subset of the fields of create_patient, checked the same way.
-  engine::Result<nlohmann::json> update_patient(std::int64_t id, const nlohmann::json& body);
-  // A disabled patient keeps every record but is left out of the list by default and gets no
-  // new sessions ("patient_disabled").
-  engine::Result<nlohmann::json> set_patient_disabled(std::int64_t id, bool disabled);
-  // Saved plans of a patient: {"name", "plan"} checked as POST /api/sessions checks a plan.
-  engine::Result<nlohmann::json> save_plan(std::int64_t patient_id, const nlohmann::json& body);
-  engine::Result<nlohmann::json> list_plans(std::int64_t patient_id);
-  // POST /api/plans/preview (server/api/plan_preview.hpp) with this server's robot.
-  engine::Result<nlohmann::json> preview_plan(const nlohmann::json& body);
+  // Newest first, each as get_session shows it without the plan's movements (a list lays out
+  // no plan), with the live figures of a live one.
   engine::Result<nlohmann::json> list_patient_sessions(std::int64_t patient_id);
-  // Per session in date order, the median of each key metric over its analysed movements
-  // (returns to the start left out): the progress charts' data.
-  engine::Result<nlohmann::json> patient_progress(std::int64_t patient_id);
 
   // "not_found" (field patient_id) when the patient does not exist or actor may not see it;
   // "patient_disabled" (field patient_id) for a disabled patient. The body has either a "plan"
@@ -102,48 +87,33 @@ class SessionService {
   std::optional<engine::Result<std::string>> command_live(
       std::int64_t id, engine::SessionCommand command,
       std::chrono::steady_clock::time_point requested_at = {}, Answer answer = Answer::session);
-  engine::Result<nlohmann::json> trials(std::int64_t id);
-  engine::Result<nlohmann::json> events(std::int64_t id);
-  // One stored trial's recorded path, planned path and min-jerk model (server/api/trial_path.hpp);
-  // "not_found" (field index) for a trial that is not stored (yet).
-  engine::Result<nlohmann::json> trial_path(std::int64_t id, std::int64_t index,
-                                            const RouteParams& query);
-  // An export of a stored session (server/report/session_export.hpp), once an ended one has
-  // settled.
-  engine::Result<std::unique_ptr<BodyStream>> export_session(const ExportRequest& request);
-  // The printable HTML reports (server/report/session_report.hpp,
-  // server/report/patient_report.hpp).
-  engine::Result<std::string> session_report(std::int64_t id);
-  engine::Result<std::string> patient_report(std::int64_t patient_id);
+  // For a session that has ended in this process, waits until all it recorded is committed,
+  // so that a read after "completed" or "aborted" sees every trial, event and sample.
+  void settle(std::int64_t id);
 
   WsHub& hub() { return hub_; }
   // From memory, never waits (an io thread answers /healthz).
   ServiceHealth health() const;
   // For GET /metrics (server/api/service_metrics.cpp). Any thread.
   ServiceMetrics metrics();
-  int interrupted_at_start() const { return interrupted_at_start_; }
   // Stops every running session safely (the robot braked, disabled) and waits until its
   // telemetry is committed; afterwards starts are refused. Returns how many sessions it stopped.
   int shutdown();
   std::size_t realtime_workers() const;  // 0 after shutdown()
 
  private:
-  explicit SessionService(ServiceConfig config, db::Store store, int interrupted);
+  SessionService(ServiceConfig config, SharedStore& store, PlanCache& plans);
   std::shared_ptr<engine::Session> live(std::int64_t id);
   // A session as GET /api/sessions/{id} shows it (with its plan's movements), and as a list
   // does (without them: a list expands no plan); both with the live figures of a live one.
   nlohmann::json session_json(const db::SessionRecord& record);
   nlohmann::json session_list_entry(const db::SessionRecord& record);
-  static engine::Status visible(const db::PatientRecord& patient, const Principal& actor,
-                                const std::string& field);
   engine::Result<std::shared_ptr<engine::Session>> build_session(const db::SessionRecord& record,
                                                                  const engine::LoadedPlan& plan);
 
   ServiceConfig config_;
-  PlanCache plans_;         // the stored plans, loaded for this server's robot
-  std::mutex store_mutex_;  // the HTTP threads share one read/write connection
-  db::Store store_;
-  int interrupted_at_start_ = 0;
+  SharedStore& store_;
+  PlanCache& plans_;  // the stored plans, loaded for this server's robot
   WsHub hub_;
   std::unique_ptr<db::RecordingWriter> writer_;
   std::unique_ptr<engine::SessionRunner> runner_;
@@ -177,10 +147,6 @@ class SessionService {
   engine::Result<std::shared_ptr<engine::Session>> start_session(
       std::int64_t id, engine::SessionCommand command,
       std::chrono::steady_clock::time_point requested_at);
-  // For a session that has ended in this process, waits until all it recorded is committed,
-  // so that a read after "completed" or "aborted" sees every trial, event and sample.
-  void settle(std::int64_t id);
-
   std::mutex start_mutex_;      // one start at a time (it writes the store)
   std::mutex live_mutex_;       // never held across the store: commands take it
   bool shutting_down_ = false;  // guarded by live_mutex_

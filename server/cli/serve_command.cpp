@@ -192,13 +192,13 @@ int run_serve(ServeOptions options) {
   if (options.control_rate_hz) config.session.control_rate_hz = *options.control_rate_hz;
   config.storage_fault_after =
       std::chrono::milliseconds(static_cast<long long>(options.storage_fault_after_s * 1000.0));
-  auto service = SessionService::open(config);
-  if (!service) {
+  auto services = Services::open(config);
+  if (!services) {
     std::cerr << "bead serve: cannot open the database " << db_file << ": "
-              << service.error().message << "\n";
+              << services.error().message << "\n";
     return 1;
   }
-  if (int n = (*service)->interrupted_at_start(); n > 0)
+  if (int n = (*services)->interrupted_at_start; n > 0)
     log_event(LogLevel::warn, "sessions_interrupted",
               {{"count", std::to_string(n)},
                {"msg", "marked " + std::to_string(n) +
@@ -230,8 +230,8 @@ int run_serve(ServeOptions options) {
   routes.auth = auth->get();
   // Over TLS the browser must never send the login cookie over plain HTTP.
   routes.auth_routes.secure_cookie = !options.server.tls_cert_file.empty();
-  add_api_routes(router, **service, routes);
-  add_metrics_route(router, MetricsSources{service->get(), &http_metrics});
+  add_api_routes(router, **services, routes);
+  add_metrics_route(router, MetricsSources{(*services)->sessions.get(), &http_metrics});
   TokenAuthenticator authenticator(**auth);
   ServerConfig& server_config = options.server;
   server_config.read_timeout = std::chrono::seconds(options.read_timeout_s);
@@ -250,7 +250,7 @@ int run_serve(ServeOptions options) {
              {"db", db_file},
              {"web_root", server_config.web_root},
              {"io_threads", std::to_string(server_config.threads)},
-             {"control_workers", std::to_string((*service)->realtime_workers())},
+             {"control_workers", std::to_string((*services)->sessions->realtime_workers())},
              {"msg", "listening on " + url}});
 
   int received = 0;
@@ -259,7 +259,7 @@ int run_serve(ServeOptions options) {
   const std::string signal_name = received == SIGINT ? "SIGINT" : "SIGTERM";
   log_event(LogLevel::info, "shutdown",
             {{"signal", signal_name}, {"msg", "stopping sessions and flushing telemetry"}});
-  const int stopped = (*service)->shutdown();
+  const int stopped = (*services)->sessions->shutdown();
   server.stop();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - stopping_at).count();

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "server/api/api_routes.hpp"
-#include "server/api/session_service.hpp"
+#include "server/api/services.hpp"
 #include "server/auth/auth_service.hpp"
 #include "server/cli/command.hpp"
 #include "server/http/http_server.hpp"

@@ -8,9 +8,9 @@
 // (an export) read to its end. A 5xx other than 503 is a finding: a handler threw on client
 // input.
 //
-// The SessionService runs on a SQLite file in a temporary directory, a copy of a template with a
+// The services run on a SQLite file in a temporary directory, a copy of a template with a
 // user, a patient and a session in it; what inputs create accumulates for kInputsPerDatabase
-// inputs, then the service is opened again on a fresh copy. Commands that would run a session
+// inputs, then they are opened again on a fresh copy. Commands that would run a session
 // on the control workers (start, resume) are not dispatched: a running session would make
 // every later input's outcome depend on time.
 #include <boost/beast/http.hpp>
@@ -27,7 +27,7 @@
 
 #include "db/accounts.hpp"
 #include "server/api/api_routes.hpp"
-#include "server/api/session_service.hpp"
+#include "server/api/services.hpp"
 #include "server/http/authenticator.hpp"
 #include "server/http/http_server.hpp"
 #include "server/http/http_types.hpp"
@@ -67,8 +67,8 @@ std::string describe(const server::Request& request) {
 struct Fixture {
   std::filesystem::path dir;
   server::Principal principal;
-  std::unique_ptr<server::SessionService> service;
-  std::unique_ptr<server::Router> router;  // its handlers hold on to the service
+  std::unique_ptr<server::Services> service;
+  std::unique_ptr<server::Router> router;  // its handlers hold on to the services
   std::unique_ptr<server::StaticFiles> files;
   int inputs = 0;  // run on the current database
 };
@@ -92,7 +92,7 @@ server::Request json_request(http::verb verb, std::string target, const json& bo
 void open_service(Fixture& f, const std::filesystem::path& db) {
   server::ServiceConfig config;
   config.db_path = db.string();
-  auto service = server::SessionService::open(config);
+  auto service = server::Services::open(config);
   if (!service) finding("cannot open the service: " + service.error().message);
   f.service = std::move(*service);
   f.router = std::make_unique<server::Router>();

@@ -1,10 +1,10 @@
-// How often SessionService expands a stored plan into its movements (MovementSchedule::from_plan
+// How often the services expand a stored plan into its movements (MovementSchedule::from_plan
 // counts its runs): once when a plan is checked, once per plan row after a restart, never for a
 // list of sessions.
 #include <gtest/gtest.h>
 
 #include "engine/therapy/movement_schedule.hpp"
-#include "server/api/session_service.hpp"
+#include "server/api/services.hpp"
 #include "server/json/plan_json.hpp"
 #include "tests/unit/db/test_support.hpp"
 
@@ -15,11 +15,11 @@ using nlohmann::json;
 
 const Principal kAdmin{"admin", "admin", 0, ""};
 
-std::unique_ptr<SessionService> open_service(const std::string& db_path) {
+std::unique_ptr<Services> open_service(const std::string& db_path) {
   ServiceConfig config;
   config.db_path = db_path;
   config.runner.realtime_workers = 1;
-  auto service = SessionService::open(config);
+  auto service = Services::open(config);
   EXPECT_TRUE(service.ok()) << (service.ok() ? "" : service.error().message);
   return service.ok() ? std::move(*service) : nullptr;
 }
@@ -36,13 +36,13 @@ TEST(PlanExpansions, ListingAThousandSessionsExpandsNoPlan) {
   {
     auto service = open_service(db_path);
     ASSERT_TRUE(service);
-    auto patient = service->create_patient({{"display_name", "EXP-1"}}, kAdmin);
+    auto patient = service->patients.create_patient({{"display_name", "EXP-1"}}, kAdmin);
     ASSERT_TRUE(patient.ok()) << patient.error().message;
     patient_id = patient->at("id").get<std::int64_t>();
     const json body = {{"patient_id", patient_id}, {"plan", demo_plan_json()}, {"pacing", "fast"}};
     for (int i = 0; i < 1000; ++i) {
       const auto before = expansions();
-      auto created = service->create_session(body, kAdmin);
+      auto created = service->sessions->create_session(body, kAdmin);
       ASSERT_TRUE(created.ok()) << created.error().message;
       ASSERT_EQ(expansions() - before, 1u) << "a new session's plan is checked, and expanded, once";
       EXPECT_EQ(created->at("movements").size(), 8u);
@@ -50,14 +50,14 @@ TEST(PlanExpansions, ListingAThousandSessionsExpandsNoPlan) {
     }
 
     const auto before = expansions();
-    auto list = service->list_patient_sessions(patient_id);
+    auto list = service->sessions->list_patient_sessions(patient_id);
     ASSERT_TRUE(list.ok()) << list.error().message;
     EXPECT_EQ(list->at("sessions").size(), 1000u);
     EXPECT_EQ(list->at("sessions")[0].at("trials_total"), 8);
     EXPECT_FALSE(list->at("sessions")[0].contains("movements"));
     EXPECT_EQ(expansions(), before) << "listing 1,000 sessions expanded a plan";
 
-    auto session = service->get_session(session_id);
+    auto session = service->sessions->get_session(session_id);
     ASSERT_TRUE(session.ok()) << session.error().message;
     EXPECT_EQ(session->at("movements").size(), 8u);
     EXPECT_DOUBLE_EQ(session->at("duration_s").get<double>(), 16.0);
@@ -68,11 +68,11 @@ TEST(PlanExpansions, ListingAThousandSessionsExpandsNoPlan) {
   auto service = open_service(db_path);
   ASSERT_TRUE(service);
   const auto before = expansions();
-  auto list = service->list_patient_sessions(patient_id);
+  auto list = service->sessions->list_patient_sessions(patient_id);
   ASSERT_TRUE(list.ok()) << list.error().message;
   EXPECT_EQ(expansions(), before);
   for (int i = 0; i < 3; ++i) {
-    auto session = service->get_session(session_id);
+    auto session = service->sessions->get_session(session_id);
     ASSERT_TRUE(session.ok()) << session.error().message;
     EXPECT_EQ(session->at("movements").size(), 8u);
   }
@@ -83,20 +83,21 @@ TEST(PlanExpansions, SessionsOfASavedPlanShareItsLoadedPlan) {
   db::testing::TempDir dir;
   auto service = open_service(dir.file("bead.db"));
   ASSERT_TRUE(service);
-  auto patient = service->create_patient({{"display_name", "EXP-2"}}, kAdmin);
+  auto patient = service->patients.create_patient({{"display_name", "EXP-2"}}, kAdmin);
   ASSERT_TRUE(patient.ok());
   const auto patient_id = patient->at("id").get<std::int64_t>();
-  auto saved = service->save_plan(patient_id, {{"name", "Reaching"}, {"plan", demo_plan_json()}});
+  auto saved =
+      service->patients.save_plan(patient_id, {{"name", "Reaching"}, {"plan", demo_plan_json()}});
   ASSERT_TRUE(saved.ok()) << saved.error().message;
   EXPECT_EQ(saved->at("trials_total"), 8);
   const auto before = expansions();
   for (int i = 0; i < 10; ++i) {
-    auto created = service->create_session(
+    auto created = service->sessions->create_session(
         {{"patient_id", patient_id}, {"plan_id", saved->at("id")}, {"pacing", "fast"}}, kAdmin);
     ASSERT_TRUE(created.ok()) << created.error().message;
     EXPECT_EQ(created->at("trials_total"), 8);
   }
-  auto plans = service->list_plans(patient_id);
+  auto plans = service->patients.list_plans(patient_id);
   ASSERT_TRUE(plans.ok());
   EXPECT_DOUBLE_EQ(plans->at("plans")[0].at("duration_s").get<double>(), 16.0);
   EXPECT_EQ(expansions(), before) << "the saved plan was loaded when it was saved";
