@@ -15,8 +15,13 @@ if(BEAD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${BEAD_CCACHE})
 endif()
 
-# Warnings are errors, everywhere in the project.
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+# Warnings are errors for Bead's developers and CI (scripts/ turn BEAD_WERROR on), never for
+# someone building a release with another compiler's warnings.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+option(BEAD_WERROR "Treat compiler warnings as errors (on in scripts/build and scripts/fuzz)" OFF)
+if(BEAD_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 # Fuzzing (tests/fuzz, docs/fuzzing.md): a clang build in which every library carries libFuzzer's
 # coverage instrumentation and AddressSanitizer + UndefinedBehaviorSanitizer (UB aborts).

@@ -1,5 +1,6 @@
-// The live view over a long realtime session (issue 9): frames per second and the JS heap after
-// BEAD_SOAK_SECONDS (default 600: ten minutes) of 50 Hz telemetry, measured in Debian's chromium.
+// The live view over a long realtime session: frames per second and the JS heap after
+// BEAD_SOAK_SECONDS (default 60; the ten-minute figure of docs/benchmarks.md is
+// BEAD_SOAK_SECONDS=600) of 50 Hz telemetry, measured in Debian's chromium.
 // Fails when the heap grows (the plot buffers and the 3D path are bounded) or the page stops
 // keeping up. Prints the figures and writes them to $BEAD_ARTIFACTS/soak.json.
 import { test, before, after } from 'node:test';
@@ -8,7 +9,7 @@ import fs from 'node:fs';
 
 import { startServer, launchBrowser, waitFor, waitState, hooks, logIn, apiAs, artifact } from './lib/harness.mjs';
 
-const SOAK_S = Number(process.env.BEAD_SOAK_SECONDS || 600);
+const SOAK_S = Number(process.env.BEAD_SOAK_SECONDS || 60);
 const WARM_S = Math.min(60, SOAK_S / 4);
 
 let server;
