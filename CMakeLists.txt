@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(bead LANGUAGES CXX)
+project(bead VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,6 +18,11 @@ endif()
 # Warnings are errors for Bead's developers and CI (scripts/ turn BEAD_WERROR on), never for
 # someone building a release with another compiler's warnings.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# GCC 12 at -O3 (Release) reports -Wrestrict on `"literal" + std::string` inside libstdc++ (GCC
+# bug 105329, a false positive fixed in GCC 13): not a warning about Bead's code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options($<$<CONFIG:Release>:-Wno-restrict>)
+endif()
 option(BEAD_WERROR "Treat compiler warnings as errors (on in scripts/build and scripts/fuzz)" OFF)
 if(BEAD_WERROR)
   add_compile_options(-Werror)
@@ -75,6 +80,9 @@ target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohm
                                          OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(bead_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW
                                               BEAD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
+# Only `bead --version` says it, so a new version recompiles one file.
+set_source_files_properties(server/cli/cli.cpp PROPERTIES
+                            COMPILE_DEFINITIONS BEAD_VERSION="${PROJECT_VERSION}")
 
 add_executable(bead server/cli/main.cpp)
 target_link_libraries(bead PRIVATE bead_server)
@@ -86,3 +94,4 @@ endif()
 if(BEAD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+add_subdirectory(packaging)

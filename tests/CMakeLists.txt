@@ -47,7 +47,12 @@ foreach(t ${browser_tests})
   set_tests_properties(browser.${n} PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE
                        ENVIRONMENT "BEAD_BIN=$<TARGET_FILE:bead>;BEAD_WEB=${CMAKE_SOURCE_DIR}/web;BEAD_ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts")
 endforeach()
-# Ten minutes of a live session in the browser (BEAD_SOAK_SECONDS, default 600) plus its setup.
+# A live session in the browser (BEAD_SOAK_SECONDS, default 60; ten minutes as a benchmark).
 set_tests_properties(browser.soak PROPERTIES TIMEOUT 1200)
+
+# The Debian package, built with CPack, unpacked into a throwaway root and run from there.
+add_test(NAME package.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh
+         ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(package.deb PROPERTIES LABELS package TIMEOUT 600)
 
 add_subdirectory(bench)

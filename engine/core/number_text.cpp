@@ -19,15 +19,8 @@ std::string fixed_text(double value, int digits) {
 }
 
 std::string point_text(const Eigen::Vector3d& p) {
-  // Appended piece by piece: GCC 12 at -O3 warns (-Wrestrict, a false positive) on a chain of
-  // operator+ that starts with a literal.
-  std::string text = "[";
-  for (int i = 0; i < 3; ++i) {
-    if (i > 0) text += ", ";
-    text += fixed_text(p[i], 3);
-  }
-  text += ']';
-  return text;
+  return "[" + fixed_text(p.x(), 3) + ", " + fixed_text(p.y(), 3) + ", " + fixed_text(p.z(), 3) +
+         "]";
 }
 
 }  // namespace bead::engine

@@ -6,20 +6,38 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <utility>
 
 #include "db/accounts.hpp"
 #include "server/api/metrics_route.hpp"
 #include "server/auth/token_authenticator.hpp"
+#include "server/cli/config_file.hpp"
 #include "server/http/http_metrics.hpp"
 #include "server/http/log.hpp"
 #include "server/json/device_config_json.hpp"
 
 namespace bead::server {
 
+namespace {
+
+// The dashboard installed beside the binary (<prefix>/share/bead/web for <prefix>/bin/bead, as
+// the package lays it out), else the source tree's it was built from.
+std::string default_web_root() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "bead" / "web";
+    if (std::filesystem::is_regular_file(installed / "index.html", ec)) return installed.string();
+  }
+  return BEAD_WEB_ROOT;
+}
+
+}  // namespace
+
 ServeOptions::ServeOptions() {
   server.port = 8080;
-  server.web_root = BEAD_WEB_ROOT;
+  // server.web_root stays empty until run_serve: the dashboard beside the binary, unless given.
   server.threads = 4;
   // The telemetry pump above other work (docs/benchmarks.md: at 100 sessions its frames were
   // 106 ms late at the p99 under normal scheduling, 13 ms under SCHED_FIFO 20).
@@ -32,8 +50,9 @@ void add_serve_options(CLI::App& app, ServeOptions& o) {
   app.add_option("--bind", o.server.bind, "Address to listen on")->capture_default_str();
   app.add_option("--port", o.server.port, "TCP port (0: any free port)")->capture_default_str();
   app.add_option("--db", o.service.db_path, "SQLite database file")->capture_default_str();
-  app.add_option("--web-root", o.server.web_root, "Directory of the dashboard")
-      ->capture_default_str();
+  app.add_option("--web-root", o.server.web_root,
+                 "Directory of the dashboard (default: <prefix>/share/bead/web beside "
+                 "<prefix>/bin/bead when there is one, else the source tree's web/)");
   app.add_option("--io-threads", o.server.threads, "HTTP/WebSocket threads")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
@@ -234,6 +253,7 @@ int run_serve(ServeOptions options) {
   add_metrics_route(router, MetricsSources{(*services)->sessions.get(), &http_metrics});
   TokenAuthenticator authenticator(**auth);
   ServerConfig& server_config = options.server;
+  if (server_config.web_root.empty()) server_config.web_root = default_web_root();
   server_config.read_timeout = std::chrono::seconds(options.read_timeout_s);
   server_config.metrics = &http_metrics;
   server_config.pool = &work;
@@ -273,9 +293,20 @@ int run_serve(ServeOptions options) {
 }
 
 Command add_serve_command(CLI::App& bead) {
-  return make_command<ServeOptions>(bead, "serve",
-                                    "Run the HTTP/WebSocket server and the dashboard",
-                                    add_serve_options, run_serve);
+  auto options = std::make_shared<ServeOptions>();
+  auto print_config = std::make_shared<bool>(false);
+  CLI::App* app = bead.add_subcommand("serve", "Run the HTTP/WebSocket server and the dashboard");
+  add_serve_options(*app, *options);
+  app->add_flag("--print-config", *print_config,
+                "Print a configuration file of every option (those given set, the rest as "
+                "commented defaults) and exit")
+      ->configurable(false);
+  app->fallthrough();  // --config is bead's (server/cli/config_file.hpp)
+  return Command{app, [app, options, print_config] {
+                   if (!*print_config) return run_serve(*options);
+                   std::cout << config_text(*app);
+                   return 0;
+                 }};
 }
 
 }  // namespace bead::server
