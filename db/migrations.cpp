@@ -196,6 +196,17 @@ ALTER TABLE plans ADD COLUMN name TEXT CHECK (name IS NULL OR length(name) BETWE
 CREATE INDEX telemetry_by_time ON telemetry (session_id, t0_s);
 )sql";
 
+// A session's row keeps its plan's nominal duration (MovementSchedule::duration_s, set when the
+// session is created, like trials_total), so that lists of sessions show it without laying out
+// any plan. NULL for sessions from before this version: the server fills those in once, plan
+// by plan, when it opens the file (server/api/session_durations.hpp).
+constexpr std::string_view kMigration5 = R"sql(
+ALTER TABLE sessions ADD COLUMN duration_s REAL CHECK (duration_s IS NULL OR duration_s >= 0);
+-- The sessions still without a duration, by plan (Store::plans_missing_session_durations):
+-- empty once the server has filled them in.
+CREATE INDEX sessions_without_duration ON sessions (plan_id) WHERE duration_s IS NULL;
+)sql";
+
 static_assert(kBeadApplicationId == 1113940324);
 
 }  // namespace
@@ -206,6 +217,7 @@ const std::vector<Migration>& migrations() {
       {2, "trial kind, mode, outcome, selection and initiation", kMigration2},
       {3, "users, auth_tokens, audit_log; patients.owner_id", kMigration3},
       {4, "patients.disabled_at; plans.name; telemetry_by_time", kMigration4},
+      {5, "sessions.duration_s", kMigration5},
   };
   return kMigrations;
 }

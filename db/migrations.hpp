@@ -11,6 +11,9 @@
 //      stalls, assist_impulse_ns (defaults: a passive point-to-point reach).
 //   3  users, auth_tokens (token hashes only), audit_log (append-only: triggers refuse UPDATE
 //      and DELETE); patients.owner_id (NULL for patients created before accounts existed).
+//   4  patients.disabled_at; plans.name (saved plans); telemetry_by_time.
+//   5  sessions.duration_s: the plan's nominal duration (NULL for sessions from before, which
+//      the server fills in when it opens the file).
 
 #include <cstdint>
 #include <string_view>

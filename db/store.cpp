@@ -98,8 +98,8 @@ std::string contains_pattern(std::string_view text) {
 constexpr std::string_view kSessionColumns =
     "SELECT s.id, s.patient_id, s.plan_id, p.spec_json, s.patient_model_json, s.pacing, s.state, "
     "s.created_at, s.started_at, s.ended_at, s.end_t_s, s.trials_total, s.deadline_misses, "
-    "(SELECT count(*) FROM trials t WHERE t.session_id = s.id AND t.completed = 1), p.name "
-    "FROM sessions s JOIN plans p ON p.id = s.plan_id";
+    "(SELECT count(*) FROM trials t WHERE t.session_id = s.id AND t.completed = 1), p.name, "
+    "s.duration_s FROM sessions s JOIN plans p ON p.id = s.plan_id";
 
 Result<SessionRecord> read_session(const Statement& stmt) {
   SessionRecord s;
@@ -123,6 +123,7 @@ Result<SessionRecord> read_session(const Statement& stmt) {
   s.deadline_misses = static_cast<int>(stmt.column_int64(12));
   s.trials_completed = static_cast<int>(stmt.column_int64(13));
   s.plan_name = stmt.column_optional_text(14);
+  s.duration_s = stmt.column_optional_double(15);
   return s;
 }
 
@@ -343,6 +344,8 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
     return engine::invalid("pacing", "pacing must be \"realtime\" or \"fast\"");
   }
   if (session.trials_total < 0) return engine::invalid("trials_total", "trials_total must be >= 0");
+  if (session.duration_s && !(*session.duration_s >= 0.0))
+    return engine::invalid("duration_s", "duration_s must be a number >= 0");
   auto& db = database_.connection();
   auto tx = Transaction::begin(db);
   if (!tx) return tx.error();
@@ -384,7 +387,7 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
 
   auto insert = db.prepare(
       "INSERT INTO sessions (patient_id, plan_id, patient_model_json, pacing, state, created_at, "
-      "trials_total) VALUES (?1, ?2, ?3, ?4, 'created', ?5, ?6)");
+      "trials_total, duration_s) VALUES (?1, ?2, ?3, ?4, 'created', ?5, ?6, ?7)");
   if (!insert) return insert.error();
   insert->bind_int64(1, session.patient_id);
   insert->bind_int64(2, plan_id);
@@ -392,6 +395,7 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
   insert->bind_text(4, session.pacing);
   insert->bind_text(5, now);
   insert->bind_int64(6, session.trials_total);
+  insert->bind_optional_double(7, session.duration_s);
   status = insert->run();
   if (!status) {
     if (status.error().code == engine::ErrorCode::db_foreign_key) {
@@ -423,6 +427,39 @@ Result<std::vector<SessionRecord>> Store::list_sessions_for_patient(std::int64_t
   if (!stmt) return stmt.error();
   stmt->bind_int64(1, patient_id);
   return collect<SessionRecord>(*stmt, read_session);
+}
+
+Result<std::vector<PlanRecord>> Store::plans_missing_session_durations(std::int64_t after_id,
+                                                                       int limit) {
+  auto& db = database_.connection();
+  // The subquery reads only the partial index sessions_without_duration.
+  auto stmt = db.prepare(std::string(kPlanColumns) +
+                         " WHERE id > ?1 AND id IN (SELECT plan_id FROM sessions WHERE duration_s "
+                         "IS NULL) ORDER BY id LIMIT ?2");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, after_id);
+  stmt->bind_int64(2, limit);
+  return collect<PlanRecord>(*stmt,
+                             [](const Statement& s) -> Result<PlanRecord> { return read_plan(s); });
+}
+
+Result<std::int64_t> Store::fill_session_durations(
+    const std::vector<std::pair<std::int64_t, double>>& plan_durations) {
+  auto& db = database_.connection();
+  auto tx = Transaction::begin(db);
+  if (!tx) return tx.error();
+  auto stmt =
+      db.prepare("UPDATE sessions SET duration_s = ?2 WHERE plan_id = ?1 AND duration_s IS NULL");
+  if (!stmt) return stmt.error();
+  std::int64_t filled = 0;
+  for (const auto& [plan_id, duration_s] : plan_durations) {
+    stmt->bind_int64(1, plan_id);
+    stmt->bind_double(2, duration_s);
+    if (auto status = stmt->run(); !status) return status.error();
+    filled += db.changes();
+  }
+  if (auto status = tx->commit(); !status) return status.error();
+  return filled;
 }
 
 Status Store::set_session_state(std::int64_t id, SessionState state,

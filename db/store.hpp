@@ -87,6 +87,7 @@ struct NewSession {
   std::string patient_model_json = "{}";
   std::string pacing = "realtime";  // "realtime" | "fast"
   int trials_total = 0;
+  std::optional<double> duration_s;  // the plan's nominal duration (MovementSchedule::duration_s)
 };
 
 struct SessionRecord {
@@ -105,6 +106,9 @@ struct SessionRecord {
   int trials_total = 0;
   int trials_completed = 0;  // stored trials with completed = true
   int deadline_misses = 0;
+  // The plan's nominal duration, kept when the session was created; none for a session from
+  // before schema version 5 that the server has not filled in (its plan refused by this build).
+  std::optional<double> duration_s;
 };
 
 // Optional columns set together with a state by Store::set_session_state; unset ones are kept.
@@ -159,6 +163,15 @@ class Store {
   engine::Result<SessionRecord> get_session(std::int64_t id);
   // Newest first; "not_found" when the patient does not exist.
   engine::Result<std::vector<SessionRecord>> list_sessions_for_patient(std::int64_t patient_id);
+
+  // Sessions stored before schema version 5 have no duration_s. The plans such sessions run, in
+  // id order, at most `limit` of them with an id above `after_id` (start with 0); and, in one
+  // transaction, each plan's duration given to every session of it that has none (pairs of
+  // plan id and duration). fill_session_durations returns how many sessions it gave one.
+  engine::Result<std::vector<PlanRecord>> plans_missing_session_durations(std::int64_t after_id,
+                                                                          int limit);
+  engine::Result<std::int64_t> fill_session_durations(
+      const std::vector<std::pair<std::int64_t, double>>& plan_durations);
 
   // Sets the state (and the given optional columns) of a session, for state changes made
   // outside the recording path. Records no event and does not check the transition.

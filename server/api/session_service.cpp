@@ -9,6 +9,7 @@
 #include "db/clock.hpp"
 #include "engine/core/thread_name.hpp"
 #include "server/api/plan_preview.hpp"
+#include "server/api/session_durations.hpp"
 #include "server/api/trial_path.hpp"
 #include "server/http/log.hpp"
 #include "server/http/router.hpp"
@@ -57,6 +58,8 @@ Result<std::unique_ptr<SessionService>> SessionService::open(ServiceConfig confi
     engine::name_this_thread("bead-watch");
     s->watch_storage();
   });
+  if (auto filled = backfill_session_durations(service->store_, service->plans_); !filled)
+    return filled.error();
   return service;
 }
 
@@ -439,6 +442,7 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
     if (!loaded) return loaded.error();
     n.plan_json = dump_json(plan_to_json(loaded->plan));
     n.trials_total = static_cast<int>(loaded->schedule.movements.size());
+    n.duration_s = loaded->schedule.duration_s;
     inline_plan = std::move(*loaded);
   }
   auto model =
@@ -481,6 +485,7 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
     auto loaded = plans_.get(*plan_id, spec);
     if (!loaded) return loaded.error();
     n.trials_total = static_cast<int>((*loaded)->schedule.movements.size());
+    n.duration_s = (*loaded)->schedule.duration_s;
   }
   db::SessionRecord record;
   {

@@ -64,7 +64,8 @@ json session_summary_json(const db::SessionRecord& s) {
             {"ended_at", optional_json(s.ended_at)},
             {"t_s", s.end_t_s.value_or(0.0)},
             {"trials_completed", s.trials_completed},
-            {"trials_total", s.trials_total}};
+            {"trials_total", s.trials_total},
+            {"duration_s", s.duration_s ? json(*s.duration_s) : json(nullptr)}};
   if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
   return j;
 }
@@ -74,7 +75,7 @@ json stored_session_json(const db::SessionRecord& s, const engine::MovementSched
   json movements = json::array();
   if (schedule)
     for (const auto& m : schedule->movements) movements.push_back(movement_to_json(m));
-  j["duration_s"] = schedule ? schedule->duration_s : 0.0;
+  j["duration_s"] = schedule ? schedule->duration_s : s.duration_s.value_or(0.0);
   j["movements"] = std::move(movements);
   return j;
 }

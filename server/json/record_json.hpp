@@ -16,12 +16,15 @@ nlohmann::json user_json(const db::UserRecord& user);
 nlohmann::json audit_entry_json(const db::AuditEntry& entry);
 
 // A session as a list shows it: what its row keeps (plan, patient model, state, times, trial
-// counts), without the plan's movements, so that listing sessions expands no plan.
+// counts, the plan's nominal duration), without the plan's movements, so that listing sessions
+// expands no plan. "duration_s" is null for a session from before schema version 5 whose plan
+// this build refuses (server/api/session_durations.hpp fills in the others).
 nlohmann::json session_summary_json(const db::SessionRecord& session);
 
 // A session as stored: the summary with the plan's nominal duration and its movement list from
 // `schedule`, the plan laid out for the server's robot (null for a plan this build refuses:
-// no movements). The live overlay of a session still running is SessionService's.
+// no movements, the duration the row keeps, else 0). The live overlay of a session still
+// running is SessionService's.
 nlohmann::json stored_session_json(const db::SessionRecord& session,
                                    const engine::MovementSchedule* schedule);
 

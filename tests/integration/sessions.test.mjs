@@ -310,5 +310,8 @@ describe('sessions: patients and a fast passive session', () => {
     const list = expectJson(await server.get(`/api/patients/${patient.id}/sessions`), 200, 'GET /api/patients/{id}/sessions');
     assert.ok(Array.isArray(list.sessions), `expected {"sessions": [...]}, got ${JSON.stringify(list).slice(0, 200)}`);
     assert.deepEqual(list.sessions.map((s) => s.id), [s2.id, session.id], "GET /api/patients/{id}/sessions: expected the patient's two sessions, newest first");
+    assert.deepEqual(list.sessions.map((s) => s.duration_s), [s2.duration_s, session.duration_s],
+                     'GET /api/patients/{id}/sessions: expected each session with its nominal duration_s, as its own read shows it');
+    assert.ok(list.sessions.every((s) => !('movements' in s)), 'a list of sessions lays out no plan (no movements)');
   });
 });

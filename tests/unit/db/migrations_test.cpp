@@ -62,9 +62,10 @@ TEST(Migrations, FreshFileGetsTheWholeSchema) {
                                         "events",   "users", "auth_tokens", "audit_log"};
   EXPECT_EQ(names(c, "table"), tables);
   const auto indexes = names(c, "index");
-  for (const char* index : {"plans_by_patient", "sessions_by_patient", "sessions_by_plan",
-                            "sessions_by_state", "events_by_session", "auth_tokens_by_user",
-                            "audit_log_by_user", "patients_by_owner", "telemetry_by_time"}) {
+  for (const char* index :
+       {"plans_by_patient", "sessions_by_patient", "sessions_by_plan", "sessions_by_state",
+        "events_by_session", "auth_tokens_by_user", "audit_log_by_user", "patients_by_owner",
+        "telemetry_by_time", "sessions_without_duration"}) {
     EXPECT_TRUE(indexes.count(index)) << index;
   }
   EXPECT_EQ(names(c, "trigger"),
@@ -197,6 +198,7 @@ TEST(Migrations, ReadsUseIndexes) {
       "ORDER BY seq",
       "SELECT * FROM plans WHERE patient_id = 1 AND name IS NOT NULL ORDER BY id DESC",
       "SELECT 1 FROM plans WHERE id = 3 AND patient_id = 1",
+      "UPDATE sessions SET duration_s = 2.5 WHERE plan_id = 3 AND duration_s IS NULL",
       // db/accounts.cpp
       "SELECT * FROM users WHERE username = 'alice'",
       "SELECT * FROM auth_tokens t JOIN users u ON u.id = t.user_id "
@@ -215,6 +217,30 @@ TEST(Migrations, ReadsUseIndexes) {
     EXPECT_EQ(details.find("SCAN "), std::string::npos) << query << " -> " << details;
     EXPECT_EQ(details.find("TEMP B-TREE"), std::string::npos) << query << " -> " << details;
   }
+}
+
+// Store::plans_missing_session_durations reads only the sessions without a duration: the
+// partial index holds no others (none at all once the server has filled them in).
+TEST(Migrations, SessionsWithoutDurationAreFoundThroughTheirPartialIndex) {
+  TempDir dir;
+  auto db = Database::open(dir.file("bead.db"));
+  ASSERT_TRUE(db.ok());
+  auto plan = db->connection().prepare(
+      "EXPLAIN QUERY PLAN SELECT id, patient_id, name, spec_json, created_at FROM plans "
+      "WHERE id > 0 AND id IN (SELECT plan_id FROM sessions WHERE duration_s IS NULL) "
+      "ORDER BY id LIMIT 100");
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  std::vector<std::string> details;
+  while (*plan->step()) details.push_back(plan->column_text(3));
+  bool uses_index = false;
+  for (const auto& d : details) {
+    if (d.find("sessions_without_duration") != std::string::npos) uses_index = true;
+    if (d.find("SCAN ") != std::string::npos) {
+      EXPECT_NE(d.find("USING INDEX sessions_without_duration"), std::string::npos) << d;
+    }
+    EXPECT_EQ(d.find("TEMP B-TREE"), std::string::npos) << d;
+  }
+  EXPECT_TRUE(uses_index);
 }
 
 }  // namespace
@@ -289,7 +315,12 @@ TableRows rows_of(Connection& c, const TableColumns& columns) {
     std::string select;
     for (const auto& col : cols)
       select += (select.empty() ? "" : " || '|' || ") + ("quote(" + col + ")");
-    auto stmt = c.prepare("SELECT " + select + " FROM " + table + " ORDER BY rowid");
+    // In rowid order; a WITHOUT ROWID table (auth_tokens) in primary key order.
+    auto rowid = c.prepare("SELECT wr FROM pragma_table_list WHERE schema = 'main' AND name = ?1");
+    rowid->bind_text(1, table);
+    const bool without_rowid = *rowid->step() && rowid->column_int64(0) == 1;
+    auto stmt =
+        c.prepare("SELECT " + select + " FROM " + table + (without_rowid ? "" : " ORDER BY rowid"));
     EXPECT_TRUE(stmt.ok()) << table;
     while (*stmt->step()) out[table].push_back(stmt->column_text(0));
   }
@@ -452,14 +483,27 @@ void expect_upgraded_with_every_row(const std::string& fixture, int version) {
   ASSERT_TRUE(report.ok()) << report.error().message;
   EXPECT_TRUE(report->ok()) << report->problems.front();
 
-  // The accounts tables are there, empty, and the old patients have no owner (admins only).
-  for (const char* table : {"users", "auth_tokens", "audit_log"}) {
-    auto n = c.query_int64(std::string("SELECT count(*) FROM ") + table);
-    ASSERT_TRUE(n.ok()) << table << ": " << n.error().message;
-    EXPECT_EQ(*n, 0) << table;
+  if (version < 3) {
+    // The accounts tables are there, empty, and the old patients have no owner (admins only).
+    for (const char* table : {"users", "auth_tokens", "audit_log"}) {
+      auto n = c.query_int64(std::string("SELECT count(*) FROM ") + table);
+      ASSERT_TRUE(n.ok()) << table << ": " << n.error().message;
+      EXPECT_EQ(*n, 0) << table;
+    }
+    EXPECT_EQ(*c.query_int64("SELECT count(*) FROM patients WHERE owner_id IS NULL"), 1);
+    EXPECT_EQ(*c.query_int64("SELECT count(*) FROM patients WHERE owner_id IS NOT NULL"), 0);
+  } else {
+    // The schema-4 fixture: a therapist's account, who owns the patient.
+    EXPECT_EQ(*c.query_int64("SELECT count(*) FROM users WHERE username = 'therapist-v4' AND "
+                             "role = 'therapist' AND disabled = 0"),
+              1);
+    EXPECT_EQ(p.owner_id, std::optional<std::int64_t>(1));
   }
-  EXPECT_EQ(*c.query_int64("SELECT count(*) FROM patients WHERE owner_id IS NULL"), 1);
-  EXPECT_EQ(*c.query_int64("SELECT count(*) FROM patients WHERE owner_id IS NOT NULL"), 0);
+
+  // Sessions from before schema version 5 have no nominal duration: the server fills it in
+  // (tests/unit/server/api/session_durations_test.cpp).
+  EXPECT_EQ(session->duration_s, std::nullopt);
+  EXPECT_EQ(*c.query_int64("SELECT count(*) FROM sessions WHERE duration_s IS NOT NULL"), 0);
 
   // The upgraded file takes new rows like a new one.
   EXPECT_TRUE(
@@ -481,9 +525,43 @@ TEST(Migrations, ASchemaTwoFileUpgradesWithEveryRow) {
   expect_upgraded_with_every_row("schema_v2.sql", 2);
 }
 
+TEST(Migrations, ASchemaFourFileUpgradesWithEveryRow) {
+  expect_upgraded_with_every_row("schema_v4.sql", 4);
+}
+
+// The sessions of a saved plan in a schema-4 file keep it, and have no duration yet either.
+TEST(Migrations, ASchemaFourFileKeepsItsSavedPlanAndItsSessions) {
+  TempDir dir;
+  const auto path = dir.file("v4.db");
+  {
+    Connection c = raw(path);
+    ASSERT_TRUE(c.exec(fixture_text("schema_v4.sql")).ok());
+  }
+  auto store = Store::open(path);
+  ASSERT_TRUE(store.ok()) << store.error().message;
+  auto sessions = store->list_sessions_for_patient(1);
+  ASSERT_TRUE(sessions.ok()) << sessions.error().message;
+  ASSERT_EQ(sessions->size(), 3u);
+  for (const SessionRecord& s : *sessions) {
+    EXPECT_EQ(s.duration_s, std::nullopt) << "session " << s.id;
+    EXPECT_EQ(s.plan_name,
+              s.id == 1 ? std::nullopt : std::optional<std::string>("Reaching, week 3"));
+    EXPECT_EQ(s.trials_total, s.id == 1 ? 2 : 8);
+  }
+  auto missing = store->plans_missing_session_durations(0, 100);
+  ASSERT_TRUE(missing.ok()) << missing.error().message;
+  ASSERT_EQ(missing->size(), 2u);
+  EXPECT_EQ((*missing)[0].id, 1);
+  EXPECT_EQ((*missing)[1].id, 2);
+  EXPECT_EQ((*missing)[1].name, std::optional<std::string>("Reaching, week 3"));
+}
+
+// The schema versions that have a fixture (tests/fixtures/schema_vN.sql).
+constexpr int kFixtureVersions[] = {1, 2, 4};
+
 // The fixtures are what their version's migrations make: the same tables, columns and indexes.
 TEST(Migrations, FixturesHaveTheirVersionsSchema) {
-  for (int version = 1; version <= 2; ++version) {
+  for (int version : kFixtureVersions) {
     TempDir dir;
     Connection fixture = raw(dir.file("fixture.db"));
     ASSERT_TRUE(fixture.exec(fixture_text("schema_v" + std::to_string(version) + ".sql")).ok());
@@ -520,7 +598,7 @@ TEST(Migrations, UpgradedFixturesHaveTheLatestSchema) {
   Connection made = raw(dir.file("made.db"));
   ASSERT_TRUE(apply_migrations(made).ok());
   const auto latest = schema_of(made);
-  for (int version = 1; version <= 2; ++version) {
+  for (int version : kFixtureVersions) {
     const std::string path = dir.file("v" + std::to_string(version) + ".db");
     {
       Connection fixture = raw(path);

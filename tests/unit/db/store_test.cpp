@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 
 #include "db/statement.hpp"
 #include "db/telemetry_codec.hpp"
@@ -178,6 +179,74 @@ TEST_F(StoreTest, CreateSessionStoresPlanAndSession) {
   ASSERT_TRUE(got.ok());
   EXPECT_EQ(got->plan_json, s.plan_json);
   EXPECT_EQ(got->created_at, s.created_at);
+}
+
+TEST_F(StoreTest, ASessionKeepsItsPlansNominalDuration) {
+  const auto p = patient();
+  EXPECT_EQ(session(p.id).duration_s, std::nullopt);  // none given
+  NewSession n;
+  n.patient_id = p.id;
+  n.plan_json = R"({"exercises":[]})";
+  n.pacing = "fast";
+  n.duration_s = 16.0;
+  auto created = store().create_session(n);
+  ASSERT_TRUE(created.ok()) << created.error().message;
+  EXPECT_EQ(created->duration_s, std::optional<double>(16.0));
+  auto listed = store().list_sessions_for_patient(p.id);
+  ASSERT_TRUE(listed.ok());
+  EXPECT_EQ(listed->front().duration_s, std::optional<double>(16.0));
+
+  n.duration_s = -1.0;
+  auto negative = store().create_session(n);
+  ASSERT_FALSE(negative.ok());
+  EXPECT_EQ(negative.error().field, "duration_s");
+  n.duration_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(store().create_session(n).error().field, "duration_s");
+  EXPECT_EQ(count("sessions"), 2);
+}
+
+// Sessions from before schema version 5 (no duration_s) are filled in plan by plan.
+TEST_F(StoreTest, SessionsWithoutDurationAreFilledInByPlan) {
+  const auto p = patient();
+  const auto a = session(p.id);
+  const auto b = session(p.id);
+  NewSession same_plan;
+  same_plan.patient_id = p.id;
+  same_plan.plan_id = b.plan_id;
+  same_plan.pacing = "fast";
+  const auto b2 = store().create_session(same_plan).value();
+  same_plan.duration_s = 4.0;  // a newer session of the same plan, with its duration
+  const auto b3 = store().create_session(same_plan).value();
+
+  auto missing = store().plans_missing_session_durations(0, 100);
+  ASSERT_TRUE(missing.ok()) << missing.error().message;
+  ASSERT_EQ(missing->size(), 2u);
+  EXPECT_EQ((*missing)[0].id, a.plan_id);
+  EXPECT_EQ((*missing)[1].id, b.plan_id);
+  EXPECT_EQ((*missing)[0].spec_json, R"({"exercises":[]})");
+  // Paged by id.
+  auto first = store().plans_missing_session_durations(0, 1);
+  ASSERT_TRUE(first.ok());
+  ASSERT_EQ(first->size(), 1u);
+  auto after = store().plans_missing_session_durations(first->front().id, 1);
+  ASSERT_TRUE(after.ok());
+  ASSERT_EQ(after->size(), 1u);
+  EXPECT_EQ(after->front().id, b.plan_id);
+
+  auto filled = store().fill_session_durations({{b.plan_id, 2.5}});
+  ASSERT_TRUE(filled.ok()) << filled.error().message;
+  EXPECT_EQ(*filled, 2);  // b and b2; b3 keeps its own
+  EXPECT_EQ(store().get_session(b.id)->duration_s, std::optional<double>(2.5));
+  EXPECT_EQ(store().get_session(b2.id)->duration_s, std::optional<double>(2.5));
+  EXPECT_EQ(store().get_session(b3.id)->duration_s, std::optional<double>(4.0));
+  EXPECT_EQ(store().get_session(a.id)->duration_s, std::nullopt);
+  missing = store().plans_missing_session_durations(0, 100);
+  ASSERT_TRUE(missing.ok());
+  ASSERT_EQ(missing->size(), 1u);
+  EXPECT_EQ(missing->front().id, a.plan_id);
+  EXPECT_EQ(*store().fill_session_durations({{a.plan_id, 1.0}}), 1);
+  EXPECT_TRUE(store().plans_missing_session_durations(0, 100)->empty());
+  EXPECT_EQ(*store().fill_session_durations({}), 0);
 }
 
 TEST_F(StoreTest, SessionForUnknownPatientInsertsNothing) {

@@ -1,6 +1,6 @@
 // How often SessionService expands a stored plan into its movements (MovementSchedule::from_plan
 // counts its runs): once when a plan is checked, once per plan row after a restart, never for a
-// list of sessions.
+// list of sessions, which shows each session's nominal duration as its row keeps it.
 #include <gtest/gtest.h>
 
 #include "engine/therapy/movement_schedule.hpp"
@@ -53,8 +53,11 @@ TEST(PlanExpansions, ListingAThousandSessionsExpandsNoPlan) {
     auto list = service->list_patient_sessions(patient_id);
     ASSERT_TRUE(list.ok()) << list.error().message;
     EXPECT_EQ(list->at("sessions").size(), 1000u);
-    EXPECT_EQ(list->at("sessions")[0].at("trials_total"), 8);
-    EXPECT_FALSE(list->at("sessions")[0].contains("movements"));
+    for (const json& s : list->at("sessions")) {
+      EXPECT_EQ(s.at("trials_total"), 8);
+      EXPECT_DOUBLE_EQ(s.at("duration_s").get<double>(), 16.0) << s.at("id");
+      EXPECT_FALSE(s.contains("movements"));
+    }
     EXPECT_EQ(expansions(), before) << "listing 1,000 sessions expanded a plan";
 
     auto session = service->get_session(session_id);
@@ -70,6 +73,9 @@ TEST(PlanExpansions, ListingAThousandSessionsExpandsNoPlan) {
   const auto before = expansions();
   auto list = service->list_patient_sessions(patient_id);
   ASSERT_TRUE(list.ok()) << list.error().message;
+  ASSERT_EQ(list->at("sessions").size(), 1000u);
+  for (const json& s : list->at("sessions"))
+    EXPECT_DOUBLE_EQ(s.at("duration_s").get<double>(), 16.0) << s.at("id");
   EXPECT_EQ(expansions(), before);
   for (int i = 0; i < 3; ++i) {
     auto session = service->get_session(session_id);
@@ -99,6 +105,11 @@ TEST(PlanExpansions, SessionsOfASavedPlanShareItsLoadedPlan) {
   auto plans = service->list_plans(patient_id);
   ASSERT_TRUE(plans.ok());
   EXPECT_DOUBLE_EQ(plans->at("plans")[0].at("duration_s").get<double>(), 16.0);
+  auto list = service->list_patient_sessions(patient_id);
+  ASSERT_TRUE(list.ok()) << list.error().message;
+  ASSERT_EQ(list->at("sessions").size(), 10u);
+  for (const json& s : list->at("sessions"))
+    EXPECT_DOUBLE_EQ(s.at("duration_s").get<double>(), 16.0) << s.at("id");
   EXPECT_EQ(expansions(), before) << "the saved plan was loaded when it was saved";
 }
 
