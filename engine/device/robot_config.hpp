@@ -4,6 +4,15 @@
 
 namespace bead::engine {
 
+// The force limits, each in one place (docs/api.md "Device", "Plans"):
+// The hardware's own limit, not a setting: RobotConfig's hardware_force_cap_n, and the most any
+// force the device file names may be (the arm's breakaway threshold).
+inline constexpr double kHardwareForceCapN = 250.0;
+// The most therapy asks of the device: the ceiling of the device file's force_cap_n (and
+// RobotConfig's default) and of a plan's and an exercise's force_cap_n (and their defaults).
+inline constexpr double kMaxTherapyForceCapN = 100.0;
+static_assert(kMaxTherapyForceCapN <= kHardwareForceCapN);
+
 // HapticMaster-class cylindrical 3-DOF robot (docs/api.md "Device"). The base frame's origin is
 // the workspace centre (x forward, away from the patient; y to the patient's right; z up). The
 // vertical column axis stands radial_centre_m() (0.46 m) in front of it, at x = +radial_centre_m(),
@@ -23,10 +32,10 @@ struct RobotConfig {
   // Disabled (the safe state after a stop or an e-stop): no commanded force, and the brakes
   // hold the end effector like a stiff damper (time constant (m + arm) / b of ~20 ms).
   double brake_damping_ns_per_m = 300.0;
-  double hardware_force_cap_n = 250.0;  // the hardware's own limit, not a setting
+  double hardware_force_cap_n = kHardwareForceCapN;  // the hardware's own limit, not a setting
   // The device's caps (the device file's force_cap_n and speed_cap_m_per_s); a session's
   // exercises may set lower force caps.
-  double force_cap_n = 100.0;
+  double force_cap_n = kMaxTherapyForceCapN;
   double speed_cap_m_per_s = 1.0;
 
   double radial_centre_m() const { return 0.5 * (radial_min_m + radial_max_m); }

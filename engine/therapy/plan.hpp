@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/device/robot_config.hpp"
 #include "engine/sim/ball.hpp"
 #include "engine/sim/patient_model.hpp"
 #include "engine/trajectory/time_map.hpp"
@@ -40,7 +41,7 @@ struct MovementSettings {
   double stiffness_n_per_m = 1000.0;
   double damping_ns_per_m = 40.0;
   double assistance = 1.0;
-  double force_cap_n = 100.0;
+  double force_cap_n = kMaxTherapyForceCapN;
   // active_assisted (and forks in active mode): the patient initiates with a force above
   // force_threshold_n toward a target (eqs 19-22); after initiation_timeout_s the robot starts
   // the movement itself (active_assisted only).
@@ -113,7 +114,7 @@ inline bool mode_allows_time_map(TherapyMode mode, TimeMapKind kind) {
 struct Plan {
   std::vector<Exercise> exercises;
   // The session's own force cap: every exercise's force_cap_n is limited to it.
-  double force_cap_n = 100.0;
+  double force_cap_n = kMaxTherapyForceCapN;
 };
 
 }  // namespace bead::engine

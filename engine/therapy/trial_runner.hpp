@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "engine/device/device_state.hpp"
+#include "engine/device/robot_config.hpp"
 #include "engine/sim/ball.hpp"
 #include "engine/sim/patient_motor.hpp"
 #include "engine/therapy/movement_schedule.hpp"
@@ -18,7 +19,7 @@ struct Guidance {
   std::int32_t trial_index = -1;  // -1 between trials (resting)
   TrajectoryPoint bead;
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero();  // before the soft wall and the limits
-  double force_cap_n = 100.0;
+  double force_cap_n = kMaxTherapyForceCapN;
   bool new_cue = false;         // a trial began: cue() asks the patient for its movement
   double stall_s = 0.0;         // > 0: a stall of this length was detected in this tick
   bool trial_finished = false;  // finished_trial() holds it

@@ -1,5 +1,6 @@
 #include "server/json/device_config_json.hpp"
 
+#include "engine/device/robot_config.hpp"
 #include "server/json/json_input.hpp"
 #include "server/json/json_reader.hpp"
 
@@ -8,7 +9,6 @@ namespace {
 
 constexpr double kMinRateHz = 100.0;
 constexpr double kMaxRateHz = 2500.0;  // the HapticMaster's own loop rate
-constexpr double kMaxDeviceCapN = 100.0;
 
 void read_arm(JsonReader& parent, engine::PatientArmConfig& arm) {
   if (!parent.ok() || !parent.has("arm")) return;
@@ -19,7 +19,8 @@ void read_arm(JsonReader& parent, engine::PatientArmConfig& arm) {
   arm.forearm_mass_kg = r.number("forearm_mass_kg", arm.forearm_mass_kg, 0.3, 4.0);
   arm.upper_arm_length_m = r.number("upper_arm_length_m", arm.upper_arm_length_m, 0.2, 0.45);
   arm.forearm_length_m = r.number("forearm_length_m", arm.forearm_length_m, 0.2, 0.5);
-  arm.breakaway_force_n = r.number("breakaway_force_n", arm.breakaway_force_n, 5.0, 250.0);
+  arm.breakaway_force_n =
+      r.number("breakaway_force_n", arm.breakaway_force_n, 5.0, engine::kHardwareForceCapN);
   arm.attached = r.boolean("attached", arm.attached);
   if (!r.ok()) parent.adopt(*r.error());
 }
@@ -36,9 +37,10 @@ engine::Status device_config_from_json(const nlohmann::json& j, const std::strin
   c.robot.virtual_mass_kg = r.number("virtual_mass_kg", c.robot.virtual_mass_kg, 0.5, 20.0);
   c.robot.virtual_damping_ns_per_m =
       r.number("virtual_damping_ns_per_m", c.robot.virtual_damping_ns_per_m, 0.0, 200.0);
-  // Therapy never asks for more than 100 N (plans cap there); the hardware's 250 N is a limit of
-  // the device itself, not a setting.
-  c.robot.force_cap_n = r.number("force_cap_n", c.robot.force_cap_n, 1.0, kMaxDeviceCapN);
+  // Therapy never asks for more than kMaxTherapyForceCapN (plans cap there too); the hardware's
+  // own limit (kHardwareForceCapN) is a limit of the device itself, not a setting.
+  c.robot.force_cap_n =
+      r.number("force_cap_n", c.robot.force_cap_n, 1.0, engine::kMaxTherapyForceCapN);
   c.robot.speed_cap_m_per_s = r.number("speed_cap_m_per_s", c.robot.speed_cap_m_per_s, 0.05, 1.0);
   read_arm(r, c.arm);
   if (!r.ok()) return *r.error();

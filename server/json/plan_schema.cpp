@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "engine/device/robot_config.hpp"
 #include "server/json/json_reader.hpp"
 #include "server/json/trajectory_json.hpp"
 
@@ -18,9 +19,6 @@ constexpr std::uint8_t kUpAndOver = kind_bit(ExerciseKind::up_and_over);
 constexpr std::uint8_t kSuperposition = kind_bit(ExerciseKind::superposition);
 constexpr std::uint8_t kFork = kind_bit(ExerciseKind::fork);
 constexpr std::uint8_t kIntercept = kind_bit(ExerciseKind::intercept);
-
-// The device never asks for more than this: a plan's force caps are at most this.
-constexpr double kMaxFeasibleCapN = 100.0;
 
 }  // namespace
 
@@ -80,7 +78,7 @@ const std::vector<PlanField> kPlanFields = {
              "exercise's own force cap.",
      .member = &engine::Plan::force_cap_n,
      .min = 1.0,
-     .max = kMaxFeasibleCapN,
+     .max = engine::kMaxTherapyForceCapN,  // the most therapy asks of the device
      .step = 1.0},
     {.name = "exercises",
      .type = PlanFieldType::exercises,
@@ -365,7 +363,7 @@ const std::vector<PlanField> kExerciseFields = {
      .help = "The most force the robot may use on the arm in this exercise.",
      .member = &engine::MovementSettings::force_cap_n,
      .min = 1.0,
-     .max = kMaxFeasibleCapN,
+     .max = engine::kMaxTherapyForceCapN,  // the most therapy asks of the device
      .step = 1.0},
     {.name = "target_radius_m",
      .type = PlanFieldType::number,
