@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "engine/device/robot_config.hpp"
+#include "server/json/device_config_json.hpp"
 #include "server/report/session_export.hpp"
 
 namespace bead::server {
@@ -34,11 +34,14 @@ std::string copy_stream(BodyStream& stream, std::ostream& out) {
 }  // namespace
 
 int run_export(const ExportOptions& options) {
+  engine::SessionConfig device;
+  if (auto read = read_device_config(options.device_path, device); !read)
+    return fail(read.error().message);
   std::optional<std::string_view> table;
   if (options.table) table = *options.table;
   auto request = parse_export_request(options.session_id, options.format, table);
   if (!request) return fail("--" + request.error().field + ": " + request.error().message);
-  auto stream = open_session_export(options.db_path, *request, engine::RobotConfig{}, true);
+  auto stream = open_session_export(options.db_path, *request, device.robot, true);
   if (!stream) {
     const auto& e = stream.error();
     if (e.code == engine::ErrorCode::not_found)
@@ -80,6 +83,8 @@ Command add_export_command(CLI::App& bead) {
         app.add_option("--format", o.format, "json or csv")->capture_default_str();
         app.add_option("--table", o.table, "CSV: telemetry, trials or events");
         app.add_option("--out", o.out_path, "Output file ('-': stdout)")->capture_default_str();
+        app.add_option("--device", o.device_path,
+                       "Device JSON file the server runs with (docs/api.md \"Device\")");
       },
       run_export);
 }

@@ -140,6 +140,19 @@ describe('exports and reports of a 10-minute session', () => {
     const noDb = runBead(['export', '--db', path.join(tmp.dir, 'none.db'), '--session', '1']);
     assert.equal(noDb.status, 2);
     assert.ok(!fs.existsSync(path.join(tmp.dir, 'none.db')), 'bead export must not create a database');
+
+    // --device as for bead serve and bead reanalyze: read and checked, its errors naming the field.
+    const device = path.join(tmp.dir, 'device.json');
+    fs.writeFileSync(device, JSON.stringify({ force_cap_n: 100, arm: { breakaway_force_n: 60 } }));
+    const withDevice = runBead(['export', '--db', server.dbPath, '--session', String(session.id), '--format', 'csv', '--table', 'trials', '--device', device]);
+    assert.equal(withDevice.status, 0, withDevice.stderr);
+    assert.equal(withDevice.stdout, trials.stdout, 'the default device given as a file exports the same trials');
+    const badDevice = path.join(tmp.dir, 'bad-device.json');
+    fs.writeFileSync(badDevice, JSON.stringify({ force_cap_n: 500 }));
+    const bad = runBead(['export', '--db', server.dbPath, '--session', String(session.id), '--out', path.join(tmp.dir, 'bad.json'), '--device', badDevice]);
+    assert.equal(bad.status, 2);
+    assert.match(bad.stderr, /^bead export: device\.force_cap_n must be between 1\.0 and 100\.0 \(got 500\)/);
+    assert.ok(!fs.existsSync(path.join(tmp.dir, 'bad.json')), 'no export written with a bad device file');
   });
 
   test('bad export requests name the field', async () => {
