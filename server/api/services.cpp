@@ -1,5 +1,7 @@
 #include "server/api/services.hpp"
 
+#include "server/api/session_durations.hpp"
+
 namespace bead::server {
 
 engine::Result<std::unique_ptr<Services>> Services::open(ServiceConfig config) {
@@ -9,6 +11,11 @@ engine::Result<std::unique_ptr<Services>> Services::open(ServiceConfig config) {
   if (!interrupted) return interrupted.error();
   auto services = std::make_unique<Services>(config.db_path, std::move(*store),
                                              config.session.robot, *interrupted);
+  // Before any thread starts: sessions from before schema version 5 get their durations.
+  if (auto filled = services->store.with(
+          [&](db::Store& s) { return backfill_session_durations(s, services->plans); });
+      !filled)
+    return filled.error();
   auto sessions = SessionService::open(std::move(config), services->store, services->plans);
   if (!sessions) return sessions.error();
   services->sessions = std::move(*sessions);

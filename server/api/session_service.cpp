@@ -297,6 +297,7 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
     if (!loaded) return loaded.error();
     n.plan_json = dump_json(plan_to_json(loaded->plan));
     n.trials_total = static_cast<int>(loaded->schedule.movements.size());
+    n.duration_s = loaded->schedule.duration_s;
     inline_plan = std::move(*loaded);
   }
   auto model =
@@ -338,6 +339,7 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
     auto loaded = plans_.get(*plan_id, *spec);
     if (!loaded) return loaded.error();
     n.trials_total = static_cast<int>((*loaded)->schedule.movements.size());
+    n.duration_s = (*loaded)->schedule.duration_s;
   }
   auto record = store_.with([&](db::Store& store) -> Result<db::SessionRecord> {
     if (auto ok = patient_allows(store); !ok) return ok.error();
