@@ -71,6 +71,21 @@ target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohm
 target_compile_definitions(bead_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW
                                               BEAD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
 
+# docs/openapi.json, the API's description, built into the binary (GET /api/openapi.json and
+# `bead openapi` serve it with the plan schema put in, server/json/openapi_document.cpp).
+set(BEAD_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/openapi_json.cpp)
+add_custom_command(
+  OUTPUT ${BEAD_OPENAPI_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/docs/openapi.json
+          -DOUTPUT=${BEAD_OPENAPI_CPP} -DFUNCTION=openapi_source_text
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/docs/openapi.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "Embedding docs/openapi.json"
+  VERBATIM)
+add_library(bead_openapi_text STATIC ${BEAD_OPENAPI_CPP})
+target_link_libraries(bead_server PUBLIC bead_openapi_text)
+
 add_executable(bead server/cli/main.cpp)
 target_link_libraries(bead PRIVATE bead_server)
 

@@ -14,6 +14,7 @@
 #include "server/http/own_host.hpp"
 #include "server/http/request_id.hpp"
 #include "server/json/json_reader.hpp"
+#include "server/json/openapi_document.hpp"
 #include "server/json/plan_json.hpp"
 #include "server/json/plan_schema.hpp"
 #include "server/json/trajectory_json.hpp"
@@ -224,6 +225,13 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
     static const std::string text = plan_json_schema().dump();
     return text_response(http::status::ok, text, "application/schema+json");
   });
+
+  // docs/openapi.json with the plan schema put in, built now so that a broken one stops the
+  // start rather than a request.
+  router.add(http::verb::get, "/api/openapi.json",
+             [&text = openapi_document_text()](const RequestContext&) {
+               return text_response(http::status::ok, text, "application/json");
+             });
 
   router.add(http::verb::post, "/api/trajectories/preview", [](const RequestContext& c) {
     auto body = body_json(c);

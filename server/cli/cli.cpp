@@ -7,6 +7,7 @@
 #include "server/cli/check_command.hpp"
 #include "server/cli/command.hpp"
 #include "server/cli/export_command.hpp"
+#include "server/cli/openapi_command.hpp"
 #include "server/cli/reanalyze_command.hpp"
 #include "server/cli/serve_command.hpp"
 #include "server/cli/simulate_command.hpp"
@@ -22,6 +23,7 @@ int run_cli(int argc, char** argv) {
       add_serve_command(app),   add_simulate_command(app),  add_trajectory_command(app),
       add_analyze_command(app), add_reanalyze_command(app), add_backup_command(app),
       add_check_command(app),   add_export_command(app),    add_user_command(app),
+      add_openapi_command(app),
   };
   try {
     app.parse(argc, argv);

@@ -133,6 +133,7 @@ export const ROUTES = [
   // Plans, trajectories
   { method: 'GET', path: '/api/demo-plan', expect: anyUser(200) },
   { method: 'GET', path: '/api/schema/plan', expect: anyUser(200) },
+  { method: 'GET', path: '/api/openapi.json', expect: anyUser(200) },
   { method: 'POST', path: '/api/trajectories/preview', body: () => ({ spec: UP_AND_OVER, rate_hz: 10 }), expect: anyUser(200) },
   { method: 'POST', path: '/api/plans/preview', body: () => ({ plan: clone(DEMO_PLAN), rate_hz: 10 }), expect: anyUser(200) },
 
