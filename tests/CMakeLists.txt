@@ -22,6 +22,11 @@ add_test(NAME lint.server_rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/se
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(lint.server_rooms PROPERTIES LABELS unit)
 
+# The API's description, docs/openapi.json and as served, linted with Redocly CLI (redocly.yaml).
+add_test(NAME lint.openapi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/openapi.sh
+         ${CMAKE_SOURCE_DIR} $<TARGET_FILE:bead> ${CMAKE_BINARY_DIR}/openapi)
+set_tests_properties(lint.openapi PROPERTIES LABELS lint TIMEOUT 120)
+
 # Integration and browser suites: node:test against the real `bead` binary on a loopback port.
 find_program(NODE_EXECUTABLE node REQUIRED)
 # The dashboard's pure modules (web/js) have node:test unit tests under tests/unit/web; those

@@ -9,6 +9,7 @@ import path from 'node:path';
 import http from 'node:http';
 import https from 'node:https';
 
+import { checkResponse, prepareContract } from './contract.mjs';
 import { openWs } from './ws_client.mjs';
 
 const STARTUP_TIMEOUT_MS = 15_000;
@@ -104,9 +105,15 @@ export class BeadServer {
   // HTTP request. `json` is serialised as the body; `body` is sent as is (string or Buffer).
   // Resolves with {status, headers, text, json} (json undefined when the body is not JSON).
   // Sends `Authorization: Bearer <this.token>` (the admin's, after startServer) unless `auth`
-  // is false or `headers` names an Authorization of its own.
+  // is false or `headers` names an Authorization of its own. The response is checked against
+  // docs/openapi.json (lib/contract.mjs): a mismatch rejects with a message naming the route,
+  // the status and the schema.
   request(method, urlPath, { json, body, headers = {}, auth = true } = {}) {
-    return httpRequest(this.url + urlPath, method, { json, body, headers: this.authHeaders(headers, auth), ca: this.ca });
+    return httpRequest(this.url + urlPath, method, { json, body, headers: this.authHeaders(headers, auth), ca: this.ca })
+      .then((res) => {
+        checkResponse(method, urlPath, res);
+        return res;
+      });
   }
 
   authHeaders(headers = {}, auth = true) {
@@ -247,6 +254,7 @@ export async function startServer({ dbPath, dir, args: extraArgs = [], login = t
   const bin = requiredEnv('BEAD_BIN');
   const web = requiredEnv('BEAD_WEB');
   if (!fs.existsSync(bin)) throw new Error(`BEAD_BIN=${bin} does not exist: build the bead target first`);
+  prepareContract();
   // A database of its own in a fresh directory unless told (never /tmp/bead.db, shared by runs).
   if (!dir) dir = dbPath ? path.dirname(dbPath) : makeTempDir().dir;
   if (!dbPath) dbPath = path.join(dir, 'bead.db');

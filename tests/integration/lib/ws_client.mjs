@@ -5,6 +5,8 @@ import { createRequire } from 'node:module';
 import path from 'node:path';
 import { performance } from 'node:perf_hooks';
 
+import { checkResponse, checkWsFrame, reported } from './contract.mjs';
+
 let WebSocketClass;
 
 function loadWs() {
@@ -22,10 +24,14 @@ function loadWs() {
 }
 
 export class WsClient {
-  constructor(socket) {
+  // `pathname`: the endpoint's path, whose frames are checked against docs/openapi.json
+  // (lib/contract.mjs); a frame that does not match fails the next waitFor() and close().
+  constructor(socket, pathname) {
     this.socket = socket;
+    this.pathname = pathname;
     this.messages = []; // {at: ms (performance.now()), data: parsed JSON or {unparsed: text}}
     this.errors = [];
+    this.contractErrors = [];
     this.waiters = new Set();
     this.closed = new Promise((resolve) => {
       socket.on('close', (code, reason) => {
@@ -43,6 +49,8 @@ export class WsClient {
         data = { unparsed: text, binary: isBinary };
       }
       this.messages.push({ at: performance.now(), data, binary: isBinary });
+      const violation = this.pathname ? checkWsFrame(this.pathname, data, { binary: isBinary }) : undefined;
+      if (violation) this.contractErrors.push(violation);
       for (const w of this.waiters) w.check(false);
     });
     socket.on('error', (e) => this.errors.push(e));
@@ -58,6 +66,11 @@ export class WsClient {
     return new Promise((resolve, reject) => {
       const waiter = {
         check: (closing) => {
+          if (this.contractErrors.length) {
+            finish();
+            reject(reported(this.contractErrors[0]));
+            return;
+          }
           for (let i = Math.max(from, waiter.seen); i < this.messages.length; i++) {
             const m = this.messages[i];
             if (pred(m.data)) {
@@ -102,6 +115,7 @@ export class WsClient {
     }
     return Promise.race([this.closed, new Promise((r) => setTimeout(r, 2000))]).then(() => {
       if (this.socket.readyState !== this.socket.CLOSED) this.socket.terminate();
+      if (this.contractErrors.length) throw reported(this.contractErrors[0]);
     });
   }
 }
@@ -113,7 +127,8 @@ export function openWs(url, { timeoutMs = 5000, headers = {} } = {}) {
   const WebSocket = loadWs();
   return new Promise((resolve, reject) => {
     const socket = new WebSocket(url, { headers });
-    const client = new WsClient(socket); // attach listeners before any message can arrive
+    const pathname = new URL(url).pathname;
+    const client = new WsClient(socket, pathname); // attach listeners before any message can arrive
     const timer = setTimeout(() => {
       socket.terminate();
       reject(new Error(`WebSocket ${url} did not open within ${timeoutMs} ms`));
@@ -131,6 +146,12 @@ export function openWs(url, { timeoutMs = 5000, headers = {} } = {}) {
         err.statusCode = res.statusCode;
         err.body = Buffer.concat(chunks).toString('utf8');
         socket.terminate();
+        try {
+          checkResponse('GET', pathname, { status: res.statusCode, headers: res.headers, text: err.body });
+        } catch (violation) {
+          reject(violation);
+          return;
+        }
         reject(err);
       });
     });
