@@ -155,6 +155,22 @@ Result<std::vector<T>> collect(Statement& stmt, Read read) {
   return rows;
 }
 
+// The rows `sql` (a SELECT with ?1 the patient's id) reads for one patient, in one snapshot with
+// the check that the patient exists ("not_found", field patient_id, when it does not).
+template <class T, class Read>
+Result<std::vector<T>> rows_of_patient(Connection& db, const std::string& sql,
+                                       std::int64_t patient_id, Read read) {
+  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
+  if (!tx) return tx.error();
+  auto found = exists(db, "SELECT 1 FROM patients WHERE id = ?1", patient_id);
+  if (!found) return found.error();
+  if (!*found) return not_found("patient", patient_id, "patient_id");
+  auto stmt = db.prepare(sql);
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, patient_id);
+  return collect<T>(*stmt, read);
+}
+
 // The time of the last stored sample of a session, or of its last event, whichever is later.
 Result<double> last_session_time(Connection& connection, std::int64_t session_id) {
   double last = 0.0;
@@ -322,19 +338,11 @@ Result<PlanRecord> Store::get_plan(std::int64_t id) {
 }
 
 Result<std::vector<PlanRecord>> Store::list_plans(std::int64_t patient_id) {
-  auto& db = database_.connection();
-  auto tx = Transaction::begin(db, Transaction::Mode::deferred);  // one snapshot for both reads
-  if (!tx) return tx.error();
-  auto found = exists(db, "SELECT 1 FROM patients WHERE id = ?1", patient_id);
-  if (!found) return found.error();
-  if (!*found) return not_found("patient", patient_id, "patient_id");
   // Newest first by id (plans_by_patient ends in the rowid: no sort).
-  auto stmt = db.prepare(std::string(kPlanColumns) +
-                         " WHERE patient_id = ?1 AND name IS NOT NULL ORDER BY id DESC");
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, patient_id);
-  return collect<PlanRecord>(*stmt,
-                             [](const Statement& s) -> Result<PlanRecord> { return read_plan(s); });
+  return rows_of_patient<PlanRecord>(
+      database_.connection(),
+      std::string(kPlanColumns) + " WHERE patient_id = ?1 AND name IS NOT NULL ORDER BY id DESC",
+      patient_id, [](const Statement& s) -> Result<PlanRecord> { return read_plan(s); });
 }
 
 // ---- sessions ---------------------------------------------------------------------------
@@ -416,17 +424,11 @@ Result<SessionRecord> Store::get_session(std::int64_t id) {
 }
 
 Result<std::vector<SessionRecord>> Store::list_sessions_for_patient(std::int64_t patient_id) {
-  auto& db = database_.connection();
-  auto tx = Transaction::begin(db, Transaction::Mode::deferred);  // one snapshot for both reads
-  if (!tx) return tx.error();
-  auto found = exists(db, "SELECT 1 FROM patients WHERE id = ?1", patient_id);
-  if (!found) return found.error();
-  if (!*found) return not_found("patient", patient_id, "patient_id");
-  auto stmt = db.prepare(std::string(kSessionColumns) +
-                         " WHERE s.patient_id = ?1 ORDER BY s.created_at DESC, s.id DESC");
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, patient_id);
-  return collect<SessionRecord>(*stmt, read_session);
+  return rows_of_patient<SessionRecord>(
+      database_.connection(),
+      std::string(kSessionColumns) +
+          " WHERE s.patient_id = ?1 ORDER BY s.created_at DESC, s.id DESC",
+      patient_id, read_session);
 }
 
 Result<std::vector<PlanRecord>> Store::plans_missing_session_durations(std::int64_t after_id,

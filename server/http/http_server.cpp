@@ -159,8 +159,8 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
               request, Authenticator::Recency::for_stopping);
           if (!known) return on_pool(job, urgent_);  // only the database can tell
           if (!*known) return finish(job, refusal(known->error()));
-          job->context.emplace(request, job->match.params, **known, job->remote_address,
-                               job->received_at);
+          job->context.emplace(RequestContext{request, job->match.params, **known,
+                                              job->remote_address, job->received_at});
           return answer(job, run_handler(*job->match.handler, *job->context));
         }
         return on_pool(job, pool_);
@@ -176,8 +176,8 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
     if (job->match.status == Router::MatchStatus::found) {
       job->route = job->match.pattern;
       if (job->match.thread == RouteThread::io) {
-        job->context.emplace(request, job->match.params, std::nullopt, job->remote_address,
-                             job->received_at);
+        job->context.emplace(RequestContext{request, job->match.params, std::nullopt,
+                                            job->remote_address, job->received_at});
         return answer(job, run_handler(*job->match.handler, *job->context));
       }
     }
@@ -208,8 +208,8 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
       const Request& request = *job->request;
       if (area_of(request.target()) == Area::api) {
         if (job->match.status == Router::MatchStatus::found && job->match.is_public) {
-          job->context.emplace(request, job->match.params, std::nullopt, job->remote_address,
-                               job->received_at);
+          job->context.emplace(RequestContext{request, job->match.params, std::nullopt,
+                                              job->remote_address, job->received_at});
           return finish(job, complete(job, run_handler(*job->match.handler, *job->context)));
         }
         auto principal = authenticator_.authenticate(request);
@@ -217,13 +217,13 @@ class HttpServer::Dispatcher final : public RequestDispatcher {
         if (job->match.status != Router::MatchStatus::found)
           return finish(job, router_.dispatch(request, std::move(job->match), *principal,
                                               job->remote_address, job->received_at));
-        job->context.emplace(request, job->match.params, *std::move(principal), job->remote_address,
-                             job->received_at);
+        job->context.emplace(RequestContext{request, job->match.params, *std::move(principal),
+                                            job->remote_address, job->received_at});
         return finish(job, complete(job, run_handler(*job->match.handler, *job->context)));
       }
       if (job->match.status == Router::MatchStatus::found) {
-        job->context.emplace(request, job->match.params, std::nullopt, job->remote_address,
-                             job->received_at);
+        job->context.emplace(RequestContext{request, job->match.params, std::nullopt,
+                                            job->remote_address, job->received_at});
         return finish(job, complete(job, run_handler(*job->match.handler, *job->context)));
       }
       if (job->match.status == Router::MatchStatus::method_not_allowed)
