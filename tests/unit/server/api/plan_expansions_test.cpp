@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "engine/therapy/movement_schedule.hpp"
-#include "server/api/services.hpp"
 #include "server/json/plan_json.hpp"
 #include "tests/unit/db/test_support.hpp"
+#include "tests/unit/server/api/open_services.hpp"
 
 namespace bead::server {
 namespace {
@@ -14,15 +14,6 @@ namespace {
 using nlohmann::json;
 
 const Principal kAdmin{"admin", "admin", 0, ""};
-
-std::unique_ptr<Services> open_service(const std::string& db_path) {
-  ServiceConfig config;
-  config.db_path = db_path;
-  config.runner.realtime_workers = 1;
-  auto service = Services::open(config);
-  EXPECT_TRUE(service.ok()) << (service.ok() ? "" : service.error().message);
-  return service.ok() ? std::move(*service) : nullptr;
-}
 
 std::uint64_t expansions() {
   return engine::MovementSchedule::expansions();
@@ -34,7 +25,7 @@ TEST(PlanExpansions, ListingAThousandSessionsExpandsNoPlan) {
   std::int64_t patient_id = 0;
   std::int64_t session_id = 0;
   {
-    auto service = open_service(db_path);
+    auto service = testing::open_services(db_path);
     ASSERT_TRUE(service);
     auto patient = service->patients.create_patient({{"display_name", "EXP-1"}}, kAdmin);
     ASSERT_TRUE(patient.ok()) << patient.error().message;
@@ -68,7 +59,7 @@ TEST(PlanExpansions, ListingAThousandSessionsExpandsNoPlan) {
   }
 
   // After a restart, each plan row is loaded once, when it is first needed.
-  auto service = open_service(db_path);
+  auto service = testing::open_services(db_path);
   ASSERT_TRUE(service);
   const auto before = expansions();
   auto list = service->sessions->list_patient_sessions(patient_id);
@@ -87,7 +78,7 @@ TEST(PlanExpansions, ListingAThousandSessionsExpandsNoPlan) {
 
 TEST(PlanExpansions, SessionsOfASavedPlanShareItsLoadedPlan) {
   db::testing::TempDir dir;
-  auto service = open_service(dir.file("bead.db"));
+  auto service = testing::open_services(dir.file("bead.db"));
   ASSERT_TRUE(service);
   auto patient = service->patients.create_patient({{"display_name", "EXP-2"}}, kAdmin);
   ASSERT_TRUE(patient.ok());

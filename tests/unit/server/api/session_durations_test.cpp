@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "engine/therapy/movement_schedule.hpp"
-#include "server/api/services.hpp"
 #include "server/http/log.hpp"
 #include "tests/unit/db/test_support.hpp"
+#include "tests/unit/server/api/open_services.hpp"
 
 namespace bead::server {
 namespace {
@@ -38,15 +38,6 @@ std::string schema_four_file(db::testing::TempDir& dir) {
   return path;
 }
 
-std::unique_ptr<Services> open_service(const std::string& db_path) {
-  ServiceConfig config;
-  config.db_path = db_path;
-  config.runner.realtime_workers = 1;
-  auto service = Services::open(config);
-  EXPECT_TRUE(service.ok()) << (service.ok() ? "" : service.error().message);
-  return service.ok() ? std::move(*service) : nullptr;
-}
-
 class SessionDurations : public ::testing::Test {
  protected:
   void SetUp() override { set_log_stream(log_ = std::tmpfile()); }
@@ -71,7 +62,7 @@ TEST_F(SessionDurations, ASchemaFourFileGetsThemWhenTheServerOpensIt) {
   const std::string path = schema_four_file(dir);
   {
     const auto before = expansions();
-    auto service = open_service(path);
+    auto service = testing::open_services(path);
     ASSERT_TRUE(service);
     EXPECT_EQ(expansions() - before, 2u) << "each of the two plans is laid out once";
     EXPECT_NE(log_text().find("event=session_durations_filled sessions=3 plans=2 plans_refused=0"),
@@ -100,7 +91,7 @@ TEST_F(SessionDurations, ASchemaFourFileGetsThemWhenTheServerOpensIt) {
   }
   // Once: the next start finds nothing to do.
   const auto before = expansions();
-  auto again = open_service(path);
+  auto again = testing::open_services(path);
   ASSERT_TRUE(again);
   EXPECT_EQ(expansions(), before);
   auto store = db::Store::open(path);
@@ -133,7 +124,7 @@ TEST_F(SessionDurations, APlanThisBuildRefusesKeepsNone) {
   EXPECT_DOUBLE_EQ(store->get_session(1)->duration_s.value_or(-1.0), 2.6);
   EXPECT_EQ(store->get_session(2)->duration_s, std::nullopt);
 
-  auto service = open_service(path);  // tried again, refused again
+  auto service = testing::open_services(path);  // tried again, refused again
   ASSERT_TRUE(service);
   auto list = service->sessions->list_patient_sessions(1);
   ASSERT_TRUE(list.ok()) << list.error().message;
