@@ -80,6 +80,14 @@ target_link_libraries(bead_server PUBLIC bead_db bead_engine Boost::system nlohm
                                          OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(bead_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW
                                               BEAD_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
+# A unity build compiles the server's sources in batches: most of a server unit's time is the
+# headers it shares with the others (nlohmann/json, Beast, CLI11's validators), paid once a batch.
+# scripts/build and scripts/fuzz turn it on; the HTTP and WebSocket sessions stay apart (each is
+# a heavy unit on its own).
+option(BEAD_UNITY "Compile the server's sources in unity batches (a faster cold build)" OFF)
+set_target_properties(bead_server PROPERTIES UNITY_BUILD ${BEAD_UNITY} UNITY_BUILD_BATCH_SIZE 8)
+set_source_files_properties(server/http/http_session.cpp server/http/websocket_session.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Only `bead --version` says it, so a new version recompiles one file.
 set_source_files_properties(server/cli/cli.cpp PROPERTIES
                             COMPILE_DEFINITIONS BEAD_VERSION="${PROJECT_VERSION}")

@@ -67,23 +67,30 @@ Eigen::Vector3d PatientMotor::force(double t_s, double dt_s, const Eigen::Vector
     cue_id_ = cue.id;
     planned_ = false;
   }
+  if (paused_ != was_paused_) {
+    if (paused_) paused_local_s_ = t_s - plan_start_s_;
+    if (!paused_) planned_ = false;  // the plan's times have passed: plan again from here
+    was_paused_ = paused_;
+  }
+  effort_ =
+      paused_ ? std::max(0.0, effort_ - dt_s / kRelaxS) : std::min(1.0, effort_ + dt_s / kRelaxS);
   const double strength = effective_strength();
   if (cue.id < 0 || !(strength > 0.0)) return f;
   if (!planned_) {
-    if (t_s < cue.start_s + model_.reaction_time_s) return f;
+    if (paused_ || t_s < cue.start_s + model_.reaction_time_s) return f;
     sub_movement_ = 0;
     plan(t_s, hand_position, hand_velocity, cue);
-  } else if (sub_movement_ == 1 && t_s >= plan_start_s_ + plan_.duration_s()) {
+  } else if (!paused_ && sub_movement_ == 1 && t_s >= plan_start_s_ + plan_.duration_s()) {
     plan(t_s, hand_position, hand_velocity, cue);  // at the PMV: the corrective sub-movement
   }
-  const double local = t_s - plan_start_s_;
+  const double local = paused_ ? paused_local_s_ : t_s - plan_start_s_;
   // Both hold their end after it.
   const TrajectoryPoint ref = shaped_ != nullptr
                                   ? shaped_->at(local)
                                   : plan_.at(std::clamp(local, 0.0, plan_.duration_s()));
   Eigen::Vector3d push = model_.tracking_stiffness_n_per_m * (ref.position - hand_position) +
                          model_.tracking_damping_ns_per_m * (ref.velocity - hand_velocity);
-  const double limit = strength * model_.max_force_n;
+  const double limit = effort_ * strength * model_.max_force_n;
   const double magnitude = push.norm();
   if (magnitude > limit) push *= limit / magnitude;
   if (magnitude > kPushingThresholdN) pushing_s_ += dt_s;

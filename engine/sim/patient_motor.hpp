@@ -42,6 +42,10 @@ class PatientMotor {
                         const Eigen::Vector3d& hand_velocity, const PatientCue& cue);
   // Of `options` offered targets, the index the patient goes for (its intent).
   std::int32_t choose(std::int32_t options);
+  // While the session is paused the patient stops and relaxes its push over kRelaxS (as a
+  // patient told to wait would); after it, it plans its movement again from where the hand is.
+  void set_paused(bool paused) { paused_ = paused; }
+  static constexpr double kRelaxS = 0.2;
 
   // strength after fatigue, 0..1
   double effective_strength() const;
@@ -67,6 +71,10 @@ class PatientMotor {
   const Trajectory* shaped_ = nullptr;  // followed instead of plan_ when set
   double pushing_s_ = 0.0;
   std::uint32_t choices_ = 0;
+  bool paused_ = false;
+  bool was_paused_ = false;
+  double paused_local_s_ = 0.0;  // where along its plan the patient stopped
+  double effort_ = 1.0;          // 0 relaxed .. 1 pushing as planned
 };
 
 }  // namespace bead::engine

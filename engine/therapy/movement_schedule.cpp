@@ -167,7 +167,27 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig
     }
   }
   schedule.duration_s = t;
+  schedule.plan_trials = static_cast<std::int32_t>(schedule.movements.size());
+  if (plan.start_at_trial > 0 && plan.start_at_trial < schedule.plan_trials)
+    schedule.start_at(plan.start_at_trial);
   return schedule;
+}
+
+void MovementSchedule::start_at(std::int32_t trial) {
+  // The hand starts where the trial's planned path does; times count from that trial's rest.
+  const Movement& first = movements[static_cast<std::size_t>(trial)];
+  const double shift = first.start_s - first.rest_s;
+  home = first.path.start();
+  movements.erase(movements.begin(), movements.begin() + trial);
+  for (std::size_t i = 0; i < movements.size(); ++i) {
+    Movement& m = movements[i];
+    m.index = static_cast<std::int32_t>(i);
+    m.start_s -= shift;
+    m.end_s -= shift;
+  }
+  movements.front().starts_where_previous_ended = false;
+  duration_s -= shift;
+  first_trial = trial;
 }
 
 std::uint64_t MovementSchedule::expansions() {

@@ -58,6 +58,11 @@ struct MovementSchedule {
   std::vector<Movement> movements;
   double duration_s = 0.0;                         // nominal
   Eigen::Vector3d home = Eigen::Vector3d::Zero();  // where the hand starts
+  // The plan's trials before its start_at_trial are left out: movements[0] is the plan's trial
+  // first_trial, and the whole plan has plan_trials. A start_at_trial past the plan's last trial
+  // leaves none out (check_plan refuses it).
+  std::int32_t first_trial = 0;
+  std::int32_t plan_trials = 0;
 
   // Stops expanding once it has more than max_movements (for a caller that refuses such plans).
   static MovementSchedule from_plan(const Plan& plan, const RobotConfig& robot = {},
@@ -65,6 +70,9 @@ struct MovementSchedule {
   // How many times from_plan has run in this process: tests count the expansions a request
   // costs.
   static std::uint64_t expansions();
+
+ private:
+  void start_at(std::int32_t trial);
 };
 
 }  // namespace bead::engine

@@ -115,6 +115,9 @@ struct Plan {
   std::vector<Exercise> exercises;
   // The session's own force cap: every exercise's force_cap_n is limited to it.
   double force_cap_n = kMaxTherapyForceCapN;
+  // The session runs the plan's trials from this one on (0: all of them); a session that was
+  // stopped part-way is continued with the rest.
+  int start_at_trial = 0;
 };
 
 }  // namespace bead::engine

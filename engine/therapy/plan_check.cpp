@@ -224,6 +224,17 @@ Result<MovementSchedule> check_plan_movements(const Plan& plan, const RobotConfi
   }
   if (auto st = check_plan_paths(plan, schedule, robot, kWallMarginM, exercises_field); !st)
     return st.error();
+  if (plan.start_at_trial < 0 || plan.start_at_trial >= schedule.plan_trials) {
+    // A sibling of the exercises: "plan.exercises" -> "plan.start_at_trial".
+    const auto dot = exercises_field.rfind('.');
+    const std::string field =
+        (dot == std::string::npos ? std::string() : exercises_field.substr(0, dot + 1)) +
+        "start_at_trial";
+    return invalid(field, field + " is " + std::to_string(plan.start_at_trial) +
+                              ", but the plan has " + std::to_string(schedule.plan_trials) +
+                              " trials: start at one of 0 to " +
+                              std::to_string(schedule.plan_trials - 1));
+  }
   return schedule;
 }
 

@@ -114,6 +114,12 @@ double Session::t_s() const {
   return static_cast<double>(ticks) * dt_s_;
 }
 
+double Session::active_s() const {
+  const std::uint64_t ticks = is_terminal(state()) ? end_ticks_.load(std::memory_order_relaxed)
+                                                   : ticks_.load(std::memory_order_relaxed);
+  return static_cast<double>(ticks - paused_ticks_.load(std::memory_order_relaxed)) * dt_s_;
+}
+
 void Session::enter(SessionState next) {
   if (next == state()) return;
   // The bead is at rest at the start: the plan clock starts at full rate.
@@ -121,7 +127,9 @@ void Session::enter(SessionState next) {
   const std::uint64_t now = ticks_.load(std::memory_order_relaxed);
   if (is_terminal(next)) end_ticks_.store(now, std::memory_order_relaxed);
   state_.store(next, std::memory_order_release);
-  emit(SessionEvent{static_cast<double>(now) * dt_s_, SessionEventKind::state_changed, next, 0.0});
+  // A state change's value is the session clock (active time) when it happened.
+  emit(SessionEvent{static_cast<double>(now) * dt_s_, SessionEventKind::state_changed, next,
+                    active_s()});
   if (is_terminal(next)) {
     device_->set_enabled(false);
     run_out_ticks_left_ = next == SessionState::completed
@@ -192,6 +200,7 @@ void Session::tick() {
     if (guidance.stall_s > 0.0)
       emit(SessionEvent{now_s, SessionEventKind::stall, current, guidance.stall_s});
   }
+  if (patient_arm_ != nullptr) patient_motor_->set_paused(current == SessionState::paused);
   if (patient_arm_ != nullptr)
     patient_arm_->set_patient_force(
         patient_motor_->force(now_s, dt_s_, before.position, before.velocity, runner_.cue()));
@@ -233,6 +242,7 @@ void Session::tick() {
     ++overflow_run_;
   }
   ticks_.fetch_add(1, std::memory_order_relaxed);
+  if (current == SessionState::paused) paused_ticks_.fetch_add(1, std::memory_order_relaxed);
   // After the sample: the tick that ends a trial still carries its index, and a reader that sees
   // the record must already be able to see every sample of it.
   if (guidance.trial_finished) push_trial(runner_.finished_trial());

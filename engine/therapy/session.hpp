@@ -96,6 +96,8 @@ class Session {
   SessionState target_state() const { return target_.load(std::memory_order_acquire); }
   // Session time (it runs on while paused); once terminal, the time the session ended.
   double t_s() const;
+  // The session clock a therapist reads: session time less the time spent paused.
+  double active_s() const;
   std::int32_t trials_completed() const {
     return trials_completed_.load(std::memory_order_relaxed);
   }
@@ -160,6 +162,7 @@ class Session {
       SessionState::created};  // where requests lead; set in request()
   std::atomic<std::uint64_t> ticks_{0};
   std::atomic<std::uint64_t> end_ticks_{0};  // ticks_ when the terminal state was entered
+  std::atomic<std::uint64_t> paused_ticks_{0};
   std::atomic<std::int32_t> trials_completed_{0};
   TickTiming timing_;
   PeriodClaim claim_;

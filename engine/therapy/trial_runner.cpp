@@ -274,12 +274,13 @@ void TrialRunner::guide(const DeviceState& hand, double clock_rate, bool holding
     g.bead = resting_at(path_.end());
     g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
   }
-  // An active movement pauses by holding the hand where it was when the pause began, whatever
-  // the exercise's assistance (the others hold it at their bead, which stands still).
+  // An active movement pauses by holding the hand where it was when the pause began, the spring
+  // stiffening from the exercise's assistance to full as the plan clock eases to a standstill,
+  // so the hold's force ramps in (the others hold it at their bead, which stands still).
   if (holding && m.mode == TherapyMode::active && phase_ != Phase::rest &&
       phase_ != Phase::waiting) {
     BeadSpringConfig hold = spring_of(m);
-    hold.assistance = 1.0;
+    hold.assistance += (1.0 - hold.assistance) * (1.0 - clock_rate);
     g.force_n = bead_spring_force(hold, resting_at(pause_hold_), hand);
   }
 }

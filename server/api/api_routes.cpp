@@ -9,6 +9,7 @@
 #include "server/api/access_policy.hpp"
 #include "server/api/export_routes.hpp"
 #include "server/api/route_helpers.hpp"
+#include "server/api/session_continuation.hpp"
 #include "server/api/stored_records.hpp"
 #include "server/http/internal_error.hpp"
 #include "server/http/own_host.hpp"
@@ -298,6 +299,10 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
   router.add(http::verb::get, "/api/sessions/{id}",
              with_id([&services](const RequestContext&, std::int64_t id) {
                return reply(services.sessions->get_session(id));
+             }));
+  router.add(http::verb::post, "/api/sessions/{id}/continue",
+             with_id([&services](const RequestContext& c, std::int64_t id) {
+               return reply(continue_session(services, id, *c.principal), http::status::created);
              }));
   for (auto command : {engine::SessionCommand::start, engine::SessionCommand::pause,
                        engine::SessionCommand::resume, engine::SessionCommand::stop,

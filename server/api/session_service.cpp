@@ -270,6 +270,7 @@ void SessionService::overlay_live(json& j, LiveSession& entry, const std::string
     j["ended_at"] = entry.ended_at;
   }
   j["t_s"] = session->t_s();
+  j["active_s"] = session->active_s();
   j["trials_completed"] = session->trials_completed();
   if (pacing == "realtime") j["deadline_misses"] = session->deadline_misses();
 }
@@ -454,7 +455,8 @@ Result<std::shared_ptr<engine::Session>> SessionService::start_session(
   record.state = engine::SessionState::running;
   record.started_at = update.started_at;
   json stored = stored_session_json(record, &(*plan)->schedule);
-  for (const char* member : {"state", "ended_at", "t_s", "trials_completed", "deadline_misses"})
+  for (const char* member :
+       {"state", "ended_at", "t_s", "active_s", "trials_completed", "deadline_misses"})
     stored.erase(member);
   std::string stored_text = dump_json(stored);
   // Starts one at a time, and live_mutex_ (which every command's lookup takes) never across the

@@ -5,12 +5,12 @@
 namespace bead::server {
 namespace {
 
-using json = nlohmann::ordered_json;
+using OrderedJson = nlohmann::ordered_json;
 
 constexpr std::string_view kOwnDefs = "#/$defs/";
 constexpr std::string_view kPlanDefs = "#/components/schemas/Plan/$defs/";
 
-void point_refs_into_components(json& node) {
+void point_refs_into_components(OrderedJson& node) {
   if (node.is_array()) {
     for (auto& item : node) point_refs_into_components(item);
     return;
@@ -26,16 +26,16 @@ void point_refs_into_components(json& node) {
   }
 }
 
-json build_document() {
-  json doc = json::parse(openapi_source_text());
+OrderedJson build_document() {
+  OrderedJson doc = OrderedJson::parse(openapi_source_text());
   doc.at("components").at("schemas").at("Plan") = plan_schema_for_openapi();
   return doc;
 }
 
 }  // namespace
 
-json plan_schema_for_openapi() {
-  json schema = plan_json_schema();
+OrderedJson plan_schema_for_openapi() {
+  OrderedJson schema = plan_json_schema();
   // Its own document's keywords: inside the description, the document is the description.
   schema.erase("$schema");
   schema.erase("$id");
@@ -43,8 +43,8 @@ json plan_schema_for_openapi() {
   return schema;
 }
 
-const json& openapi_document() {
-  static const json document = build_document();
+const OrderedJson& openapi_document() {
+  static const OrderedJson document = build_document();
   return document;
 }
 

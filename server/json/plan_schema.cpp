@@ -3,6 +3,7 @@
 #include <string>
 
 #include "engine/device/robot_config.hpp"
+#include "engine/therapy/plan_check.hpp"
 #include "server/json/json_reader.hpp"
 #include "server/json/trajectory_json.hpp"
 
@@ -79,6 +80,15 @@ const std::vector<PlanField> kPlanFields = {
      .member = &engine::Plan::force_cap_n,
      .min = 1.0,
      .max = engine::kMaxTherapyForceCapN,  // the most therapy asks of the device
+     .step = 1.0},
+    {.name = "start_at_trial",
+     .type = PlanFieldType::integer,
+     .label = "Start at trial",
+     .help = "Begin the session at this trial of the plan (0: the first), leaving out the ones "
+             "before; \"Continue plan\" sets it to where a stopped session ended.",
+     .member = &engine::Plan::start_at_trial,
+     .min = 0.0,
+     .max = static_cast<double>(engine::kMaxPlanMovements - 1),
      .step = 1.0},
     {.name = "exercises",
      .type = PlanFieldType::exercises,

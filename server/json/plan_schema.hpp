@@ -44,8 +44,8 @@ struct AllTargets {};
 using PlanFieldMember =
     std::variant<std::monostate, double engine::Exercise::*, int engine::Exercise::*,
                  bool engine::Exercise::*, Eigen::Vector3d engine::Exercise::*, FirstTarget,
-                 AllTargets, double engine::Plan::*, double engine::SuperpositionPart::*,
-                 Eigen::Vector3d engine::SuperpositionPart::*,
+                 AllTargets, double engine::Plan::*, int engine::Plan::*,
+                 double engine::SuperpositionPart::*, Eigen::Vector3d engine::SuperpositionPart::*,
                  Eigen::Vector3d engine::BallConfig::*>;
 
 // Which exercises take a field; null: every one.

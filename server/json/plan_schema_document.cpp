@@ -10,7 +10,7 @@ namespace {
 using engine::ExerciseKind;
 using engine::TherapyMode;
 using engine::TimeMapKind;
-using json = nlohmann::ordered_json;
+using OrderedJson = nlohmann::ordered_json;
 
 constexpr TimeMapKind kTimeMapKinds[] = {TimeMapKind::linear, TimeMapKind::quadratic,
                                          TimeMapKind::progress};
@@ -36,14 +36,14 @@ std::string def_ref(const std::string& definition) {
 }
 
 // An array of min..max entries of the shape `item`.
-json array_schema(const std::string& item, const PlanField& field) {
+OrderedJson array_schema(const std::string& item, const PlanField& field) {
   return {{"type", "array"},
           {"items", {{"$ref", def_ref(item)}}},
           {"minItems", static_cast<std::size_t>(field.min)},
           {"maxItems", static_cast<std::size_t>(field.max)}};
 }
 
-json value_schema(const PlanField& field) {
+OrderedJson value_schema(const PlanField& field) {
   switch (field.type) {
     case PlanFieldType::number:
       return {{"type", "number"}, {"minimum", field.min}, {"maximum", field.max}};
@@ -68,26 +68,27 @@ json value_schema(const PlanField& field) {
     case PlanFieldType::choice:
       break;
   }
-  return json::object();
+  return OrderedJson::object();
 }
 
 // A field's schema with its annotations: label, help, unit, group, step, default, example.
-json field_schema(const PlanField& field, TherapyMode mode = TherapyMode::passive) {
-  json j = value_schema(field);
+OrderedJson field_schema(const PlanField& field, TherapyMode mode = TherapyMode::passive) {
+  OrderedJson j = value_schema(field);
   j["title"] = field.label;
   j["description"] = field.help;
   if (!field.unit.empty()) j["x-unit"] = field.unit;
   if (field.group != PlanFieldGroup::exercise) j["x-group"] = kGroups.name(field.group);
   if (field.step > 0.0) j["x-step"] = field.step;
-  if (const auto d = field_default(field, mode); !d.is_null()) j["default"] = json(d);
+  if (const auto d = field_default(field, mode); !d.is_null()) j["default"] = OrderedJson(d);
   if (!field.default_field.empty()) j["x-default-field"] = field.default_field;
-  if (!field.example.empty()) j["examples"] = json::array({json::parse(field.example)});
+  if (!field.example.empty())
+    j["examples"] = OrderedJson::array({OrderedJson::parse(field.example)});
   return j;
 }
 
-json object_schema(const std::vector<PlanField>& fields) {
-  json properties = json::object();
-  json required = json::array();
+OrderedJson object_schema(const std::vector<PlanField>& fields) {
+  OrderedJson properties = OrderedJson::object();
+  OrderedJson required = OrderedJson::array();
   for (const PlanField& f : fields) {
     properties[std::string(f.name)] = field_schema(f);
     if (f.required) required.push_back(f.name);
@@ -98,15 +99,15 @@ json object_schema(const std::vector<PlanField>& fields) {
           {"additionalProperties", false}};
 }
 
-json choices_schema(const std::vector<std::pair<std::string_view, PlanChoice>>& choices) {
-  json one_of = json::array();
+OrderedJson choices_schema(const std::vector<std::pair<std::string_view, PlanChoice>>& choices) {
+  OrderedJson one_of = OrderedJson::array();
   for (const auto& [name, choice] : choices)
     one_of.push_back({{"const", name}, {"title", choice.label}, {"description", choice.help}});
   return {{"type", "string"}, {"oneOf", std::move(one_of)}};
 }
 
-json time_map_schema() {
-  json kinds = json::array();
+OrderedJson time_map_schema() {
+  OrderedJson kinds = OrderedJson::array();
   for (TimeMapKind k : kTimeMapKinds) kinds.push_back(engine::to_string(k));
   return {{"type", "object"},
           {"properties",
@@ -119,14 +120,14 @@ json time_map_schema() {
               {"description",
                "quadratic only: how fast the movement speeds up (0 to 4 / duration_s); with "
                "0 it runs evenly"}}}}},
-          {"required", json::array({"kind"})},
+          {"required", OrderedJson::array({"kind"})},
           {"additionalProperties", false}};
 }
 
 // The exercise of one kind and mode: its fields, what it requires, nothing else.
-json variant_schema(ExerciseKind kind, TherapyMode mode) {
-  json properties = json::object();
-  json required = json::array({"kind"});
+OrderedJson variant_schema(ExerciseKind kind, TherapyMode mode) {
+  OrderedJson properties = OrderedJson::object();
+  OrderedJson required = OrderedJson::array({"kind"});
   if (mode != TherapyMode::passive) required.push_back("mode");
   for (const PlanField& f : exercise_fields()) {
     if (!takes_field(f, kind, mode)) continue;
@@ -136,38 +137,38 @@ json variant_schema(ExerciseKind kind, TherapyMode mode) {
     } else if (name == "mode") {
       properties[name] = {{"const", engine::to_string(mode)}};
     } else if (f.type == PlanFieldType::time_map) {
-      json allowed = json::array();
+      OrderedJson allowed = OrderedJson::array();
       for (TimeMapKind k : kTimeMapKinds)
         if (engine::mode_allows_time_map(mode, k)) allowed.push_back(engine::to_string(k));
       properties[name] = {{"$ref", def_ref(definition_name(f))},
-                          {"default", json(field_default(f, mode))},
+                          {"default", OrderedJson(field_default(f, mode))},
                           {"properties", {{"kind", {{"enum", std::move(allowed)}}}}}};
     } else {
       properties[name] = {{"$ref", def_ref(definition_name(f))}};
     }
     if (f.required && name != "kind") required.push_back(name);
   }
-  json j = {{"title", std::string(kind_choice(kind).label) + " (" +
-                          std::string(mode_choice(mode).label) + ")"},
-            {"type", "object"},
-            {"properties", std::move(properties)},
-            {"required", std::move(required)},
-            {"additionalProperties", false}};
+  OrderedJson j = {{"title", std::string(kind_choice(kind).label) + " (" +
+                                 std::string(mode_choice(mode).label) + ")"},
+                   {"type", "object"},
+                   {"properties", std::move(properties)},
+                   {"required", std::move(required)},
+                   {"additionalProperties", false}};
   if (kind == ExerciseKind::superposition) {
     // Later movements, or a target switch: one of the two.
-    j["oneOf"] =
-        json::array({{{"required", json::array({"parts"})},
-                      {"not",
-                       {{"anyOf", json::array({{{"required", json::array({"switch_at_s"})}},
-                                               {{"required", json::array({"new_target"})}}})}}}},
-                     {{"required", json::array({"switch_at_s", "new_target"})},
-                      {"not", {{"required", json::array({"parts"})}}}}});
+    j["oneOf"] = OrderedJson::array(
+        {{{"required", OrderedJson::array({"parts"})},
+          {"not",
+           {{"anyOf", OrderedJson::array({{{"required", OrderedJson::array({"switch_at_s"})}},
+                                          {{"required", OrderedJson::array({"new_target"})}}})}}}},
+         {{"required", OrderedJson::array({"switch_at_s", "new_target"})},
+          {"not", {{"required", OrderedJson::array({"parts"})}}}}});
   }
   return j;
 }
 
-json build_schema() {
-  json defs = json::object();
+OrderedJson build_schema() {
+  OrderedJson defs = OrderedJson::object();
   defs["point"] = {{"type", "array"},
                    {"items", {{"type", "number"}}},
                    {"minItems", 3},
@@ -183,28 +184,30 @@ json build_schema() {
   for (ExerciseKind k : kExerciseKinds) kinds.emplace_back(engine::to_string(k), kind_choice(k));
   for (TherapyMode m : kTherapyModes) modes.emplace_back(engine::to_string(m), mode_choice(m));
   for (const PlanField& f : exercise_fields()) {
-    json schema = f.name == "kind"   ? choices_schema(kinds)
-                  : f.name == "mode" ? choices_schema(modes)
-                                     : json::object();
-    const json annotated = field_schema(f);
+    OrderedJson schema = f.name == "kind"   ? choices_schema(kinds)
+                         : f.name == "mode" ? choices_schema(modes)
+                                            : OrderedJson::object();
+    const OrderedJson annotated = field_schema(f);
     for (const auto& [key, value] : annotated.items()) schema[key] = value;
     defs[definition_name(f)] = std::move(schema);
   }
-  json variants = json::array();
+  OrderedJson variants = OrderedJson::array();
   for (ExerciseKind k : kExerciseKinds) {
     for (TherapyMode m : kTherapyModes)
       if (engine::kind_takes_mode(k, m)) variants.push_back(variant_schema(k, m));
   }
-  defs["exercise"] = {
-      {"type", "object"}, {"required", json::array({"kind"})}, {"oneOf", std::move(variants)}};
+  defs["exercise"] = {{"type", "object"},
+                      {"required", OrderedJson::array({"kind"})},
+                      {"oneOf", std::move(variants)}};
 
-  json root = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
-               {"$id", "/api/schema/plan"},
-               {"title", "Bead session plan"},
-               {"description",
-                "A therapy session's plan (docs/api.md \"Plans\"). Beyond these fields the "
-                "server checks every point and planned path against the robot's workspace."}};
-  json plan = object_schema(plan_fields());
+  OrderedJson root = {
+      {"$schema", "https://json-schema.org/draft/2020-12/schema"},
+      {"$id", "/api/schema/plan"},
+      {"title", "Bead session plan"},
+      {"description",
+       "A therapy session's plan (docs/api.md \"Plans\"). Beyond these fields the "
+       "server checks every point and planned path against the robot's workspace."}};
+  OrderedJson plan = object_schema(plan_fields());
   for (const auto& [key, value] : plan.items()) root[key] = value;
   root["$defs"] = std::move(defs);
   return root;
@@ -213,7 +216,7 @@ json build_schema() {
 }  // namespace
 
 const nlohmann::ordered_json& plan_json_schema() {
-  static const json schema = build_schema();
+  static const OrderedJson schema = build_schema();
   return schema;
 }
 

@@ -92,7 +92,8 @@ bool TelemetryPump::drain(Live& live) {
           event.kind == engine::SessionEventKind::state_changed
               ? nlohmann::json{{"type", "state"},
                                {"state", std::string(to_string(event.state))},
-                               {"t_s", event.t_s}}
+                               {"t_s", event.t_s},
+                               {"active_s", event.value}}
               : nlohmann::json{{"type", "event"}, {"event", event_to_json(event)}};
       hub_.publish(live.id, std::make_shared<const std::string>(dump_json(frame)), false);
     }

@@ -4,7 +4,8 @@
 // through playwright-core (from web/node_modules), and walks a therapist's path: create a
 // patient (with a server field error first), plan a session from the demo plan (with a 422 first),
 // start it, watch the live views, pause, resume, E-STOP; then two more sessions stopped with the
-// Space and Escape keys. Screenshots go to $BEAD_ARTIFACTS (dashboard.png, dashboard-running.png, and
+// F9 key, from the focused Pause button and from the search box (safety_edges.test.mjs: Space
+// and Escape keep their own meaning). Screenshots go to $BEAD_ARTIFACTS (dashboard.png, dashboard-running.png, and
 // dashboard-failure.png when a step fails).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -116,7 +117,7 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     assert.equal(await page.isEnabled('#start'), true, 'Start is enabled for a created session');
     assert.equal(await page.isEnabled('#pause'), false, 'Pause is disabled before the start');
     assert.equal(await page.isVisible('#estop'), true, 'the E-STOP is visible');
-    assert.match(await page.textContent('#estop'), /Space/, 'the E-STOP names its keyboard shortcut');
+    assert.match(await page.textContent('#estop'), /F9/, 'the E-STOP names its keyboard shortcut');
 
     // --- start and watch the live views
     await page.click('#start');
@@ -197,15 +198,16 @@ test('dashboard: patient, session from the demo plan, live view, pause, resume, 
     await page.waitForTimeout(300); // let the last frame draw
     await page.screenshot({ path: artifact('dashboard.png'), fullPage: true });
 
-    // --- two more sessions, stopped with the keyboard shortcuts while the Pause button has focus:
-    // the key must trigger the E-STOP and must not also press the focused button.
-    for (const key of ['Space', 'Escape']) {
+    // --- two more sessions, stopped with the keyboard shortcut while the Pause button or the
+    // search box has focus: the key triggers the E-STOP and does nothing else.
+    for (const focus of ['#pause', '#patient-search']) {
       await createSessionFromDemo(page, patientUrl);
       await page.click('#start');
       await waitState(page, 'running');
-      await waitFor(page, `telemetry before the ${key} E-STOP`, () => window.__bead?.speedSamples > 10);
-      await page.focus('#pause');
-      await page.keyboard.press(key);
+      await waitFor(page, `telemetry before the F9 E-STOP from ${focus}`, () => window.__bead?.speedSamples > 10);
+      await page.focus(focus);
+      const key = `F9 from ${focus}`;
+      await page.keyboard.press('F9');
       await waitState(page, 'aborted', 5000);
       await page.waitForTimeout(200);
       assert.equal(await page.isHidden('#command-error'), true,

@@ -2,7 +2,7 @@
 // log in as a therapist, create, search and edit patients, build a plan with every exercise
 // kind in the plan builder (with a field error from the server beside its field), preview it
 // (3D, top and side views, planned speed), save it, run it in realtime and watch the live view
-// (3D scene, plots, the ball of the intercept), E-STOP from the keyboard, review a trial against
+// (3D scene, plots, the ball of the intercept), E-STOP from the keyboard (F9), review a trial against
 // its plan and minimum-jerk fit, download every export, see the progress charts, disable a
 // patient; screenshots of each page at 1440×900, 1280×800 and a tablet's 768×1024.
 import { test, before, after } from 'node:test';
@@ -167,12 +167,12 @@ test('workflow: patients, plan builder with every kind, realtime run, keyboard E
     assert.ok(ballB && Math.hypot(ballB[0] - ballA[0], ballB[1] - ballA[1], ballB[2] - ballA[2]) > 0.01, `the ball moves: ${ballA} → ${ballB}`);
     await page.screenshot({ path: artifact('workflow-live-intercept.png') });
 
-    // --- E-STOP from the keyboard (Escape), with the focus on a form control, while the robot
+    // --- E-STOP from the keyboard (F9), with the focus on a form control, while the robot
     // waits for the patient to choose a fork target
     await waitFor(page, 'the fork', () => /5\/5 fork/.test(document.querySelector('#current-exercise').textContent), null, 20_000);
     await page.screenshot({ path: artifact('workflow-live-fork.png') });
     await page.focus('#pause');
-    await page.keyboard.press('Escape');
+    await page.keyboard.press('F9');
     await waitState(page, 'aborted', 3000);
     assert.equal((await hooks(page)).estopRequests, 1);
 

@@ -4,7 +4,10 @@
 // Authentication: the login sets the HttpOnly cookie bead_token, which the browser sends with
 // every request (and the WebSocket upgrade); the CSRF token of that login (from the login or
 // GET /api/auth/me) goes in X-CSRF-Token on every request but GET. A 401 on any request but
-// the login fires the window event "bead:unauthorized" (the login has expired).
+// the login fires the window event "bead:unauthorized" (the login has expired). Whether any
+// answer came back goes to server_link.js.
+
+import { serverLink } from './server_link.js';
 
 let csrfToken = null;
 
@@ -30,8 +33,10 @@ async function request(method, path, body) {
   try {
     res = await fetch(path, init);
   } catch (err) {
+    serverLink.failed();
     throw new ApiError(0, null, `The server did not answer (${err.message}).`);
   }
+  serverLink.answered();
   const text = await res.text();
   let data = null;
   if (text) {

@@ -1,4 +1,4 @@
-// Bead dashboard: login, hash routes, and the E-STOP keyboard shortcut; the pages live in
+// Bead dashboard: login, hash routes, and the E-STOP keyboard shortcut (F9); the pages live in
 // patients_view.js, new_session_view.js and session_controller.js.
 //   #/                         welcome
 //   #/patients/new             new patient form
@@ -7,7 +7,7 @@
 //   #/patients/{id}/new-session  plan a session (plan builder, demo plan prefilled)
 //   #/sessions/{id}            session controls and live view
 import { api } from './api.js';
-import { $, $$, locateJsonPath, ACTIVE_STATES } from './dom.js';
+import { $, $$, locateJsonPath, ACTIVE_STATES, STATE_LABELS } from './dom.js';
 import { SessionController } from './session_controller.js';
 import { PatientsView } from './patients_view.js';
 import { NewSessionView } from './new_session_view.js';
@@ -159,6 +159,45 @@ function setUser(u) {
   $('#user-area').hidden = false;
 }
 
+/**
+ * Logging out while the open session runs: stop it first, keep it running, or stay. Resolves
+ * true to log out (after a stop the server confirmed), false to stay logged in.
+ */
+function confirmLogoutWhileActive() {
+  const dialog = $('#logout-dialog');
+  const error = $('#logout-dialog-error');
+  const who = controller.patient ? ` for ${controller.patient.display_name}` : '';
+  $('#logout-dialog-text').textContent = `Session #${controller.id}${who} is ${STATE_LABELS[controller.state].toLowerCase()} `
+    + 'on the robot. After you log out, this screen can no longer pause, stop or E-STOP it.';
+  error.hidden = true;
+  return new Promise((resolve) => {
+    const done = (result) => {
+      dialog.removeEventListener('click', onClick);
+      dialog.removeEventListener('cancel', onCancel);
+      dialog.close();
+      resolve(result);
+    };
+    const onCancel = (e) => { e.preventDefault(); done(false); };
+    const onClick = async (e) => {
+      const choice = e.target.closest('button')?.dataset.choice;
+      if (!choice) return;
+      if (choice === 'cancel') { done(false); return; }
+      if (choice === 'leave') { done(true); return; }
+      for (const b of $$('button', dialog)) b.disabled = true;
+      const stopped = await controller.stopSession();
+      for (const b of $$('button', dialog)) b.disabled = false;
+      if (stopped.ok) { done(true); return; }
+      error.textContent = `The session could not be stopped: ${stopped.message.replace(/\.?$/, '.')} You are still logged in; `
+        + 'use the E-STOP or the robot\u2019s hardware stop.';
+      error.hidden = false;
+    };
+    dialog.addEventListener('click', onClick);
+    dialog.addEventListener('cancel', onCancel);
+    dialog.showModal();
+    $('[data-choice="stop"]', dialog).focus();
+  });
+}
+
 function setupLogin() {
   const form = $('#login-form');
   form.addEventListener('submit', async (e) => {
@@ -179,7 +218,10 @@ function setupLogin() {
     }
   });
   $('#logout').addEventListener('click', async () => {
+    if (controller.isActive() && !(await confirmLogoutWhileActive())) return;
     try { await api.logout(); } catch { /* logged out locally either way */ }
+    // Nothing on screen may look as if it still controlled the robot.
+    controller.reset(null);
     showLogin('You have logged out.');
   });
   // An expired login: ask again, and come back to the same page. The session bar (and its
@@ -216,27 +258,14 @@ controller.onStateChange = () => {
 
 // ---- E-STOP keyboard shortcut ----------------------------------------------------------
 
-function isTextEntry(t) {
-  if (!t || !(t instanceof Element)) return false;
-  if (t.isContentEditable) return true;
-  if (t.tagName === 'TEXTAREA' || t.tagName === 'SELECT') return true;
-  if (t.tagName === 'INPUT') return !['button', 'checkbox', 'radio', 'submit', 'reset', 'range'].includes(t.type);
-  return false;
-}
-
-let swallowSpaceUp = false;
+// F9: a key no control, text field or dialog of the page uses, so it can stop the robot from
+// anywhere (Space and Escape keep their usual meaning on buttons, fields and dialogs).
+const ESTOP_KEY = 'F9';
 window.addEventListener('keydown', (e) => {
-  if (!controller.isActive()) return;
-  const isSpace = e.code === 'Space' || e.key === ' ';
-  if (e.key !== 'Escape' && !isSpace) return;
-  if (isSpace && isTextEntry(e.target)) return; // typing a space in a field is not an E-STOP
+  if (e.key !== ESTOP_KEY || !controller.isActive()) return;
   e.preventDefault();
   e.stopPropagation();
-  if (isSpace) swallowSpaceUp = true; // a focused button must not also be "clicked" on keyup
   if (!e.repeat) controller.estop('keyboard');
-}, true);
-window.addEventListener('keyup', (e) => {
-  if (swallowSpaceUp && (e.code === 'Space' || e.key === ' ')) { e.preventDefault(); e.stopPropagation(); swallowSpaceUp = false; }
 }, true);
 
 // ---- routing ---------------------------------------------------------------------------

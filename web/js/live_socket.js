@@ -42,6 +42,14 @@ export class LiveSocket {
     this.delay = Math.min(5000, this.delay * 2);
   }
 
+  /** Tries at once instead of waiting out the backoff (the server is known to be back). */
+  reconnectNow() {
+    if (this.closed || this.open || (this.ws && this.ws.readyState === WebSocket.CONNECTING)) return;
+    clearTimeout(this.timer); this.timer = null;
+    this.delay = 500;
+    this.connect();
+  }
+
   get open() { return !!this.ws && this.ws.readyState === WebSocket.OPEN; }
 
   send(obj) {

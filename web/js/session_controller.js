@@ -8,6 +8,7 @@ import { SpeedPlot, ForcePlot } from './speed_plot.js';
 import { WorkspaceViews } from './workspace_views.js';
 import { Scene3D, webglAvailable } from './scene3d.js';
 import { TrialReview } from './trial_review.js';
+import { serverLink } from './server_link.js';
 
 const TRAIL_S = 2.0;         // seconds of hand and bead trail
 const POLL_MS = 1000;        // REST polling of the session while the socket is down
@@ -31,7 +32,9 @@ export class SessionController {
     this.review = new TrialReview(hooks);
     this.viewVisible = false;
     this.frames = 0; this.frameWindowStart = performance.now(); this.renderMsMax = 0;
+    this.unreachable = false; // no answer from the server: the robot's state is unknown here
     this.reset(null);
+    serverLink.onChange((reachable) => this.onServerReachable(reachable));
 
     for (const c of COMMANDS) $(`#${c}`).addEventListener('click', () => this.command(c));
     const estop = $('#estop');
@@ -39,6 +42,7 @@ export class SessionController {
     estop.addEventListener('pointerdown', (e) => { if (e.button === 0) this.estop('button'); });
     estop.addEventListener('click', () => this.estop('button'));
 
+    $('#continue-plan').addEventListener('click', () => this.continuePlan());
     $('#trials-body').addEventListener('click', (e) => this.openTrialRow(e.target.closest('tr')));
     $('#trials-body').addEventListener('keydown', (e) => { if (e.key === 'Enter') this.openTrialRow(e.target.closest('tr')); });
     const frame = () => {
@@ -66,6 +70,8 @@ export class SessionController {
     this.preview = null; // the plan's sampled movements (POST /api/plans/preview)
     this.ball = null; this.ballTrial = null; this.ballElapsed = 0; this.ballLastT = null;
     this.everLive = false;
+    this.linkLost = false;
+    this.clockBase = null; // {active, t}: the session clock (pauses left out) at session time t
     this.scene3d?.clearTrail();
     this.scene3d?.setPlan([]);
     this.scene3d?.setLive({});
@@ -84,7 +90,7 @@ export class SessionController {
       plotPoints: 0, hand: null, handDraws: 0, trials: 0, socket: 'closed', estopRequests: 0,
       ball: null, connectionLost: false, trailPoints: 0, sceneRenders: this.scene3d?.renders ?? 0,
     });
-    $('#connection-banner').hidden = true;
+    this.showConnection();
     this.showError(null);
     $('#exports').hidden = true;
     $('#events-box').hidden = true;
@@ -93,6 +99,38 @@ export class SessionController {
   }
 
   isActive() { return ACTIVE_STATES.has(this.state); }
+
+  /** The live link's banner in the session view, and the server's in the session bar. */
+  showConnection() {
+    const lost = !!this.linkLost && !this.unreachable;
+    $('#connection-banner').hidden = !lost;
+    $('#server-banner').hidden = !(this.unreachable && this.id);
+    document.body.classList.toggle('connection-lost', lost || this.unreachable);
+    this.hooks.connectionLost = lost || this.unreachable;
+    this.hooks.serverUnreachable = this.unreachable;
+  }
+
+  onServerReachable(reachable) {
+    this.unreachable = !reachable;
+    this.showConnection();
+    this.updateBar();
+    if (reachable && this.id) this.reload();
+  }
+
+  /** The server is back: its state of the open session replaces what the page last knew. */
+  async reload() {
+    const id = this.id;
+    try {
+      const s = await api.session(id);
+      if (this.id !== id) return;
+      this.showError(null);
+      this.applySession(s);
+      if (!this.preview) this.loadPreview(s);
+      this.loadTrials();
+      if (!TERMINAL_STATES.has(s.state) && !this.socket) this.connect();
+      else if (!TERMINAL_STATES.has(s.state)) this.socket.reconnectNow();
+    } catch { /* still failing: the next answer tries again */ }
+  }
 
   /** Opens session `id` (keeps the live state when it is already open). */
   async open(id) {
@@ -173,11 +211,10 @@ export class SessionController {
         node.textContent = { live: 'Live', connecting: 'Connecting…', reconnecting: 'Reconnecting…',
           closed: this.finished ? 'Session ended' : 'Closed' }[st] || st;
         if (st === 'live') this.everLive = true;
+        else if (this.everLive && st === 'reconnecting') serverLink.check(); // the server itself gone?
         // Shown prominently: while the session may run, the therapist must know the view is stale.
-        const lost = this.everLive && !this.finished && st !== 'live' && !TERMINAL_STATES.has(this.state);
-        $('#connection-banner').hidden = !lost;
-        document.body.classList.toggle('connection-lost', lost);
-        this.hooks.connectionLost = lost;
+        this.linkLost = this.everLive && !this.finished && st !== 'live' && !TERMINAL_STATES.has(this.state);
+        this.showConnection();
       },
     });
     // While the socket is down, keep the state and time current over REST.
@@ -198,6 +235,7 @@ export class SessionController {
         break;
       case 'state':
         if (typeof m.t_s === 'number') this.tS = m.t_s;
+        if (typeof m.active_s === 'number') this.clockBase = { active: m.active_s, t: m.t_s };
         this.setState(m.state);
         break;
       case 'trial':
@@ -283,6 +321,7 @@ export class SessionController {
     if (!s || s.id !== this.id) return;
     this.session = { ...(this.session || {}), ...s };
     if (typeof s.t_s === 'number' && (this.tS === null || s.t_s >= this.tS || TERMINAL_STATES.has(s.state))) this.tS = s.t_s;
+    if (typeof s.active_s === 'number') this.clockBase = { active: s.active_s, t: s.t_s };
     this.setState(s.state);
     this.dirty = true; this.textDirty = true;
   }
@@ -378,6 +417,37 @@ export class SessionController {
     }
   }
 
+  /** "Continue plan": a new session from the trial this one ended in, opened (not started). */
+  async continuePlan() {
+    const id = this.id;
+    const button = $('#continue-plan');
+    button.disabled = true;
+    this.showError(null);
+    try {
+      const next = await api.post(`/api/sessions/${id}/continue`);
+      location.hash = `#/sessions/${next.id}`;
+    } catch (err) {
+      if (this.id === id) this.showError(`Continue plan failed: ${err.message}`);
+    } finally {
+      button.disabled = false;
+    }
+  }
+
+  /** Stops the open session (the logout dialog): {ok} once the server says it is no longer active. */
+  async stopSession() {
+    const id = this.id;
+    try {
+      const s = await api.command(id, 'stop');
+      if (this.id === id) this.applySession(s);
+      return { ok: !ACTIVE_STATES.has(s.state), message: '' };
+    } catch (err) {
+      if (err.status === 409) { // it ended meanwhile
+        try { const s = await api.session(id); this.applySession(s); if (!ACTIVE_STATES.has(s.state)) return { ok: true, message: '' }; } catch { /* below */ }
+      }
+      return { ok: false, message: err.message };
+    }
+  }
+
   /** E-STOP over REST (works with the socket down); retried on network errors. */
   async estop(source = 'button') {
     if (!this.id || this.estopInFlight) return;
@@ -466,15 +536,18 @@ export class SessionController {
     document.body.classList.toggle('has-session-bar', showBar);
     const state = this.state;
     for (const c of COMMANDS) {
-      $(`#${c}`).disabled = this.busy || !ENABLED_IN[c].includes(state);
+      $(`#${c}`).disabled = this.busy || (this.unreachable && !!this.id) || !ENABLED_IN[c].includes(state);
     }
     const estop = $('#estop');
     estop.disabled = !this.isActive();
     estop.classList.toggle('armed', this.isActive());
     const badge = $('#state');
-    badge.dataset.state = state || 'unknown';
-    badge.textContent = state ? (STATE_LABELS[state] || state) : '—';
-    badge.title = state || '';
+    // Without the server the page cannot know what the robot does: never show the last state.
+    const shown = this.unreachable && this.id ? 'unknown' : state;
+    badge.dataset.state = shown || 'unknown';
+    badge.textContent = shown === 'unknown' ? 'Unknown' : shown ? (STATE_LABELS[shown] || shown) : '—';
+    badge.title = shown === 'unknown' ? 'The server cannot be reached: the robot\u2019s state is not known here' : shown || '';
+    this.hooks.stateShown = shown || null;
     const title = $('#sb-title');
     title.textContent = this.id ? `Session #${this.id}` : 'Session';
     title.href = this.id ? `#/sessions/${this.id}` : '#/';
@@ -483,9 +556,18 @@ export class SessionController {
     this.textDirty = true;
   }
 
+  /** The session clock: session time less the pauses (it stands still while paused). */
+  activeClock() {
+    if (this.tS === null) return null;
+    const b = this.clockBase;
+    if (!b) return this.tS;
+    return this.state === 'running' ? b.active + Math.max(0, this.tS - b.t) : b.active;
+  }
+
   renderText() {
     const s = this.session;
-    setText($('#t-s'), this.tS === null ? '—' : `${fmtClock(this.tS)}${s?.duration_s ? ` / ${fmtClock(s.duration_s)}` : ''}`);
+    const clock = this.activeClock();
+    setText($('#t-s'), clock === null ? '—' : `${fmtClock(clock)}${s?.duration_s ? ` / ${fmtClock(s.duration_s)}` : ''}`);
     const total = s?.trials_total ?? s?.movements?.length ?? 0;
     const current = this.currentMovement();
     const cur = current?.movement;
@@ -512,6 +594,7 @@ export class SessionController {
       const ex = s.plan?.exercises || [];
       setText(summary, `${ex.length} exercise${ex.length === 1 ? '' : 's'} (${[...new Set(ex.map((e) => `${e.kind} · ${e.mode}`))].join(', ')}) · `
         + `${total} movements · ${fmtNum(s.duration_s, 1)} s planned · ${s.pacing} pacing`
+        + (s.plan?.start_at_trial ? ` · continues the plan from its trial ${s.plan.start_at_trial + 1}` : '')
         + (typeof s.deadline_misses === 'number' ? ` · realtime deadline misses: ${s.deadline_misses}` : ''));
     } else setText(summary, '');
     const outcome = $('#session-outcome');
@@ -525,6 +608,16 @@ export class SessionController {
     outcome.hidden = !text;
     setText(outcome, text || '');
     outcome.dataset.state = this.state || '';
+    // A session stopped part-way goes on as a new session from the trial it ended in.
+    const planStart = s?.plan?.start_at_trial ?? 0;
+    const doneTrials = s?.trials_completed ?? 0;
+    const resumable = TERMINAL_STATES.has(this.state) && this.state !== 'completed' && s && doneTrials < total;
+    $('#continue-box').hidden = !resumable;
+    if (resumable) {
+      const from = planStart + doneTrials + 1;
+      setText($('#continue-plan'), `Continue plan from trial ${from}`);
+      setText($('#continue-note'), `A new session for the same patient runs trials ${from} to ${planStart + total} of the plan; you start it.`);
+    }
     this.hooks.t_s = this.tS;
   }
 

@@ -27,17 +27,12 @@ try {
   throw new Error(`playwright-core is not installed in ${WEB}/node_modules; run scripts/setup (${err.message})`);
 }
 
-/** A running server: {baseUrl, adminPassword, log(), stop()}. */
-export async function startServer(extraArgs = []) {
-  const tmpDir = fs.mkdtempSync(path.join(os.tmpdir(), 'bead-browser-'));
-  const args = ['serve', '--bind', '127.0.0.1', '--port', '0', '--db', path.join(tmpDir, 'bead.db'), '--web-root', WEB, ...extraArgs];
+/** Starts `bead serve` with args; resolves when it listens: {child, baseUrl, adminPassword}. */
+function spawnServer(args, append, log) {
   const child = spawn(BIN, args, { stdio: ['ignore', 'pipe', 'pipe'] });
-  let serverLog = '';
-  const append = (d) => { serverLog += d.toString(); if (serverLog.length > 100_000) serverLog = serverLog.slice(-50_000); };
-  const log = () => (serverLog.length > 4000 ? `…${serverLog.slice(-4000)}` : serverLog);
   child.stderr.on('data', append);
   let adminPassword = null;
-  const baseUrl = await new Promise((resolve, reject) => {
+  return new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error(`bead serve printed no "listening on" line within 15 s:\n${log()}`)), 15_000);
     let buf = '';
     child.stdout.on('data', (d) => {
@@ -46,7 +41,7 @@ export async function startServer(extraArgs = []) {
       const pw = /first start: created user "admin" with password (\S+)/.exec(buf);
       if (pw) adminPassword = pw[1];
       const m = /listening on (http:\/\/[\d.]+:(\d+))/.exec(buf);
-      if (m) { clearTimeout(timer); resolve(m[1]); }
+      if (m) { clearTimeout(timer); resolve({ child, baseUrl: m[1], port: Number(m[2]), adminPassword }); }
     });
     child.on('exit', (code, sig) => {
       clearTimeout(timer);
@@ -54,20 +49,43 @@ export async function startServer(extraArgs = []) {
     });
     child.on('error', (err) => { clearTimeout(timer); reject(new Error(`cannot start ${BIN}: ${err.message}`)); });
   });
+}
+
+async function stopChild(child, signal = 'SIGTERM') {
+  if (child.exitCode !== null || child.signalCode !== null) return;
+  const exited = new Promise((r) => child.once('exit', r));
+  child.kill(signal);
+  const t = setTimeout(() => child.kill('SIGKILL'), 5000);
+  await exited;
+  clearTimeout(t);
+}
+
+/**
+ * A running server: {baseUrl, adminPassword, log(), kill(), restart(), stop()}. kill() ends it
+ * at once (SIGKILL), as a crash would; restart() starts it again on the same port and database.
+ */
+export async function startServer(extraArgs = []) {
+  const tmpDir = fs.mkdtempSync(path.join(os.tmpdir(), 'bead-browser-'));
+  const args = (port) => ['serve', '--bind', '127.0.0.1', '--port', String(port), '--db', path.join(tmpDir, 'bead.db'), '--web-root', WEB, ...extraArgs];
+  let serverLog = '';
+  const append = (d) => { serverLog += d.toString(); if (serverLog.length > 100_000) serverLog = serverLog.slice(-50_000); };
+  const log = () => (serverLog.length > 4000 ? `…${serverLog.slice(-4000)}` : serverLog);
+  let started = await spawnServer(args(0), append, log);
+  let { adminPassword } = started;
+  const { baseUrl, port } = started;
   if (!adminPassword) {
     const file = path.join(tmpDir, 'initial-admin-password.txt');
     if (fs.existsSync(file)) adminPassword = fs.readFileSync(file, 'utf8').trim();
   }
   return {
     baseUrl, adminPassword, log,
+    async kill() { await stopChild(started.child, 'SIGKILL'); },
+    async restart() {
+      await stopChild(started.child, 'SIGKILL');
+      started = await spawnServer(args(port), append, log);
+    },
     async stop() {
-      if (child.exitCode === null && child.signalCode === null) {
-        const exited = new Promise((r) => child.once('exit', r));
-        child.kill('SIGTERM');
-        const t = setTimeout(() => child.kill('SIGKILL'), 5000);
-        await exited;
-        clearTimeout(t);
-      }
+      await stopChild(started.child);
       fs.rmSync(tmpDir, { recursive: true, force: true });
     },
   };

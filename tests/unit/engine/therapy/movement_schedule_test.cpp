@@ -28,6 +28,32 @@ TEST(MovementSchedule, ExpandsTargetsReturnsAndRepetitions) {
   EXPECT_FALSE(s.movements[1].starts_where_previous_ended);
 }
 
+// A continued session: the plan's trials from start_at_trial on, numbered and timed from 0, the
+// hand starting where that trial's planned path does.
+TEST(MovementSchedule, StartsAtTheTrialThePlanNames) {
+  const auto whole = MovementSchedule::from_plan(demo_plan());
+  Plan plan = demo_plan();
+  plan.start_at_trial = 3;
+  const auto rest = MovementSchedule::from_plan(plan);
+  ASSERT_EQ(rest.movements.size(), whole.movements.size() - 3);
+  EXPECT_EQ(rest.first_trial, 3);
+  EXPECT_EQ(rest.plan_trials, 8);
+  EXPECT_EQ(rest.home, whole.movements[3].path.start());
+  const double shift = whole.movements[3].start_s - whole.movements[3].rest_s;
+  for (std::size_t i = 0; i < rest.movements.size(); ++i) {
+    const Movement& m = rest.movements[i];
+    const Movement& w = whole.movements[i + 3];
+    EXPECT_EQ(m.index, static_cast<std::int32_t>(i));
+    EXPECT_DOUBLE_EQ(m.start_s, w.start_s - shift);
+    EXPECT_EQ(m.path.end(), w.path.end());
+    EXPECT_EQ(m.is_return, w.is_return);
+  }
+  EXPECT_DOUBLE_EQ(rest.duration_s, whole.duration_s - shift);
+  // Past the last trial nothing is left out (check_plan refuses such a plan).
+  plan.start_at_trial = 8;
+  EXPECT_EQ(MovementSchedule::from_plan(plan).movements.size(), 8u);
+}
+
 TEST(MovementSchedule, WithoutReturnEachRepetitionStartsFromTheStart) {
   Plan plan = demo_plan();
   plan.exercises[0].return_to_start = false;

@@ -38,6 +38,16 @@ TEST(PlanCheck, ADemoPlanPassesWithItsSchedule) {
   EXPECT_DOUBLE_EQ(schedule->duration_s, 16.0);
 }
 
+TEST(PlanCheck, StartAtTrialMustBeOneOfThePlansTrials) {
+  Plan plan = bead::testing::demo_plan();
+  plan.start_at_trial = 7;
+  EXPECT_TRUE(check_plan(plan, RobotConfig{}, "plan").ok());
+  plan.start_at_trial = 8;
+  const Error e = plan_error(plan);
+  EXPECT_EQ(e.field, "plan.start_at_trial");
+  EXPECT_TRUE(mentions(e, "the plan has 8 trials: start at one of 0 to 7")) << e.message;
+}
+
 TEST(PlanCheck, PointsMustLieInsideTheWorkspace) {
   const auto e = plan_error(Plan{{reach({0.1, 0, 0}), reach({0, 0, 0.3})}});
   EXPECT_EQ(e.field, "plan.exercises[1].targets[0]");

@@ -10,6 +10,7 @@
 
 #include "allocation_counter.hpp"
 #include "demo_plan.hpp"
+#include "mixed_session.hpp"
 #include "session_recording.hpp"
 
 namespace bead::engine {
@@ -191,6 +192,45 @@ TEST(Session, PauseHoldsTheBeadAndPlanTime) {
     max_step = std::max(max_step, (v1 - v0).norm() / (0.001 * 0.001));
   }
   EXPECT_LT(max_step, 5.0) << "largest bead acceleration around pause and resume, m/s^2";
+}
+
+// A patient told to wait stops pushing, and the robot's hold does not build up force against
+// them: pausing in any kind and mode of the mixed plan, with a patient strong enough to push
+// 24 N, the arm is held with a few newtons, and the force eases into the hold no faster than it
+// changes while the session runs.
+TEST(Session, APauseHoldsTheArmWithoutBuildingUpForce) {
+  const Plan plan = bead::testing::mixed_plan();
+  for (std::uint64_t at : {5000u, 6500u, 9500u, 18500u}) {
+    Session s(SessionConfig{}, MovementSchedule::from_plan(plan), bead::testing::patient(0.6, 7));
+    Recording run = run_session(s, [at](Session& session, std::uint64_t tick) {
+      if (tick == at) {
+        EXPECT_TRUE(session.request(SessionCommand::pause).ok());
+      }
+      if (tick == at + 4000) {
+        EXPECT_TRUE(session.request(SessionCommand::resume).ok());
+      }
+    });
+    ASSERT_GT(run.samples.size(), at + 4000);
+    double held_max = 0.0;
+    double step_max = 0.0;
+    for (std::size_t i = at; i < at + 4000; ++i) {
+      if (i >= at + 1000) held_max = std::max(held_max, run.samples[i].interaction_force.norm());
+      step_max = std::max(step_max,
+                          (run.samples[i].command_force - run.samples[i - 1].command_force).norm());
+    }
+    EXPECT_LT(held_max, 5.0) << "the arm's force while held, N, pause at tick " << at;
+    double running_step_max = 0.0;  // the same over the rest of the session
+    for (std::size_t i = 1; i < run.samples.size(); ++i) {
+      if (i >= at && i < at + 4000) continue;
+      if (run.samples[i].state != SessionState::running) continue;
+      running_step_max =
+          std::max(running_step_max,
+                   (run.samples[i].command_force - run.samples[i - 1].command_force).norm());
+    }
+    EXPECT_LE(step_max, running_step_max)
+        << "the largest change of the robot's force in one tick while pausing, N, pause at " << at;
+    EXPECT_EQ(s.state(), SessionState::completed) << "the session goes on after the resume";
+  }
 }
 
 // The whole tick (commands, bead, spring, limits, device step, trial tracking, rings) never
