@@ -150,7 +150,7 @@ test('workflow: patients, plan builder with every kind, realtime run, keyboard E
     await waitFor(page, 'the 3D scene and plots updating', () => window.__bead.sceneRenders > 20 && window.__bead.trailPoints > 20
       && window.__bead.plotUpdates > 10, null, 10_000);
     assert.equal(await page.locator('#live-3d canvas').count(), 1, 'three.js drew the live scene');
-    assert.match(await page.textContent('#current-exercise'), /1\/5 point to point · passive/);
+    assert.match(await page.textContent('#current-exercise'), /1\/5 Point to point · Passive/);
     const r0 = (await hooks(page)).sceneRenders;
     await page.waitForTimeout(1000);
     const h1 = await hooks(page);
@@ -160,7 +160,7 @@ test('workflow: patients, plan builder with every kind, realtime run, keyboard E
     await page.screenshot({ path: artifact('workflow-live.png') });
     // the intercept: its ball flies in the live view (it is in the air for about half a second)
     await waitFor(page, 'the intercept trial with its ball', () => Array.isArray(window.__bead.ball)
-      && /4\/5 intercept/.test(document.querySelector('#current-exercise').textContent), null, 60_000);
+      && /4\/5 Intercept/.test(document.querySelector('#current-exercise').textContent), null, 60_000);
     const ballA = (await hooks(page)).ball;
     await page.waitForTimeout(100);
     const ballB = (await hooks(page)).ball;
@@ -169,7 +169,7 @@ test('workflow: patients, plan builder with every kind, realtime run, keyboard E
 
     // --- E-STOP from the keyboard (F9), with the focus on a form control, while the robot
     // waits for the patient to choose a fork target
-    await waitFor(page, 'the fork', () => /5\/5 fork/.test(document.querySelector('#current-exercise').textContent), null, 20_000);
+    await waitFor(page, 'the fork', () => /5\/5 Fork/.test(document.querySelector('#current-exercise').textContent), null, 20_000);
     await page.screenshot({ path: artifact('workflow-live-fork.png') });
     await page.focus('#pause');
     await page.keyboard.press('F9');

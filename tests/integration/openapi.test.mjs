@@ -140,7 +140,7 @@ describe('the contract check catches drift', { skip: !contractEnabled && 'BEAD_C
 
   test('a WebSocket frame that drifted is a violation, reported to the test that waits for frames', () => {
     const target = `/ws/sessions/${session.id}`;
-    const good = { type: 'state', state: 'running', t_s: 0.5 };
+    const good = { type: 'state', state: 'running', t_s: 0.5, active_s: 0.5 };
     assert.equal(checkWsFrame(target, good), undefined);
     for (const [frame, pattern] of [
       [{ ...good, t_s: 'soon' }, /"state" frame does not match #\/components\/schemas\/WsState: \/t_s must be number/],

@@ -189,6 +189,16 @@ export const ROUTES = [
   },
   { method: 'GET', path: '/api/sessions/{id}', params: { id: 'session' }, expect: owned(200) },
   ...['start', 'pause', 'resume', 'stop', 'estop'].map(commandRoute),
+  {
+    method: 'POST', path: '/api/sessions/{id}/continue',
+    // A session stopped part-way, of its own per cell: continued as a new session (created).
+    setup: async (fx) => {
+      const s = await fx.sessionIn('running');
+      await fx.stopQuietly(s.id);
+      return { params: { id: s.id } };
+    },
+    expect: owned(201),
+  },
   { method: 'GET', path: '/api/sessions/{id}/trials', params: { id: 'session' }, expect: owned(200) },
   {
     method: 'GET', path: '/api/sessions/{id}/trials/{index}/path', query: '?rate_hz=10',

@@ -9,6 +9,7 @@ import { WorkspaceViews } from './workspace_views.js';
 import { Scene3D, webglAvailable } from './scene3d.js';
 import { TrialReview } from './trial_review.js';
 import { serverLink } from './server_link.js';
+import { loadPlanFields } from './plan_fields.js';
 
 const TRAIL_S = 2.0;         // seconds of hand and bead trail
 const POLL_MS = 1000;        // REST polling of the session while the socket is down
@@ -33,6 +34,7 @@ export class SessionController {
     this.viewVisible = false;
     this.frames = 0; this.frameWindowStart = performance.now(); this.renderMsMax = 0;
     this.unreachable = false; // no answer from the server: the robot's state is unknown here
+    this.fields = null; // the plan schema's labels of kinds and modes, once loaded (logged in)
     this.reset(null);
     serverLink.onChange((reachable) => this.onServerReachable(reachable));
 
@@ -135,6 +137,7 @@ export class SessionController {
   /** Opens session `id` (keeps the live state when it is already open). */
   async open(id) {
     id = Number(id);
+    if (!this.fields) loadPlanFields(api).then((f) => { this.fields = f; this.textDirty = true; }).catch(() => { /* raw names */ });
     if (this.id !== id) {
       this.reset(id);
       try {
@@ -556,6 +559,9 @@ export class SessionController {
     this.textDirty = true;
   }
 
+  kindLabel(kind) { return this.fields ? this.fields.kindLabel(kind) : (kind || '').replace(/_/g, ' '); }
+  modeLabel(mode) { return this.fields ? this.fields.modeLabel(mode) : (mode || '').replace(/_/g, '-'); }
+
   /** The session clock: session time less the pauses (it stands still while paused). */
   activeClock() {
     if (this.tS === null) return null;
@@ -584,7 +590,7 @@ export class SessionController {
     }
     const exCount = s?.plan?.exercises?.length ?? 0;
     setText($('#current-exercise'), cur
-      ? `${cur.exercise + 1}/${exCount} ${cur.kind.replace(/_/g, ' ')} · ${cur.mode.replace('_', '-')}` : '—');
+      ? `${cur.exercise + 1}/${exCount} ${this.kindLabel(cur.kind)} · ${this.modeLabel(cur.mode)}` : '—');
     setText($('#current-target'), target);
     $('#current-target').title = target;
     setText($('#current-target-label'), cur && !current.moving ? 'Next target' : 'Current target');
@@ -592,10 +598,13 @@ export class SessionController {
     const summary = $('#session-summary');
     if (s) {
       const ex = s.plan?.exercises || [];
-      setText(summary, `${ex.length} exercise${ex.length === 1 ? '' : 's'} (${[...new Set(ex.map((e) => `${e.kind} · ${e.mode}`))].join(', ')}) · `
-        + `${total} movements · ${fmtNum(s.duration_s, 1)} s planned · ${s.pacing} pacing`
+      const late = s.deadline_misses > 0
+        ? ` · the robot\u2019s control ran late ${s.deadline_misses} time${s.deadline_misses === 1 ? '' : 's'} (movements may be less smooth)` : '';
+      setText(summary, `${ex.length} exercise${ex.length === 1 ? '' : 's'} (${[...new Set(ex.map((e) => `${this.kindLabel(e.kind)} · ${this.modeLabel(e.mode)}`))].join(', ')}) · `
+        + `${total} trials · about ${fmtClock(s.duration_s)} planned`
+        + (s.pacing === 'fast' ? ' · simulated faster than real time' : '')
         + (s.plan?.start_at_trial ? ` · continues the plan from its trial ${s.plan.start_at_trial + 1}` : '')
-        + (typeof s.deadline_misses === 'number' ? ` · realtime deadline misses: ${s.deadline_misses}` : ''));
+        + late);
     } else setText(summary, '');
     const outcome = $('#session-outcome');
     const at = fmtClock(this.tS);
@@ -638,12 +647,12 @@ export class SessionController {
       return el('tr', { tabindex: 0, class: selected ? 'selected' : '', title: 'Show this trial’s path and speed', dataset: { trialIndex: t.index, testid: 'trial-row' } },
         el('td', { class: 'num' }, t.index + 1),
         el('td', { class: 'movement' }, what),
-        el('td', {}, t.is_return ? '' : `${t.kind} · ${t.mode}`),
+        el('td', {}, t.is_return ? '' : `${this.kindLabel(t.kind)} · ${this.modeLabel(t.mode)}`),
         el('td', { class: 'num' }, fmtNum(t.movement_time_s, 2)),
-        el('td', { class: 'num' }, fmtNum(t.tracking_rms_m, 1, 1000)),
-        el('td', { class: 'num' }, fmtNum(t.tracking_max_m, 1, 1000)),
-        el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 2, 1000)),
-        el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 3)),
+        el('td', { class: 'num' }, fmtNum(t.tracking_rms_m, 2, 100)),
+        el('td', { class: 'num' }, fmtNum(t.tracking_max_m, 2, 100)),
+        el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 2, 100)),
+        el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 1, 100)),
         el('td', { class: 'num' }, fmtNum(t.metrics?.sparc, 2)),
         el('td', { class: 'num', title: fit ? (fit.adequate ? 'adequate fit' : 'not an adequate fit') : '' },
           fit ? `${fmtNum(fit.residual_area_m2, 1, 1e4)}${fit.adequate ? '' : ' ✗'}` : '—'),
