@@ -291,6 +291,13 @@ async function route() {
 }
 
 window.addEventListener('hashchange', route);
+// The skip link leads into the page shown: on the new-session page to the plan builder's first
+// field (the hash routes leave no anchor to jump to, so the focus is moved here).
+$('#skip-link').addEventListener('click', (e) => {
+  e.preventDefault();
+  const target = (hooks.route === 'new-session' && $('#plan-builder input, #plan-builder select')) || $('#main');
+  target.focus();
+});
 window.addEventListener('resize', () => { controller.invalidate(); if (hooks.route === 'new-session') newSession.resize(); });
 window.addEventListener('beforeunload', (e) => {
   if (ACTIVE_STATES.has(controller.state)) { e.preventDefault(); e.returnValue = ''; }

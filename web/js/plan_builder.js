@@ -108,7 +108,7 @@ export class PlanBuilder {
       el('div', { class: 'pb-tools' },
         tool('Move up', '↑', () => move(i - 1), i === 0),
         tool('Move down', '↓', () => move(i + 1), i === n - 1),
-        tool('Duplicate', 'Copy', () => { this.plan.exercises.splice(i + 1, 0, structuredClone(ex)); this.changed(true); }, n >= MAX_EXERCISES),
+        tool('Copy', 'Copy', () => { this.plan.exercises.splice(i + 1, 0, structuredClone(ex)); this.changed(true); }, n >= MAX_EXERCISES),
         tool('Remove', '✕', () => { this.plan.exercises.splice(i, 1); this.changed(true); }, n <= 1)));
     // A target switch is edited with the later movements it replaces.
     const groups = fields.fieldGroups(ex.kind, ex.mode || 'passive').map((g) => el('fieldset', { class: 'pb-group' },

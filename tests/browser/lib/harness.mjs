@@ -162,6 +162,34 @@ export function watchPage(page) {
   return { errors, failed };
 }
 
+let axeSource = null;
+/**
+ * The page's accessibility violations of the given impacts (axe-core, WCAG 2.1 A and AA rules),
+ * as "rule: help (n nodes: selectors)" lines. Run through the DevTools protocol, so the page's
+ * Content-Security-Policy need not allow it.
+ */
+export async function axeViolations(page, impacts = ['serious', 'critical']) {
+  if (!axeSource) axeSource = fs.readFileSync(require.resolve('axe-core/axe.min.js'), 'utf8');
+  await page.evaluate(axeSource);
+  const found = await page.evaluate(async () => {
+    const r = await window.axe.run(document, { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa'] } });
+    return r.violations.map((v) => ({ id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.map((n) => n.target.join(' ')) }));
+  });
+  return found.filter((v) => impacts.includes(v.impact))
+    .map((v) => `${v.id} (${v.impact}): ${v.help} (${v.nodes.length} nodes: ${v.nodes.slice(0, 4).join(', ')})`);
+}
+
+/** Content wider than the viewport (a horizontal scroll bar): the widest elements, or []. */
+export async function horizontalOverflow(page) {
+  return page.evaluate(() => {
+    const width = document.documentElement.clientWidth;
+    if (document.documentElement.scrollWidth <= width + 1) return [];
+    return [...document.querySelectorAll('body *')]
+      .filter((n) => n.getClientRects().length && n.getBoundingClientRect().right > width + 1)
+      .slice(0, 5).map((n) => `${n.tagName.toLowerCase()}${n.id ? `#${n.id}` : ''}${n.className && typeof n.className === 'string' ? `.${n.className.split(' ')[0]}` : ''} → ${Math.round(n.getBoundingClientRect().right)} px`);
+  });
+}
+
 export function artifact(name) {
   fs.mkdirSync(ARTIFACTS, { recursive: true });
   return path.join(ARTIFACTS, name);
