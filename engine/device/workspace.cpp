@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace bead::engine {
 
@@ -19,21 +20,25 @@ std::string workspace_violation(const RobotConfig& robot, const Eigen::Vector3d&
   const double r_lo = robot.radial_min_m + margin_m, r_hi = robot.radial_max_m - margin_m;
   const double z_hi = robot.vertical_travel_m - margin_m;
   const double rot = robot.base_rotation_limit_rad - margin_m / std::max(c.radius_m, 1e-6);
+  // In a therapist's units: cm and degrees.
+  constexpr double kCm = 100.0;
+  constexpr double kDeg = 180.0 / std::numbers::pi;
   if (c.radius_m < r_lo || c.radius_m > r_hi) {
-    std::snprintf(text, sizeof text,
-                  "is %.3f m from the robot's column axis; the workspace spans %.3f..%.3f m",
-                  c.radius_m, r_lo, r_hi);
+    std::snprintf(
+        text, sizeof text,
+        "is %.1f cm from the robot's column axis; the robot reaches %.1f to %.1f cm from it",
+        c.radius_m * kCm, r_lo * kCm, r_hi * kCm);
     return text;
   }
   if (std::abs(c.rotation_rad) > rot) {
     std::snprintf(text, sizeof text,
-                  "needs a base rotation of %.3f rad; the workspace allows +-%.3f rad",
-                  c.rotation_rad, rot);
+                  "needs the robot to turn %.0f°, and the robot turns at most ±%.0f°",
+                  std::abs(c.rotation_rad) * kDeg, rot * kDeg);
     return text;
   }
   if (std::abs(c.height_m) > z_hi) {
-    std::snprintf(text, sizeof text, "is at height %.3f m; the workspace allows +-%.3f m",
-                  c.height_m, z_hi);
+    std::snprintf(text, sizeof text, "is %.1f cm %s the centre; the robot moves %.1f cm up or down",
+                  std::abs(c.height_m) * kCm, c.height_m > 0 ? "above" : "below", z_hi * kCm);
     return text;
   }
   return {};

@@ -9,6 +9,7 @@
 #include "engine/control/workspace_wall.hpp"
 #include "engine/core/number_text.hpp"
 #include "engine/device/workspace.hpp"
+#include "engine/therapy/field_for_people.hpp"
 #include "engine/therapy/intercept_plan.hpp"
 #include "engine/therapy/plan_paths.hpp"
 
@@ -196,7 +197,7 @@ Status check_plan_point(const RobotConfig& robot, const Eigen::Vector3d& p,
                         const std::string& field) {
   const std::string why = workspace_violation(robot, p, kWallMarginM);
   if (why.empty()) return Ok{};
-  return invalid(field, field + " " + why);
+  return invalid(field, field_for_people(field) + " is outside the robot's reach: it " + why);
 }
 
 Status check_exercise(const Exercise& e, double plan_cap_n, const RobotConfig& robot,

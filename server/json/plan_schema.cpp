@@ -89,7 +89,8 @@ const std::vector<PlanField> kPlanFields = {
      .member = &engine::Plan::start_at_trial,
      .min = 0.0,
      .max = static_cast<double>(engine::kMaxPlanMovements - 1),
-     .step = 1.0},
+     .step = 1.0,
+     .advanced = true},
     {.name = "exercises",
      .type = PlanFieldType::exercises,
      .label = "Exercises",
@@ -268,7 +269,8 @@ const std::vector<PlanField> kExerciseFields = {
      .group = PlanFieldGroup::timing,
      .label = "Time map",
      .help = "How each movement runs in time: evenly (linear), speeding up or slowing down "
-             "(quadratic, passive only), or at the patient's own pace (progress, active only)."},
+             "(quadratic, passive only), or at the patient's own pace (progress, active only).",
+     .advanced = true},
     // Mode
     {.name = "force_threshold_n",
      .type = PlanFieldType::number,
@@ -344,7 +346,8 @@ const std::vector<PlanField> kExerciseFields = {
      .member = &engine::MovementSettings::stiffness_n_per_m,
      .min = 0.0,
      .max = 5000.0,
-     .step = 50.0},
+     .step = 50.0,
+     .advanced = true},
     {.name = "damping_ns_per_m",
      .type = PlanFieldType::number,
      .group = PlanFieldGroup::guidance,
@@ -354,7 +357,8 @@ const std::vector<PlanField> kExerciseFields = {
      .member = &engine::MovementSettings::damping_ns_per_m,
      .min = 0.0,
      .max = 500.0,
-     .step = 5.0},
+     .step = 5.0,
+     .advanced = true},
     {.name = "assistance",
      .type = PlanFieldType::number,
      .group = PlanFieldGroup::guidance,
@@ -384,7 +388,8 @@ const std::vector<PlanField> kExerciseFields = {
      .member = &engine::MovementSettings::target_radius_m,
      .min = 0.005,
      .max = 0.1,
-     .step = 0.005},
+     .step = 0.005,
+     .advanced = true},
 };
 
 const std::vector<PlanField> kPartFields = {

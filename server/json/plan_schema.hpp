@@ -67,6 +67,8 @@ struct PlanField {
   // exercise fields.
   std::uint8_t kinds = 0;
   TakesField takes = nullptr;
+  // Shown in a form's "Advanced" section: settings a therapist rarely changes.
+  bool advanced = false;
   // Who takes it, for an unknown-field message ("for mode \"active\""); "" for no hint.
   std::string_view for_whom{};
   // Why the range's lower end is what it is, for a value at or below 0 (a number) or a list

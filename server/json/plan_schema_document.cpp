@@ -78,6 +78,7 @@ OrderedJson field_schema(const PlanField& field, TherapyMode mode = TherapyMode:
   j["description"] = field.help;
   if (!field.unit.empty()) j["x-unit"] = field.unit;
   if (field.group != PlanFieldGroup::exercise) j["x-group"] = kGroups.name(field.group);
+  if (field.advanced) j["x-advanced"] = true;
   if (field.step > 0.0) j["x-step"] = field.step;
   if (const auto d = field_default(field, mode); !d.is_null()) j["default"] = OrderedJson(d);
   if (!field.default_field.empty()) j["x-default-field"] = field.default_field;

@@ -3,18 +3,10 @@
 #include <algorithm>
 #include <numeric>
 
+#include "server/json/median.hpp"
+
 namespace bead::server {
 namespace {
-
-double median(std::vector<double> values) {
-  const std::size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  return 0.5 *
-         (*std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid)) +
-          upper);
-}
 
 // The metric at "a.b" in `metrics`, as a number (true/false as 1/0), or nothing.
 const nlohmann::json* find(const nlohmann::json& metrics, const std::string& name) {

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "server/report/html_text.hpp"
+#include "server/report/local_time.hpp"
 #include "server/report/report_page.hpp"
 #include "server/report/svg_plot.hpp"
 
@@ -19,6 +20,12 @@ const json& member(const json& j, const std::string& name) {
 std::string text(const json& j, const std::string& name) {
   const json& v = member(j, name);
   return v.is_string() ? html_escape(v.get<std::string>()) : cell_text(v);
+}
+
+// A stored UTC time in the clinic's local time with its zone.
+std::string local_text(const json& j, const std::string& name) {
+  const json& v = member(j, name);
+  return v.is_string() ? html_escape(local_time_text(v.get<std::string>())) : cell_text(v);
 }
 
 struct MetricChart {
@@ -54,7 +61,7 @@ std::string patient_report_html(const json& patient, const json& sessions, const
           cell_text(member(patient, "id")) + ")</dd><dt>Birth year</dt><dd>" +
           cell_text(member(patient, "birth_year")) + "</dd><dt>Affected side</dt><dd>" +
           text(patient, "affected_side") + "</dd><dt>Registered</dt><dd>" +
-          text(patient, "created_at") + "</dd>";
+          local_text(patient, "created_at") + "</dd>";
   if (!text(patient, "notes").empty())
     body += "<dt>Notes</dt><dd>" + text(patient, "notes") + "</dd>";
   body += "</dl>";
@@ -69,8 +76,9 @@ std::string patient_report_html(const json& patient, const json& sessions, const
       if (member(row, "id") == member(s, "session_id"))
         trials_total = cell_text(member(row, "trials_completed")) + " of " +
                        cell_text(member(row, "trials_total"));
-    rows.push_back({std::to_string(n), cell_text(member(s, "session_id")), text(s, "created_at"),
-                    text(s, "state"), trials_total, cell_text(member(s, "trials"))});
+    rows.push_back({std::to_string(n), cell_text(member(s, "session_id")),
+                    local_text(s, "created_at"), text(s, "state"), trials_total,
+                    cell_text(member(s, "trials"))});
   }
   body += "<section><h2>Sessions</h2>";
   if (rows.empty()) {

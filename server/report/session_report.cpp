@@ -4,9 +4,12 @@
 #include <cmath>
 
 #include "engine/therapy/movement_schedule.hpp"
+#include "server/json/median.hpp"
 #include "server/json/plan_cache.hpp"
+#include "server/json/plan_schema.hpp"
 #include "server/json/record_json.hpp"
 #include "server/report/html_text.hpp"
+#include "server/report/local_time.hpp"
 #include "server/report/report_page.hpp"
 #include "server/report/svg_plot.hpp"
 
@@ -26,15 +29,105 @@ std::string text_of(const json& j, const char* name) {
   return v.is_string() ? html_escape(v.get<std::string>()) : cell_text(v);
 }
 
-std::string point_cell(const json& p) {
-  if (!p.is_array() || p.size() != 3) return cell_text(p);
-  return "(" + cell_text(p[0], 3) + ", " + cell_text(p[1], 3) + ", " + cell_text(p[2], 3) + ")";
-}
-
 std::string facts(const std::vector<std::pair<std::string, std::string>>& items) {
   std::string out = "<dl class=\"facts\">";
   for (const auto& [k, v] : items) out += "<dt>" + k + "</dt><dd>" + v + "</dd>";
   return out + "</dl>";
+}
+
+// A stored time in the clinic's local time with its zone.
+std::string time_of(const json& j, const char* name) {
+  const json& v = member(j, name);
+  return v.is_string() ? html_escape(local_time_text(v.get<std::string>())) : cell_text(v);
+}
+
+// Metres and metres per second are shown in centimetres (cm, cm/s), as on the dashboard.
+json in_cm(const json& metres) {
+  return metres.is_number() ? json(metres.get<double>() * 100.0) : metres;
+}
+
+std::string point_cell(const json& p) {
+  if (!p.is_array() || p.size() != 3) return cell_text(p);
+  return "(" + cell_text(in_cm(p[0]), 1) + ", " + cell_text(in_cm(p[1]), 1) + ", " +
+         cell_text(in_cm(p[2]), 1) + ")";
+}
+
+// An exercise's kind or mode (`name`) by the plan schema's label ("Point to point",
+// "Active-assisted"); anything else as it is.
+std::string choice_label(const json& e, std::string_view name) {
+  const json& v = member(e, std::string(name).c_str());
+  if (!v.is_string()) return cell_text(v);
+  const std::string text = v.get<std::string>();
+  engine::ExerciseKind kind{};
+  engine::TherapyMode mode{};
+  if (name == "kind" && engine::exercise_kind_from_string(text, kind))
+    return html_escape(kind_choice(kind).label);
+  if (name == "mode" && engine::therapy_mode_from_string(text, mode))
+    return html_escape(mode_choice(mode).label);
+  return html_escape(text);
+}
+std::string kind_label(const json& e) {
+  return choice_label(e, "kind");
+}
+std::string mode_label(const json& e) {
+  return choice_label(e, "mode");
+}
+
+json number_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json();
+}
+
+// The first page: what a clinician reads in a minute.
+std::string summary_section(const json& session, const json& patient, const json& trials) {
+  int done = 0, reached = 0;
+  std::vector<double> time_s, speed, error, sparc;
+  for (const json& t : trials) {
+    if (member(t, "is_return").is_boolean() && t.at("is_return").get<bool>()) continue;
+    ++done;
+    const json& outcome = member(t, "outcome");
+    if (outcome == "reached" || outcome == "caught") ++reached;
+    const json& m = member(t, "metrics");
+    const auto add = [&m](std::vector<double>& to, const char* name) {
+      const json& v = member(m, name);
+      if (v.is_number()) to.push_back(v.get<double>());
+    };
+    add(time_s, "movement_time_s");
+    add(speed, "peak_speed_m_per_s");
+    add(error, "endpoint_error_m");
+    add(sparc, "sparc");
+  }
+  double assistance = 0.0;
+  int exercises = 0;
+  std::string modes;
+  for (const json& e : member(member(session, "plan"), "exercises")) {
+    const json& a = member(e, "assistance");
+    assistance += a.is_number() ? a.get<double>() : 1.0;
+    ++exercises;
+    const std::string mode = mode_label(e);
+    if (modes.find(mode) == std::string::npos) modes += (modes.empty() ? "" : ", ") + mode;
+  }
+  const std::string state = text_of(session, "state");
+  std::string out = "<section class=\"summary\"><h2>Summary</h2>";
+  out +=
+      facts({{"Patient", text_of(patient, "display_name") + " (affected side " +
+                             text_of(patient, "affected_side") + ")"},
+             {"Date", time_of(session, member(session, "started_at").is_string() ? "started_at"
+                                                                                 : "created_at")},
+             {"Session", "#" + cell_text(member(session, "id")) + ", " + state + " after " +
+                             cell_text(member(session, "t_s"), 0) + " s of " +
+                             cell_text(member(session, "duration_s"), 0) + " s planned"},
+             {"Reaches",
+              std::to_string(done) + " done, " + std::to_string(reached) + " reached the target"},
+             {"Assistance",
+              (exercises ? cell_text(json(100.0 * assistance / exercises), 0) : std::string("—")) +
+                  "% of the robot's help on average (" + modes + ")"},
+             {"Typical reach", cell_text(number_or_null(median(time_s)), 2) + " s, peak " +
+                                   cell_text(in_cm(number_or_null(median(speed))), 1) +
+                                   " cm/s, missed the target by " +
+                                   cell_text(in_cm(number_or_null(median(error))), 1) +
+                                   " cm, smoothness (SPARC, closer to 0 is smoother) " +
+                                   cell_text(number_or_null(median(sparc)), 2)}});
+  return out + "</section>";
 }
 
 std::string plan_section(const json& session) {
@@ -53,16 +146,14 @@ std::string plan_section(const json& session) {
     } else if (e.contains("launch")) {
       where = "ball from " + point_cell(member(e.at("launch"), "position"));
     }
-    rows.push_back({std::to_string(i), text_of(e, "kind"), text_of(e, "mode"), where,
+    rows.push_back({std::to_string(i + 1), kind_label(e), mode_label(e), where,
                     cell_text(member(e, "repetitions"), 0), cell_text(member(e, "duration_s"), 2),
                     cell_text(member(e, "rest_s"), 2)});
   }
   std::string out = "<section><h2>Plan</h2>";
-  out += html_table({"#", "Kind", "Mode", "Targets (m)", "Repetitions", "Duration (s)", "Rest (s)"},
-                    rows);
-  out += "<details><summary>Plan JSON</summary><pre>" + html_escape(plan.dump(1)) +
-         "</pre></details></section>";
-  return out;
+  out += html_table(
+      {"#", "Exercise", "Mode", "Targets (cm)", "Repetitions", "Duration (s)", "Rest (s)"}, rows);
+  return out + "</section>";
 }
 
 std::string trials_section(const json& trials) {
@@ -72,23 +163,31 @@ std::string trials_section(const json& trials) {
     const std::string error = member(m, "error").is_string()
                                   ? "<span class=\"warn\">" + text_of(m, "error") + "</span>"
                                   : "";
+    // Trials and exercises count from 1 here, as on the dashboard.
+    const json& index = member(t, "index");
+    const json& exercise = member(t, "exercise");
     rows.push_back(
-        {cell_text(member(t, "index")), cell_text(member(t, "exercise")), text_of(t, "kind"),
-         text_of(t, "mode"), text_of(t, "outcome") + (error.empty() ? "" : "<br>" + error),
+        {index.is_number_integer() ? std::to_string(index.get<std::int64_t>() + 1)
+                                   : cell_text(index),
+         exercise.is_number_integer() ? std::to_string(exercise.get<std::int64_t>() + 1)
+                                      : cell_text(exercise),
+         kind_label(t), mode_label(t),
+         text_of(t, "outcome") + (error.empty() ? "" : "<br>" + error),
          cell_text(member(m, "movement_time_s"), 2), cell_text(member(m, "reaction_time_s"), 2),
-         cell_text(member(m, "peak_speed_m_per_s"), 3), cell_text(member(m, "endpoint_error_m"), 4),
-         cell_text(member(m, "rms_deviation_m"), 4), cell_text(member(m, "path_length_ratio"), 3),
-         cell_text(member(m, "sparc"), 2), cell_text(member(m, "ldlj"), 2),
-         cell_text(member(member(m, "min_jerk_fit"), "adequate")),
+         cell_text(in_cm(member(m, "peak_speed_m_per_s")), 1),
+         cell_text(in_cm(member(m, "endpoint_error_m")), 2),
+         cell_text(in_cm(member(m, "rms_deviation_m")), 2),
+         cell_text(member(m, "path_length_ratio"), 3), cell_text(member(m, "sparc"), 2),
+         cell_text(member(m, "ldlj"), 2), cell_text(member(member(m, "min_jerk_fit"), "adequate")),
          cell_text(member(m, "assistance_ratio"), 2)});
   }
   std::string out = "<section><h2>Trials</h2>";
   if (rows.empty()) return out + "<p>No trials were recorded.</p></section>";
-  out +=
-      html_table({"#", "Ex.", "Kind", "Mode", "Outcome", "Movement time (s)", "Reaction time (s)",
-                  "Peak speed (m/s)", "Endpoint error (m)", "RMS deviation (m)",
-                  "Path length ratio", "SPARC", "LDLJ", "Min-jerk fit", "Assistance ratio"},
-                 rows);
+  out += html_table({"#", "Ex.", "Exercise", "Mode", "Outcome", "Movement time (s)",
+                     "Reaction time (s)", "Peak speed (cm/s)", "Missed the target by (cm)",
+                     "Off the path, RMS (cm)", "Path length ratio", "SPARC", "LDLJ",
+                     "One smooth movement (min-jerk fit)", "Robot's share of the work"},
+                    rows);
   return out + "</section>";
 }
 
@@ -97,20 +196,21 @@ std::string plots_section(const SessionReportInput& in) {
   top_hand.label = side_hand.label = "hand";
   speed.label = "hand speed";
   for (std::size_t i = 0; i < in.telemetry.hand.size(); ++i) {
-    const Eigen::Vector3d& p = in.telemetry.hand[i];
+    const Eigen::Vector3d p = in.telemetry.hand[i] * 100.0;  // cm
     top_hand.x.push_back(p.y());
     top_hand.y.push_back(p.x());
     side_hand.x.push_back(p.x());
     side_hand.y.push_back(p.z());
   }
   speed.x = in.telemetry.t_s;
-  speed.y = in.telemetry.speed_m_per_s;
+  for (const double v : in.telemetry.speed_m_per_s) speed.y.push_back(v * 100.0);  // cm/s
   std::vector<PlotSeries> top, side;
   for (const auto& path : in.planned_paths) {
     PlotSeries t, s;
     t.color = s.color = "#c0392b";
     t.dashed = s.dashed = true;
-    for (const Eigen::Vector3d& p : path) {
+    for (const Eigen::Vector3d& metres : path) {
+      const Eigen::Vector3d p = metres * 100.0;  // cm
       t.x.push_back(p.y());
       t.y.push_back(p.x());
       s.x.push_back(p.x());
@@ -123,9 +223,10 @@ std::string plots_section(const SessionReportInput& in) {
   top.push_back(std::move(top_hand));
   side.push_back(std::move(side_hand));
 
-  PlotConfig top_config{"Path, top view", "y, to the right (m)", "x, forward (m)", 460, 360, true};
-  PlotConfig side_config{"Path, side view", "x, forward (m)", "z, up (m)", 460, 360, true};
-  PlotConfig speed_config{"Hand speed", "session time (s)", "speed (m/s)", 940, 260, false};
+  PlotConfig top_config{
+      "Path, top view", "y, to the right (cm)", "x, forward (cm)", 460, 360, true};
+  PlotConfig side_config{"Path, side view", "x, forward (cm)", "z, up (cm)", 460, 360, true};
+  PlotConfig speed_config{"Hand speed", "session time (s)", "speed (cm/s)", 940, 260, false};
   std::string out = "<section><h2>Path and speed</h2><div class=\"plots\">";
   out += svg_line_plot(top_config, top);
   out += svg_line_plot(side_config, side);
@@ -142,17 +243,17 @@ std::string events_section(const json& events) {
     const std::string kind = member(e, "kind").is_string() ? e.at("kind").get<std::string>() : "";
     if (kind == "state_changed") {
       states.push_back(
-          {cell_text(member(e, "t_s"), 3), text_of(e, "state"), text_of(e, "created_at")});
+          {cell_text(member(e, "t_s"), 1), text_of(e, "state"), time_of(e, "created_at")});
     } else {
       safety.push_back({cell_text(member(e, "t_s"), 3), html_escape(kind),
-                        cell_text(member(e, "value"), 3), text_of(e, "created_at")});
+                        cell_text(member(e, "value"), 3), time_of(e, "created_at")});
     }
   }
   std::string out = "<section><h2>Safety events</h2>";
   out += safety.empty() ? "<p>None: no limit acted during the session.</p>"
-                        : html_table({"Time (s)", "Event", "Value", "At (UTC)"}, safety);
+                        : html_table({"Time (s)", "Event", "Value", "At"}, safety);
   out += "<h2>State changes</h2>";
-  out += html_table({"Time (s)", "State", "At (UTC)"}, states);
+  out += html_table({"Time (s)", "State", "At"}, states);
   return out + "</section>";
 }
 
@@ -183,14 +284,16 @@ std::string session_report_html(const SessionReportInput& in) {
   const std::string title =
       "Session " + cell_text(member(s, "id")) + " \u2014 " + text_of(in.patient, "display_name");
   std::string body = "<h1>" + title + "</h1>";
+  body += summary_section(s, in.patient, in.trials);
+  body += "<h2>Session</h2>";
   body += facts({{"Patient", text_of(in.patient, "display_name") + " (id " +
                                  cell_text(member(in.patient, "id")) + ", affected side " +
                                  text_of(in.patient, "affected_side") + ")"},
                  {"Session", cell_text(member(s, "id")) + ", " + text_of(s, "pacing")},
                  {"State", text_of(s, "state")},
-                 {"Created", text_of(s, "created_at")},
-                 {"Started", text_of(s, "started_at")},
-                 {"Ended", text_of(s, "ended_at")},
+                 {"Created", time_of(s, "created_at")},
+                 {"Started", time_of(s, "started_at")},
+                 {"Ended", time_of(s, "ended_at")},
                  {"Session time", cell_text(member(s, "t_s"), 1) + " s of " +
                                       cell_text(member(s, "duration_s"), 1) + " s planned"},
                  {"Trials", cell_text(member(s, "trials_completed")) + " completed of " +
@@ -199,6 +302,9 @@ std::string session_report_html(const SessionReportInput& in) {
   body += trials_section(in.trials);
   body += plots_section(in);
   body += events_section(in.events);
+  body += "<section class=\"signature\"><h2>Reviewed by</h2><p>Therapist: " + std::string(40, '_') +
+          " &nbsp; Date: " + std::string(16, '_') + " &nbsp; Signature: " + std::string(30, '_') +
+          "</p></section>";
   return report_page(title, body);
 }
 

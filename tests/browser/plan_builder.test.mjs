@@ -64,7 +64,9 @@ test('builder: every field of the plan schema, with its default and help, for ev
       if (s.help !== f.help) missing.push(`${path}: help ${JSON.stringify(s.help)}, the schema's ${JSON.stringify(f.help)}`);
       if (f.default === undefined) return;
       if (f.type === 'number' || f.type === 'integer') {
-        if (s.placeholder !== String(f.default)) missing.push(`${path}: placeholder ${JSON.stringify(s.placeholder)}, default ${f.default}`);
+        // lengths and speeds are shown in cm and cm/s (the plan keeps metres)
+        const shownDefault = f.unit === 'm' || f.unit === 'm/s' ? Math.round(f.default * 100 * 1e6) / 1e6 : f.default;
+        if (s.placeholder !== String(shownDefault)) missing.push(`${path}: placeholder ${JSON.stringify(s.placeholder)}, default ${f.default} ${f.unit}`);
       } else if (s.dataDefault !== JSON.stringify(f.default)) {
         missing.push(`${path}: data-default ${s.dataDefault}, default ${JSON.stringify(f.default)}`);
       }
@@ -93,7 +95,21 @@ test('builder: every field of the plan schema, with its default and help, for ev
     const first = page.locator('[data-testid="pb-exercise"]').first();
     await first.locator('[data-testid="pb-mode"]').selectOption('active');
     await waitFor(page, 'the corridor field of the active reach', () => !!document.querySelector('[data-field="plan.exercises[0].corridor_m"] input'));
-    assert.equal(await page.getAttribute('[data-field="plan.exercises[0].corridor_m"] input', 'placeholder'), '0.02');
+    assert.equal(await page.getAttribute('[data-field="plan.exercises[0].corridor_m"] input', 'placeholder'), '2', 'the corridor in cm (0.02 m)');
+
+    // The settings a therapist rarely changes are folded into the card's "Advanced" section.
+    const folded = await page.evaluate(() => ['stiffness_n_per_m', 'damping_ns_per_m', 'target_radius_m', 'time_map']
+      .map((k) => document.querySelector(`[data-field="plan.exercises[0].${k}"]`)?.closest('details.pb-advanced')?.open ?? null));
+    assert.deepEqual(folded, [false, false, false, false], 'stiffness, damping, target radius and time map are in a closed Advanced section');
+    assert.equal(await page.evaluate(() => !!document.querySelector('[data-field="plan.exercises[0].assistance"]')?.closest('details')), false,
+      'assistance is not folded away');
+    // A target typed in cm is a point in metres in the plan.
+    const coords = first.locator('[data-field="plan.exercises[0].targets[0]"] input.pb-coord');
+    await coords.nth(0).fill('15');
+    await coords.nth(1).fill('-4.5');
+    await waitFor(page, 'the target in metres in the plan JSON', () => {
+      try { const t = JSON.parse(document.querySelector('#plan-json').value).exercises[0].targets[0]; return t[0] === 0.15 && t[1] === -0.045; } catch { return false; }
+    });
 
     await page.locator('#plan-builder').screenshot({ path: artifact('plan_builder.png') });
     await first.screenshot({ path: artifact('plan_builder_active_reach.png') });

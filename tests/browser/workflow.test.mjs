@@ -107,13 +107,14 @@ test('workflow: patients, plan builder with every kind, realtime run, keyboard E
     // the patient for initiation_timeout_s (12 s here): the time the test E-STOPs in
     assert.equal(await card(page, 4).locator('[data-testid="pb-mode"]').inputValue(), 'active_assisted', 'a fork starts active-assisted');
     await field(page, 'plan.exercises[4].initiation_timeout_s').locator('input').fill('12');
-    // the up-and-over's lift height beyond its range: the server's message beside that field
-    await field(page, 'plan.exercises[1].height_m').locator('input').fill('0.5');
+    // the up-and-over's lift height beyond its range (typed in cm): the server's message beside
+    // that field
+    await field(page, 'plan.exercises[1].height_m').locator('input').fill('50');
     await waitFor(page, 'the server error beside height_m', () => {
       const e = document.querySelector('[data-field="plan.exercises[1].height_m"] .field-error');
       return e && !e.hidden && /height_m/.test(e.textContent) && window.__bead.planFieldError === 'plan.exercises[1].height_m';
     });
-    await field(page, 'plan.exercises[1].height_m').locator('input').fill('0.08');
+    await field(page, 'plan.exercises[1].height_m').locator('input').fill('8');
     await previewed(page, 'every kind, fixed', 11);
     // reorder: the fork up one place and back
     await card(page, 4).getByRole('button', { name: /Move up/ }).click();
@@ -191,13 +192,21 @@ test('workflow: patients, plan builder with every kind, realtime run, keyboard E
 
     // --- every export downloads
     const downloads = { '#telemetry-csv': /^t_s,x_m/, '#trials-csv': /^index,exercise,/, '#export-json': /^\{"format":"bead-session-export"/, '#report-pdf': /^%PDF-/ };
+    // The PDF link says it is being made while the server prints it.
+    await page.evaluate(() => {
+      const link = document.querySelector('#report-pdf');
+      new MutationObserver(() => { if (/Making the PDF/.test(link.textContent)) window.__pdfProgressShown = true; })
+        .observe(link, { childList: true, characterData: true, subtree: true });
+    });
     for (const [sel, start] of Object.entries(downloads)) {
-      const [download] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
+      const [download] = await Promise.all([page.waitForEvent('download', { timeout: 60_000 }), page.click(sel)]);
       const file = artifact(`workflow-${download.suggestedFilename()}`);
       await download.saveAs(file);
       const head = fs.readFileSync(file).subarray(0, 40).toString('latin1');
       assert.match(head, start, `${sel} downloads ${download.suggestedFilename()}`);
     }
+    assert.equal(await page.evaluate(() => window.__pdfProgressShown === true), true, 'the PDF link said "Making the PDF…" while it was made');
+    assert.equal(await page.textContent('#report-pdf'), 'Report (PDF)', 'and its label is back after');
     const [report] = await Promise.all([context.waitForEvent('page'), page.click('#report-html')]);
     await report.waitForLoadState();
     assert.match(await report.title(), /Session/, 'the HTML report opens in a new tab');

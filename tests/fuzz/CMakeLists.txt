@@ -13,6 +13,8 @@ get_target_property(server_includes bead_server INCLUDE_DIRECTORIES)
 get_target_property(server_definitions bead_server COMPILE_DEFINITIONS)
 get_target_property(server_libraries bead_server LINK_LIBRARIES)
 add_library(bead_server_fuzz STATIC ${server_sources})
+# In unity batches like bead_server itself (BEAD_UNITY, on in scripts/fuzz).
+set_target_properties(bead_server_fuzz PROPERTIES UNITY_BUILD ${BEAD_UNITY} UNITY_BUILD_BATCH_SIZE 8)
 target_include_directories(bead_server_fuzz PUBLIC ${server_includes})
 target_compile_definitions(bead_server_fuzz PUBLIC ${server_definitions})
 target_link_libraries(bead_server_fuzz PUBLIC ${server_libraries})

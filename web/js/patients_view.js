@@ -4,6 +4,7 @@
 import { api } from './api.js';
 import { $, el, stateBadge, fmtDateTime, SIDE_LABELS } from './dom.js';
 import { ProgressCharts } from './progress_charts.js';
+import { pdfWithProgress } from './pdf_download.js';
 
 export class PatientsView {
   /** ui: {hooks, showView, clearErrors, showFieldError, setServerStatus} from app.js. */
@@ -189,6 +190,7 @@ export class PatientsView {
     $('#patient-report').href = api.reportUrl('patients', p.id);
     $('#patient-report-pdf').href = api.reportUrl('patients', p.id, 'pdf');
     $('#patient-report-pdf').setAttribute('download', `patient-${p.id}-report.pdf`);
+    pdfWithProgress($('#patient-report-pdf'), $('#patient-report-pdf-status'));
     $('#patient-report').hidden = $('#patient-report-pdf').hidden = false;
   }
 

@@ -22,6 +22,20 @@ const help = (f) => (f.help ? el('p', { class: 'pb-help', dataset: { testid: 'pb
 /** The wrapper's data: the error path, and the default the server fills in (JSON). */
 const fieldData = (path, f) => ({ field: path, ...(f.default !== undefined ? { default: JSON.stringify(f.default) } : {}) });
 
+// On screen lengths are in cm and speeds in cm/s; the plan itself keeps the API's SI units.
+const SCREEN_UNITS = { m: ['cm', 100], 'm/s': ['cm/s', 100] };
+export function screenUnit(unit) {
+  const s = SCREEN_UNITS[unit];
+  return s ? { unit: s[0], scale: s[1] } : { unit, scale: 1 };
+}
+const toScreen = (v, scale) => (typeof v === 'number' ? Math.round(v * scale * 1e6) / 1e6 : v);
+
+/** The "Advanced" section of a card: closed until opened, and opened when one of its fields is wrong. */
+function advancedSection(path, inputs) {
+  return el('details', { class: 'pb-advanced', dataset: { testid: 'pb-advanced', advancedFor: path } },
+    el('summary', {}, 'Advanced'), el('div', { class: 'pb-advanced-fields' }, ...inputs));
+}
+
 export class PlanBuilder {
   /** root: the builder's element; onChange(plan) after every edit. */
   constructor(root, onChange) {
@@ -61,10 +75,13 @@ export class PlanBuilder {
       disabled: this.plan.exercises.length >= MAX_EXERCISES,
       onclick: () => { this.plan.exercises.push(this.fields.newExercise(addKind.value)); this.changed(true); this.focusExercise(this.plan.exercises.length - 1); },
     }, '+ Add exercise');
-    const planFields = this.fields.planFields().filter((f) => f.type === 'number' || f.type === 'integer').map((f) => this.numberInput(f,
-      this.plan[f.key], (v) => { if (v === undefined) delete this.plan[f.key]; else this.plan[f.key] = v; }, `plan.${f.key}`));
+    const planInput = (f) => this.numberInput(f,
+      this.plan[f.key], (v) => { if (v === undefined) delete this.plan[f.key]; else this.plan[f.key] = v; }, `plan.${f.key}`);
+    const numeric = this.fields.planFields().filter((f) => f.type === 'number' || f.type === 'integer');
+    const planAdvanced = numeric.filter((f) => f.advanced);
     this.root.replaceChildren(
-      el('div', { class: 'pb-plan-fields' }, ...planFields),
+      el('div', { class: 'pb-plan-fields' }, ...numeric.filter((f) => !f.advanced).map(planInput),
+        ...(planAdvanced.length ? [advancedSection('plan', planAdvanced.map(planInput))] : [])),
       el('ol', { class: 'pb-exercises' }, ...list),
       el('div', { class: 'pb-add-row', dataset: { field: 'plan.exercises' } }, addKind, add,
         el('p', { class: 'field-error', hidden: true })));
@@ -111,12 +128,18 @@ export class PlanBuilder {
         tool('Copy', 'Copy', () => { this.plan.exercises.splice(i + 1, 0, structuredClone(ex)); this.changed(true); }, n >= MAX_EXERCISES),
         tool('Remove', '✕', () => { this.plan.exercises.splice(i, 1); this.changed(true); }, n <= 1)));
     // A target switch is edited with the later movements it replaces.
-    const groups = fields.fieldGroups(ex.kind, ex.mode || 'passive').map((g) => el('fieldset', { class: 'pb-group' },
-      el('legend', {}, g.title),
-      ...g.fields.filter((f) => f.key !== 'switch_at_s' && f.key !== 'new_target')
-        .map((f) => (f.type === 'parts' ? this.partsField(ex, `${path}.${f.key}`, f, g.fields) : this.fieldInput(ex, f, `${path}.${f.key}`)))));
+    const input = (f, g) => (f.type === 'parts' ? this.partsField(ex, `${path}.${f.key}`, f, g.fields) : this.fieldInput(ex, f, `${path}.${f.key}`));
+    const shown = (g) => g.fields.filter((f) => f.key !== 'switch_at_s' && f.key !== 'new_target');
+    const groups = fields.fieldGroups(ex.kind, ex.mode || 'passive')
+      .filter((g) => shown(g).some((f) => !f.advanced))
+      .map((g) => el('fieldset', { class: 'pb-group' },
+        el('legend', {}, g.title), ...shown(g).filter((f) => !f.advanced).map((f) => input(f, g))));
+    // Settings a therapist rarely changes (the guide's spring, the time map), folded away.
+    const advanced = fields.fieldGroups(ex.kind, ex.mode || 'passive')
+      .flatMap((g) => shown(g).filter((f) => f.advanced).map((f) => input(f, g)));
     return el('li', { class: 'pb-exercise', dataset: { testid: 'pb-exercise', field: path, kind: ex.kind } },
-      head, el('p', { class: 'field-error pb-exercise-error', hidden: true }), el('div', { class: 'pb-groups' }, ...groups));
+      head, el('p', { class: 'field-error pb-exercise-error', hidden: true }), el('div', { class: 'pb-groups' }, ...groups),
+      ...(advanced.length ? [advancedSection(path, advanced)] : []));
   }
 
   fieldInput(ex, f, path) {
@@ -144,28 +167,37 @@ export class PlanBuilder {
   }
 
   numberInput(f, value, set, path) {
+    const { unit, scale } = screenUnit(f.unit);
     const input = el('input', {
-      type: 'number', min: f.min, max: f.max, step: f.step ?? (f.type === 'integer' ? 1 : 'any'),
-      placeholder: f.default !== undefined ? String(f.default) : '', value: value ?? '', inputmode: 'decimal',
+      type: 'number', min: toScreen(f.min, scale), max: toScreen(f.max, scale),
+      step: f.step !== undefined ? toScreen(f.step, scale) : (f.type === 'integer' ? 1 : 'any'),
+      placeholder: f.default !== undefined ? String(toScreen(f.default, scale)) : '', value: toScreen(value, scale) ?? '', inputmode: 'decimal',
       'aria-label': f.label,
     });
-    input.addEventListener('input', () => { set(numberOrUndefined(input)); this.changed(false); });
+    input.addEventListener('input', () => {
+      const v = numberOrUndefined(input);
+      set(v === undefined ? undefined : v / scale);
+      this.changed(false);
+    });
     return el('div', { class: 'pb-field', dataset: fieldData(path, f) },
-      el('label', {}, el('span', { class: 'pb-label' }, f.label, f.unit ? el('span', { class: 'pb-unit' }, ` (${f.unit})`) : null), input),
+      el('label', {}, el('span', { class: 'pb-label' }, f.label, unit ? el('span', { class: 'pb-unit' }, ` (${unit})`) : null), input),
       help(f), el('p', { class: 'field-error', hidden: true }));
   }
 
-  /** Three number inputs (f.unit, metres by default); `onSet` gets the new point. */
+  /** Three number inputs (f.unit, metres by default, shown in cm); `onSet` gets the new point. */
   pointField(f, point, onSet, path) {
     const { label } = f;
-    const unit = f.unit || 'm';
+    const { unit, scale } = screenUnit(f.unit || 'm');
     const placeholder = f.default;
     const p = Array.isArray(point) ? [...point] : [0, 0, 0];
     const inputs = AXES.map((a, k) => {
-      const input = el('input', { type: 'number', step: 0.01, value: Array.isArray(point) ? p[k] : '', placeholder: placeholder ? placeholder[k] : '', 'aria-label': `${label} ${a} (${unit})`, class: 'pb-coord' });
+      const input = el('input', {
+        type: 'number', step: scale === 1 ? 0.01 : 0.5, value: Array.isArray(point) ? toScreen(p[k], scale) : '',
+        placeholder: placeholder ? toScreen(placeholder[k], scale) : '', 'aria-label': `${label} ${a} (${unit})`, class: 'pb-coord',
+      });
       input.addEventListener('input', () => {
         const v = numberOrUndefined(input);
-        p[k] = v === undefined ? 0 : v;
+        p[k] = v === undefined ? 0 : v / scale;
         onSet([...p]);
         this.changed(false);
       });
@@ -283,6 +315,8 @@ export class PlanBuilder {
     slot.textContent = err.message;
     slot.hidden = false;
     slot.dataset.testid = 'pb-error';
+    const folded = best.closest('details.pb-advanced');
+    if (folded) folded.open = true; // a wrong advanced setting is not hidden
     if (best.classList.contains('pb-exercise')) return true; // about the whole exercise (e.g. its path)
     for (const input of best.querySelectorAll(':scope input, :scope select')) {
       input.classList.add('invalid');

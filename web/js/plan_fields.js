@@ -36,6 +36,7 @@ function fieldSpec(key, def, required) {
     unit: def['x-unit'] || '',
     help: def.description || '',
     group: def['x-group'] || null,
+    advanced: def['x-advanced'] === true, // in the form's "Advanced" section
     step: def['x-step'],
     min: array ? def.minItems : def.minimum,
     max: array ? def.maxItems : def.maximum,

@@ -20,10 +20,10 @@ export class PlannedSpeedPlot {
       width, height,
       legend: { show: false },
       cursor: { drag: { x: false, y: false } },
-      scales: { x: { time: false }, y: { range: (u, min, max) => [0, Math.max(0.1, (max ?? 0) * 1.15)] } },
+      scales: { x: { time: false }, y: { range: (u, min, max) => [0, Math.max(10, (max ?? 0) * 1.15)] } },
       axes: [
         { ...axis, label: 'plan time (s)', labelSize: 16, size: 30 },
-        { ...axis, label: 'm/s', labelSize: 16, size: 44, values: (u, vals) => vals.map((v) => v.toFixed(2)) },
+        { ...axis, label: 'cm/s', labelSize: 16, size: 44, values: (u, vals) => vals.map((v) => v.toFixed(0)) },
       ],
       series: [{}, { label: 'Planned speed', stroke: '#0b6e79', width: 2, points: { show: false } }],
     };
@@ -33,7 +33,7 @@ export class PlannedSpeedPlot {
   show(previews) {
     const t = []; const v = [];
     for (const { start_s: s, preview } of previews) {
-      for (let i = 0; i < preview.t.length; i++) { t.push(s + preview.t[i]); v.push(preview.speed[i]); }
+      for (let i = 0; i < preview.t.length; i++) { t.push(s + preview.t[i]); v.push(preview.speed[i] * 100); } // cm/s
     }
     this.plot.setData([t, v]);
   }

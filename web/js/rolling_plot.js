@@ -7,7 +7,7 @@ export const WINDOW_S = 10;
 
 export class RollingPlot {
   /**
-   * config: {height, yLabel, unit, digits, minTop (the y range's least top),
+   * config: {height, yLabel, unit, digits, axisDigits (of the axis' numbers, default 0), minTop (the y range's least top),
    *          series: [{label, stroke, width, dash}]}
    */
   constructor(container, config) {
@@ -41,7 +41,7 @@ export class RollingPlot {
       },
       axes: [
         { ...axis, label: 'session time (s)', labelSize: 18, size: 34 },
-        { ...axis, label: c.yLabel, labelSize: 18, size: 48, values: (u, vals) => vals.map((v) => v.toFixed(c.unit === 'N' ? 0 : 2)) },
+        { ...axis, label: c.yLabel, labelSize: 18, size: 48, values: (u, vals) => vals.map((v) => v.toFixed(c.axisDigits ?? 0)) },
       ],
       series: [
         { label: 't (s)', value: (u, v) => (v == null ? '—' : v.toFixed(2)) },

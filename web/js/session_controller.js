@@ -10,6 +10,7 @@ import { Scene3D, webglAvailable } from './scene3d.js';
 import { TrialReview } from './trial_review.js';
 import { serverLink } from './server_link.js';
 import { loadPlanFields } from './plan_fields.js';
+import { pdfWithProgress } from './pdf_download.js';
 
 const TRAIL_S = 2.0;         // seconds of hand and bead trail
 const POLL_MS = 1000;        // REST polling of the session while the socket is down
@@ -360,6 +361,7 @@ export class SessionController {
       a.href = href;
       if (file) a.setAttribute('download', file);
     }
+    pdfWithProgress($('#report-pdf'), $('#report-pdf-status'));
     $('#exports').hidden = false;
     await this.refreshAfterEnd(id);
     setTimeout(() => this.refreshAfterEnd(id), 1500); // trials written just after the end
@@ -384,16 +386,19 @@ export class SessionController {
     this.events.push(ev);
     if (ev.kind && ev.kind !== 'state_changed') this.flashSafetyEvent(ev);
     $('#events-box').hidden = false;
-    const value = typeof ev.value === 'number' && ev.value !== 0 ? ` (${ev.value})` : '';
-    $('#events-list').append(el('li', {}, el('span', { class: 'num' }, fmtClock(ev.t_s)), ' ', ev.kind || 'event',
-      ev.state ? ` → ${ev.state}` : '', value));
+    // A state change's value is the session clock; the others' are shown as in the bar's flash.
+    const value = ev.kind === 'state_changed' || typeof ev.value !== 'number' || ev.value === 0 ? ''
+      : ` (${fmtNum(ev.value * (SAFETY_SCALE[ev.kind] ?? 1), 1)}${SAFETY_UNITS[ev.kind] || ''})`;
+    const what = ev.kind === 'state_changed' ? `Session ${(STATE_LABELS[ev.state] || ev.state || '').toLowerCase()}`
+      : SAFETY_LABELS[ev.kind] || ev.kind || 'event';
+    $('#events-list').append(el('li', { dataset: { kind: ev.kind || '' } }, el('span', { class: 'num' }, fmtClock(ev.t_s)), ' ', what, value));
   }
 
   /** A safety event as it happens, in the session bar for a few seconds (and in the list below). */
   flashSafetyEvent(ev) {
     const n = $('#safety-banner');
     const what = SAFETY_LABELS[ev.kind] || ev.kind;
-    const value = typeof ev.value === 'number' ? ` (${fmtNum(ev.value, ev.kind === 'workspace_wall' ? 3 : 1)}${SAFETY_UNITS[ev.kind] || ''})` : '';
+    const value = typeof ev.value === 'number' ? ` (${fmtNum(ev.value * (SAFETY_SCALE[ev.kind] ?? 1), 1)}${SAFETY_UNITS[ev.kind] || ''})` : '';
     n.textContent = `${fmtClock(ev.t_s)} ${what}${value}`;
     n.hidden = false;
     this.hooks.safetyEvents = (this.hooks.safetyEvents || 0) + 1;
@@ -724,8 +729,11 @@ export class SessionController {
 const SAFETY_LABELS = {
   force_clamped: 'Force limited by the safety clamp', speed_limited: 'Speed limited', breakaway: 'Orthosis breakaway: coupling released',
   telemetry_overflow: 'Telemetry samples lost', workspace_wall: 'Hand at the workspace wall', stall: 'Patient stalled',
+  storage_fault: 'Stopped: the recording could not be stored',
 };
-const SAFETY_UNITS = { force_clamped: ' N', speed_limited: ' m/s', breakaway: ' N', workspace_wall: ' m', stall: ' s', telemetry_overflow: ' samples' };
+const SAFETY_UNITS = { force_clamped: ' N', speed_limited: ' cm/s', breakaway: ' N', workspace_wall: ' cm', stall: ' s', telemetry_overflow: ' samples', storage_fault: ' s' };
+// The events' values are SI (docs/api.md "Events"); the screen shows centimetres.
+const SAFETY_SCALE = { speed_limited: 100, workspace_wall: 100 };
 
 /** Sets a node's text only when it changed: the bar updates 50 times a second. */
 function setText(node, text) {

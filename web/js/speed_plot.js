@@ -1,13 +1,15 @@
-// The live plots of the session view: hand and bead speed (m/s), and the interaction force the
+// The live plots of the session view: hand and bead speed (cm/s), and the interaction force the
 // patient exerts on the end effector (N), over the last 10 s (web/js/rolling_plot.js).
 import { RollingPlot } from './rolling_plot.js';
 
 export { WINDOW_S } from './rolling_plot.js';
 
+const CM = 100; // the telemetry is in metres; the screen shows centimetres
+
 export class SpeedPlot extends RollingPlot {
   constructor(container) {
     super(container, {
-      height: 170, yLabel: 'speed (m/s)', unit: 'm/s', digits: 3, minTop: 0.2,
+      height: 170, yLabel: 'speed (cm/s)', unit: 'cm/s', digits: 1, minTop: 20,
       series: [{ label: 'Hand', stroke: '#1d4ed8' }, { label: 'Bead', stroke: '#c05621', width: 1.5, dash: [6, 4] }],
     });
     this.prevBead = null; this.prevT = null;
@@ -29,7 +31,8 @@ export class SpeedPlot extends RollingPlot {
         if (dt > 0 && dt < 0.1) bs = Math.hypot(b[0] - this.prevBead[0], b[1] - this.prevBead[1], b[2] - this.prevBead[2]) / dt;
       }
       if (b) { this.prevBead = b; this.prevT = t; }
-      this.pushSample(t, [speeds?.[i], bs]);
+      const hand = speeds?.[i];
+      this.pushSample(t, [typeof hand === 'number' ? hand * CM : hand, bs === null ? null : bs * CM]);
     }
   }
 }

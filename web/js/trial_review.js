@@ -45,7 +45,7 @@ export class TrialReview {
     $('#review-summary').textContent = [
       `${fmtClock(answer.start_s)}–${fmtClock(answer.end_s)} session time`,
       `outcome ${trial.outcome}`,
-      `peak speed ${fmtNum(trial.peak_speed_m_per_s, 3)} m/s`,
+      `peak speed ${fmtNum(trial.peak_speed_m_per_s, 1, 100)} cm/s`,
       fit ? `minimum-jerk fit residual ${fmtNum(fit.residual_area_m2 * 1e4, 2)} cm² (${fit.adequate ? 'adequate' : 'not adequate'}; onset ${fmtNum(fit.onset_s, 2)} s, PMV ${fmtNum(fit.pmv_s, 2)} s)`
         : 'no minimum-jerk fit (the hand did not move)',
     ].join(' · ');
@@ -70,7 +70,7 @@ export class TrialReview {
     const put = (ts, vs, k) => ts.forEach((t, i) => {
       const key = Math.round((t - t0) * 1000) / 1000;
       if (!rows.has(key)) rows.set(key, [null, null, null]);
-      rows.get(key)[k] = vs[i];
+      rows.get(key)[k] = typeof vs[i] === 'number' ? vs[i] * 100 : vs[i]; // cm/s on screen
     });
     put(answer.t, answer.speed, 0);
     if (answer.planned) put(answer.planned.t, answer.planned.speed, 1);
@@ -81,12 +81,12 @@ export class TrialReview {
     const width = Math.max(240, container.clientWidth || 400);
     if (this.plot) this.plot.destroy();
     const axis = { stroke: '#52606d', grid: { stroke: '#e6ebf0' }, ticks: { stroke: '#d9e2ec' } };
-    const fmt = (u, v) => (v == null ? '—' : `${v.toFixed(3)} m/s`);
+    const fmt = (u, v) => (v == null ? '—' : `${v.toFixed(1)} cm/s`);
     this.plot = new uPlot({
       width, height: 200,
       cursor: { drag: { x: false, y: false } },
-      scales: { x: { time: false }, y: { range: (u, lo, hi) => [0, Math.max(0.1, (hi ?? 0) * 1.15)] } },
-      axes: [{ ...axis, label: 'time in the trial (s)', labelSize: 16, size: 32 }, { ...axis, label: 'm/s', labelSize: 16, size: 44, values: (u, v) => v.map((x) => x.toFixed(2)) }],
+      scales: { x: { time: false }, y: { range: (u, lo, hi) => [0, Math.max(10, (hi ?? 0) * 1.15)] } },
+      axes: [{ ...axis, label: 'time in the trial (s)', labelSize: 16, size: 32 }, { ...axis, label: 'cm/s', labelSize: 16, size: 44, values: (u, v) => v.map((x) => x.toFixed(0)) }],
       series: [{ label: 't (s)', value: (u, v) => (v == null ? '—' : v.toFixed(2)) },
         { label: 'Hand', stroke: COLORS.hand, width: 2, spanGaps: true, value: fmt, points: { show: false } },
         { label: 'Planned', stroke: COLORS.planned, width: 1.5, dash: [6, 4], spanGaps: true, value: fmt, points: { show: false } },

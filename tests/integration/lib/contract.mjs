@@ -79,8 +79,18 @@ function load() {
   const ajv = new Ajv2020({ strict: true, strictTypes: false, strictTuples: false, strictRequired: false, allErrors: true });
   addFormats(ajv);
   // The description's own keywords (the document's root, OpenAPI's objects on the way to a
-  // schema) and the plan schema's annotations: known, with no effect on validation.
-  for (const k of [...Object.keys(doc), 'x-unit', 'x-group', 'x-step', 'x-default-field']) {
+  // schema) and the annotations (x-…, the plan schema's among them, wherever they are): known,
+  // with no effect on validation.
+  const annotations = new Set();
+  (function collect(node) {
+    if (Array.isArray(node)) { node.forEach(collect); return; }
+    if (!node || typeof node !== 'object') return;
+    for (const [k, v] of Object.entries(node)) {
+      if (k.startsWith('x-')) annotations.add(k);
+      collect(v);
+    }
+  })(doc);
+  for (const k of [...Object.keys(doc), ...annotations]) {
     if (!ajv.getKeyword(k)) ajv.addKeyword({ keyword: k });
   }
   ajv.addSchema({ ...doc, $id: ID });

@@ -29,9 +29,9 @@ TEST(Workspace, EachLimitIsNamed) {
   const RobotConfig robot;
   EXPECT_NE(workspace_violation(robot, Eigen::Vector3d(0.3, 0, 0)).find("column axis"),
             std::string::npos);
-  EXPECT_NE(workspace_violation(robot, Eigen::Vector3d(0, 0.3, 0)).find("base rotation"),
+  EXPECT_NE(workspace_violation(robot, Eigen::Vector3d(0, 0.3, 0)).find("the robot to turn"),
             std::string::npos);
-  EXPECT_NE(workspace_violation(robot, Eigen::Vector3d(0, 0, 0.25)).find("height"),
+  EXPECT_NE(workspace_violation(robot, Eigen::Vector3d(0, 0, 0.25)).find("above the centre"),
             std::string::npos);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(workspace_violation(robot, Eigen::Vector3d(nan, 0, 0)), "is not a finite point");

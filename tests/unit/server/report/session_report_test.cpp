@@ -13,6 +13,24 @@ std::size_t occurrences(const std::string& text, const std::string& what) {
   return n;
 }
 
+// The first page is the summary a clinician reads in a minute; it ends with a signature line.
+TEST(SessionReport, OpensWithASummaryAndEndsWithASignatureLine) {
+  const testing::StoredSession s;
+  auto html = render_session_report(s.db_path, s.session_id, engine::RobotConfig{});
+  ASSERT_TRUE(html.ok()) << html.error().message;
+  const auto summary = html->find("<h2>Summary</h2>");
+  ASSERT_NE(summary, std::string::npos);
+  EXPECT_LT(summary, html->find("<h2>Plan</h2>"));
+  for (const char* fact : {"<dt>Patient</dt>", "<dt>Date</dt>", "<dt>Reaches</dt>",
+                           "<dt>Assistance</dt>", "<dt>Typical reach</dt>"})
+    EXPECT_NE(html->find(fact, summary), std::string::npos) << fact;
+  EXPECT_NE(html->find("cm/s"), std::string::npos) << "speeds in cm/s";
+  EXPECT_EQ(html->find("(UTC)"), std::string::npos) << "times in the local zone, not UTC";
+  const auto signature = html->find("<h2>Reviewed by</h2>");
+  ASSERT_NE(signature, std::string::npos);
+  EXPECT_NE(html->find("Signature:", signature), std::string::npos);
+}
+
 TEST(SessionReport, HasThePlanTrialsPlotsAndSafetyEvents) {
   const testing::StoredSession s;
   auto html = render_session_report(s.db_path, s.session_id, engine::RobotConfig{});
@@ -25,7 +43,9 @@ TEST(SessionReport, HasThePlanTrialsPlotsAndSafetyEvents) {
   EXPECT_NE(html->find("force_clamped"), std::string::npos);
   EXPECT_NE(html->find("120.500"), std::string::npos) << "the clamped force's value";
   EXPECT_NE(html->find("2500 samples recorded"), std::string::npos);
-  EXPECT_NE(html->find("point_to_point"), std::string::npos) << "the plan's exercise";
+  EXPECT_NE(html->find("Point to point"), std::string::npos) << "the plan's exercise, by its label";
+  EXPECT_EQ(html->find("point_to_point"), std::string::npos) << "no raw names";
+  EXPECT_EQ(html->find("<pre>"), std::string::npos) << "no raw JSON";
   // The planned paths (dashed) are drawn beside the hand's.
   EXPECT_GE(occurrences(*html, "stroke-dasharray"), 2u);
   EXPECT_EQ(html->find("<script"), std::string::npos);
