@@ -15,11 +15,16 @@ void* operator new(std::size_t size) {
   throw std::bad_alloc();
 }
 // noipa: GCC would otherwise see free() meet memory from operator new at the inlined call sites
-// and warn, although both sides of this pair are malloc.
-[[gnu::noipa]] void operator delete(void* p) noexcept {
+// and warn, although both sides of this pair are malloc (clang has no noipa, nor that warning).
+#if defined(__clang__)
+#define BEAD_NOT_ACROSS_CALLS [[gnu::noinline]]
+#else
+#define BEAD_NOT_ACROSS_CALLS [[gnu::noipa]]
+#endif
+BEAD_NOT_ACROSS_CALLS void operator delete(void* p) noexcept {
   std::free(p);
 }
-[[gnu::noipa]] void operator delete(void* p, std::size_t) noexcept {
+BEAD_NOT_ACROSS_CALLS void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
 
