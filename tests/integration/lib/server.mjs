@@ -37,6 +37,10 @@ export function requiredEnv(name) {
 }
 
 // A fresh temporary directory; removed by the returned cleanup unless BEAD_KEEP_TMP is set.
+// The cleanups of the directories startServer made for itself, run when the process exits.
+const ownDirs = new Set();
+process.once('exit', () => { for (const cleanup of ownDirs) cleanup(); });
+
 export function makeTempDir(prefix = 'bead-it-') {
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), prefix));
   const cleanup = () => {
@@ -256,7 +260,14 @@ export async function startServer({ dbPath, dir, args: extraArgs = [], login = t
   if (!fs.existsSync(bin)) throw new Error(`BEAD_BIN=${bin} does not exist: build the bead target first`);
   prepareContract();
   // A database of its own in a fresh directory unless told (never /tmp/bead.db, shared by runs).
-  if (!dir) dir = dbPath ? path.dirname(dbPath) : makeTempDir().dir;
+  if (!dir && !dbPath) {
+    // A directory of its own, removed when the test process exits (its log may be read after
+    // the server stopped).
+    const own = makeTempDir();
+    ownDirs.add(own.cleanup);
+    dir = own.dir;
+  }
+  if (!dir) dir = path.dirname(dbPath);
   if (!dbPath) dbPath = path.join(dir, 'bead.db');
   const logPath = path.join(dir, `server-${Date.now()}-${Math.random().toString(16).slice(2, 8)}.log`);
   const log = fs.openSync(logPath, 'a');
