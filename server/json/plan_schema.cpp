@@ -117,7 +117,7 @@ const std::vector<PlanField> kExerciseFields = {
      .group = PlanFieldGroup::where,
      .label = "Start",
      .unit = "m",
-     .help = "Where each movement starts, in metres from the centre of the workspace (x toward "
+     .help = "Where each movement starts, from the centre of the workspace (x toward "
              "the robot, y to the patient's right, z up); a later repetition first moves back "
              "here.",
      .member = &Exercise::start,

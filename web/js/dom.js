@@ -58,10 +58,18 @@ export function fmtNum(v, digits = 2, scale = 1) {
   return typeof v === 'number' && Number.isFinite(v) ? (v * scale).toFixed(digits) : '—';
 }
 
+// The API and the plan are in SI; the screen shows lengths in cm and speeds in cm/s.
+export const CM_PER_M = 100;
+const SCREEN_UNITS = { m: 'cm', 'm/s': 'cm/s' };
+/** How a value in `unit` is shown: {unit, scale} (metres as cm, m/s as cm/s, others as they are). */
+export function screenUnit(unit) {
+  return SCREEN_UNITS[unit] ? { unit: SCREEN_UNITS[unit], scale: CM_PER_M } : { unit, scale: 1 };
+}
+
 /** A point [x, y, z] in metres, shown in centimetres. */
 export function fmtPointCm(p) {
   if (!Array.isArray(p)) return '—';
-  return `(${p.map((v) => String(Number((v * 100).toFixed(1)))).join(', ')}) cm`;
+  return `(${p.map((v) => String(Number((v * CM_PER_M).toFixed(1)))).join(', ')}) cm`;
 }
 
 export const SIDE_LABELS = { left: 'Left side affected', right: 'Right side affected', both: 'Both sides affected', unknown: 'Affected side unknown' };

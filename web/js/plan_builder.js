@@ -4,7 +4,7 @@
 // field means the server's default (shown as its placeholder). Every input's wrapper carries
 // data-field, the path the server uses in its errors (plan.exercises[0].targets[1]), so
 // showError() puts a server message beside the field it names.
-import { $$, el } from './dom.js';
+import { $$, el, screenUnit } from './dom.js';
 
 const MAX_EXERCISES = 20;
 const AXES = ['x', 'y', 'z'];
@@ -22,12 +22,7 @@ const help = (f) => (f.help ? el('p', { class: 'pb-help', dataset: { testid: 'pb
 /** The wrapper's data: the error path, and the default the server fills in (JSON). */
 const fieldData = (path, f) => ({ field: path, ...(f.default !== undefined ? { default: JSON.stringify(f.default) } : {}) });
 
-// On screen lengths are in cm and speeds in cm/s; the plan itself keeps the API's SI units.
-const SCREEN_UNITS = { m: ['cm', 100], 'm/s': ['cm/s', 100] };
-export function screenUnit(unit) {
-  const s = SCREEN_UNITS[unit];
-  return s ? { unit: s[0], scale: s[1] } : { unit, scale: 1 };
-}
+// Lengths and speeds are typed in cm and cm/s (screenUnit); the plan keeps the API's SI units.
 const toScreen = (v, scale) => (typeof v === 'number' ? Math.round(v * scale * 1e6) / 1e6 : v);
 
 /** The "Advanced" section of a card: closed until opened, and opened when one of its fields is wrong. */

@@ -1,6 +1,7 @@
 // The planned speed profile of a plan (uPlot), from POST /api/trajectories/preview samples laid
 // end to end on plan time, rests included. Static: redrawn only when the plan changes.
 import uPlot from '/vendor/uPlot.esm.js';
+import { CM_PER_M } from './dom.js';
 
 export class PlannedSpeedPlot {
   constructor(container) {
@@ -33,7 +34,7 @@ export class PlannedSpeedPlot {
   show(previews) {
     const t = []; const v = [];
     for (const { start_s: s, preview } of previews) {
-      for (let i = 0; i < preview.t.length; i++) { t.push(s + preview.t[i]); v.push(preview.speed[i] * 100); } // cm/s
+      for (let i = 0; i < preview.t.length; i++) { t.push(s + preview.t[i]); v.push(preview.speed[i] * CM_PER_M); }
     }
     this.plot.setData([t, v]);
   }

@@ -2,16 +2,16 @@
 // key metric, the session's median over its movements, oldest session first. Sessions without
 // the metric leave a gap. Which way is better is said under each chart.
 import uPlot from '/vendor/uPlot.esm.js';
-import { el } from './dom.js';
+import { el, CM_PER_M } from './dom.js';
 
 // The metrics shown, in order, with how to read them (docs/api.md "Sessions" and "bead analyze").
 const CHARTS = [
   { key: 'movement_time_s', label: 'Movement time', unit: 's', better: 'lower is faster' },
-  { key: 'peak_speed_m_per_s', label: 'Peak speed', unit: 'cm/s', scale: 100, better: 'higher is faster' },
+  { key: 'peak_speed_m_per_s', label: 'Peak speed', unit: 'cm/s', scale: CM_PER_M, better: 'higher is faster' },
   { key: 'sparc', label: 'Smoothness (SPARC)', unit: '', better: 'closer to 0 is smoother' },
   { key: 'ldlj', label: 'Log dimensionless jerk', unit: '', better: 'closer to 0 is smoother' },
   { key: 'path_length_ratio', label: 'Path length ratio', unit: '', better: '1 is a straight path' },
-  { key: 'endpoint_error_m', label: 'Missed the target by', unit: 'cm', scale: 100, better: 'lower is more accurate' },
+  { key: 'endpoint_error_m', label: 'Missed the target by', unit: 'cm', scale: CM_PER_M, better: 'lower is more accurate' },
   { key: 'min_jerk_fit.residual_area_m2', label: 'Fit to a smooth reach', unit: 'cm²', scale: 1e4, better: 'below 50 cm² is one smooth movement' },
   { key: 'assistance_ratio', label: 'Robot share of the work', unit: '%', scale: 100, better: 'lower is more independent' },
   { key: 'reaction_time_s', label: 'Reaction time', unit: 's', better: 'lower is quicker' },

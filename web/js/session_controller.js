@@ -2,7 +2,7 @@
 // the live views over the WebSocket, the per-trial results and, once it ended, the CSV link.
 // Messages only update state; drawing happens once per animation frame.
 import { api } from './api.js';
-import { $, el, ACTIVE_STATES, TERMINAL_STATES, STATE_LABELS, fmtClock, fmtNum, fmtPointCm } from './dom.js';
+import { $, el, ACTIVE_STATES, TERMINAL_STATES, STATE_LABELS, CM_PER_M, fmtClock, fmtNum, fmtPointCm } from './dom.js';
 import { LiveSocket } from './live_socket.js';
 import { SpeedPlot, ForcePlot } from './speed_plot.js';
 import { WorkspaceViews } from './workspace_views.js';
@@ -654,10 +654,10 @@ export class SessionController {
         el('td', { class: 'movement' }, what),
         el('td', {}, t.is_return ? '' : `${this.kindLabel(t.kind)} · ${this.modeLabel(t.mode)}`),
         el('td', { class: 'num' }, fmtNum(t.movement_time_s, 2)),
-        el('td', { class: 'num' }, fmtNum(t.tracking_rms_m, 2, 100)),
-        el('td', { class: 'num' }, fmtNum(t.tracking_max_m, 2, 100)),
-        el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 2, 100)),
-        el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 1, 100)),
+        el('td', { class: 'num' }, fmtNum(t.tracking_rms_m, 2, CM_PER_M)),
+        el('td', { class: 'num' }, fmtNum(t.tracking_max_m, 2, CM_PER_M)),
+        el('td', { class: 'num' }, fmtNum(t.endpoint_error_m, 2, CM_PER_M)),
+        el('td', { class: 'num' }, fmtNum(t.peak_speed_m_per_s, 1, CM_PER_M)),
         el('td', { class: 'num' }, fmtNum(t.metrics?.sparc, 2)),
         el('td', { class: 'num', title: fit ? (fit.adequate ? 'adequate fit' : 'not an adequate fit') : '' },
           fit ? `${fmtNum(fit.residual_area_m2, 1, 1e4)}${fit.adequate ? '' : ' ✗'}` : '—'),
@@ -733,7 +733,7 @@ const SAFETY_LABELS = {
 };
 const SAFETY_UNITS = { force_clamped: ' N', speed_limited: ' cm/s', breakaway: ' N', workspace_wall: ' cm', stall: ' s', telemetry_overflow: ' samples', storage_fault: ' s' };
 // The events' values are SI (docs/api.md "Events"); the screen shows centimetres.
-const SAFETY_SCALE = { speed_limited: 100, workspace_wall: 100 };
+const SAFETY_SCALE = { speed_limited: CM_PER_M, workspace_wall: CM_PER_M };
 
 /** Sets a node's text only when it changed: the bar updates 50 times a second. */
 function setText(node, text) {

@@ -1,10 +1,10 @@
 // The live plots of the session view: hand and bead speed (cm/s), and the interaction force the
 // patient exerts on the end effector (N), over the last 10 s (web/js/rolling_plot.js).
 import { RollingPlot } from './rolling_plot.js';
+import { CM_PER_M } from './dom.js';
 
 export { WINDOW_S } from './rolling_plot.js';
 
-const CM = 100; // the telemetry is in metres; the screen shows centimetres
 
 export class SpeedPlot extends RollingPlot {
   constructor(container) {
@@ -32,7 +32,7 @@ export class SpeedPlot extends RollingPlot {
       }
       if (b) { this.prevBead = b; this.prevT = t; }
       const hand = speeds?.[i];
-      this.pushSample(t, [typeof hand === 'number' ? hand * CM : hand, bs === null ? null : bs * CM]);
+      this.pushSample(t, [typeof hand === 'number' ? hand * CM_PER_M : hand, bs === null ? null : bs * CM_PER_M]);
     }
   }
 }

@@ -4,7 +4,7 @@
 // trial's events.
 import uPlot from '/vendor/uPlot.esm.js';
 import { api } from './api.js';
-import { $, el, fmtClock, fmtNum } from './dom.js';
+import { $, el, fmtClock, fmtNum, CM_PER_M } from './dom.js';
 import { WorkspaceViews } from './workspace_views.js';
 
 const COLORS = { hand: '#1d4ed8', planned: '#0b6e79', fit: '#b45309' };
@@ -45,7 +45,7 @@ export class TrialReview {
     $('#review-summary').textContent = [
       `${fmtClock(answer.start_s)}–${fmtClock(answer.end_s)} session time`,
       `outcome ${trial.outcome}`,
-      `peak speed ${fmtNum(trial.peak_speed_m_per_s, 1, 100)} cm/s`,
+      `peak speed ${fmtNum(trial.peak_speed_m_per_s, 1, CM_PER_M)} cm/s`,
       fit ? `minimum-jerk fit residual ${fmtNum(fit.residual_area_m2 * 1e4, 2)} cm² (${fit.adequate ? 'adequate' : 'not adequate'}; onset ${fmtNum(fit.onset_s, 2)} s, PMV ${fmtNum(fit.pmv_s, 2)} s)`
         : 'no minimum-jerk fit (the hand did not move)',
     ].join(' · ');
@@ -70,7 +70,7 @@ export class TrialReview {
     const put = (ts, vs, k) => ts.forEach((t, i) => {
       const key = Math.round((t - t0) * 1000) / 1000;
       if (!rows.has(key)) rows.set(key, [null, null, null]);
-      rows.get(key)[k] = typeof vs[i] === 'number' ? vs[i] * 100 : vs[i]; // cm/s on screen
+      rows.get(key)[k] = typeof vs[i] === 'number' ? vs[i] * CM_PER_M : vs[i];
     });
     put(answer.t, answer.speed, 0);
     if (answer.planned) put(answer.planned.t, answer.planned.speed, 1);
