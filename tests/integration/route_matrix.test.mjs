@@ -176,6 +176,36 @@ export const ROUTES = [
     expect: owned(201),
   },
   { method: 'GET', path: '/api/patients/{id}/plans', params: { id: 'patient' }, expect: owned(200) },
+  { method: 'GET', path: '/api/patients/{id}/scores', params: { id: 'patient' }, expect: owned(200) },
+  {
+    method: 'POST', path: '/api/patients/{id}/scores', params: { id: 'patient' },
+    body: (fx, col) => ({ scale: 'fm_ue', assessed_on: '2026-01-05', score: 30, notes: `scored by ${col}` }),
+    check: async (fx, col, ctx, status) => {
+      const scores = expectJson(await fx.admin.get(`/api/patients/${fx.patient.id}/scores`), 200, 'GET scores').scores;
+      const stored = scores.some((x) => x.notes === `scored by ${col}`);
+      if (status === 201 && !stored) return 'answered 201 but the score is not listed';
+      if (status !== 201 && stored) return `refused with ${status} but the score was stored`;
+      return undefined;
+    },
+    expect: owned(201),
+  },
+  {
+    method: 'DELETE', path: '/api/patients/{id}/scores/{score_id}',
+    // A score of its own per cell, recorded by the owner.
+    setup: async (fx, col) => {
+      const body = { scale: 'arat', assessed_on: '2026-01-06', score: 12, notes: `to delete, ${col}` };
+      const score = expectJson(await fx.own.post(`/api/patients/${fx.patient.id}/scores`, body), 201, 'POST score');
+      return { params: { id: fx.patient.id, score_id: score.id } };
+    },
+    check: async (fx, col, ctx, status) => {
+      const scores = expectJson(await fx.admin.get(`/api/patients/${fx.patient.id}/scores`), 200, 'GET scores').scores;
+      const still = scores.some((x) => x.id === ctx.params.score_id);
+      if (status === 200 && still) return 'answered 200 but the score is still listed';
+      if (status !== 200 && !still) return `refused with ${status} but the score was deleted`;
+      return undefined;
+    },
+    expect: owned(200),
+  },
   { method: 'GET', path: '/api/patients/{id}/sessions', params: { id: 'patient' }, expect: owned(200) },
   { method: 'GET', path: '/api/patients/{id}/progress', params: { id: 'patient' }, expect: owned(200) },
   // format=html: a PDF may be 503 while chromium is busy.
@@ -188,6 +218,17 @@ export const ROUTES = [
     expect: owned(201), // another therapist: 404 (field patient_id), as if the patient did not exist
   },
   { method: 'GET', path: '/api/sessions/{id}', params: { id: 'session' }, expect: owned(200) },
+  {
+    method: 'PATCH', path: '/api/sessions/{id}', params: { id: 'session' },
+    body: (fx, col) => ({ notes: `noted by ${col}` }),
+    check: async (fx, col, ctx, status) => {
+      const s = expectJson(await fx.admin.get(`/api/sessions/${fx.session.id}`), 200, 'GET session');
+      if (status === 200 && s.notes !== `noted by ${col}`) return `answered 200 but notes are "${s.notes}"`;
+      if (status !== 200 && s.notes === `noted by ${col}`) return `refused with ${status} but the notes changed`;
+      return undefined;
+    },
+    expect: owned(200),
+  },
   ...['start', 'pause', 'resume', 'stop', 'estop'].map(commandRoute),
   {
     method: 'POST', path: '/api/sessions/{id}/continue',
