@@ -1,7 +1,8 @@
 // The plan builder is built from the server's plan schema (GET /api/schema/plan): with one
 // exercise of every kind and mode in the builder, every field the schema gives that exercise is
 // on its card with its help and its default (a number's placeholder, the data-default of the
-// others); the plan's own fields too. A screenshot of the builder goes to BEAD_ARTIFACTS.
+// others); the plan's own fields too. A range error of a field typed in cm is said in cm with
+// the field's label. Screenshots go to BEAD_ARTIFACTS.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 
@@ -116,6 +117,68 @@ test('builder: every field of the plan schema, with its default and help, for ev
     await page.locator('[data-testid="pb-exercise"]').nth(14).screenshot({ path: artifact('plan_builder_target_switch.png') });
     assert.deepEqual(watched.errors, [], `page errors: ${watched.errors.join('\n')}`);
     assert.deepEqual(watched.failed, [], `failed requests: ${watched.failed.join('\n')}`);
+  } finally {
+    await context.close();
+  }
+});
+
+/** Logs in and opens the new-session page of a new patient, with the demo plan previewed. */
+async function openBuilder(name, viewport = { width: 1440, height: 900 }) {
+  const patient = await therapist.post('/api/patients', { display_name: name });
+  const context = await browser.newContext({ viewport });
+  const page = await context.newPage();
+  const watched = watchPage(page);
+  await page.goto(`${server.baseUrl}/`);
+  await waitFor(page, 'the dashboard to load', () => window.__bead?.ready === true);
+  await logIn(page, 'builder', 'therapist-password-2');
+  await page.goto(`${server.baseUrl}/#/patients/${patient.id}/new-session`);
+  await waitFor(page, 'the demo plan previewed', () => window.__bead.planPreviews >= 1 && window.__bead.planPreviewError === null
+    && window.__bead.planMovements === 8);
+  return { context, page, watched };
+}
+
+test('builder: a range error of a field typed in cm is said in cm with its label', { timeout: 120_000 }, async () => {
+  const { context, page, watched } = await openBuilder('PB-003');
+  try {
+    await page.selectOption('[data-testid="pb-add-kind"]', 'up_and_over');
+    await page.click('[data-testid="pb-add"]');
+    const height = '[data-field="plan.exercises[1].height_m"]';
+    await page.fill(`${height} input`, '50');
+    const expected = 'Lift height must be between 1 and 30 cm (it is 50 cm)';
+    await waitFor(page, 'the preview\u2019s range error in cm beside the lift height', (want) => {
+      const e = document.querySelector('[data-field="plan.exercises[1].height_m"] > .field-error');
+      return e && !e.hidden && e.textContent === want && window.__bead.planFieldError === 'plan.exercises[1].height_m';
+    }, expected);
+    assert.equal(await page.textContent('#plan-summary'), `The plan cannot run yet: ${expected}`);
+    // the API's message stays in SI, naming the field's path
+    assert.match(await page.evaluate(() => window.__bead.planPreviewError), /^plan\.exercises\[1\]\.height_m must be between 0\.01 and 0\.3 \(got 0\.5\)/);
+    // submitting the plan: the 422 of POST /api/sessions said the same way
+    await page.evaluate(() => { const e = document.querySelector('[data-field="plan.exercises[1].height_m"] > .field-error'); e.textContent = ''; e.hidden = true; });
+    const [res] = await Promise.all([page.waitForResponse((r) => r.url().endsWith('/api/sessions') && r.request().method() === 'POST'), page.click('#create-session')]);
+    assert.equal(res.status(), 422);
+    assert.equal((await res.json()).error.field, 'plan.exercises[1].height_m');
+    await waitFor(page, 'the submit\u2019s range error in cm', (want) => {
+      const e = document.querySelector('[data-field="plan.exercises[1].height_m"] > .field-error');
+      return e && !e.hidden && e.textContent === want;
+    }, expected);
+    assert.match(page.url(), /new-session$/, 'the plan stays on the form');
+    await page.locator('[data-testid="pb-exercise"]').nth(1).screenshot({ path: artifact('plan_builder_range_error_cm.png') });
+    // a folded length (target radius, in Advanced) too; a field in seconds keeps the server's words
+    await page.fill(`${height} input`, '8');
+    await page.click('[data-advanced-for="plan.exercises[1]"] > summary');
+    await page.fill('[data-field="plan.exercises[1].target_radius_m"] input', '20');
+    await waitFor(page, 'the target radius range in cm', () => {
+      const e = document.querySelector('[data-field="plan.exercises[1].target_radius_m"] > .field-error');
+      return e && !e.hidden && e.textContent === 'Target radius must be between 0.5 and 10 cm (it is 20 cm)'
+        && e.closest('details').open;
+    });
+    await page.fill('[data-field="plan.exercises[1].target_radius_m"] input', '');
+    await page.fill('[data-field="plan.exercises[1].duration_s"] input', '40');
+    await waitFor(page, 'the duration\u2019s range as the server says it', () => {
+      const e = document.querySelector('[data-field="plan.exercises[1].duration_s"] > .field-error');
+      return e && !e.hidden && /duration_s must be between 0\.2 and 30/.test(e.textContent);
+    });
+    assert.deepEqual(watched.errors, [], `page errors: ${watched.errors.join('\n')}`);
   } finally {
     await context.close();
   }

@@ -107,12 +107,12 @@ test('workflow: patients, plan builder with every kind, realtime run, keyboard E
     // the patient for initiation_timeout_s (12 s here): the time the test E-STOPs in
     assert.equal(await card(page, 4).locator('[data-testid="pb-mode"]').inputValue(), 'active_assisted', 'a fork starts active-assisted');
     await field(page, 'plan.exercises[4].initiation_timeout_s').locator('input').fill('12');
-    // the up-and-over's lift height beyond its range (typed in cm): the server's message beside
-    // that field
+    // the up-and-over's lift height beyond its range (typed in cm): the server's range beside
+    // that field, in cm and with the field's label
     await field(page, 'plan.exercises[1].height_m').locator('input').fill('50');
     await waitFor(page, 'the server error beside height_m', () => {
       const e = document.querySelector('[data-field="plan.exercises[1].height_m"] .field-error');
-      return e && !e.hidden && /height_m/.test(e.textContent) && window.__bead.planFieldError === 'plan.exercises[1].height_m';
+      return e && !e.hidden && /^Lift height must be between 1 and 30 cm/.test(e.textContent) && window.__bead.planFieldError === 'plan.exercises[1].height_m';
     });
     await field(page, 'plan.exercises[1].height_m').locator('input').fill('8');
     await previewed(page, 'every kind, fixed', 11);

@@ -22,11 +22,12 @@ export class NewSessionView {
       scene: $('#plan-3d'), top: $('#plan-preview'), side: $('#plan-preview-side'),
       speed: $('#plan-speed'), summary: $('#plan-summary'),
     }, hooks);
+    this.preview.describeError = (err) => this.builder.describeError(err);
     this.preview.onResult = (answer, err) => {
       this.builder.clearErrors();
       $('#err-plan').hidden = true;
       if (err && err.field && err.field.startsWith('plan') && !this.builder.showError(err)) {
-        $('#err-plan').textContent = err.message;
+        $('#err-plan').textContent = this.builder.describeError(err);
         $('#err-plan').hidden = false;
       }
       this.hooks.planFieldError = err ? (err.field || '') : null;

@@ -3,8 +3,9 @@
 // JSON field names of docs/api.md. Each field shows its label, unit and help; an empty number
 // field means the server's default (shown as its placeholder). Every input's wrapper carries
 // data-field, the path the server uses in its errors (plan.exercises[0].targets[1]), so
-// showError() puts a server message beside the field it names.
+// showError() puts a server message beside the field it names, a range in the field's own units.
 import { $$, el, screenUnit } from './dom.js';
+import { screenRangeMessage, toScreen } from './plan_fields.js';
 
 const MAX_EXERCISES = 20;
 const AXES = ['x', 'y', 'z'];
@@ -22,8 +23,7 @@ const help = (f) => (f.help ? el('p', { class: 'pb-help', dataset: { testid: 'pb
 /** The wrapper's data: the error path, and the default the server fills in (JSON). */
 const fieldData = (path, f) => ({ field: path, ...(f.default !== undefined ? { default: JSON.stringify(f.default) } : {}) });
 
-// Lengths and speeds are typed in cm and cm/s (screenUnit); the plan keeps the API's SI units.
-const toScreen = (v, scale) => (typeof v === 'number' ? Math.round(v * scale * 1e6) / 1e6 : v);
+// Lengths and speeds are typed in cm and cm/s (screenUnit, toScreen); the plan keeps the API's SI units.
 
 /** The "Advanced" section of a card: closed until opened, and opened when one of its fields is wrong. */
 function advancedSection(path, inputs) {
@@ -290,6 +290,15 @@ export class PlanBuilder {
       el('p', { class: 'field-error', hidden: true }));
   }
 
+  /**
+   * A server error as the form words it: a range of a field typed in cm or cm/s in those units,
+   * with the field's label (the plan schema's range and unit); other messages as they are.
+   */
+  describeError(err) {
+    if (!this.fields || !err?.field) return err?.message;
+    return screenRangeMessage(this.fields.fieldAt(this.plan, err.field), err.message);
+  }
+
   clearErrors() {
     for (const n of $$('.field-error', this.root)) { n.hidden = true; n.textContent = ''; }
     for (const n of $$('.invalid', this.root)) { n.classList.remove('invalid'); n.removeAttribute('aria-invalid'); }
@@ -307,7 +316,7 @@ export class PlanBuilder {
     while (best && !best.querySelector(':scope > .field-error')) best = best.parentElement?.closest('[data-field]') || null;
     if (!best) return false;
     const slot = best.querySelector(':scope > .field-error');
-    slot.textContent = err.message;
+    slot.textContent = this.describeError(err);
     slot.hidden = false;
     slot.dataset.testid = 'pb-error';
     const folded = best.closest('details.pb-advanced');

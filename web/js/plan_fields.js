@@ -4,6 +4,8 @@
 // first value for the required ones. The server has the last word: every plan is validated by
 // POST /api/plans/preview, whose errors name the field (plan.exercises[i].field).
 
+import { screenUnit } from './dom.js';
+
 const GROUPS = ['where', 'timing', 'mode', 'guidance'];
 const GROUP_TITLES = { where: 'Where', timing: 'Timing', guidance: 'Guidance' };
 
@@ -150,6 +152,44 @@ export class PlanFields {
     }
     return out;
   }
+
+  /**
+   * The field a server error's path names in `plan` (`plan.force_cap_n`,
+   * `plan.exercises[1].height_m`, `plan.exercises[0].parts[2].start_s`,
+   * `plan.exercises[3].launch.velocity`), as fields() gives it, or null.
+   */
+  fieldAt(plan, path) {
+    const m = /^plan\.(?:exercises\[(\d+)\]\.)?([a-z_]+)(?:\[\d+\])?(?:\.([a-z_]+))?$/.exec(String(path || ''));
+    if (!m) return null;
+    const [, index, key, sub] = m;
+    if (index === undefined) return sub ? null : this.planFields().find((f) => f.key === key) || null;
+    const ex = plan?.exercises?.[Number(index)];
+    if (!ex) return null;
+    const f = this.fields(ex.kind, ex.mode || 'passive').find((x) => x.key === key);
+    if (!f || !sub) return f || null;
+    const inner = f.type === 'parts' ? this.partFields() : f.type === 'launch' ? this.launchFields() : [];
+    return inner.find((x) => x.key === sub) || null;
+  }
+}
+
+/** A value in SI shown in the unit on screen (`scale` from screenUnit), without float noise. */
+export const toScreen = (v, scale) => (typeof v === 'number' ? Math.round(v * scale * 1e6) / 1e6 : v);
+
+/**
+ * A server's range message about field `f` ("plan.exercises[1].height_m must be between 0.01
+ * and 0.3 (got 0.5)", "… must be greater than 0 m (got 0): …") in the unit the field is typed
+ * in, with its label and the schema's range: "Lift height must be between 1 and 30 cm (it is
+ * 50 cm)". Only for fields in metres or m/s (typed in cm, cm/s); any other message is returned
+ * as it is.
+ */
+export function screenRangeMessage(f, message) {
+  if (!f || (f.type !== 'number' && f.type !== 'integer') || typeof message !== 'string') return message;
+  const { unit, scale } = screenUnit(f.unit);
+  if (scale === 1 || !Number.isFinite(f.min) || !Number.isFinite(f.max)) return message;
+  if (!/ must be (between \S+ and \S+|greater than 0\b)/.test(message)) return message;
+  const got = /\(got (-?[\d.]+(?:e[-+]?\d+)?)\)/i.exec(message);
+  const value = got && Number.isFinite(Number(got[1])) ? ` (it is ${toScreen(Number(got[1]), scale)} ${unit})` : '';
+  return `${f.label} must be between ${toScreen(f.min, scale)} and ${toScreen(f.max, scale)} ${unit}${value}`;
 }
 
 /** Fetches the schema once (api.planSchema) and reads it. */

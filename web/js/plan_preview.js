@@ -22,6 +22,7 @@ export class PlanPreview {
     this.generation = 0;
     this.last = null; // the last good answer
     this.onResult = null; // (answer | null, error | null)
+    this.describeError = (err) => err.message; // an error as the page words it
   }
 
   ensureDrawn() {
@@ -49,7 +50,7 @@ export class PlanPreview {
       this.hooks.planPreviewError = err.message;
       this.els.summary.classList.add('bad');
       this.els.summary.textContent = err.status === 422 || err.status === 400
-        ? `The plan cannot run yet: ${err.message}` : `Preview failed: ${err.message}`;
+        ? `The plan cannot run yet: ${this.describeError(err)}` : `Preview failed: ${err.message}`;
       this.onResult?.(null, err);
       return;
     }

@@ -4,7 +4,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 
 import { startServer } from '../../integration/lib/server.mjs';
-import { PlanFields } from '../../../web/js/plan_fields.js';
+import { PlanFields, screenRangeMessage } from '../../../web/js/plan_fields.js';
 
 let server;
 let schema;
@@ -107,4 +107,44 @@ test('every new exercise the fields make is accepted by the server as it is', as
       assert.equal(res.status, 200, `${name} ${mode}: ${JSON.stringify(plan)} → ${res.status} ${res.text.slice(0, 300)}`);
     }
   }
+});
+
+test('a server error names its field by path: fieldAt finds it in the schema', () => {
+  const plan = { exercises: [
+    { kind: 'up_and_over', mode: 'passive', to: [0.12, 0, 0], height_m: 0.06 },
+    { kind: 'superposition', mode: 'active', target: [0.1, 0, 0], parts: [{ displacement: [0, 0, 0.05], start_s: 1 }] },
+    { kind: 'intercept', mode: 'passive', launch: { position: [-1, 0, 0.1], velocity: [2, 0, 2.5] } },
+  ] };
+  const at = (path) => fields.fieldAt(plan, path);
+  assert.deepEqual([at('plan.exercises[0].height_m').label, at('plan.exercises[0].height_m').unit], ['Lift height', 'm']);
+  assert.equal(at('plan.exercises[1].corridor_m').key, 'corridor_m', 'by the exercise\u2019s own kind and mode');
+  assert.equal(at('plan.exercises[0].corridor_m'), null, 'a passive exercise has no corridor');
+  assert.equal(at('plan.exercises[1].parts[0].start_s').key, 'start_s');
+  assert.equal(at('plan.exercises[2].launch.velocity').unit, 'm/s');
+  assert.equal(at('plan.force_cap_n').key, 'force_cap_n');
+  assert.equal(at('plan.exercises[7].height_m'), null, 'no such exercise');
+  assert.equal(at('patient_model.strength'), null);
+});
+
+test('range messages about a field in metres are said in cm with its label, from the schema', async () => {
+  const plan = { exercises: [{ kind: 'up_and_over', mode: 'active', to: [0.12, 0, 0], height_m: 0.5, corridor_m: 0.02 }] };
+  const res = await server.post('/api/plans/preview', { plan });
+  assert.equal(res.status, 422, res.text);
+  const { error } = JSON.parse(res.text);
+  assert.equal(error.field, 'plan.exercises[0].height_m');
+  assert.match(error.message, /height_m must be between 0\.01 and 0\.3/, 'the API keeps its SI message');
+  assert.equal(screenRangeMessage(fields.fieldAt(plan, error.field), error.message), 'Lift height must be between 1 and 30 cm (it is 50 cm)');
+  // a corridor of 0: the server's "greater than 0 m" is its range in cm too
+  plan.exercises[0].height_m = 0.06;
+  plan.exercises[0].corridor_m = 0;
+  const zero = JSON.parse((await server.post('/api/plans/preview', { plan })).text).error;
+  assert.equal(zero.field, 'plan.exercises[0].corridor_m');
+  assert.equal(screenRangeMessage(fields.fieldAt(plan, zero.field), zero.message), 'Corridor must be between 0.1 and 20 cm (it is 0 cm)');
+  // fields in other units, and other messages, as the server says them
+  const duration = fields.fieldAt(plan, 'plan.exercises[0].duration_s');
+  assert.equal(screenRangeMessage(duration, 'plan.exercises[0].duration_s must be between 0.2 and 30 (got 40)'),
+    'plan.exercises[0].duration_s must be between 0.2 and 30 (got 40)');
+  const height = fields.fieldAt(plan, 'plan.exercises[0].height_m');
+  assert.equal(screenRangeMessage(height, 'plan.exercises[0].height_m must be a number'), 'plan.exercises[0].height_m must be a number');
+  assert.equal(screenRangeMessage(null, 'anything'), 'anything');
 });
