@@ -1,8 +1,9 @@
 // The plan builder is built from the server's plan schema (GET /api/schema/plan): with one
 // exercise of every kind and mode in the builder, every field the schema gives that exercise is
 // on its card with its help and its default (a number's placeholder, the data-default of the
-// others); the plan's own fields too. A range error of a field typed in cm is said in cm with
-// the field's label. Screenshots go to BEAD_ARTIFACTS.
+// others); the plan's own fields too. Points are placed by clicking the preview's top and side
+// views (a click outside the robot's reach refused in words), and a range error of a field typed
+// in cm is said in cm with the field's label. Screenshots go to BEAD_ARTIFACTS.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 
@@ -136,6 +137,88 @@ async function openBuilder(name, viewport = { width: 1440, height: 900 }) {
     && window.__bead.planMovements === 8);
   return { context, page, watched };
 }
+
+const planJson = async (page) => JSON.parse(await page.inputValue('#plan-json'));
+const coords = (page, path) => page.locator(`[data-field="${path}"] input.pb-coord`);
+const shownPoint = async (page, path) => Promise.all([0, 1, 2].map((k) => coords(page, path).nth(k).inputValue()));
+
+/**
+ * The canvas pixel (CSS, from its padding box; whole, as a mouse gives them) of world point p in
+ * the preview's top or side view, as the page maps it (about 0.4 cm a pixel, 0.5 cm steps).
+ */
+async function pixelOf(page, view, p) {
+  const { ox, oy, scale } = (await page.evaluate(() => window.__bead.placeMap))[view];
+  const [u, v] = view === 'top' ? [p[1], p[0]] : [p[0], p[2]];
+  return { x: Math.round(ox + u * scale), y: Math.round(oy - v * scale) };
+}
+
+test('builder: points placed by clicking the top and side views, in cm, refused outside the reach', { timeout: 120_000 }, async () => {
+  const { context, page, watched } = await openBuilder('PB-002');
+  try {
+    const target = 'plan.exercises[0].targets[0]';
+    // A click places the first target unless another point is chosen; the views say so.
+    assert.equal(await page.evaluate(() => window.__bead.placing), target);
+    assert.equal(await page.inputValue('#place-select'), target);
+    assert.equal(await page.$eval('#place-select', (s) => s.selectedOptions[0].textContent), 'Exercise 1: Target 1');
+    assert.match(await page.textContent('#place-hint'), /^Click the top view to set x and y of Exercise 1: Target 1, now at \(12, 0, 0\) cm; the side view sets x and z\./);
+    assert.deepEqual(await page.$$eval('#plan-preview, #plan-preview-side', (cs) => cs.map((c) => getComputedStyle(c).cursor)), ['crosshair', 'crosshair']);
+    assert.deepEqual(await page.$$eval('#place-select option', (os) => os.map((o) => o.textContent)),
+      ['Exercise 1: Start', 'Exercise 1: Target 1', 'Exercise 1: Target 2']);
+
+    // The target's z typed in cm; a click on the top view sets x and y and keeps it.
+    await coords(page, target).nth(2).fill('3');
+    const previews = await page.evaluate(() => window.__bead.planPreviews);
+    await page.click('#plan-preview', { position: await pixelOf(page, 'top', [0.15, -0.05, 0]) });
+    assert.deepEqual(await shownPoint(page, target), ['15', '-5', '3'], 'the target field in cm');
+    assert.deepEqual((await planJson(page)).exercises[0].targets[0], [0.15, -0.05, 0.03], 'the plan in metres');
+    assert.equal(await page.textContent('#place-message'), 'Exercise 1: Target 1 placed at (15, -5, 3) cm.');
+    await waitFor(page, 'the preview of the placed target', (n) => window.__bead.planPreviews > n && window.__bead.planPreviewError === null, previews);
+    await page.locator('.ns-preview').screenshot({ path: artifact('plan_builder_placed_top.png') });
+
+    // The side view sets x and z and keeps y.
+    await page.click('#plan-preview-side', { position: await pixelOf(page, 'side', [0.1, 0, 0.08]) });
+    assert.deepEqual(await shownPoint(page, target), ['10', '-5', '8']);
+    assert.deepEqual((await planJson(page)).exercises[0].targets[0], [0.1, -0.05, 0.08]);
+
+    // The point field last focused is the one a click places: the start.
+    await coords(page, 'plan.exercises[0].start').nth(0).focus();
+    assert.equal(await page.evaluate(() => window.__bead.placing), 'plan.exercises[0].start');
+    assert.equal(await page.inputValue('#place-select'), 'plan.exercises[0].start');
+    await page.click('#plan-preview', { position: await pixelOf(page, 'top', [-0.05, 0.02, 0]) });
+    assert.deepEqual((await planJson(page)).exercises[0].start, [-0.05, 0.02, 0]);
+    assert.deepEqual(await shownPoint(page, target), ['10', '-5', '8'], 'the target stays');
+
+    // Outside the reach (36° to the side, the robot turns ±28°): refused in words, nothing written.
+    const before = await page.inputValue('#plan-json');
+    await page.click('#plan-preview', { position: await pixelOf(page, 'top', [0, 0.33, 0]) });
+    const refusal = await page.textContent('#place-message');
+    assert.match(refusal, /^Not placed: \(0, 33, 0\) cm is outside the robot's reach: it needs the robot to turn 36°, and the robot turns at most ±28°\. Exercise 1: Start stays at \(-5, 2, 0\) cm\.$/);
+    assert.equal(await page.getAttribute('#place-message', 'data-refused'), 'true');
+    assert.equal(await page.inputValue('#plan-json'), before, 'the plan is unchanged');
+    assert.deepEqual(await shownPoint(page, 'plan.exercises[0].start'), ['-5', '2', '0']);
+    // too far toward the patient, from the side view
+    await page.click('#plan-preview-side', { position: await pixelOf(page, 'side', [-0.21, 0, 0]) });
+    assert.match(await page.textContent('#place-message'), /is 67\.0 cm from the robot's column axis; the robot reaches 29\.0 to 63\.0 cm from it/);
+    assert.equal(await page.evaluate(() => window.__bead.placeRefusals), 2);
+    await page.locator('.ns-preview').screenshot({ path: artifact('plan_builder_place_refused.png') });
+
+    // A fork's offered targets, chosen from the list; typing still works as before.
+    await page.selectOption('[data-testid="pb-add-kind"]', 'fork');
+    await page.click('[data-testid="pb-add"]');
+    await page.selectOption('#place-select', 'plan.exercises[1].targets[1]');
+    assert.match(await page.textContent('#place-hint'), /Exercise 2: Target 2/);
+    await page.click('#plan-preview', { position: await pixelOf(page, 'top', [0.08, 0.12, 0]) });
+    assert.deepEqual((await planJson(page)).exercises[1].targets[1], [0.08, 0.12, 0]);
+    await coords(page, 'plan.exercises[1].targets[1]').nth(1).fill('10');
+    assert.deepEqual((await planJson(page)).exercises[1].targets[1], [0.08, 0.1, 0], 'typing after a click keeps the clicked x');
+    await waitFor(page, 'the preview of both exercises', () => window.__bead.planPreviewError === null && window.__bead.planMovements === 10);
+    assert.equal(await page.evaluate(() => window.__bead.pointsPlaced), 4);
+    await page.screenshot({ path: artifact('plan_builder_place.png'), fullPage: true });
+    assert.deepEqual(watched.errors, [], `page errors: ${watched.errors.join('\n')}`);
+  } finally {
+    await context.close();
+  }
+});
 
 test('builder: a range error of a field typed in cm is said in cm with its label', { timeout: 120_000 }, async () => {
   const { context, page, watched } = await openBuilder('PB-003');

@@ -1,11 +1,12 @@
 // The new-session page: the plan builder and its JSON (one plan, edit either), the server's
-// preview and its field errors, saved plans (save, load, and so copy and reuse), the simulated
-// patient model and pacing, and "Create session".
+// preview and its field errors, points placed by clicking the preview's views, saved plans (save,
+// load, and so copy and reuse), the simulated patient model and pacing, and "Create session".
 import { api } from './api.js';
 import { $, prettyJson, parseJsonField } from './dom.js';
 import { PlanBuilder } from './plan_builder.js';
 import { loadPlanFields } from './plan_fields.js';
 import { PlanPreview } from './plan_preview.js';
+import { PointPlacer } from './point_placer.js';
 
 export class NewSessionView {
   /** form helpers: {clearErrors(form), showFieldError(form, err)} from app.js; hooks: test hook. */
@@ -23,6 +24,10 @@ export class NewSessionView {
       speed: $('#plan-speed'), summary: $('#plan-summary'),
     }, hooks);
     this.preview.describeError = (err) => this.builder.describeError(err);
+    this.placer = new PointPlacer({
+      top: $('#plan-preview'), side: $('#plan-preview-side'),
+      select: $('#place-select'), hint: $('#place-hint'), message: $('#place-message'),
+    }, this.builder, this.preview, hooks);
     this.preview.onResult = (answer, err) => {
       this.builder.clearErrors();
       $('#err-plan').hidden = true;
@@ -103,6 +108,7 @@ export class NewSessionView {
   onPlanEdited(plan, source) {
     if (source !== 'json') $('#plan-json').value = prettyJson(plan);
     if (this.loadedPlan && JSON.stringify(plan) !== this.loadedPlan.json) this.loadedPlan = null;
+    this.placer.refresh();
     this.preview.update(plan);
   }
 

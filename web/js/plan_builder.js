@@ -4,6 +4,8 @@
 // field means the server's default (shown as its placeholder). Every input's wrapper carries
 // data-field, the path the server uses in its errors (plan.exercises[0].targets[1]), so
 // showError() puts a server message beside the field it names, a range in the field's own units.
+// The exercises' points (start, targets, …) can also be placed by clicking the preview's views
+// (web/js/point_placer.js): placeablePoints() and placePoint().
 import { $$, el, screenUnit } from './dom.js';
 import { screenRangeMessage, toScreen } from './plan_fields.js';
 
@@ -25,6 +27,11 @@ const fieldData = (path, f) => ({ field: path, ...(f.default !== undefined ? { d
 
 // Lengths and speeds are typed in cm and cm/s (screenUnit, toScreen); the plan keeps the API's SI units.
 
+// An exercise's own point (start, from, to, target, new_target, targets[j]): a position in the
+// workspace, which a click on the preview's views can place (a part's displacement and a ball's
+// launch are not).
+const PLACEABLE = /^plan\.exercises\[(\d+)\]\.[a-z_]+(\[\d+\])?$/;
+
 /** The "Advanced" section of a card: closed until opened, and opened when one of its fields is wrong. */
 function advancedSection(path, inputs) {
   return el('details', { class: 'pb-advanced', dataset: { testid: 'pb-advanced', advancedFor: path } },
@@ -38,6 +45,8 @@ export class PlanBuilder {
     this.onChange = onChange;
     this.fields = null; // a PlanFields (web/js/plan_fields.js), once the schema is loaded
     this.plan = { exercises: [] };
+    this.placeable = []; // [{path, label, get(), set(point)}] of the points on the form, in its order
+    this.onPointFocus = null; // (path) when a placeable point's field gets the focus
   }
 
   /** The fields to build the form from (PlanFields); starts with one new exercise. */
@@ -62,6 +71,7 @@ export class PlanBuilder {
 
   render() {
     if (!this.fields) return;
+    this.placeable = [];
     const list = this.plan.exercises.map((ex, i) => this.exerciseCard(ex, i));
     const addKind = el('select', { class: 'pb-add-kind', 'aria-label': 'Kind of exercise to add', dataset: { testid: 'pb-add-kind' } },
       ...this.fields.kinds.map((k) => el('option', { value: k.name, title: k.help }, k.label)));
@@ -179,12 +189,16 @@ export class PlanBuilder {
       help(f), el('p', { class: 'field-error', hidden: true }));
   }
 
-  /** Three number inputs (f.unit, metres by default, shown in cm); `onSet` gets the new point. */
+  /**
+   * Three number inputs (f.unit, metres by default, shown in cm); `onSet` gets the new point. An
+   * exercise's own point is also listed in `placeable`, to be set by a click on the views.
+   */
   pointField(f, point, onSet, path) {
     const { label } = f;
     const { unit, scale } = screenUnit(f.unit || 'm');
     const placeholder = f.default;
     const p = Array.isArray(point) ? [...point] : [0, 0, 0];
+    const place = PLACEABLE.exec(path);
     const inputs = AXES.map((a, k) => {
       const input = el('input', {
         type: 'number', step: scale === 1 ? 0.01 : 0.5, value: Array.isArray(point) ? toScreen(p[k], scale) : '',
@@ -196,11 +210,34 @@ export class PlanBuilder {
         onSet([...p]);
         this.changed(false);
       });
-      return el('label', { class: 'pb-axis' }, el('span', {}, a), input);
+      if (place) input.addEventListener('focus', () => this.onPointFocus?.(path));
+      return input;
     });
+    if (place && (f.unit || 'm') === 'm') {
+      this.placeable.push({
+        path, label: `Exercise ${Number(place[1]) + 1}: ${label}`, get: () => [...p],
+        set: (q) => {
+          q.forEach((v, k) => { p[k] = v; inputs[k].value = toScreen(v, scale); });
+          onSet([...p]);
+          this.changed(false);
+        },
+      });
+    }
     return el('div', { class: 'pb-field pb-point', dataset: fieldData(path, f) },
-      el('span', { class: 'pb-label' }, label, el('span', { class: 'pb-unit' }, ` (${unit})`)), el('div', { class: 'pb-coords' }, ...inputs),
+      el('span', { class: 'pb-label' }, label, el('span', { class: 'pb-unit' }, ` (${unit})`)),
+      el('div', { class: 'pb-coords' }, ...inputs.map((input, k) => el('label', { class: 'pb-axis' }, el('span', {}, AXES[k]), input))),
       help(f), el('p', { class: 'field-error', hidden: true }));
+  }
+
+  /** The points a click on the views can place: [{path, label, point}] (metres), in the form's order. */
+  placeablePoints() { return this.placeable.map(({ path, label, get }) => ({ path, label, point: get() })); }
+
+  /** Sets the point at `path` (metres) as if typed: its fields, the plan, onChange. False if there is none. */
+  placePoint(path, point) {
+    const entry = this.placeable.find((x) => x.path === path);
+    if (!entry) return false;
+    entry.set(point);
+    return true;
   }
 
   pointsField(ex, f, path) {

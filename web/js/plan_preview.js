@@ -23,6 +23,7 @@ export class PlanPreview {
     this.last = null; // the last good answer
     this.onResult = null; // (answer | null, error | null)
     this.describeError = (err) => err.message; // an error as the page words it
+    this.placing = null; // the point a click on the views would place, ringed in them
   }
 
   ensureDrawn() {
@@ -70,11 +71,23 @@ export class PlanPreview {
   draw() {
     const a = this.last;
     if (!a) return;
-    const movements = a.movements.map((m) => ({ ...m, points: m.path?.position }));
-    this.views.draw({ plan: a.plan, movements, currentMovement: null });
+    this.drawViews();
     this.scene?.setPlan(a.movements);
     this.speed.show(a.movements.map((m) => ({ start_s: m.start_s, preview: m.path })));
     this.hooks.planSpeedPoints = this.speed.points;
+  }
+
+  /** The top and side views of the last good answer, with the point being placed. */
+  drawViews() {
+    const a = this.last;
+    const movements = a ? a.movements.map((m) => ({ ...m, points: m.path?.position })) : [];
+    this.views.draw({ plan: a?.plan, movements, currentMovement: null, placing: this.placing });
+  }
+
+  /** Rings `point` (or nothing, null) as the one a click on the views places. */
+  setPlacing(point) {
+    this.placing = point;
+    this.drawViews();
   }
 
   /** Called once per animation frame while the page shows. */

@@ -29,6 +29,26 @@ export function inWorkspace(p, W = WORKSPACE) {
     p[2] >= W.zMin + m && p[2] <= W.zMax - m;
 }
 
+/**
+ * Why the point [x, y, z] is outside what a plan may use, in a therapist's words and units (as
+ * the server says it, engine/device/workspace.cpp), or null when inWorkspace(p) holds.
+ */
+export function reachProblem(p, W = WORKSPACE) {
+  if (inWorkspace(p, W)) return null;
+  if (!Array.isArray(p) || p.length !== 3 || !p.every(Number.isFinite)) return 'it is not a point';
+  const cm = (v) => (v * 100).toFixed(1);
+  const dx = W.axisX - p[0];
+  const r = Math.hypot(dx, p[1]);
+  const th = Math.atan2(p[1], dx);
+  const rLo = W.rMin + W.wall; const rHi = W.rMax - W.wall;
+  const rot = W.rot - W.wall / Math.max(r, 1e-6);
+  const zHi = W.zMax - W.wall;
+  if (r < rLo || r > rHi) return `it is ${cm(r)} cm from the robot's column axis; the robot reaches ${cm(rLo)} to ${cm(rHi)} cm from it`;
+  const deg = (a) => ((Math.abs(a) * 180) / Math.PI).toFixed(0);
+  if (Math.abs(th) > rot) return `it needs the robot to turn ${deg(th)}°, and the robot turns at most ±${deg(rot)}°`;
+  return `it is ${cm(Math.abs(p[2]))} cm ${p[2] > 0 ? 'above' : 'below'} the centre; the robot moves ${cm(zHi)} cm up or down`;
+}
+
 const COLORS = {
   outside: '#c81e1e',
   grid: '#e6ebf0',
@@ -47,6 +67,7 @@ const COLORS = {
   bead: '#c05621',
   ball: '#d97706',
   beadTrail: '192, 86, 33',
+  placing: '#7c3aed',
 };
 
 const TOP_BOUNDS = { u0: -0.36, u1: 0.36, v0: -0.23, v1: 0.53 };  // u = y, v = x
@@ -86,6 +107,9 @@ class View {
   }
 
   uv(u, v) { return [this.ox + u * this.scale, this.oy - v * this.scale]; }
+
+  /** canvas CSS pixels → [u, v] (world metres along the view's axes) */
+  at(px, py) { return [(px - this.ox) / this.scale, (this.oy - py) / this.scale]; }
 
   grid(step = 0.1) {
     const { ctx } = this;
@@ -167,12 +191,31 @@ function annularSector(view, W) {
 
 /**
  * Draws both views from a scene: { plan, movements, currentMovement, hand, bead, ball,
- * handTrail, beadTrail, paths: [{points, color, width, dash}] }. Returns the canvas positions of the hand (for the test hook).
+ * handTrail, beadTrail, paths: [{points, color, width, dash}], placing }. Returns the canvas positions of the hand (for the test hook).
+ * `placing`: the point a click would place, ringed.
  */
 export class WorkspaceViews {
   constructor(topCanvas, sideCanvas) {
     this.top = new View(topCanvas, TOP_BOUNDS, (p) => [p[1], p[0]]);
     this.side = new View(sideCanvas, SIDE_BOUNDS, (p) => [p[0], p[2]]);
+  }
+
+  /**
+   * The world point under canvas CSS pixel (px, py) of view `name` ('top' or 'side'): the top
+   * view gives x and y, the side view x and z; the other coordinate is `keep`'s.
+   * `fitted` is true when the view had to be sized first (then it needs drawing again).
+   */
+  pointAt(name, px, py, keep) {
+    const view = name === 'top' ? this.top : this.side;
+    const fitted = view.fit();
+    const [u, v] = view.at(px, py);
+    return { point: name === 'top' ? [v, u, keep[2]] : [u, keep[1], v], fitted };
+  }
+
+  /** Canvas CSS pixels of the world origin and pixels per metre, for each view (the test hook). */
+  mapping() {
+    const m = (view) => ({ ox: view.ox, oy: view.oy, scale: view.scale });
+    return { top: m(this.top), side: m(this.side) };
   }
 
   draw(scene) {
@@ -184,6 +227,13 @@ export class WorkspaceViews {
       view.grid();
       if (name === 'top') this.drawTopWorkspace(view); else this.drawSideWorkspace(view);
       this.drawPlan(view, scene);
+      if (Array.isArray(scene.placing)) {
+        const [x, y] = view.px(scene.placing);
+        ctx.strokeStyle = COLORS.placing; ctx.lineWidth = 2; ctx.setLineDash([3, 3]);
+        ctx.beginPath(); ctx.arc(x, y, 12, 0, 2 * Math.PI); ctx.stroke(); ctx.setLineDash([]);
+        ctx.beginPath(); ctx.moveTo(x - 17, y); ctx.lineTo(x - 8, y); ctx.moveTo(x + 8, y); ctx.lineTo(x + 17, y);
+        ctx.moveTo(x, y - 17); ctx.lineTo(x, y - 8); ctx.moveTo(x, y + 8); ctx.lineTo(x, y + 17); ctx.stroke();
+      }
       for (const p of scene.paths || []) view.polyline(p.points, p.color, p.width ?? 2, p.dash ?? []);
       view.trail(scene.beadTrail || [], COLORS.beadTrail, 1.5);
       view.trail(scene.handTrail || [], COLORS.handTrail, 2.5);
