@@ -88,6 +88,13 @@ export const api = {
   savePlan: (id, name, plan) => request('POST', `/api/patients/${id}/plans`, { name, plan }),
   /** → {plan, duration_s, trials_total, home, workspace, movements: [{…, path: {t, position, speed}}]} */
   previewPlan: (plan, rateHz = 50) => request('POST', '/api/plans/preview', { plan, rate_hz: rateHz }),
+  /** → {scales: [{id, label, abbreviation, unit, better, minimum, maximum, grades?, part_label?, parts?}], scores: [...]} */
+  scores: (id) => request('GET', `/api/patients/${id}/scores`),
+  /** body: {scale, assessed_on, score | grade, part?, notes?} → the score (201). */
+  addScore: (id, body) => request('POST', `/api/patients/${id}/scores`, body),
+  deleteScore: (id, scoreId) => request('DELETE', `/api/patients/${id}/scores/${scoreId}`),
+  /** body: {notes} → the session's summary. */
+  updateSession: (id, body) => request('PATCH', `/api/sessions/${id}`, body),
   patientSessions: (id) => request('GET', `/api/patients/${id}/sessions`).then((r) => r.sessions || []),
   demoPlan: () => request('GET', '/api/demo-plan'),
   /** The plan's JSON Schema (draft 2020-12): every field with its default, range and help. */

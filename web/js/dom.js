@@ -170,3 +170,68 @@ export function locateJsonPath(text, path) {
   }
   return null;
 }
+
+export const HAND_LABELS = { left: 'Left-handed', right: 'Right-handed', ambidextrous: 'Ambidextrous', unknown: 'Dominant hand unknown' };
+
+const MONTHS = ['Jan', 'Feb', 'Mar', 'Apr', 'May', 'Jun', 'Jul', 'Aug', 'Sep', 'Oct', 'Nov', 'Dec'];
+
+/** A calendar date "YYYY-MM-DD" as a local Date at noon (null when it is not one). */
+export function parseDay(text) {
+  const m = /^(\d{4})-(\d{2})-(\d{2})$/.exec(text || '');
+  if (!m) return null;
+  const d = new Date(Number(m[1]), Number(m[2]) - 1, Number(m[3]), 12);
+  return Number.isNaN(d.getTime()) ? null : d;
+}
+
+/** Today as "YYYY-MM-DD" in local time (what an <input type="date"> takes). */
+export function todayIso(now = new Date()) {
+  return `${now.getFullYear()}-${String(now.getMonth() + 1).padStart(2, '0')}-${String(now.getDate()).padStart(2, '0')}`;
+}
+
+/** A date as "14 Mar 2026" (day, month's name, year: read the same in every locale). */
+export function fmtDay(value) {
+  const d = value instanceof Date ? value : parseDay(value) || (value ? new Date(value) : null);
+  if (!d || Number.isNaN(d.getTime())) return value || '—';
+  return `${d.getDate()} ${MONTHS[d.getMonth()]} ${d.getFullYear()}`;
+}
+
+/** A date and time as "14 Mar 2026, 09:30" (local time). */
+export function fmtDayTime(iso) {
+  if (!iso) return '—';
+  const d = new Date(iso);
+  if (Number.isNaN(d.getTime())) return iso;
+  return `${fmtDay(d)}, ${String(d.getHours()).padStart(2, '0')}:${String(d.getMinutes()).padStart(2, '0')}`;
+}
+
+/** The short name of a month (0 = Jan). */
+export const monthName = (i) => MONTHS[i];
+
+/** How long ago a calendar date was, in words: "today", "5 days ago", "9 months ago", "2 years 3 months ago". */
+export function timeSince(day, now = new Date()) {
+  const d = day instanceof Date ? day : parseDay(day);
+  if (!d) return '';
+  const today = new Date(now.getFullYear(), now.getMonth(), now.getDate(), 12);
+  const days = Math.round((today - new Date(d.getFullYear(), d.getMonth(), d.getDate(), 12)) / 86_400_000);
+  const plural = (n, w) => `${n} ${w}${n === 1 ? '' : 's'}`;
+  if (days < 0) return 'a date in the future';
+  if (days === 0) return 'today';
+  if (days === 1) return 'yesterday';
+  if (days < 14) return `${plural(days, 'day')} ago`;
+  let months = (today.getFullYear() - d.getFullYear()) * 12 + today.getMonth() - d.getMonth();
+  if (today.getDate() < d.getDate()) months--;
+  if (months < 2) return `${plural(Math.floor(days / 7), 'week')} ago`;
+  if (months < 24) return `${plural(months, 'month')} ago`;
+  const years = Math.floor(months / 12);
+  const rest = months % 12;
+  return `${plural(years, 'year')}${rest ? ` ${plural(rest, 'month')}` : ''} ago`;
+}
+
+/** A duration in seconds as m:ss (h:mm:ss from an hour), rounded to the second. */
+export function fmtMinSec(s) {
+  if (typeof s !== 'number' || !Number.isFinite(s) || s < 0) return '—';
+  const t = Math.round(s);
+  const h = Math.floor(t / 3600);
+  const m = Math.floor((t % 3600) / 60);
+  const sec = String(t % 60).padStart(2, '0');
+  return h ? `${h}:${String(m).padStart(2, '0')}:${sec}` : `${m}:${sec}`;
+}

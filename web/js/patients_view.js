@@ -1,10 +1,17 @@
 // Patients: the sidebar list with search (display name or notes, on the server) and the
 // disabled ones on request; the patient form for a new patient and for editing one; the
-// patient's page with their sessions, progress charts, reports, Edit and Disable/Enable.
+// patient's page with their diagnosis and onset, session history, clinical scores, progress
+// charts, reports, Edit and Disable/Enable.
 import { api } from './api.js';
-import { $, el, stateBadge, fmtDateTime, SIDE_LABELS } from './dom.js';
+import { $, el, fmtDateTime, fmtDay, timeSince, todayIso, SIDE_LABELS, HAND_LABELS } from './dom.js';
 import { ProgressCharts } from './progress_charts.js';
+import { ClinicalScoresView } from './clinical_scores_view.js';
+import { historyRows } from './session_history.js';
+import { loadPlanFields } from './plan_fields.js';
 import { pdfWithProgress } from './pdf_download.js';
+
+const SIDES = { left: 'Left', right: 'Right', both: 'Both', unknown: 'Unknown' };
+const HANDS = { left: 'Left', right: 'Right', ambidextrous: 'Ambidextrous', unknown: 'Unknown' };
 
 export class PatientsView {
   /** ui: {hooks, showView, clearErrors, showFieldError, setServerStatus} from app.js. */
@@ -13,7 +20,14 @@ export class PatientsView {
     this.patients = [];
     this.current = null;
     this.editing = null; // the patient the form edits (null: a new one)
-    this.progress = new ProgressCharts($('#progress-charts'));
+    this.progress = new ProgressCharts({
+      robot: $('#progress-charts'), scores: $('#score-charts'), legend: $('#progress-legend'),
+      note: $('#progress-note'), scoresHeading: $('#score-charts-heading'),
+    });
+    this.scoresView = new ClinicalScoresView(ui, (answer) => { this.ui.hooks.scoreCharts = this.progress.showScores(answer); });
+    // Exercise kinds and modes by the plan schema's labels (raw names until it is loaded).
+    this.labels = { kindLabel: (k) => (k || '').replace(/_/g, ' '), modeLabel: (m) => (m || '').replace(/_/g, '-') };
+    this.labelsLoaded = null;
     this.searchTimer = null;
     this.listGeneration = 0;
     $('#patient-search').addEventListener('input', () => {
@@ -50,6 +64,10 @@ export class PatientsView {
     $('#patient-search').value = '';
     $('#show-disabled').checked = false;
     this.renderList();
+    // nor their patient's records
+    this.scoresView.reset(null);
+    this.progress.clear();
+    $('#sessions-body').replaceChildren();
   }
 
   select(patient) {
@@ -94,6 +112,15 @@ export class PatientsView {
         return;
       } else if (this.editing) body.birth_year = null;
       body.affected_side = form.affected_side.value;
+      body.dominant_hand = form.dominant_hand.value;
+      if (this.editing || form.diagnosis.value.trim() !== '') body.diagnosis = form.diagnosis.value.trim();
+      const onset = form.onset_date.value;
+      if (form.onset_date.validity.badInput) {
+        this.ui.showFieldError(form, { field: 'onset_date', message: 'The onset date is not a whole date: give its day, month and year, or clear it.' });
+        return;
+      }
+      if (onset) body.onset_date = onset;
+      else if (this.editing) body.onset_date = null;
       if (this.editing || form.notes.value.trim() !== '') body.notes = form.notes.value;
       const btn = $('#pf-submit');
       btn.disabled = true;
@@ -120,6 +147,7 @@ export class PatientsView {
     $('#patient-form-title').textContent = 'New patient';
     $('#pf-submit').textContent = 'Create patient';
     $('#pf-cancel').href = '#/';
+    $('#pf-onset-date').max = todayIso();
     if (patientId !== null) {
       let p;
       try {
@@ -136,6 +164,9 @@ export class PatientsView {
       form.display_name.value = p.display_name;
       form.birth_year.value = p.birth_year ?? '';
       form.affected_side.value = p.affected_side || 'unknown';
+      form.dominant_hand.value = p.dominant_hand || 'unknown';
+      form.diagnosis.value = p.diagnosis || '';
+      form.onset_date.value = p.onset_date || '';
       form.notes.value = p.notes || '';
     } else {
       this.select(null);
@@ -158,21 +189,35 @@ export class PatientsView {
       $('#sessions-body').replaceChildren();
       $('#sessions-empty').hidden = true;
       $('#patient-notes').hidden = true;
+      $('#patient-facts').hidden = true;
+      this.scoresView.reset(null);
       for (const sel of ['#new-session', '#edit-patient', '#toggle-patient', '#patient-report', '#patient-report-pdf', '#patient-disabled-badge']) $(sel).hidden = true;
       this.progress.clear();
       this.renderList();
       return;
     }
+    if (!this.current || this.current.id !== p.id) { this.progress.clear(); this.scoresView.reset(p.id); }
     this.renderPatient(p);
-    await Promise.all([this.loadSessions(p.id), this.loadProgress(p.id)]);
+    await Promise.all([this.loadSessions(p.id), this.loadProgress(p.id), this.scoresView.load(p.id)]);
   }
 
   renderPatient(p) {
     this.select(p);
     $('#patient-name').textContent = p.display_name;
     $('#patient-disabled-badge').hidden = !p.disabled;
-    $('#patient-details').textContent = [SIDE_LABELS[p.affected_side] || p.affected_side,
-      p.birth_year ? `born ${p.birth_year}` : null, `added ${fmtDateTime(p.created_at)}`,
+    $('#patient-facts').hidden = false;
+    const diagnosis = $('#patient-diagnosis');
+    diagnosis.textContent = p.diagnosis || 'not recorded';
+    diagnosis.classList.toggle('muted', !p.diagnosis);
+    const onset = $('#patient-onset');
+    onset.textContent = p.onset_date ? `${fmtDay(p.onset_date)}, ${timeSince(p.onset_date)}` : 'not recorded';
+    onset.classList.toggle('muted', !p.onset_date);
+    onset.title = p.onset_date ? `onset ${fmtDay(p.onset_date)}, ${timeSince(p.onset_date)}` : '';
+    $('#patient-side').textContent = SIDES[p.affected_side] || p.affected_side || 'Unknown';
+    $('#patient-side').title = SIDE_LABELS[p.affected_side] || '';
+    $('#patient-hand').textContent = HANDS[p.dominant_hand] || p.dominant_hand || 'Unknown';
+    $('#patient-hand').title = HAND_LABELS[p.dominant_hand] || '';
+    $('#patient-details').textContent = [p.birth_year ? `born ${p.birth_year}` : null, `added ${fmtDateTime(p.created_at)}`,
       p.disabled ? `disabled ${fmtDateTime(p.disabled_at)}` : null].filter(Boolean).join(' · ');
     const notes = $('#patient-notes');
     notes.textContent = p.notes || '';
@@ -219,32 +264,35 @@ export class PatientsView {
       return;
     }
     if (!this.current || this.current.id !== patientId) return;
-    $('#sessions-body').replaceChildren(...sessions.map((s) => {
-      const row = el('tr', { tabindex: 0, dataset: { sessionId: s.id, testid: 'session-row' } },
-        el('td', {}, el('a', { href: `#/sessions/${s.id}` }, `Session #${s.id}`)),
-        el('td', {}, stateBadge(s.state)),
-        el('td', {}, fmtDateTime(s.created_at)),
-        el('td', { class: 'num' }, `${s.trials_completed ?? 0} / ${s.trials_total ?? '?'}`),
-        el('td', {}, s.plan_name || ''),
-        el('td', {}, s.pacing || ''));
-      const go = () => { location.hash = `#/sessions/${s.id}`; };
-      row.addEventListener('click', (e) => { if (!e.target.closest('a')) go(); });
-      row.addEventListener('keydown', (e) => { if (e.key === 'Enter') go(); });
-      return row;
-    }));
+    await this.loadLabels();
+    if (!this.current || this.current.id !== patientId) return;
+    $('#sessions-body').replaceChildren(...historyRows(sessions, this.labels, (id) => { location.hash = `#/sessions/${id}`; }));
     $('#sessions-empty').textContent = 'No sessions yet. Use “New session” to plan one.';
     $('#sessions-empty').hidden = sessions.length > 0;
     $('#sessions-table').hidden = sessions.length === 0;
+  }
+
+  /** The plan schema's labels of kinds and modes, for the history and the charts (once). */
+  loadLabels() {
+    if (!this.labelsLoaded) {
+      this.labelsLoaded = loadPlanFields(api).then((f) => {
+        this.labels = { kindLabel: (k) => f.kindLabel(k), modeLabel: (m) => f.modeLabel(m) };
+        this.progress.setModeLabel(this.labels.modeLabel);
+      }).catch(() => { this.labelsLoaded = null; });
+    }
+    return this.labelsLoaded;
   }
 
   async loadProgress(patientId) {
     try {
       const progress = await api.progress(patientId);
       if (!this.current || this.current.id !== patientId) return;
-      this.ui.hooks.progressCharts = this.progress.show(progress);
+      await this.loadLabels();
+      if (!this.current || this.current.id !== patientId) return;
+      this.ui.hooks.progressCharts = this.progress.showProgress(progress);
     } catch (err) {
-      this.progress.clear();
-      $('#progress-charts').append(el('p', { class: 'muted small' }, `Could not load the progress: ${err.message}`));
+      this.ui.hooks.progressCharts = 0;
+      $('#progress-charts').replaceChildren(el('p', { class: 'muted small' }, `Could not load the progress: ${err.message}`));
     }
   }
 }

@@ -8,6 +8,7 @@ import { SpeedPlot, ForcePlot } from './speed_plot.js';
 import { WorkspaceViews } from './workspace_views.js';
 import { Scene3D, webglAvailable } from './scene3d.js';
 import { TrialReview } from './trial_review.js';
+import { SessionNotes } from './session_notes.js';
 import { serverLink } from './server_link.js';
 import { loadPlanFields } from './plan_fields.js';
 import { pdfWithProgress } from './pdf_download.js';
@@ -32,6 +33,8 @@ export class SessionController {
     this.forcePlot = new ForcePlot($('#force-plot'));
     this.scene3d = null; // made when first shown (WebGL)
     this.review = new TrialReview(hooks);
+    this.notes = new SessionNotes();
+    this.notes.onSaved = (s) => { if (s && this.session && s.id === this.session.id) this.session.notes = s.notes; };
     this.viewVisible = false;
     this.frames = 0; this.frameWindowStart = performance.now(); this.renderMsMax = 0;
     this.unreachable = false; // no answer from the server: the robot's state is unknown here
@@ -79,6 +82,7 @@ export class SessionController {
     this.scene3d?.setPlan([]);
     this.scene3d?.setLive({});
     this.review?.hide();
+    this.notes?.show(null);
     this.trials = new Map();
     this.events = [];
     this.busy = false;
@@ -324,6 +328,7 @@ export class SessionController {
   applySession(s) {
     if (!s || s.id !== this.id) return;
     this.session = { ...(this.session || {}), ...s };
+    this.notes.show(this.session);
     if (typeof s.t_s === 'number' && (this.tS === null || s.t_s >= this.tS || TERMINAL_STATES.has(s.state))) this.tS = s.t_s;
     if (typeof s.active_s === 'number') this.clockBase = { active: s.active_s, t: s.t_s };
     this.setState(s.state);
