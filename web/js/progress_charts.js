@@ -36,7 +36,8 @@ const MODE_STYLE = {
 const EARLY_COLOR = '#c81e1e';
 const BAND_FILL = 'rgba(47, 122, 79, 0.15)';
 const BAND_TEXT = '#2f6b47';
-const PART_COLORS = ['#1e4f8a', '#c05621', '#2f7a4f', '#7c3aed', '#b45309', '#0b6e79'];
+// The parts of a scale (muscle groups, hands): colours apart from the modes' teal, orange and grey.
+const PART_COLORS = ['#1e4f8a', '#7c3aed', '#2f7a4f', '#be185d', '#475569', '#a16207'];
 const DAY_S = 86_400;
 const AXIS = { stroke: '#52606d', grid: { stroke: '#e6ebf0' }, ticks: { stroke: '#d9e2ec' } };
 const FALLBACK_MODE_LABELS = { active: 'Active', active_assisted: 'Active-assisted', passive: 'Passive', all: 'All reaches' };
