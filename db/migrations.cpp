@@ -207,6 +207,34 @@ ALTER TABLE sessions ADD COLUMN duration_s REAL CHECK (duration_s IS NULL OR dur
 CREATE INDEX sessions_without_duration ON sessions (plan_id) WHERE duration_s IS NULL;
 )sql";
 
+// The clinical record: what a therapist keeps of a patient besides the robot's
+// figures, dated clinical scale scores (the scales and their ranges are the server's table,
+// server/json/clinical_scales.hpp, so no CHECK repeats them here), and of each session who ran
+// it, the time it actually ran (pauses left out) and the therapist's notes. Sessions from
+// before this version have no created_by and no active_s (NULL: not known).
+constexpr std::string_view kMigration6 = R"sql(
+ALTER TABLE patients ADD COLUMN diagnosis TEXT NOT NULL DEFAULT '';
+ALTER TABLE patients ADD COLUMN onset_date TEXT;  -- YYYY-MM-DD, the stroke's date
+ALTER TABLE patients ADD COLUMN dominant_hand TEXT NOT NULL DEFAULT 'unknown'
+  CHECK (dominant_hand IN ('left', 'right', 'ambidextrous', 'unknown'));
+CREATE TABLE clinical_scores (
+  id           INTEGER PRIMARY KEY,
+  patient_id   INTEGER NOT NULL REFERENCES patients (id),
+  scale        TEXT NOT NULL,
+  assessed_on  TEXT NOT NULL,  -- YYYY-MM-DD
+  part         TEXT,           -- what of the patient a per-part scale scored; NULL otherwise
+  score        REAL NOT NULL,
+  notes        TEXT NOT NULL DEFAULT '',
+  recorded_by  INTEGER REFERENCES users (id),
+  created_at   TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+-- A patient's scores by date (Store::list_clinical_scores).
+CREATE INDEX clinical_scores_by_patient ON clinical_scores (patient_id, assessed_on);
+ALTER TABLE sessions ADD COLUMN created_by INTEGER REFERENCES users (id);
+ALTER TABLE sessions ADD COLUMN active_s REAL CHECK (active_s IS NULL OR active_s >= 0);
+ALTER TABLE sessions ADD COLUMN notes TEXT NOT NULL DEFAULT '';
+)sql";
+
 static_assert(kBeadApplicationId == 1113940324);
 
 }  // namespace
@@ -218,6 +246,7 @@ const std::vector<Migration>& migrations() {
       {3, "users, auth_tokens, audit_log; patients.owner_id", kMigration3},
       {4, "patients.disabled_at; plans.name; telemetry_by_time", kMigration4},
       {5, "sessions.duration_s", kMigration5},
+      {6, "patient record, clinical_scores; sessions.created_by, active_s, notes", kMigration6},
   };
   return kMigrations;
 }

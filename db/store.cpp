@@ -6,7 +6,9 @@
 #include <string_view>
 
 #include "db/clock.hpp"
+#include "db/patient_choices.hpp"
 #include "db/statement.hpp"
+#include "db/store_rows.hpp"
 #include "db/telemetry_codec.hpp"
 #include "db/transaction.hpp"
 #include "db/trial_columns.hpp"
@@ -18,32 +20,33 @@ using engine::Result;
 using engine::SessionEventKind;
 using engine::SessionState;
 using engine::Status;
+using rows::collect;
+using rows::exists;
+using rows::not_found;
+using rows::read_by_id;
+using rows::rows_of_patient;
 
 namespace {
 
-constexpr std::array<std::string_view, 4> kAffectedSides = {"left", "right", "both", "unknown"};
 constexpr std::array<std::string_view, 2> kPacings = {"realtime", "fast"};
 
-template <std::size_t N>
-bool one_of(const std::array<std::string_view, N>& names, std::string_view value) {
+template <class Names>
+bool one_of(const Names& names, std::string_view value) {
   return std::find(names.begin(), names.end(), value) != names.end();
 }
 
-Error not_found(std::string what, std::int64_t id, std::string field) {
-  return Error{engine::ErrorCode::not_found, what + " " + std::to_string(id) + " does not exist",
-               std::move(field)};
+// "left", "right" or "unknown" for an error message.
+std::string choices_text(const std::vector<std::string_view>& names) {
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
+    text += "\"" + std::string(names[i]) + "\"";
+  }
+  return text;
 }
 
 Error corrupt_row(std::string message) {
   return Error{engine::ErrorCode::db_corrupt, std::move(message), ""};
-}
-
-// Binds the one parameter (an id) and returns whether the query yields a row.
-Result<bool> exists(Connection& connection, std::string_view sql, std::int64_t id) {
-  auto stmt = connection.prepare(sql);
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, id);
-  return stmt->step();
 }
 
 // "not_found" (field session_id) unless the session exists.
@@ -55,8 +58,8 @@ engine::Status require_session(Connection& connection, std::int64_t session_id) 
 }
 
 constexpr std::string_view kPatientColumns =
-    "SELECT id, display_name, birth_year, affected_side, notes, created_at, owner_id, disabled_at "
-    "FROM patients";
+    "SELECT id, display_name, birth_year, affected_side, notes, created_at, owner_id, disabled_at, "
+    "diagnosis, onset_date, dominant_hand FROM patients";
 
 PatientRecord read_patient(const Statement& stmt) {
   PatientRecord p;
@@ -68,6 +71,9 @@ PatientRecord read_patient(const Statement& stmt) {
   p.created_at = stmt.column_text(5);
   p.owner_id = stmt.column_optional_int64(6);
   p.disabled_at = stmt.column_optional_text(7);
+  p.diagnosis = stmt.column_text(8);
+  p.onset_date = stmt.column_optional_text(9);
+  p.dominant_hand = stmt.column_text(10);
   return p;
 }
 
@@ -99,7 +105,16 @@ constexpr std::string_view kSessionColumns =
     "SELECT s.id, s.patient_id, s.plan_id, p.spec_json, s.patient_model_json, s.pacing, s.state, "
     "s.created_at, s.started_at, s.ended_at, s.end_t_s, s.trials_total, s.deadline_misses, "
     "(SELECT count(*) FROM trials t WHERE t.session_id = s.id AND t.completed = 1), p.name, "
-    "s.duration_s FROM sessions s JOIN plans p ON p.id = s.plan_id";
+    "s.duration_s, s.created_by, u.username, s.active_s, s.notes, "
+    // Its movement trials: returns left out, and a trial cut short by the session's end is not
+    // one the patient did or failed.
+    "(SELECT count(*) FROM trials t WHERE t.session_id = s.id AND t.is_return = 0 "
+    "AND t.outcome <> 'aborted'), "
+    "(SELECT count(*) FROM trials t WHERE t.session_id = s.id AND t.is_return = 0 "
+    "AND t.outcome IN ('reached', 'caught')), "
+    "(SELECT avg(json_extract(t.metrics_json, '$.assistance_ratio')) FROM trials t "
+    "WHERE t.session_id = s.id AND t.is_return = 0 AND t.outcome <> 'aborted') "
+    "FROM sessions s JOIN plans p ON p.id = s.plan_id LEFT JOIN users u ON u.id = s.created_by";
 
 Result<SessionRecord> read_session(const Statement& stmt) {
   SessionRecord s;
@@ -124,51 +139,14 @@ Result<SessionRecord> read_session(const Statement& stmt) {
   s.trials_completed = static_cast<int>(stmt.column_int64(13));
   s.plan_name = stmt.column_optional_text(14);
   s.duration_s = stmt.column_optional_double(15);
+  s.created_by = stmt.column_optional_int64(16);
+  s.created_by_username = stmt.column_optional_text(17);
+  s.active_s = stmt.column_optional_double(18);
+  s.notes = stmt.column_text(19);
+  s.reaches_done = static_cast<int>(stmt.column_int64(20));
+  s.reaches_reached = static_cast<int>(stmt.column_int64(21));
+  s.mean_assistance_ratio = stmt.column_optional_double(22);
   return s;
-}
-
-// The one row `sql` (ending in "id = ?1") finds for `id`, read by `read`; "not_found" naming
-// `what` without it.
-template <class T, class Read>
-Result<T> read_by_id(Connection& connection, const std::string& sql, std::int64_t id,
-                     const char* what, Read read) {
-  auto stmt = connection.prepare(sql);
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, id);
-  auto row = stmt->step();
-  if (!row) return row.error();
-  if (!*row) return not_found(what, id, "id");
-  return read(*stmt);
-}
-
-template <class T, class Read>
-Result<std::vector<T>> collect(Statement& stmt, Read read) {
-  std::vector<T> rows;
-  for (;;) {
-    auto row = stmt.step();
-    if (!row) return row.error();
-    if (!*row) break;
-    Result<T> item = read(stmt);
-    if (!item) return item.error();
-    rows.push_back(std::move(item.value()));
-  }
-  return rows;
-}
-
-// The rows `sql` (a SELECT with ?1 the patient's id) reads for one patient, in one snapshot with
-// the check that the patient exists ("not_found", field patient_id, when it does not).
-template <class T, class Read>
-Result<std::vector<T>> rows_of_patient(Connection& db, const std::string& sql,
-                                       std::int64_t patient_id, Read read) {
-  auto tx = Transaction::begin(db, Transaction::Mode::deferred);
-  if (!tx) return tx.error();
-  auto found = exists(db, "SELECT 1 FROM patients WHERE id = ?1", patient_id);
-  if (!found) return found.error();
-  if (!*found) return not_found("patient", patient_id, "patient_id");
-  auto stmt = db.prepare(sql);
-  if (!stmt) return stmt.error();
-  stmt->bind_int64(1, patient_id);
-  return collect<T>(*stmt, read);
 }
 
 // The time of the last stored sample of a session, or of its last event, whichever is later.
@@ -204,15 +182,28 @@ Result<Store> Store::open(const std::string& path, const OpenOptions& options) {
 
 // ---- patients ---------------------------------------------------------------------------
 
-Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
-  if (!one_of(kAffectedSides, patient.affected_side)) {
+namespace {
+
+Status check_patient_choices(const std::optional<std::string>& affected_side,
+                             const std::optional<std::string>& dominant_hand) {
+  if (affected_side && !one_of(affected_sides(), *affected_side))
     return engine::invalid("affected_side",
-                           "affected_side must be \"left\", \"right\", \"both\" or \"unknown\"");
-  }
+                           "affected_side must be " + choices_text(affected_sides()));
+  if (dominant_hand && !one_of(dominant_hands(), *dominant_hand))
+    return engine::invalid("dominant_hand",
+                           "dominant_hand must be " + choices_text(dominant_hands()));
+  return engine::Ok{};
+}
+
+}  // namespace
+
+Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
+  if (auto ok = check_patient_choices(patient.affected_side, patient.dominant_hand); !ok)
+    return ok.error();
   auto& db = database_.connection();
   auto stmt = db.prepare(
-      "INSERT INTO patients (display_name, birth_year, affected_side, notes, created_at, owner_id) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+      "INSERT INTO patients (display_name, birth_year, affected_side, notes, created_at, owner_id, "
+      "diagnosis, onset_date, dominant_hand) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   if (!stmt) return stmt.error();
   PatientRecord record;
   record.display_name = patient.display_name;
@@ -221,6 +212,9 @@ Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
   record.notes = patient.notes;
   record.created_at = utc_now_iso8601();
   record.owner_id = patient.owner_id;
+  record.diagnosis = patient.diagnosis;
+  record.onset_date = patient.onset_date;
+  record.dominant_hand = patient.dominant_hand;
   stmt->bind_text(1, record.display_name);
   if (record.birth_year) {
     stmt->bind_int64(2, *record.birth_year);
@@ -230,11 +224,10 @@ Result<PatientRecord> Store::create_patient(const NewPatient& patient) {
   stmt->bind_text(3, record.affected_side);
   stmt->bind_text(4, record.notes);
   stmt->bind_text(5, record.created_at);
-  if (record.owner_id) {
-    stmt->bind_int64(6, *record.owner_id);
-  } else {
-    stmt->bind_null(6);
-  }
+  stmt->bind_optional_int64(6, record.owner_id);
+  stmt->bind_text(7, record.diagnosis);
+  stmt->bind_optional_text(8, record.onset_date);
+  stmt->bind_text(9, record.dominant_hand);
   auto status = stmt->run();
   if (!status) return status.error();
   record.id = db.last_insert_rowid();
@@ -265,16 +258,17 @@ Result<std::vector<PatientRecord>> Store::list_patients(const PatientFilter& fil
 }
 
 Result<PatientRecord> Store::update_patient(std::int64_t id, const PatientUpdate& update) {
-  if (update.affected_side && !one_of(kAffectedSides, *update.affected_side)) {
-    return engine::invalid("affected_side",
-                           "affected_side must be \"left\", \"right\", \"both\" or \"unknown\"");
-  }
+  if (auto ok = check_patient_choices(update.affected_side, update.dominant_hand); !ok)
+    return ok.error();
   auto& db = database_.connection();
-  // ?3 says whether birth_year is changed at all (its new value ?2 may be NULL: cleared).
+  // ?3 says whether birth_year is changed at all (its new value ?2 may be NULL: cleared); ?9
+  // the same of onset_date (?8).
   auto stmt = db.prepare(
       "UPDATE patients SET display_name = coalesce(?1, display_name), "
       "birth_year = CASE WHEN ?3 THEN ?2 ELSE birth_year END, "
-      "affected_side = coalesce(?4, affected_side), notes = coalesce(?5, notes) WHERE id = ?6");
+      "affected_side = coalesce(?4, affected_side), notes = coalesce(?5, notes), "
+      "diagnosis = coalesce(?7, diagnosis), onset_date = CASE WHEN ?9 THEN ?8 ELSE onset_date END, "
+      "dominant_hand = coalesce(?10, dominant_hand) WHERE id = ?6");
   if (!stmt) return stmt.error();
   stmt->bind_optional_text(1, update.display_name);
   if (update.birth_year && *update.birth_year) {
@@ -286,6 +280,10 @@ Result<PatientRecord> Store::update_patient(std::int64_t id, const PatientUpdate
   stmt->bind_optional_text(4, update.affected_side);
   stmt->bind_optional_text(5, update.notes);
   stmt->bind_int64(6, id);
+  stmt->bind_optional_text(7, update.diagnosis);
+  stmt->bind_optional_text(8, update.onset_date ? *update.onset_date : std::nullopt);
+  stmt->bind_bool(9, update.onset_date.has_value());
+  stmt->bind_optional_text(10, update.dominant_hand);
   auto status = stmt->run();
   if (!status) return status.error();
   if (db.changes() == 0) return not_found("patient", id, "id");
@@ -395,7 +393,7 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
 
   auto insert = db.prepare(
       "INSERT INTO sessions (patient_id, plan_id, patient_model_json, pacing, state, created_at, "
-      "trials_total, duration_s) VALUES (?1, ?2, ?3, ?4, 'created', ?5, ?6, ?7)");
+      "trials_total, duration_s, created_by) VALUES (?1, ?2, ?3, ?4, 'created', ?5, ?6, ?7, ?8)");
   if (!insert) return insert.error();
   insert->bind_int64(1, session.patient_id);
   insert->bind_int64(2, plan_id);
@@ -404,6 +402,7 @@ Result<SessionRecord> Store::create_session(const NewSession& session) {
   insert->bind_text(5, now);
   insert->bind_int64(6, session.trials_total);
   insert->bind_optional_double(7, session.duration_s);
+  insert->bind_optional_int64(8, session.created_by);
   status = insert->run();
   if (!status) {
     if (status.error().code == engine::ErrorCode::db_foreign_key) {
@@ -470,7 +469,8 @@ Status Store::set_session_state(std::int64_t id, SessionState state,
   auto stmt = db.prepare(
       "UPDATE sessions SET state = ?2, started_at = coalesce(?3, started_at), "
       "ended_at = coalesce(?4, ended_at), end_t_s = coalesce(?5, end_t_s), "
-      "deadline_misses = coalesce(?6, deadline_misses) WHERE id = ?1");
+      "deadline_misses = coalesce(?6, deadline_misses), active_s = coalesce(?7, active_s) "
+      "WHERE id = ?1");
   if (!stmt) return stmt.error();
   stmt->bind_int64(1, id);
   stmt->bind_text(2, engine::to_string(state));
@@ -482,10 +482,22 @@ Status Store::set_session_state(std::int64_t id, SessionState state,
   } else {
     stmt->bind_null(6);
   }
+  stmt->bind_optional_double(7, update.active_s);
   auto status = stmt->run();
   if (!status) return status;
   if (db.changes() == 0) return not_found("session", id, "id");
   return engine::Ok{};
+}
+
+Result<SessionRecord> Store::set_session_notes(std::int64_t id, const std::string& notes) {
+  auto& db = database_.connection();
+  auto stmt = db.prepare("UPDATE sessions SET notes = ?2 WHERE id = ?1");
+  if (!stmt) return stmt.error();
+  stmt->bind_int64(1, id);
+  stmt->bind_text(2, notes);
+  if (auto status = stmt->run(); !status) return status.error();
+  if (db.changes() == 0) return not_found("session", id, "id");
+  return get_session(id);
 }
 
 // ---- trials and events ------------------------------------------------------------------

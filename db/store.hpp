@@ -30,6 +30,9 @@ struct NewPatient {
   std::string affected_side = "unknown";  // "left" | "right" | "both" | "unknown"
   std::string notes;
   std::optional<std::int64_t> owner_id;  // users.id of the therapist; none: admins only
+  std::string diagnosis;
+  std::optional<std::string> onset_date;  // YYYY-MM-DD
+  std::string dominant_hand = "unknown";  // "left" | "right" | "ambidextrous" | "unknown"
 };
 
 struct PatientRecord {
@@ -41,6 +44,9 @@ struct PatientRecord {
   std::string created_at;
   std::optional<std::int64_t> owner_id;
   std::optional<std::string> disabled_at;  // set while the patient is disabled
+  std::string diagnosis;
+  std::optional<std::string> onset_date;
+  std::string dominant_hand;
 };
 
 // The fields of a patient to change (Store::update_patient); unset ones are kept.
@@ -49,8 +55,14 @@ struct PatientUpdate {
   std::optional<std::optional<int>> birth_year;  // set to nullopt: cleared
   std::optional<std::string> affected_side;
   std::optional<std::string> notes;
+  std::optional<std::string> diagnosis;
+  std::optional<std::optional<std::string>> onset_date;  // set to nullopt: cleared
+  std::optional<std::string> dominant_hand;
 
-  bool empty() const { return !display_name && !birth_year && !affected_side && !notes; }
+  bool empty() const {
+    return !display_name && !birth_year && !affected_side && !notes && !diagnosis && !onset_date &&
+           !dominant_hand;
+  }
 };
 
 // Which patients Store::list_patients returns.
@@ -88,6 +100,7 @@ struct NewSession {
   std::string pacing = "realtime";  // "realtime" | "fast"
   int trials_total = 0;
   std::optional<double> duration_s;  // the plan's nominal duration (MovementSchedule::duration_s)
+  std::optional<std::int64_t> created_by;  // users.id of the therapist who made it
 };
 
 struct SessionRecord {
@@ -109,6 +122,18 @@ struct SessionRecord {
   // The plan's nominal duration, kept when the session was created; none for a session from
   // before schema version 5 that the server has not filled in (its plan refused by this build).
   std::optional<double> duration_s;
+  // Who made it (none before schema version 6, or made without a user) and their username.
+  std::optional<std::int64_t> created_by;
+  std::optional<std::string> created_by_username;
+  // Session time while running, pauses left out; set when it ended (none before version 6).
+  std::optional<double> active_s;
+  std::string notes;
+  // Of its stored movement trials (returns to the start left out): how many ran, how many
+  // reached their target (or caught the ball), and the mean robot share of the work over
+  // those analysed (none when no trial has it).
+  int reaches_done = 0;
+  int reaches_reached = 0;
+  std::optional<double> mean_assistance_ratio;
 };
 
 // Optional columns set together with a state by Store::set_session_state; unset ones are kept.
@@ -117,6 +142,32 @@ struct SessionStateUpdate {
   std::optional<std::string> ended_at;
   std::optional<double> end_t_s;
   std::optional<int> deadline_misses;
+  std::optional<double> active_s;
+};
+
+// A dated clinical scale score of a patient (Store::add_clinical_score). Which scales, joints
+// and values are allowed is the server's to check (server/json/clinical_scales.hpp).
+struct NewClinicalScore {
+  std::int64_t patient_id = 0;
+  std::string scale;
+  std::string assessed_on;          // YYYY-MM-DD
+  std::optional<std::string> part;  // the muscle group or hand, for scales scored by part
+  double score = 0.0;
+  std::string notes;
+  std::optional<std::int64_t> recorded_by;  // users.id
+};
+
+struct ClinicalScoreRecord {
+  std::int64_t id = 0;
+  std::int64_t patient_id = 0;
+  std::string scale;
+  std::string assessed_on;
+  std::optional<std::string> part;  // the muscle group or hand, for scales scored by part
+  double score = 0.0;
+  std::string notes;
+  std::optional<std::int64_t> recorded_by;
+  std::optional<std::string> recorded_by_username;
+  std::string created_at;
 };
 
 struct EventRow {
@@ -177,6 +228,15 @@ class Store {
   // outside the recording path. Records no event and does not check the transition.
   engine::Status set_session_state(std::int64_t id, engine::SessionState state,
                                    const SessionStateUpdate& update = {});
+  // The therapist's notes on a session (replaced); "not_found" for an unknown session.
+  engine::Result<SessionRecord> set_session_notes(std::int64_t id, const std::string& notes);
+
+  // Clinical scale scores (db/clinical_scores.cpp). add: "not_found" (field patient_id) for an
+  // unknown patient. list: by assessed_on, then in the order entered; "not_found" for an
+  // unknown patient. delete: "not_found" (field score_id) unless the score is the patient's.
+  engine::Result<ClinicalScoreRecord> add_clinical_score(const NewClinicalScore& score);
+  engine::Result<std::vector<ClinicalScoreRecord>> list_clinical_scores(std::int64_t patient_id);
+  engine::Status delete_clinical_score(std::int64_t patient_id, std::int64_t score_id);
 
   // Stores analysis results for one trial ("not_found" when the trial does not exist).
   engine::Status set_trial_metrics(std::int64_t session_id, std::int32_t index,

@@ -8,6 +8,7 @@
 
 #include "server/api/access_policy.hpp"
 #include "server/api/export_routes.hpp"
+#include "server/api/healthy_reference.hpp"
 #include "server/api/route_helpers.hpp"
 #include "server/api/session_continuation.hpp"
 #include "server/api/stored_records.hpp"
@@ -282,13 +283,34 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
              with_id([&services](const RequestContext&, std::int64_t id) {
                return reply(services.patients.list_plans(id));
              }));
+  router.add(http::verb::get, "/api/patients/{id}/scores",
+             with_id([&services](const RequestContext&, std::int64_t id) {
+               return reply(services.patients.list_scores(id));
+             }));
+  router.add(http::verb::post, "/api/patients/{id}/scores",
+             with_id([&services](const RequestContext& c, std::int64_t id) {
+               auto body = body_json(c);
+               if (!body) return error_reply(body.error());
+               return reply(services.patients.add_score(id, *body, *c.principal),
+                            http::status::created);
+             }));
+  router.add(http::verb::delete_, "/api/patients/{id}/scores/{score_id}",
+             with_id([&services](const RequestContext& c, std::int64_t id) -> Reply {
+               auto score_id = id_param(c, "score_id");
+               if (!score_id) return error_reply(score_id.error());
+               if (auto deleted = services.patients.delete_score(id, *score_id); !deleted)
+                 return error_reply(deleted.error());
+               return json_response(http::status::ok, {{"id", *score_id}, {"deleted", true}});
+             }));
   router.add(http::verb::get, "/api/patients/{id}/sessions",
              with_id([&services](const RequestContext&, std::int64_t id) {
                return reply(services.sessions->list_patient_sessions(id));
              }));
   router.add(http::verb::get, "/api/patients/{id}/progress",
              with_id([&services](const RequestContext&, std::int64_t id) {
-               return reply(patient_progress(services.store, id));
+               auto progress = patient_progress(services.store, id);
+               if (progress) (*progress)["reference"] = healthy_reference(services.plans.robot());
+               return reply(progress);
              }));
 
   router.add(http::verb::post, "/api/sessions", [&services](const RequestContext& c) {
@@ -299,6 +321,12 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
   router.add(http::verb::get, "/api/sessions/{id}",
              with_id([&services](const RequestContext&, std::int64_t id) {
                return reply(services.sessions->get_session(id));
+             }));
+  router.add(http::verb::patch, "/api/sessions/{id}",
+             with_id([&services](const RequestContext& c, std::int64_t id) {
+               auto body = body_json(c);
+               if (!body) return error_reply(body.error());
+               return reply(set_session_notes(services.store, id, *body));
              }));
   router.add(http::verb::post, "/api/sessions/{id}/continue",
              with_id([&services](const RequestContext& c, std::int64_t id) {

@@ -2,6 +2,7 @@
 
 #include "server/api/patient_access.hpp"
 #include "server/api/plan_preview.hpp"
+#include "server/json/clinical_scales.hpp"
 #include "server/json/json_reader.hpp"
 #include "server/json/patient_input.hpp"
 #include "server/json/plan_json.hpp"
@@ -59,6 +60,29 @@ Result<json> PatientService::update_patient(std::int64_t id, const json& body) {
 
 Result<json> PatientService::set_patient_disabled(std::int64_t id, bool disabled) {
   return shown(store_.with([&](db::Store& s) { return s.set_patient_disabled(id, disabled); }));
+}
+
+Result<json> PatientService::add_score(std::int64_t patient_id, const json& body,
+                                       const Principal& actor) {
+  auto score = clinical_score_from_json(body);
+  if (!score) return score.error();
+  score->patient_id = patient_id;
+  if (actor.user_id > 0) score->recorded_by = actor.user_id;
+  auto added = store_.with([&](db::Store& s) { return s.add_clinical_score(*score); });
+  if (!added) return added.error();
+  return clinical_score_json(*added);
+}
+
+Result<json> PatientService::list_scores(std::int64_t patient_id) {
+  auto scores = store_.with([&](db::Store& s) { return s.list_clinical_scores(patient_id); });
+  if (!scores) return scores.error();
+  json list = json::array();
+  for (const auto& c : *scores) list.push_back(clinical_score_json(c));
+  return json{{"scales", clinical_scales_json()}, {"scores", std::move(list)}};
+}
+
+engine::Status PatientService::delete_score(std::int64_t patient_id, std::int64_t score_id) {
+  return store_.with([&](db::Store& s) { return s.delete_clinical_score(patient_id, score_id); });
 }
 
 Result<json> PatientService::save_plan(std::int64_t patient_id, const json& body) {

@@ -33,6 +33,13 @@ class PatientService {
   // new sessions ("patient_disabled").
   engine::Result<nlohmann::json> set_patient_disabled(std::int64_t id, bool disabled);
 
+  // Dated clinical scale scores (server/json/clinical_scales.hpp), recorded by `actor`; the list
+  // answers {"scales", "scores"} (by date). delete: "not_found" unless the score is the patient's.
+  engine::Result<nlohmann::json> add_score(std::int64_t patient_id, const nlohmann::json& body,
+                                           const Principal& actor);
+  engine::Result<nlohmann::json> list_scores(std::int64_t patient_id);
+  engine::Status delete_score(std::int64_t patient_id, std::int64_t score_id);
+
   // Saved plans of a patient: {"name", "plan"} checked as POST /api/sessions checks a plan.
   engine::Result<nlohmann::json> save_plan(std::int64_t patient_id, const nlohmann::json& body);
   engine::Result<nlohmann::json> list_plans(std::int64_t patient_id);

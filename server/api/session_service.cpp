@@ -68,6 +68,7 @@ void SessionService::finish(std::int64_t id, std::shared_ptr<engine::Session> se
   const bool queued = finisher_->try_post([this, id, session] {
     db::SessionStateUpdate update;
     update.end_t_s = session->t_s();
+    update.active_s = session->active_s();
     if (session->config().pacing == engine::Pacing::realtime)
       update.deadline_misses = static_cast<int>(session->deadline_misses());
     const bool stored =
@@ -306,6 +307,7 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
   if (!model) return model.error();
   n.patient_model_json = dump_json(patient_model_to_json(*model));
   n.pacing = pacing;
+  if (actor.user_id > 0) n.created_by = actor.user_id;
   // The patient may have a session (the store's lock held): it exists, actor may see it, and it
   // is not disabled.
   const auto patient_allows = [&](db::Store& store) -> engine::Status {

@@ -25,6 +25,11 @@ engine::Result<nlohmann::json> stored_trial_path(const std::string& db_path, Pla
                                                  std::int64_t session_id, std::int64_t index,
                                                  const RouteParams& query);
 
+// PATCH /api/sessions/{id}: {"notes"} (the therapist's, up to 2000 characters) replaced; the
+// session's summary.
+engine::Result<nlohmann::json> set_session_notes(SharedStore& store, std::int64_t session_id,
+                                                 const nlohmann::json& body);
+
 // Per session of the patient in date order, the median of each key metric over its analysed
 // movements (returns to the start left out): the progress charts' data.
 engine::Result<nlohmann::json> patient_progress(SharedStore& store, std::int64_t patient_id);

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "server/api/simulation.hpp"
 #include "server/http/http_types.hpp"
 #include "server/json/analysis_json.hpp"
 #include "server/json/device_config_json.hpp"
@@ -14,55 +15,6 @@
 namespace bead::server {
 
 using nlohmann::json;
-
-engine::Result<json> simulate_session(const json& plan_json, const json& patient_json,
-                                      engine::SessionConfig config) {
-  auto plan = load_plan_json(plan_json, "plan", config.robot);
-  if (!plan) return plan.error();
-  auto model = patient_model_from_json(patient_json, "patient_model");
-  if (!model) return model.error();
-  config.pacing = engine::Pacing::fast;
-  engine::Session session(config, std::move(plan->schedule), *model);
-  session.attach();
-  if (auto started = session.request(engine::SessionCommand::start); !started)
-    return started.error();
-
-  json trials = json::array();
-  json events = json::array();
-  engine::TrialAnalyzer analyzer(session.schedule());
-  engine::Sample sample;
-  engine::TrialRecord trial;
-  engine::SessionEvent event;
-  std::uint64_t samples = 0;
-  const auto wall_start = std::chrono::steady_clock::now();
-  while (!session.finished()) {
-    session.tick();
-    while (session.samples().pop(sample)) {
-      analyzer.add(sample);
-      ++samples;
-    }
-    while (session.trials().pop(trial)) {
-      json t = trial_to_json(trial);
-      t["metrics"] = trial_metrics_to_json(analyzer.analyze(trial));
-      trials.push_back(std::move(t));
-    }
-    while (session.events().pop(event)) events.push_back(event_to_json(event));
-  }
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return json{{"state", std::string(to_string(session.state()))},
-              {"session_time_s", session.t_s()},
-              {"ticks", session.ticks()},
-              {"samples", samples},
-              {"wall_time_s", wall_s},
-              {"mean_tick_us",
-               1e6 * wall_s / static_cast<double>(std::max<std::uint64_t>(1, session.ticks()))},
-              {"device", device_config_to_json(config)},
-              {"plan", plan_to_json(plan->plan)},
-              {"patient_model", patient_model_to_json(*model)},
-              {"trials", trials},
-              {"events", events}};
-}
 
 int run_simulate(const SimulateOptions& options) {
   auto plan = read_json_input(options.plan_path, "plan");

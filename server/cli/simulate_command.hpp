@@ -4,8 +4,6 @@
 #include <optional>
 #include <string>
 
-#include "engine/core/result.hpp"
-#include "engine/therapy/session.hpp"
 #include "server/cli/command.hpp"
 
 namespace bead::server {
@@ -18,12 +16,6 @@ struct SimulateOptions {
   std::string device_path;                // empty: the default device
 };
 
-// Runs a whole session in fast pacing on this thread, with no server and no database, and
-// returns the result document: the final state and, per trial, movement time and RMS distance
-// between hand and bead.
-engine::Result<nlohmann::json> simulate_session(const nlohmann::json& plan,
-                                                const nlohmann::json& patient_model,
-                                                engine::SessionConfig config);
 int run_simulate(const SimulateOptions& options);
 
 // `bead simulate --plan FILE [--patient FILE] [--out FILE] [--rate HZ] [--device FILE]`.

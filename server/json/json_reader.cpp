@@ -1,6 +1,7 @@
 #include "server/json/json_reader.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "server/json/value_excerpt.hpp"
@@ -131,6 +132,36 @@ bool JsonReader::boolean(std::string_view name, std::optional<bool> fallback) {
     return fallback.value_or(false);
   }
   return v->get<bool>();
+}
+
+std::string JsonReader::date(std::string_view name, std::optional<std::string> fallback) {
+  const std::string text = string(name, fallback, 10);
+  if (!ok() || (fallback && text == *fallback && !has(name))) return text;
+  const auto digits = [&text](std::size_t from, std::size_t count) {
+    return std::all_of(text.begin() + static_cast<std::ptrdiff_t>(from),
+                       text.begin() + static_cast<std::ptrdiff_t>(from + count),
+                       [](char c) { return c >= '0' && c <= '9'; });
+  };
+  const bool shaped = text.size() == 10 && text[4] == '-' && text[7] == '-' && digits(0, 4) &&
+                      digits(5, 2) && digits(8, 2);
+  using namespace std::chrono;
+  const auto part = [&](std::size_t from, std::size_t count) {
+    return shaped ? std::stoi(text.substr(from, count)) : 0;
+  };
+  const year_month_day day{year(part(0, 4)), month(static_cast<unsigned>(part(5, 2))),
+                           std::chrono::day(static_cast<unsigned>(part(8, 2)))};
+  if (!shaped || !day.ok()) {
+    fail(field(name), engine::ErrorCode::invalid_field,
+         "must be a date as YYYY-MM-DD (e.g. 2026-03-14), got '" + excerpt(text) + "'");
+    return {};
+  }
+  const auto tomorrow = floor<days>(system_clock::now()) + days(1);
+  if (sys_days(day) > tomorrow || day.year() < year(1900)) {
+    fail(field(name), engine::ErrorCode::invalid_field,
+         "must be a date from 1900-01-01 to today (got " + text + ")");
+    return {};
+  }
+  return text;
 }
 
 std::string JsonReader::string(std::string_view name, std::optional<std::string> fallback,

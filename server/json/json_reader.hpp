@@ -36,6 +36,8 @@ class JsonReader {
                      std::initializer_list<std::string_view> choices);
   std::string one_of(std::string_view name, std::optional<std::string> fallback,
                      const std::vector<std::string_view>& choices);
+  // A calendar date "YYYY-MM-DD" from 1900-01-01 to tomorrow (UTC: today somewhere), as given.
+  std::string date(std::string_view name, std::optional<std::string> fallback);
   Eigen::Vector3d point(std::string_view name, std::optional<Eigen::Vector3d> fallback);
   // The array at `name` (absent: fallback empty array when allowed), checking its size.
   const nlohmann::json& array(std::string_view name, std::size_t min_size, std::size_t max_size);

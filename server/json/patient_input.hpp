@@ -13,11 +13,13 @@
 namespace bead::server {
 
 // display_name (required, 1..100 characters after trimming), birth_year (1900..this year),
-// affected_side (left | right | both | unknown, default unknown), notes (up to 2000 characters).
+// affected_side (left | right | both | unknown, default unknown), notes (up to 2000 characters),
+// diagnosis (up to 200 characters), onset_date (YYYY-MM-DD, not after today), dominant_hand
+// (left | right | ambidextrous | unknown, default unknown).
 engine::Result<db::NewPatient> new_patient_from_json(const nlohmann::json& body);
 
-// The fields given, with the checks of new_patient_from_json; birth_year null clears it (no
-// other field may be null). An empty body is refused: there is nothing to change.
+// The fields given, with the checks of new_patient_from_json; birth_year and onset_date null
+// clear them (no other field may be null). An empty body is refused: there is nothing to change.
 engine::Result<db::PatientUpdate> patient_update_from_json(const nlohmann::json& body);
 
 // ?q=TEXT (up to 100 characters; a substring of display_name or notes, case-insensitive) and

@@ -27,7 +27,10 @@ json patient_json(const db::PatientRecord& p) {
           {"created_at", p.created_at},
           {"owner_id", p.owner_id ? json(*p.owner_id) : json(nullptr)},
           {"disabled", p.disabled_at.has_value()},
-          {"disabled_at", optional_json(p.disabled_at)}};
+          {"disabled_at", optional_json(p.disabled_at)},
+          {"diagnosis", p.diagnosis},
+          {"onset_date", optional_json(p.onset_date)},
+          {"dominant_hand", p.dominant_hand}};
 }
 
 json user_json(const db::UserRecord& user) {
@@ -65,7 +68,15 @@ json session_summary_json(const db::SessionRecord& s) {
             {"t_s", s.end_t_s.value_or(0.0)},
             {"trials_completed", s.trials_completed},
             {"trials_total", s.trials_total},
-            {"duration_s", s.duration_s ? json(*s.duration_s) : json(nullptr)}};
+            {"duration_s", s.duration_s ? json(*s.duration_s) : json(nullptr)},
+            {"created_by", s.created_by ? json(*s.created_by) : json(nullptr)},
+            {"created_by_username", optional_json(s.created_by_username)},
+            {"active_s", s.active_s ? json(*s.active_s) : json(nullptr)},
+            {"notes", s.notes},
+            {"reaches_done", s.reaches_done},
+            {"reaches_reached", s.reaches_reached},
+            {"mean_assistance_ratio",
+             s.mean_assistance_ratio ? json(*s.mean_assistance_ratio) : json(nullptr)}};
   if (s.pacing == "realtime") j["deadline_misses"] = s.deadline_misses;
   return j;
 }

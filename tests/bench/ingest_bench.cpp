@@ -113,7 +113,8 @@ Fixture make_database(const std::filesystem::path& dir, const std::string& name,
   f.path = (dir / name).string();
   auto store = db::Store::open(f.path);
   if (!store) fail("opening " + f.path + ": " + store.error().message);
-  auto patient = store->create_patient(db::NewPatient{"bench", 1960, "right", "", std::nullopt});
+  auto patient = store->create_patient(
+      db::NewPatient{"bench", 1960, "right", "", std::nullopt, "", std::nullopt, "unknown"});
   if (!patient) fail(patient.error().message);
   for (std::size_t s = 0; s < sessions; ++s) {
     db::NewSession ns;

@@ -538,7 +538,8 @@ TEST_F(AccountsTest, PatientsHaveAnOptionalOwner) {
   const UserRecord alice = user("alice");
   auto patients = Store::open(dir_.file("bead.db"));
   ASSERT_TRUE(patients.ok());
-  auto p = patients->create_patient(NewPatient{"P-1", 1950, "left", "", std::nullopt});
+  auto p = patients->create_patient(
+      NewPatient{"P-1", 1950, "left", "", std::nullopt, "", std::nullopt, "unknown"});
   ASSERT_TRUE(p.ok());
   EXPECT_EQ(query("SELECT count(*) FROM patients WHERE owner_id IS NULL"), 1);
   ASSERT_TRUE(sql().exec("UPDATE patients SET owner_id = " + std::to_string(alice.id)).ok());

@@ -35,8 +35,8 @@ std::set<std::string> entries(const fs::path& dir) {
 std::int64_t make_source(const std::string& path, std::int64_t samples) {
   auto store = Store::open(path);
   EXPECT_TRUE(store.ok());
-  const auto patient =
-      store->create_patient(NewPatient{"B-1", 1950, "left", "backup", std::nullopt});
+  const auto patient = store->create_patient(
+      NewPatient{"B-1", 1950, "left", "backup", std::nullopt, "", std::nullopt, "unknown"});
   NewSession n;
   n.patient_id = patient->id;
   n.plan_json = "{}";

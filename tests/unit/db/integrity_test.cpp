@@ -22,7 +22,8 @@ void make_database(const std::string& path, int events) {
   {
     auto store = Store::open(path);
     ASSERT_TRUE(store.ok());
-    const auto patient = store->create_patient(NewPatient{"I-1", 1970, "right", "", std::nullopt});
+    const auto patient = store->create_patient(
+        NewPatient{"I-1", 1970, "right", "", std::nullopt, "", std::nullopt, "unknown"});
     NewSession n;
     n.patient_id = patient->id;
     n.plan_json = "{}";
@@ -58,14 +59,18 @@ TEST(Integrity, WorksWhileAStoreHasTheFileOpen) {
   const auto path = dir.file("bead.db");
   auto store = Store::open(path);
   ASSERT_TRUE(store.ok());
-  ASSERT_TRUE(
-      store->create_patient(NewPatient{"I-2", std::nullopt, "unknown", "", std::nullopt}).ok());
+  ASSERT_TRUE(store
+                  ->create_patient(NewPatient{"I-2", std::nullopt, "unknown", "", std::nullopt, "",
+                                              std::nullopt, "unknown"})
+                  .ok());
   auto report = check_database_file(path);
   ASSERT_TRUE(report.ok()) << report.error().message;
   EXPECT_TRUE(report->ok());
   // And the store can go on writing.
-  EXPECT_TRUE(
-      store->create_patient(NewPatient{"I-3", std::nullopt, "unknown", "", std::nullopt}).ok());
+  EXPECT_TRUE(store
+                  ->create_patient(NewPatient{"I-3", std::nullopt, "unknown", "", std::nullopt, "",
+                                              std::nullopt, "unknown"})
+                  .ok());
 }
 
 TEST(Integrity, AForeignKeyViolationIsAProblem) {

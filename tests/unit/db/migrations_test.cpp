@@ -58,14 +58,15 @@ TEST(Migrations, FreshFileGetsTheWholeSchema) {
   EXPECT_EQ(*version, latest_schema_version());
   EXPECT_EQ(*c.query_int64("PRAGMA application_id"), kBeadApplicationId);
 
-  const std::set<std::string> tables = {"patients", "plans", "sessions",    "trials",   "telemetry",
-                                        "events",   "users", "auth_tokens", "audit_log"};
+  const std::set<std::string> tables = {"patients",  "plans",          "sessions", "trials",
+                                        "telemetry", "events",         "users",    "auth_tokens",
+                                        "audit_log", "clinical_scores"};
   EXPECT_EQ(names(c, "table"), tables);
   const auto indexes = names(c, "index");
   for (const char* index :
        {"plans_by_patient", "sessions_by_patient", "sessions_by_plan", "sessions_by_state",
         "events_by_session", "auth_tokens_by_user", "audit_log_by_user", "patients_by_owner",
-        "telemetry_by_time", "sessions_without_duration"}) {
+        "telemetry_by_time", "sessions_without_duration", "clinical_scores_by_patient"}) {
     EXPECT_TRUE(indexes.count(index)) << index;
   }
   EXPECT_EQ(names(c, "trigger"),
@@ -506,10 +507,10 @@ void expect_upgraded_with_every_row(const std::string& fixture, int version) {
   EXPECT_EQ(*c.query_int64("SELECT count(*) FROM sessions WHERE duration_s IS NOT NULL"), 0);
 
   // The upgraded file takes new rows like a new one.
-  EXPECT_TRUE(
-      store
-          ->create_patient(NewPatient{"after the upgrade", std::nullopt, "right", "", std::nullopt})
-          .ok());
+  EXPECT_TRUE(store
+                  ->create_patient(NewPatient{"after the upgrade", std::nullopt, "right", "",
+                                              std::nullopt, "", std::nullopt, "unknown"})
+                  .ok());
   EXPECT_TRUE(c.exec("INSERT INTO users (username, role, password_hash) "
                      "VALUES ('alice', 'therapist', '$argon2id$v=19$...')")
                   .ok());
@@ -547,7 +548,19 @@ TEST(Migrations, ASchemaFourFileKeepsItsSavedPlanAndItsSessions) {
     EXPECT_EQ(s.plan_name,
               s.id == 1 ? std::nullopt : std::optional<std::string>("Reaching, week 3"));
     EXPECT_EQ(s.trials_total, s.id == 1 ? 2 : 8);
+    // Who ran it and for how long were not kept then: unknown, not zero.
+    EXPECT_EQ(s.created_by, std::nullopt);
+    EXPECT_EQ(s.active_s, std::nullopt);
+    EXPECT_EQ(s.notes, "");
   }
+  auto patient = store->get_patient(1);
+  ASSERT_TRUE(patient.ok()) << patient.error().message;
+  EXPECT_EQ(patient->diagnosis, "");
+  EXPECT_EQ(patient->onset_date, std::nullopt);
+  EXPECT_EQ(patient->dominant_hand, "unknown");
+  auto scores = store->list_clinical_scores(1);
+  ASSERT_TRUE(scores.ok()) << scores.error().message;
+  EXPECT_TRUE(scores->empty());
   auto missing = store->plans_missing_session_durations(0, 100);
   ASSERT_TRUE(missing.ok()) << missing.error().message;
   ASSERT_EQ(missing->size(), 2u);

@@ -33,7 +33,10 @@ class RecordingWriterTest : public ::testing::Test {
     auto opened = Store::open(path_);
     ASSERT_TRUE(opened.ok()) << opened.error().message;
     store_.emplace(std::move(opened.value()));
-    patient_id_ = store_->create_patient(NewPatient{"P-1", 1960, "right", "", std::nullopt})->id;
+    patient_id_ = store_
+                      ->create_patient(NewPatient{"P-1", 1960, "right", "", std::nullopt, "",
+                                                  std::nullopt, "unknown"})
+                      ->id;
   }
 
   std::int64_t new_session() {

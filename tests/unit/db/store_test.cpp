@@ -262,8 +262,10 @@ TEST_F(StoreTest, SessionForUnknownPatientInsertsNothing) {
   EXPECT_EQ(count("sessions"), 0);
   // The connection is still usable (no transaction left open).
   EXPECT_TRUE(sqlite3_get_autocommit(sql().handle()));
-  EXPECT_TRUE(
-      store().create_patient(NewPatient{"ok", std::nullopt, "unknown", "", std::nullopt}).ok());
+  EXPECT_TRUE(store()
+                  .create_patient(NewPatient{"ok", std::nullopt, "unknown", "", std::nullopt, "",
+                                             std::nullopt, "unknown"})
+                  .ok());
 }
 
 TEST_F(StoreTest, BadPacingIsAFieldError) {
@@ -697,6 +699,80 @@ TEST_F(StoreTest, ForEachSampleBetweenReadsOnlyTheBlocksOfTheSpan) {
   EXPECT_EQ(
       store().for_each_sample_between(999, 0.0, 1.0, [](const engine::Sample&) {}).error().code,
       "not_found");
+}
+
+TEST_F(StoreTest, APatientsRecordKeepsDiagnosisOnsetAndDominantHand) {
+  NewPatient p;
+  p.display_name = "P-020";
+  p.diagnosis = "Ischaemic stroke, left MCA";
+  p.onset_date = "2026-03-14";
+  p.dominant_hand = "right";
+  auto created = store().create_patient(p);
+  ASSERT_TRUE(created.ok()) << created.error().message;
+  auto read = store().get_patient(created->id);
+  EXPECT_EQ(read->diagnosis, "Ischaemic stroke, left MCA");
+  EXPECT_EQ(read->onset_date, std::optional<std::string>("2026-03-14"));
+  EXPECT_EQ(read->dominant_hand, "right");
+
+  PatientUpdate clear;
+  clear.onset_date = std::optional<std::string>();  // cleared
+  auto cleared = store().update_patient(created->id, clear);
+  ASSERT_TRUE(cleared.ok()) << cleared.error().message;
+  EXPECT_EQ(cleared->onset_date, std::nullopt);
+  EXPECT_EQ(cleared->diagnosis, "Ischaemic stroke, left MCA");  // kept
+
+  PatientUpdate bad;
+  bad.dominant_hand = "both";
+  auto refused = store().update_patient(created->id, bad);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().field, "dominant_hand");
+  EXPECT_EQ(store().get_patient(created->id)->dominant_hand, "right");
+}
+
+TEST_F(StoreTest, ASessionsHistoryCountsItsReachesAndKeepsWhoRanItAndItsNotes) {
+  ASSERT_TRUE(sql()
+                  .exec("INSERT INTO users (id, username, role, password_hash) VALUES "
+                        "(3, 'ann', 'therapist', '$argon2id$x')")
+                  .ok());
+  NewSession n;
+  n.patient_id = patient().id;
+  n.plan_json = R"({"exercises":[]})";
+  n.pacing = "fast";
+  n.created_by = 3;
+  auto s = store().create_session(n);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->created_by_username, std::optional<std::string>("ann"));
+  EXPECT_EQ(s->reaches_done, 0);
+  EXPECT_EQ(s->mean_assistance_ratio, std::nullopt);
+  // Reached, timed out, a return, and one cut short by the stop.
+  const std::string id = std::to_string(s->id);
+  const auto trial = [&](int idx, int is_return, const char* outcome, const char* metrics) {
+    return "(" + id + ", " + std::to_string(idx) + ", 0, 0, " + std::to_string(is_return) +
+           ", 0, 0, 0, 0.1, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 1, '" + outcome + "', '" + metrics + "')";
+  };
+  ASSERT_TRUE(sql()
+                  .exec("INSERT INTO trials (session_id, idx, exercise_index, repetition, "
+                        "is_return, from_x, from_y, from_z, target_x, target_y, target_z, start_s, "
+                        "end_s, planned_duration_s, movement_time_s, rms_hand_bead_m, "
+                        "max_hand_bead_m, endpoint_error_m, peak_speed_m_per_s, completed, "
+                        "outcome, metrics_json) VALUES " +
+                        trial(0, 0, "reached", R"({"assistance_ratio":0.2})") + ", " +
+                        trial(1, 1, "reached", R"({"assistance_ratio":0.9})") + ", " +
+                        trial(2, 0, "timed_out", R"({"assistance_ratio":0.4})") + ", " +
+                        trial(3, 0, "aborted", R"({"assistance_ratio":1.0})"))
+                  .ok());
+  SessionStateUpdate ended;
+  ended.active_s = 41.5;
+  ASSERT_TRUE(store().set_session_state(s->id, SessionState::stopped, ended).ok());
+  auto noted = store().set_session_notes(s->id, "tired after 10 min");
+  ASSERT_TRUE(noted.ok()) << noted.error().message;
+  EXPECT_EQ(noted->notes, "tired after 10 min");
+  EXPECT_EQ(noted->active_s, std::optional<double>(41.5));
+  EXPECT_EQ(noted->reaches_done, 2);
+  EXPECT_EQ(noted->reaches_reached, 1);
+  ASSERT_TRUE(noted->mean_assistance_ratio.has_value());
+  EXPECT_DOUBLE_EQ(*noted->mean_assistance_ratio, 0.3);
+  EXPECT_EQ(store().set_session_notes(9999, "x").error().code, "not_found");
 }
 
 }  // namespace

@@ -148,7 +148,8 @@ TEST_F(SessionDurations, EveryPageOfPlansIsFilledIn) {
   const std::string path = dir.file("bead.db");
   auto store = db::Store::open(path);
   ASSERT_TRUE(store.ok());
-  const auto patient = store->create_patient(db::NewPatient{"P", std::nullopt, "left", "", {}});
+  const auto patient = store->create_patient(
+      db::NewPatient{"P", std::nullopt, "left", "", {}, "", std::nullopt, "unknown"});
   ASSERT_TRUE(patient.ok());
   const std::string plan =
       R"({"exercises": [{"kind": "point_to_point", "targets": [[0.1, 0, 0]], "rest_s": 0,)"

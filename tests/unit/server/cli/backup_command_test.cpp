@@ -27,7 +27,10 @@ CommandRun run_captured(const BackupOptions& options) {
 void make_database(const std::string& path) {
   auto store = db::Store::open(path);
   ASSERT_TRUE(store.ok());
-  ASSERT_TRUE(store->create_patient(db::NewPatient{"C-1", 1966, "both", "", std::nullopt}).ok());
+  ASSERT_TRUE(store
+                  ->create_patient(db::NewPatient{"C-1", 1966, "both", "", std::nullopt, "",
+                                                  std::nullopt, "unknown"})
+                  .ok());
 }
 
 TEST(BackupCommand, PrintsAOneLineSummary) {

@@ -23,7 +23,8 @@ using testing::CommandRun;
 std::int64_t stored_session(const std::string& db_path) {
   auto store = db::Store::open(db_path);
   EXPECT_TRUE(store.ok());
-  auto patient = store->create_patient(db::NewPatient{"P", std::nullopt, "left", "", {}});
+  auto patient = store->create_patient(
+      db::NewPatient{"P", std::nullopt, "left", "", {}, "", std::nullopt, "unknown"});
   EXPECT_TRUE(patient.ok());
   db::NewSession s;
   s.patient_id = patient->id;

@@ -94,6 +94,36 @@ TEST(PatientInput, AnUpdateIsCheckedAsANewPatientIs) {
   EXPECT_EQ(update_error(long_name.c_str()).field, "display_name");
 }
 
+TEST(PatientInput, TheClinicalRecordsFieldsAreCheckedAndOnsetCanBeCleared) {
+  auto p = new_patient_from_json(json::parse(
+      R"({"display_name": "P", "diagnosis": "Haemorrhagic stroke", "onset_date": "2026-03-14",
+          "dominant_hand": "left"})"));
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_EQ(p->diagnosis, "Haemorrhagic stroke");
+  EXPECT_EQ(p->onset_date, std::optional<std::string>("2026-03-14"));
+  EXPECT_EQ(p->dominant_hand, "left");
+  auto defaults = new_patient_from_json(json::parse(R"({"display_name": "P"})"));
+  EXPECT_EQ(defaults->dominant_hand, "unknown");
+  EXPECT_EQ(defaults->onset_date, std::nullopt);
+
+  const auto bad_date = create_error(R"({"display_name": "P", "onset_date": "14/03/2026"})");
+  EXPECT_EQ(bad_date.field, "onset_date");
+  EXPECT_NE(bad_date.message.find("YYYY-MM-DD"), std::string::npos) << bad_date.message;
+  EXPECT_EQ(create_error(R"({"display_name": "P", "onset_date": "2999-01-01"})").field,
+            "onset_date");
+  EXPECT_EQ(create_error(R"({"display_name": "P", "dominant_hand": "both"})").field,
+            "dominant_hand");
+  const std::string long_diagnosis =
+      R"({"display_name": "P", "diagnosis": ")" + std::string(201, 'x') + R"("})";
+  EXPECT_EQ(create_error(long_diagnosis.c_str()).field, "diagnosis");
+
+  auto u = patient_update_from_json(json::parse(R"({"onset_date": null})"));
+  ASSERT_TRUE(u.ok()) << u.error().message;
+  ASSERT_TRUE(u->onset_date.has_value());
+  EXPECT_FALSE(u->onset_date->has_value());
+  EXPECT_EQ(update_error(R"({"diagnosis": null})").field, "diagnosis");
+}
+
 TEST(PatientInput, TheListQueryHidesDisabledPatientsByDefault) {
   auto f = patient_filter_from_query(query({}));
   ASSERT_TRUE(f.ok());
