@@ -326,7 +326,7 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
              with_id([&services](const RequestContext& c, std::int64_t id) {
                auto body = body_json(c);
                if (!body) return error_reply(body.error());
-               return reply(set_session_notes(services.store, id, *body));
+               return reply(services.sessions->set_notes(id, *body));
              }));
   router.add(http::verb::post, "/api/sessions/{id}/continue",
              with_id([&services](const RequestContext& c, std::int64_t id) {

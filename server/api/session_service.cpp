@@ -9,6 +9,7 @@
 #include "db/clock.hpp"
 #include "engine/core/thread_name.hpp"
 #include "server/api/patient_access.hpp"
+#include "server/api/stored_records.hpp"
 #include "server/http/log.hpp"
 #include "server/http/router.hpp"
 #include "server/json/json_reader.hpp"
@@ -248,6 +249,12 @@ json SessionService::session_json(const db::SessionRecord& s) {
                  : stored_session_json(s, schedule_of(plans_.get(s.plan_id, s.plan_json)));
   overlay_if_live(j, s);
   return j;
+}
+
+Result<json> SessionService::set_notes(std::int64_t id, const json& body) {
+  auto record = set_session_notes(store_, id, body);
+  if (!record) return record.error();
+  return session_list_entry(*record);
 }
 
 json SessionService::session_list_entry(const db::SessionRecord& s) {

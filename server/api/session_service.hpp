@@ -92,6 +92,10 @@ class SessionService {
   void settle(std::int64_t id);
 
   WsHub& hub() { return hub_; }
+  // PATCH /api/sessions/{id}: the therapist's notes replaced (set_session_notes); the session as
+  // a list shows it, with the live figures of a live one.
+  engine::Result<nlohmann::json> set_notes(std::int64_t id, const nlohmann::json& body);
+
   // From memory, never waits (an io thread answers /healthz).
   ServiceHealth health() const;
   // For GET /metrics (server/api/service_metrics.cpp). Any thread.

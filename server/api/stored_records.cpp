@@ -65,14 +65,13 @@ Result<json> stored_trial_path(const std::string& db_path, PlanCache& plans,
   return builder.finish(session_id, *events);
 }
 
-Result<json> set_session_notes(SharedStore& store, std::int64_t session_id, const json& body) {
+Result<db::SessionRecord> set_session_notes(SharedStore& store, std::int64_t session_id,
+                                            const json& body) {
   JsonReader r(body, "");
   r.only({"notes"});
   const std::string notes = r.string("notes", std::nullopt, kMaxSessionNotesCharacters);
   if (!r.ok()) return *r.error();
-  auto record = store.with([&](db::Store& s) { return s.set_session_notes(session_id, notes); });
-  if (!record) return record.error();
-  return session_summary_json(*record);
+  return store.with([&](db::Store& s) { return s.set_session_notes(session_id, notes); });
 }
 
 Result<json> patient_progress(SharedStore& store, std::int64_t patient_id) {
@@ -84,15 +83,7 @@ Result<json> patient_progress(SharedStore& store, std::int64_t patient_id) {
     for (auto it = records->rbegin(); it != records->rend(); ++it) {  // oldest first
       auto trials = s.list_trials(it->id);
       if (!trials) return trials.error();
-      SessionTrials t{
-          it->id, it->created_at, std::string(to_string(it->state)), {}, it->started_at};
-      for (const auto& row : *trials) {
-        if (row.trial.is_return || row.analysis_version == 0) continue;
-        json m = json::parse(row.metrics_json, nullptr, false);
-        if (m.is_object() && !m.contains("error"))
-          t.trials.push_back({std::string(engine::to_string(row.trial.mode)), std::move(m)});
-      }
-      out.push_back(std::move(t));
+      out.push_back(analysed_session(*it, *trials));
     }
     return out;
   });

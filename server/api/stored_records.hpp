@@ -26,9 +26,9 @@ engine::Result<nlohmann::json> stored_trial_path(const std::string& db_path, Pla
                                                  const RouteParams& query);
 
 // PATCH /api/sessions/{id}: {"notes"} (the therapist's, up to 2000 characters) replaced; the
-// session's summary.
-engine::Result<nlohmann::json> set_session_notes(SharedStore& store, std::int64_t session_id,
-                                                 const nlohmann::json& body);
+// session's row (SessionService::session_list_entry shows it with its live figures).
+engine::Result<db::SessionRecord> set_session_notes(SharedStore& store, std::int64_t session_id,
+                                                    const nlohmann::json& body);
 
 // Per session of the patient in date order, the median of each key metric over its analysed
 // movements (returns to the start left out): the progress charts' data.

@@ -111,7 +111,8 @@ long long JsonReader::integer(std::string_view name, std::optional<long long> fa
   if (v->is_number_unsigned() &&
       v->get<unsigned long long>() > static_cast<unsigned long long>(max)) {
     fail(field(name), engine::ErrorCode::invalid_field,
-         "must be between " + std::to_string(min) + " and " + std::to_string(max));
+         "must be between " + std::to_string(min) + " and " + std::to_string(max) + " (got " +
+             std::to_string(v->get<unsigned long long>()) + ")");
     return fallback.value_or(0);
   }
   const long long i = v->get<long long>();
@@ -135,7 +136,7 @@ bool JsonReader::boolean(std::string_view name, std::optional<bool> fallback) {
 }
 
 std::string JsonReader::date(std::string_view name, std::optional<std::string> fallback) {
-  const std::string text = string(name, fallback, 10);
+  const std::string text = string(name, fallback, 100);
   if (!ok() || (fallback && text == *fallback && !has(name))) return text;
   const auto digits = [&text](std::size_t from, std::size_t count) {
     return std::all_of(text.begin() + static_cast<std::ptrdiff_t>(from),

@@ -90,6 +90,22 @@ nlohmann::json medians_of(const std::vector<const nlohmann::json*>& trials) {
 
 }  // namespace
 
+SessionTrials analysed_session(const db::SessionRecord& session,
+                               const std::vector<db::TrialRow>& trials) {
+  SessionTrials t{session.id,
+                  session.created_at,
+                  std::string(to_string(session.state)),
+                  {},
+                  session.started_at};
+  for (const auto& row : trials) {
+    if (row.trial.is_return || row.analysis_version == 0) continue;
+    nlohmann::json m = nlohmann::json::parse(row.metrics_json, nullptr, false);
+    if (m.is_object() && !m.contains("error"))
+      t.trials.push_back({std::string(engine::to_string(row.trial.mode)), std::move(m)});
+  }
+  return t;
+}
+
 nlohmann::json progress_json(std::int64_t patient_id, const std::vector<SessionTrials>& sessions) {
   nlohmann::json list = nlohmann::json::array();
   for (const SessionTrials& s : sessions) {

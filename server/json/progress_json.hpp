@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "db/store.hpp"
+
 namespace bead::server {
 
 // An analysed movement trial: its therapy mode ("passive", "active_assisted", "active") and its
@@ -23,6 +25,11 @@ struct SessionTrials {
   std::vector<AnalysedTrial> trials;
   std::optional<std::string> started_at;
 };
+
+// A stored session's analysed movement trials (returns, trials not analysed yet and trials whose
+// analysis failed left out).
+SessionTrials analysed_session(const db::SessionRecord& session,
+                               const std::vector<db::TrialRow>& trials);
 
 // The metrics the progress charts show, by their names in a trial's metrics.
 const std::vector<std::string>& progress_metric_names();

@@ -11,6 +11,7 @@
 #include "server/report/html_text.hpp"
 #include "server/report/local_time.hpp"
 #include "server/report/report_page.hpp"
+#include "server/report/session_comparison.hpp"
 #include "server/report/svg_plot.hpp"
 
 namespace bead::server {
@@ -73,6 +74,16 @@ std::string mode_label(const json& e) {
   return choice_label(e, "mode");
 }
 
+// Seconds as "42.5 s" or, from a minute, "12 min 05 s".
+std::string duration_text(const json& seconds) {
+  if (!seconds.is_number()) return cell_text(seconds);
+  const double s = seconds.get<double>();
+  if (s < 60.0) return cell_text(json(s), 1) + " s";
+  const auto whole = static_cast<long long>(std::lround(s));
+  const std::string rest = std::to_string(whole % 60);
+  return std::to_string(whole / 60) + " min " + (rest.size() < 2 ? "0" : "") + rest + " s";
+}
+
 json number_or_null(double v) {
   return std::isfinite(v) ? json(v) : json();
 }
@@ -83,8 +94,10 @@ std::string summary_section(const json& session, const json& patient, const json
   std::vector<double> time_s, speed, error, sparc;
   for (const json& t : trials) {
     if (member(t, "is_return").is_boolean() && t.at("is_return").get<bool>()) continue;
-    ++done;
     const json& outcome = member(t, "outcome");
+    // As the session's row counts them: a reach the session's end cut short was not done.
+    if (outcome == "aborted") continue;
+    ++done;
     if (outcome == "reached" || outcome == "caught") ++reached;
     const json& m = member(t, "metrics");
     const auto add = [&m](std::vector<double>& to, const char* name) {
@@ -113,9 +126,15 @@ std::string summary_section(const json& session, const json& patient, const json
                              text_of(patient, "affected_side") + ")"},
              {"Date", time_of(session, member(session, "started_at").is_string() ? "started_at"
                                                                                  : "created_at")},
+             {"Therapist", member(session, "created_by_username").is_string()
+                               ? text_of(session, "created_by_username")
+                               : std::string("not recorded")},
              {"Session", "#" + cell_text(member(session, "id")) + ", " + state + " after " +
-                             cell_text(member(session, "t_s"), 0) + " s of " +
-                             cell_text(member(session, "duration_s"), 0) + " s planned"},
+                             duration_text(member(session, "t_s")) + " of " +
+                             duration_text(member(session, "duration_s")) + " planned"},
+             {"Active time", member(session, "active_s").is_number()
+                                 ? duration_text(member(session, "active_s")) + " (pauses left out)"
+                                 : std::string("not recorded")},
              {"Reaches",
               std::to_string(done) + " done, " + std::to_string(reached) + " reached the target"},
              {"Assistance",
@@ -285,6 +304,7 @@ std::string session_report_html(const SessionReportInput& in) {
       "Session " + cell_text(member(s, "id")) + " \u2014 " + text_of(in.patient, "display_name");
   std::string body = "<h1>" + title + "</h1>";
   body += summary_section(s, in.patient, in.trials);
+  body += comparison_section(in.comparison);
   body += "<h2>Session</h2>";
   body += facts({{"Patient", text_of(in.patient, "display_name") + " (id " +
                                  cell_text(member(in.patient, "id")) + ", affected side " +
@@ -332,6 +352,12 @@ Result<std::string> render_session_report(const std::string& db_path, std::int64
   const auto plan = plans.get(session->plan_id, session->plan_json);
   const engine::MovementSchedule* schedule = schedule_of(plan);
   SessionReportInput in;
+  auto history = store->list_sessions_for_patient(session->patient_id);
+  if (!history) return history.error();
+  in.comparison = compare_with_previous(*session, *trials, *history, [&](std::int64_t id) {
+    auto rows = store->list_trials(id);
+    return rows ? std::move(*rows) : std::vector<db::TrialRow>{};
+  });
   in.session = stored_session_json(*session, schedule);
   in.patient = patient_json(*patient);
   in.trials = json::array();

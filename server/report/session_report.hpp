@@ -13,6 +13,7 @@
 #include "engine/core/result.hpp"
 #include "engine/device/robot_config.hpp"
 #include "server/json/plan_cache.hpp"
+#include "server/report/session_comparison.hpp"
 
 namespace bead::server {
 
@@ -35,6 +36,7 @@ struct SessionReportInput {
   nlohmann::json events;   // array, as GET /api/sessions/{id}/events "events"
   TelemetryDigest telemetry;
   std::vector<std::vector<Eigen::Vector3d>> planned_paths;  // one polyline per movement
+  SessionComparison comparison;                             // with the patient's previous session
 };
 
 std::string session_report_html(const SessionReportInput& input);
