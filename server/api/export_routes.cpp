@@ -116,7 +116,9 @@ Result<std::string> patient_report(Services& services, std::int64_t patient_id) 
   if (!sessions) return sessions.error();
   auto progress = patient_progress(services.store, patient_id);
   if (!progress) return progress.error();
-  return patient_report_html(*patient, sessions->at("sessions"), *progress);
+  auto scores = services.patients.list_scores(patient_id);
+  if (!scores) return scores.error();
+  return patient_report_html(*patient, sessions->at("sessions"), *progress, *scores);
 }
 
 }  // namespace
