@@ -12,6 +12,7 @@
 #include "db/telemetry_codec.hpp"
 #include "db/transaction.hpp"
 #include "db/trial_columns.hpp"
+#include "engine/core/quoted_list.hpp"
 
 namespace bead::db {
 
@@ -33,16 +34,6 @@ constexpr std::array<std::string_view, 2> kPacings = {"realtime", "fast"};
 template <class Names>
 bool one_of(const Names& names, std::string_view value) {
   return std::find(names.begin(), names.end(), value) != names.end();
-}
-
-// "left", "right" or "unknown" for an error message.
-std::string choices_text(const std::vector<std::string_view>& names) {
-  std::string text;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
-    text += "\"" + std::string(names[i]) + "\"";
-  }
-  return text;
 }
 
 Error corrupt_row(std::string message) {
@@ -188,10 +179,10 @@ Status check_patient_choices(const std::optional<std::string>& affected_side,
                              const std::optional<std::string>& dominant_hand) {
   if (affected_side && !one_of(affected_sides(), *affected_side))
     return engine::invalid("affected_side",
-                           "affected_side must be " + choices_text(affected_sides()));
+                           "affected_side must be " + engine::quoted_list(affected_sides()));
   if (dominant_hand && !one_of(dominant_hands(), *dominant_hand))
     return engine::invalid("dominant_hand",
-                           "dominant_hand must be " + choices_text(dominant_hands()));
+                           "dominant_hand must be " + engine::quoted_list(dominant_hands()));
   return engine::Ok{};
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/core/quoted_list.hpp"
 #include "server/json/json_reader.hpp"
 
 namespace bead::server {
@@ -11,15 +12,6 @@ namespace {
 using nlohmann::json;
 
 constexpr std::size_t kMaxNotesCharacters = 500;
-
-std::string names_of(const std::vector<std::string_view>& names) {
-  std::string text;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
-    text += "\"" + std::string(names[i]) + "\"";
-  }
-  return text;
-}
 
 std::vector<std::string_view> scale_ids() {
   std::vector<std::string_view> ids;
@@ -97,7 +89,7 @@ engine::Result<db::NewClinicalScore> clinical_score_from_json(const json& body) 
     if (!r.has("part"))
       r.fail("part", engine::ErrorCode::missing_field,
              "is required for the " + named + ": the " + std::string(scale.part_label) +
-                 " scored, " + names_of(ids));
+                 " scored, " + engine::quoted_list(ids));
     else
       n.part = r.one_of("part", std::nullopt, ids);
   }

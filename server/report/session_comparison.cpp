@@ -1,5 +1,6 @@
 #include "server/report/session_comparison.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -122,7 +123,9 @@ std::string comparison_section(const SessionComparison& c) {
                                            ? std::string(mode_choice(therapy_mode).label)
                                            : c.mode);
   if (c.previous.is_null()) {
-    return out + "<p>No earlier session of this patient has " + mode +
+    std::string inline_mode = mode;
+    if (!inline_mode.empty()) inline_mode[0] = static_cast<char>(std::tolower(inline_mode[0]));
+    return out + "<p>No earlier session of this patient has " + inline_mode +
            " reaches to compare with.</p></section>";
   }
   const db::SessionRecord& p = c.previous_session;
