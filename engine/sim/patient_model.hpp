@@ -17,10 +17,17 @@ struct IntentConfig {
   std::vector<std::int32_t> targets;
 };
 
+// Who moves the patient's arm: the simulated patient's own motor model, or a person at a
+// patient screen whose input is the patient's push (scaled by strength, with tone and tremor
+// added, so that a healthy person can feel a simulated impairment).
+enum class PatientKind : std::uint8_t { simulated, human };
+
 // The simulated patient (docs/api.md "Patient model"); plain configuration with defaults.
 // The same model and seed give the same forces, tick for tick.
 struct PatientModel {
-  double strength = 0.0;  // 0 limp .. 1 healthy: bounds the patient's own push
+  PatientKind kind = PatientKind::simulated;
+  double input_cap_n = 40.0;  // human: the largest push a screen's input gives
+  double strength = 0.0;      // 0 limp .. 1 healthy: bounds the patient's own push
   std::uint64_t seed = 0;
   double weight_support = 1.0;   // fraction of the arm's weight compensated
   double tone_ns_per_m = 0.0;    // velocity-dependent resistance (spasticity)

@@ -47,6 +47,7 @@ double PatientMotor::effective_strength() const {
 
 std::int32_t PatientMotor::choose(std::int32_t options) {
   if (options <= 1) return 0;
+  if (human()) return -1;
   const std::uint32_t choice = choices_++;
   if (model_.intent.random) {
     return std::min(options - 1, static_cast<std::int32_t>(uniform() * options));
@@ -62,6 +63,13 @@ Eigen::Vector3d PatientMotor::force(double t_s, double dt_s, const Eigen::Vector
   if (model_.tremor.amplitude_n > 0.0) {
     const double w = 2.0 * std::numbers::pi * model_.tremor.frequency_hz;
     f += model_.tremor.amplitude_n * std::sin(w * t_s + tremor_phase_) * tremor_direction_;
+  }
+  if (human()) {
+    Eigen::Vector3d push = effective_strength() * human_push_;
+    const double magnitude = push.norm();
+    if (magnitude > model_.input_cap_n) push *= model_.input_cap_n / magnitude;
+    if (magnitude > kPushingThresholdN) pushing_s_ += dt_s;
+    return f + push;
   }
   if (cue.id != cue_id_) {
     cue_id_ = cue.id;

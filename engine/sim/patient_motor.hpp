@@ -40,8 +40,13 @@ class PatientMotor {
   // The force the patient's arm applies at the wrist over the next period.
   Eigen::Vector3d force(double t_s, double dt_s, const Eigen::Vector3d& hand_position,
                         const Eigen::Vector3d& hand_velocity, const PatientCue& cue);
-  // Of `options` offered targets, the index the patient goes for (its intent).
+  // Of `options` offered targets, the index the patient goes for (its intent); -1 for a
+  // person, whose intent is not known.
   std::int32_t choose(std::int32_t options);
+  // A person's push at the screen (the input, zero when there is none or it is stale), for the
+  // next force() of a human patient: scaled by strength and capped at input_cap_n.
+  void set_human_push(const Eigen::Vector3d& force_n) { human_push_ = force_n; }
+  bool human() const { return model_.kind == PatientKind::human; }
   // While the session is paused the patient stops and relaxes its push over kRelaxS (as a
   // patient told to wait would); after it, it plans its movement again from where the hand is.
   void set_paused(bool paused) { paused_ = paused; }
@@ -75,6 +80,7 @@ class PatientMotor {
   bool was_paused_ = false;
   double paused_local_s_ = 0.0;  // where along its plan the patient stopped
   double effort_ = 1.0;          // 0 relaxed .. 1 pushing as planned
+  Eigen::Vector3d human_push_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace bead::engine

@@ -100,6 +100,27 @@ void Session::emit(const SessionEvent& event) {
   events_->push(event);
 }
 
+void Session::apply_human_input(double now_s) {
+  // The screen's socket opening and closing: one event per tick at most, openings first.
+  const std::uint32_t connects = human_input_.connects();
+  const std::uint32_t disconnects = human_input_.disconnects();
+  if (connects != input_connects_seen_ || disconnects != input_disconnects_seen_) {
+    const bool opened = connects != input_connects_seen_;
+    (opened ? input_connects_seen_ : input_disconnects_seen_) += 1;
+    const double open = static_cast<double>(input_connects_seen_ - input_disconnects_seen_);
+    emit(SessionEvent{now_s,
+                      opened ? SessionEventKind::input_connected : SessionEventKind::input_ended,
+                      state_.load(std::memory_order_relaxed), open});
+  }
+  human_input_.read(human_reading_);
+  const std::uint64_t now = ticks_.load(std::memory_order_relaxed);
+  const auto max_age =
+      static_cast<std::uint64_t>(std::ceil(kHumanInputMaxAgeS * config_.control_rate_hz));
+  const bool fresh =
+      human_input_.connected() && human_reading_.written && human_reading_.at_tick + max_age >= now;
+  patient_motor_->set_human_push(fresh ? human_reading_.force_n : Eigen::Vector3d::Zero());
+}
+
 void Session::report_overflow_run() {
   // One event per run of lost samples, when the run ends: its start time and its length.
   if (overflow_run_ == 0) return;
@@ -201,6 +222,7 @@ void Session::tick() {
       emit(SessionEvent{now_s, SessionEventKind::stall, current, guidance.stall_s});
   }
   if (patient_arm_ != nullptr) patient_motor_->set_paused(current == SessionState::paused);
+  if (patient_arm_ != nullptr && patient_motor_->human()) apply_human_input(now_s);
   if (patient_arm_ != nullptr)
     patient_arm_->set_patient_force(
         patient_motor_->force(now_s, dt_s_, before.position, before.velocity, runner_.cue()));

@@ -16,6 +16,7 @@
 #include "engine/device/simulated_patient_arm.hpp"
 #include "engine/sim/patient_arm_config.hpp"
 #include "engine/sim/patient_motor.hpp"
+#include "engine/therapy/human_input.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/therapy/period_claim.hpp"
 #include "engine/therapy/plan.hpp"
@@ -122,6 +123,12 @@ class Session {
   // (the session keeps its figures and state; samples() and friends must not be used after).
   void release_rings();
 
+  // A patient screen's input (a human patient model's push): written by the screen's socket,
+  // read by the tick. Input older than kHumanInputMaxAgeS, or none connected, is no push.
+  HumanInput& human_input() { return human_input_; }
+  bool patient_is_human() const { return patient_motor_ && patient_motor_->human(); }
+  static constexpr double kHumanInputMaxAgeS = 0.1;
+
   SampleRing& samples() { return *samples_; }
   TrialRing& trials() { return *trials_; }
   EventRing& events() { return *events_; }
@@ -134,6 +141,7 @@ class Session {
   void emit(const SessionEvent& event);
   void report_safety(unsigned flags, double requested_n, double speed, double wall_depth_m);
   void report_overflow_run();
+  void apply_human_input(double now_s);
 
   SessionConfig config_;
   MovementSchedule schedule_;
@@ -155,6 +163,9 @@ class Session {
   std::uint64_t run_out_ticks_left_ = 0;
   std::uint64_t overflow_run_ = 0;  // samples lost since the ring was last accepting
   double overflow_run_t_s_ = 0.0;
+  HumanInput::Reading human_reading_;
+  std::uint32_t input_connects_seen_ = 0;  // already made events
+  std::uint32_t input_disconnects_seen_ = 0;
 
   // Shared with other threads.
   std::atomic<SessionState> state_{SessionState::created};
@@ -172,6 +183,7 @@ class Session {
   std::atomic<std::int64_t> estop_requested_ns_{0};
   std::atomic<std::int64_t> estop_honoured_ns_{0};
   std::mutex request_mutex_;  // serialises request() callers; never taken by tick()
+  HumanInput human_input_;
 };
 
 }  // namespace bead::engine

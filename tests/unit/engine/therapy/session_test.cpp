@@ -233,6 +233,57 @@ TEST(Session, APauseHoldsTheArmWithoutBuildingUpForce) {
   }
 }
 
+// A person at a patient screen: their push is the patient's force while it is fresh, and
+// nothing once it is older than kHumanInputMaxAgeS or the screen's socket has closed.
+TEST(Session, AHumanPatientPushesWithTheScreensInputUntilItGoesStale) {
+  Exercise e;
+  e.targets = {Eigen::Vector3d(0.12, 0, 0)};
+  e.rest_s = 3.0;  // the robot holds the hand at the start meanwhile
+  PatientModel person;
+  person.kind = PatientKind::human;
+  person.strength = 1.0;
+  Session s(SessionConfig{}, MovementSchedule::from_plan(Plan{{e}}), person);
+  ASSERT_TRUE(s.patient_is_human());
+  s.human_input().connect();
+  const Eigen::Vector3d push(0, 20, 0);
+  Recording run = run_session(
+      s,
+      [&](Session& session, std::uint64_t tick) {
+        if (tick < 1000) session.human_input().write(push, session.ticks());
+        if (tick == 2500) session.human_input().disconnect();
+      },
+      2600);
+  ASSERT_GE(run.samples.size(), 2500u);
+  // Held by the robot, the hand presses on the handle with the person's push...
+  EXPECT_GT(std::abs(run.samples[990].interaction_force.y()), 12.0);
+  // ...and 100 ms after the last frame, and a settle, no longer.
+  EXPECT_LT(std::abs(run.samples[1300].interaction_force.y()), 3.0);
+  // The socket's opening and closing are events.
+  int connected = 0, ended = 0;
+  for (const auto& ev : run.events) {
+    connected += ev.kind == SessionEventKind::input_connected;
+    ended += ev.kind == SessionEventKind::input_ended;
+  }
+  EXPECT_EQ(connected, 1);
+  EXPECT_EQ(ended, 1);
+}
+
+TEST(Session, AHumanPatientsPushIsCappedAndScaledByStrength) {
+  PatientModel weak;
+  weak.kind = PatientKind::human;
+  weak.strength = 0.5;
+  weak.input_cap_n = 10.0;
+  PatientMotor motor(weak);
+  motor.set_human_push(Eigen::Vector3d(8, 0, 0));
+  const PatientCue none;
+  EXPECT_NEAR(motor.force(0, 0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), none).x(),
+              4.0, 1e-12);
+  motor.set_human_push(Eigen::Vector3d(0, 100, 0));
+  EXPECT_NEAR(motor.force(0, 0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), none).norm(),
+              10.0, 1e-12);
+  EXPECT_EQ(motor.choose(3), -1) << "a person's intent is not known";
+}
+
 // The whole tick (commands, bead, spring, limits, device step, trial tracking, rings) never
 // reaches operator new, through every movement, a pause, a resume and the end.
 TEST(Session, TicksAllocateNothing) {
