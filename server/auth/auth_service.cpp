@@ -18,6 +18,11 @@ Error throttled(int retry_after_s) {
                "too many failed logins; try again in " + std::to_string(retry_after_s) + " s", ""};
 }
 
+std::string code_lifetime_text(std::chrono::seconds ttl) {
+  const auto s = ttl.count();
+  return s % 60 == 0 ? std::to_string(s / 60) + " minutes" : std::to_string(s) + " s";
+}
+
 Principal principal_of(const db::UserRecord& user) {
   return Principal{user.username, user.role, user.id, ""};
 }
@@ -69,7 +74,11 @@ AuthService::AuthService(AuthConfig config, db::AccountStore store,
       store_(std::move(store)),
       idle_verifiers_(std::move(verifiers)),
       audit_(std::move(audit)),
-      token_cache_(config_.token_cache_ttl) {}
+      token_cache_(config_.token_cache_ttl),
+      displays_(config_.displays),
+      display_code_throttle_(LoginThrottleConfig{
+          config_.throttle.window, config_.throttle.max_failures_per_address,
+          config_.throttle.max_failures_per_address, config_.throttle.max_tracked_keys}) {}
 
 AuthService::~AuthService() = default;
 
@@ -140,6 +149,13 @@ Status AuthService::logout(const std::string& token, const Principal& who,
 }
 
 Result<Principal> AuthService::authenticate(const std::string& token) {
+  if (DisplayRegistry::is_display_token(token)) {
+    if (auto display = displays_.authenticate(token)) return display_principal(*display);
+    return Error{engine::ErrorCode::unauthorized,
+                 "this patient screen's token is unknown, revoked or expired, or its session has "
+                 "ended: ask the therapist for a new code",
+                 ""};
+  }
   const auto now = TokenCache::Clock::now();
   if (auto known = token_cache_.find(token, now)) return *known;
   const auto generation = token_cache_.generation();
@@ -159,6 +175,10 @@ Result<Principal> AuthService::authenticate(const std::string& token) {
 
 std::optional<Principal> AuthService::authenticate_from_memory(const std::string& token,
                                                                Authenticator::Recency recency) {
+  if (DisplayRegistry::is_display_token(token)) {
+    if (auto display = displays_.authenticate(token)) return display_principal(*display);
+    return std::nullopt;  // authenticate() refuses it
+  }
   const auto now = TokenCache::Clock::now();
   if (recency == Authenticator::Recency::current) return token_cache_.find(token, now);
   return token_cache_.find_recent(token, now, std::chrono::seconds(config_.tokens.idle_s));
@@ -222,6 +242,37 @@ Status AuthService::disable_user(const std::string& username) {
   token_cache_.forget_user(username);
   if (disabled && on_revoked_) on_revoked_(username, "");
   return disabled;
+}
+
+Result<ExchangedDisplay> AuthService::exchange_display_code(
+    const std::string& code, const std::string& remote_address,
+    const std::function<bool(std::int64_t session_id)>& session_open, int& retry_after_s) {
+  const std::string& key = remote_address;  // both of the throttle's keys: per address only
+  retry_after_s = display_code_throttle_.begin_attempt(key, key);
+  if (retry_after_s > 0) {
+    audit(std::nullopt, "display_exchange_failed", "/api/displays/exchange", remote_address, 429);
+    return Error{engine::ErrorCode::too_many_requests,
+                 "too many wrong codes; try again in " + std::to_string(retry_after_s) + " s", ""};
+  }
+  auto exchanged = displays_.exchange(code);
+  if (exchanged && session_open && !session_open(exchanged->session_id)) {
+    displays_.end_session(exchanged->session_id);
+    exchanged.reset();
+  }
+  display_code_throttle_.finish_attempt(key, key, !exchanged);
+  if (!exchanged) {
+    audit(std::nullopt, "display_exchange_failed", "/api/displays/exchange", remote_address, 404);
+    return Error{engine::ErrorCode::not_found,
+                 "no patient screen has this code (a code is good once, for " +
+                     code_lifetime_text(config_.displays.code_ttl) +
+                     "): ask the therapist for a new one",
+                 "code"};
+  }
+  audit(display_principal(DisplayIdentity{exchanged->id, exchanged->session_id}),
+        "display_exchange",
+        "/api/sessions/" + std::to_string(exchanged->session_id) + "/displays/" + exchanged->id,
+        remote_address, 200);
+  return std::move(*exchanged);
 }
 
 void AuthService::audit(const std::optional<Principal>& who, const std::string& action,

@@ -17,6 +17,7 @@
 #include "db/accounts.hpp"
 #include "engine/core/result.hpp"
 #include "server/auth/audit_writer.hpp"
+#include "server/auth/display_registry.hpp"
 #include "server/auth/login_throttle.hpp"
 #include "server/auth/token_cache.hpp"
 #include "server/http/authenticator.hpp"
@@ -33,6 +34,9 @@ struct AuthConfig {
   // A token checked valid is accepted again for this long without a database read
   // (server/auth/token_cache.hpp); 0: every request reads the database.
   std::chrono::milliseconds token_cache_ttl{1000};
+  // Patient screens (server/auth/display_registry.hpp). Their codes' guesses are throttled per
+  // remote address with `throttle`'s window and max_failures_per_address.
+  DisplayConfig displays;
 };
 
 struct LoginGrant {
@@ -54,11 +58,13 @@ class AuthService {
   engine::Status logout(const std::string& token, const Principal& who,
                         const std::string& remote_address);
   // The token's user; "unauthorized" when the token is unknown, expired, revoked or its user
-  // disabled.
+  // disabled. A display token (DisplayRegistry::is_display_token) is checked in the display
+  // registry only: its patient screen (display_principal) while the display is usable.
   engine::Result<Principal> authenticate(const std::string& token);
   // The token's user as remembered from an earlier check in this process (server/auth/token_cache):
   // within the cache's ttl for `current`, within the token idle time for `for_stopping`;
-  // nullopt when only the database can tell. Never touches the database.
+  // nullopt when only the database can tell. Never touches the database. A usable display
+  // token's patient screen is always known from memory.
   std::optional<Principal> authenticate_from_memory(const std::string& token,
                                                     Authenticator::Recency recency);
   // Changes the caller's own password after checking the current one (like a login: throttled,
@@ -83,6 +89,21 @@ class AuthService {
 
   const db::TokenPolicy& token_policy() const { return config_.tokens; }
 
+  // The patient screens of this process (server/auth/display_registry.hpp).
+  DisplayRegistry& displays() { return displays_; }
+  // A display's code exchanged for a token of its own (DisplayRegistry::exchange), checked
+  // like a login against guessing: the failures of a remote address count (LoginThrottle, the
+  // address as both keys) and once max_failures_per_address of them fall within the window,
+  // "too_many_requests" with `retry_after_s` without looking at the code. An unknown, used or
+  // expired code is "not_found" (field code), one answer for all three; so is a display whose
+  // session has ended: `session_open(session_id)` says whether it has not (false: the
+  // session's displays end). Audited as "display_exchange" (resource
+  // /api/sessions/<id>/displays/<display id>, by "display:<display id>") or
+  // "display_exchange_failed" (resource /api/displays/exchange).
+  engine::Result<ExchangedDisplay> exchange_display_code(
+      const std::string& code, const std::string& remote_address,
+      const std::function<bool(std::int64_t session_id)>& session_open, int& retry_after_s);
+
   // Told after tokens are revoked: (user, token_id) after a logout, (user, "") when every token
   // of the user goes (a password change, disabling). Set before the server starts.
   using RevocationListener = std::function<void(const std::string& user, const std::string& id)>;
@@ -105,6 +126,8 @@ class AuthService {
   std::unique_ptr<AuditWriter> audit_;
   TokenCache token_cache_;
   RevocationListener on_revoked_;
+  DisplayRegistry displays_;
+  LoginThrottle display_code_throttle_;
 };
 
 // The CSRF token that goes with a login token: hex SHA-256 of a fixed label and the token.

@@ -3,6 +3,7 @@
 #include <sodium.h>
 
 #include <boost/beast/core/string.hpp>
+#include <initializer_list>
 
 namespace bead::server {
 
@@ -43,6 +44,21 @@ std::optional<std::string> cookie_value(const Request& request, std::string_view
   return std::nullopt;
 }
 
+bool is_display_endpoint(std::string_view target) {
+  const std::string_view path = target.substr(0, target.find('?'));
+  // "/api/sessions/<id>/display" or "/ws/sessions/<id>/patient", <id> one segment.
+  const auto one_segment_between = [&](std::string_view prefix, std::string_view suffix) {
+    if (path.size() <= prefix.size() + suffix.size()) return false;
+    if (path.substr(0, prefix.size()) != prefix) return false;
+    if (path.substr(path.size() - suffix.size()) != suffix) return false;
+    const std::string_view id =
+        path.substr(prefix.size(), path.size() - prefix.size() - suffix.size());
+    return id.find('/') == std::string_view::npos;
+  };
+  return one_segment_between("/api/sessions/", "/display") ||
+         one_segment_between("/ws/sessions/", "/patient");
+}
+
 Result<std::optional<PresentedToken>> presented_token(const Request& request) {
   const auto header = request.find(http::field::authorization);
   if (header != request.end()) {
@@ -56,8 +72,12 @@ Result<std::optional<PresentedToken>> presented_token(const Request& request) {
     return std::optional<PresentedToken>{
         PresentedToken{std::string(trim(value.substr(kScheme.size()))), false}};
   }
-  if (auto cookie = cookie_value(request, kTokenCookie))
-    return std::optional<PresentedToken>{PresentedToken{std::move(*cookie), true}};
+  const bool display_first = is_display_endpoint(request.target());
+  for (const std::string_view name : {display_first ? kDisplayCookie : kTokenCookie,
+                                      display_first ? kTokenCookie : kDisplayCookie}) {
+    if (auto cookie = cookie_value(request, name))
+      return std::optional<PresentedToken>{PresentedToken{std::move(*cookie), true}};
+  }
   return std::optional<PresentedToken>{};
 }
 
@@ -90,7 +110,9 @@ Result<Principal> TokenAuthenticator::check(const Request& request, Lookup looku
   auto principal = lookup((*presented)->token);
   if (!principal) return principal.error();
   principal->token_id = token_id_for((*presented)->token);
-  if ((*presented)->from_cookie && !safe_method(request.method())) {
+  // A patient screen changes nothing over HTTP (the access policy): no CSRF token to check.
+  if ((*presented)->from_cookie && !safe_method(request.method()) &&
+      principal->display_id.empty()) {
     const auto csrf = request.find(kCsrfHeader);
     if (csrf == request.end() ||
         !equal_secrets(trim(csrf->value()), csrf_token_for((*presented)->token))) {

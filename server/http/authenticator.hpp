@@ -15,10 +15,14 @@
 namespace bead::server {
 
 struct Principal {
-  std::string user;          // the username
-  std::string role;          // "admin" | "therapist"
-  std::int64_t user_id = 0;  // users.id; 0 for no stored user
+  std::string user;          // the username; "display:<display id>" for a patient screen
+  std::string role;          // "admin" | "therapist" | "display" (a patient screen)
+  std::int64_t user_id = 0;  // users.id; 0 for no stored user (a patient screen)
   std::string token_id;      // names the login token (not the secret); "" when none
+  // A patient screen (server/auth/display_registry.hpp): the one session it may show, and the
+  // display's id. 0 and "" for every other principal.
+  std::int64_t display_session_id = 0;
+  std::string display_id{};
 };
 
 class Authenticator {
