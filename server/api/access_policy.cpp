@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/therapy/session_state.hpp"
 #include "server/api/route_helpers.hpp"
 
 namespace bead::server {
@@ -24,11 +25,18 @@ Reply forbidden() {
                         "this needs the admin role");
 }
 
-// The rule decided from memory when it can be (a live session's owner, a role), nullopt when
-// only the database can tell.
-std::optional<engine::Status> check_from_memory(RouteAccess access, Services& services,
-                                                const RequestContext& c) {
+// The rule decided from memory when it can be (a live session's owner, a role, a patient
+// screen), nullopt when only the database can tell. `display_view`: the route is GET
+// kDisplayViewPattern.
+std::optional<engine::Status> check_from_memory(RouteAccess access, bool display_view,
+                                                Services& services, const RequestContext& c) {
   const Principal& who = *c.principal;
+  if (!who.display_id.empty()) {
+    if (!display_view) return engine::Status{not_for_display()};
+    auto id = id_param(c);
+    if (!id || *id != who.display_session_id) return engine::Status{not_for_display()};
+    return engine::Status{engine::Ok{}};
+  }
   switch (access) {
     case RouteAccess::open:
     case RouteAccess::any_user:
@@ -49,8 +57,9 @@ std::optional<engine::Status> check_from_memory(RouteAccess access, Services& se
   return engine::Status{engine::Ok{}};
 }
 
-engine::Status check(RouteAccess access, Services& services, const RequestContext& c) {
-  if (auto known = check_from_memory(access, services, c)) return *known;
+engine::Status check(RouteAccess access, bool display_view, Services& services,
+                     const RequestContext& c) {
+  if (auto known = check_from_memory(access, display_view, services, c)) return *known;
   auto id = id_param(c);
   if (!id) return id.error();
   return access == RouteAccess::patient
@@ -69,9 +78,42 @@ Reply completed(Reply reply, const RequestContext& c) {
 
 }  // namespace
 
+engine::Error not_for_display() {
+  return engine::Error{engine::ErrorCode::not_found,
+                       "not found: a patient screen's token reaches only GET "
+                       "/api/sessions/{id}/display and the WebSocket /ws/sessions/{id}/patient "
+                       "of its own session",
+                       ""};
+}
+
+bool session_has_ended(const nlohmann::json& session) {
+  const auto state = session.find("state");
+  if (state == session.end() || !state->is_string()) return false;
+  const auto parsed = engine::session_state_from_string(state->get<std::string>());
+  return parsed && engine::is_terminal(*parsed);
+}
+
+engine::Status check_live_socket(LiveSocket socket, SessionService& sessions,
+                                 DisplayRegistry* displays, const Principal& who,
+                                 std::int64_t session_id) {
+  if (who.display_id.empty()) return sessions.check_session_access(session_id, who);
+  if (socket != LiveSocket::patient || who.display_session_id != session_id)
+    return not_for_display();
+  auto session = sessions.get_session(session_id);
+  if (!session) return session.error();
+  if (session_has_ended(*session)) {
+    if (displays != nullptr) displays->end_session(session_id);
+    return engine::Error{engine::ErrorCode::unauthorized,
+                         "session " + std::to_string(session_id) +
+                             " has ended: this patient screen's token no longer works",
+                         ""};
+  }
+  return engine::Ok{};
+}
+
 RouteAccess access_for(std::string_view pattern) {
   if (!under(pattern, "/api")) return RouteAccess::open;
-  if (pattern == "/api/auth/login") return RouteAccess::open;
+  if (pattern == "/api/auth/login" || pattern == kDisplayExchangePattern) return RouteAccess::open;
   if (starts_with(pattern, "/api/patients/{id}")) return RouteAccess::patient;
   if (starts_with(pattern, "/api/sessions/{id}")) return RouteAccess::session;
   if (under(pattern, "/api/users") || under(pattern, "/api/audit")) return RouteAccess::admin;
@@ -83,6 +125,7 @@ void guard_api_routes(Router& router, Services& services, AuthService* auth) {
       [&services, auth](const std::string& pattern, http::verb verb, Handler inner) -> Handler {
         const RouteAccess access = access_for(pattern);
         if (access == RouteAccess::open) return inner;
+        const bool display_view = verb == http::verb::get && pattern == kDisplayViewPattern;
         const bool audited = access != RouteAccess::any_user || under(pattern, "/api/patients") ||
                              under(pattern, "/api/sessions");
         const std::string action = std::string(http::to_string(verb)) + " " + pattern;
@@ -114,13 +157,14 @@ void guard_api_routes(Router& router, Services& services, AuthService* auth) {
             return done;
           });
         };
-        return [&services, access, decided](const RequestContext& c) -> Reply {
+        return [&services, access, display_view, decided](const RequestContext& c) -> Reply {
           if (!c.principal)
             return error_response(http::status::unauthorized, engine::ErrorCode::unauthorized,
                                   "authentication required");
-          if (auto known = check_from_memory(access, services, c)) return decided(*known, c);
-          return Reply::defer([&services, access, decided](const RequestContext& r) {
-            return completed(decided(check(access, services, r), r), r);
+          if (auto known = check_from_memory(access, display_view, services, c))
+            return decided(*known, c);
+          return Reply::defer([&services, access, display_view, decided](const RequestContext& r) {
+            return completed(decided(check(access, display_view, services, r), r), r);
           });
         };
       });

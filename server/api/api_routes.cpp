@@ -12,6 +12,7 @@
 #include "server/api/route_helpers.hpp"
 #include "server/api/session_continuation.hpp"
 #include "server/api/stored_records.hpp"
+#include "server/auth/token_authenticator.hpp"
 #include "server/http/internal_error.hpp"
 #include "server/http/own_host.hpp"
 #include "server/http/request_id.hpp"
@@ -143,7 +144,8 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     }
     auto id = id_param(c);
     if (!id) return refuse(error_reply(id.error()));
-    if (auto allowed = service.check_session_access(*id, *c.principal); !allowed)
+    if (auto allowed = check_live_socket(LiveSocket::session, service, nullptr, *c.principal, *id);
+        !allowed)
       return refuse(error_reply(allowed.error()));
     if (!views->reserve(c.principal->user, config.max_websockets_per_user)) {
       Response busy =
@@ -208,6 +210,151 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
     views->remove(*connection);
   };
   router.add_websocket("/ws/sessions/{id}", std::move(ws));
+}
+
+// Patient screens (docs/api.md "Patient screens"): made, listed and revoked by the therapist
+// under /api/sessions/{id}/displays (the session rule of the access policy, audited there), the
+// code exchanged at POST /api/displays/exchange (public, throttled and audited by AuthService),
+// and what the patient page shows at GET /api/sessions/{id}/display.
+std::string display_socket_path(std::int64_t session_id) {
+  return "/ws/sessions/" + std::to_string(session_id) + "/patient";
+}
+
+// The first word of a patient's display name: all the patient page says of the patient.
+std::string display_first_name(const json& patient) {
+  const std::string name = patient.value("display_name", std::string());
+  const auto blank = [](char ch) { return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r'; };
+  auto first = std::find_if_not(name.begin(), name.end(), blank);
+  return std::string(first, std::find_if(first, name.end(), blank));
+}
+
+json display_listing_json(const DisplayListing& d) {
+  return {{"id", d.id},
+          {"created_at", d.created_at},
+          {"expires_at", d.expires_at},
+          {"active", d.active},
+          {"revoked", d.revoked},
+          {"code_used", d.code_used},
+          {"connected", d.connected}};
+}
+
+std::string display_cookie_header(const std::string& token, std::int64_t max_age_s, bool secure) {
+  return std::string(kDisplayCookie) + "=" + token +
+         "; Path=/; Max-Age=" + std::to_string(max_age_s) + "; HttpOnly; SameSite=Strict" +
+         (secure ? "; Secure" : "");
+}
+
+void add_display_routes(Router& router, Services& services, AuthService& auth,
+                        const AuthRoutesConfig& cookies) {
+  DisplayRegistry& displays = auth.displays();
+  router.add(http::verb::post, "/api/sessions/{id}/displays",
+             with_id([&services, &displays](const RequestContext&, std::int64_t id) -> Reply {
+               auto session = services.sessions->get_session(id);
+               if (!session) return error_reply(session.error());
+               if (session_has_ended(*session)) {
+                 displays.end_session(id);
+                 return error_reply(Error{engine::ErrorCode::conflict,
+                                          "session " + std::to_string(id) + " has ended (" +
+                                              session->value("state", std::string()) +
+                                              "): a patient screen is for a session that has not",
+                                          ""});
+               }
+               auto issued = displays.issue(id);
+               if (!issued) return error_reply(issued.error());
+               return json_response(http::status::created,
+                                    {{"id", issued->id},
+                                     {"session_id", id},
+                                     {"token", issued->token},
+                                     {"code", issued->code},
+                                     {"code_expires_at", issued->code_expires_at},
+                                     {"url", "/patient?code=" + issued->code},
+                                     {"websocket", display_socket_path(id)},
+                                     {"created_at", issued->created_at},
+                                     {"expires_at", issued->expires_at}});
+             }));
+  router.add(http::verb::get, "/api/sessions/{id}/displays",
+             with_id([&displays](const RequestContext&, std::int64_t id) -> Reply {
+               json list = json::array();
+               for (const auto& d : displays.list(id)) list.push_back(display_listing_json(d));
+               return json_response(http::status::ok, {{"displays", list}});
+             }));
+  router.add(http::verb::delete_, "/api/sessions/{id}/displays/{display_id}",
+             with_id([&displays](const RequestContext& c, std::int64_t id) -> Reply {
+               auto revoked = displays.revoke(id, c.params.path_param("display_id"));
+               if (!revoked) return error_reply(revoked.error());
+               return json_response(http::status::ok, {{"id", revoked->id}, {"revoked", true}});
+             }));
+  router.add(
+      http::verb::get, "/api/sessions/{id}/display",
+      with_id([&services, &displays](const RequestContext& c, std::int64_t id) -> Reply {
+        auto session = services.sessions->get_session(id);
+        if (!session) return error_reply(session.error());
+        if (!c.principal->display_id.empty() && session_has_ended(*session)) {
+          displays.end_session(id);
+          Response ended = error_reply(Error{engine::ErrorCode::unauthorized,
+                                             "session " + std::to_string(id) +
+                                                 " has ended: this patient screen's token no "
+                                                 "longer works",
+                                             ""});
+          ended.set(http::field::www_authenticate, "Bearer");
+          return ended;
+        }
+        auto patient = services.patients.get_patient(session->value("patient_id", std::int64_t{0}));
+        if (!patient) return error_reply(patient.error());
+        Response res = json_response(
+            http::status::ok, {{"session_id", id},
+                               {"state", session->value("state", std::string())},
+                               {"first_name", display_first_name(*patient)},
+                               {"affected_side", patient->value("affected_side", std::string())},
+                               {"plan", session->value("plan", json::object())},
+                               {"trials_total", session->value("trials_total", 0)},
+                               {"websocket", display_socket_path(id)}});
+        res.set(http::field::cache_control, "no-store");
+        return res;
+      }));
+  router.add_public(
+      http::verb::post, "/api/displays/exchange",
+      [&services, &auth, secure = cookies.secure_cookie](const RequestContext& c) -> Reply {
+        auto body = body_json(c);
+        if (!body) return error_reply(body.error());
+        JsonReader r(*body, "");
+        r.only({"code"});
+        const std::string code = r.string("code", std::nullopt, 64);
+        if (!r.ok()) return error_reply(*r.error());
+        if (!DisplayRegistry::is_code_text(code))
+          return error_reply(Error{engine::ErrorCode::invalid_field,
+                                   "code must be " + std::to_string(kDisplayCodeLength) +
+                                       " characters of " + std::string(kDisplayCodeAlphabet),
+                                   "code"});
+        json patient;
+        const auto session_open = [&services, &patient](std::int64_t session_id) {
+          auto session = services.sessions->get_session(session_id);
+          if (!session || session_has_ended(*session)) return false;
+          auto found = services.patients.get_patient(session->value("patient_id", std::int64_t{0}));
+          if (!found) return false;
+          patient = std::move(*found);
+          return true;
+        };
+        int retry_after_s = 0;
+        auto exchanged =
+            auth.exchange_display_code(code, c.remote_address, session_open, retry_after_s);
+        if (!exchanged) {
+          Response refused = error_reply(exchanged.error());
+          if (exchanged.error().code == engine::ErrorCode::too_many_requests)
+            refused.set(http::field::retry_after, std::to_string(retry_after_s));
+          return refused;
+        }
+        Response res = json_response(http::status::ok,
+                                     {{"session_id", exchanged->session_id},
+                                      {"display_id", exchanged->id},
+                                      {"websocket", display_socket_path(exchanged->session_id)},
+                                      {"expires_at", exchanged->expires_at},
+                                      {"first_name", display_first_name(patient)}});
+        res.set(http::field::set_cookie,
+                display_cookie_header(exchanged->token, exchanged->max_age_s, secure));
+        res.set(http::field::cache_control, "no-store");
+        return res;
+      });
 }
 
 }  // namespace
@@ -357,6 +504,8 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
   add_export_routes(router, services, config.report_limits);
   add_websocket(router, *services.sessions, config);
   if (config.auth != nullptr) add_auth_routes(router, *config.auth, config.auth_routes);
+  if (config.auth != nullptr)
+    add_display_routes(router, services, *config.auth, config.auth_routes);
   guard_api_routes(router, services, config.auth);
 }
 

@@ -159,7 +159,8 @@ describe('docs/openapi.json: what the switched-off lint rules would check', () =
       if (security.length === 0) open.push(`${method.toUpperCase()} ${p}`);
       else assert.ok(op.responses['401'], `${method.toUpperCase()} ${p} needs a login: it answers 401`);
     }
-    // docs/api.md "Errors": every /api route but the login needs a token; /healthz and /metrics none.
-    assert.deepEqual(open.sort(), ['GET /healthz', 'GET /metrics', 'POST /api/auth/login']);
+    // docs/api.md "Errors": every /api route but the login and a patient screen's code exchange
+    // needs a token; /healthz and /metrics none.
+    assert.deepEqual(open.sort(), ['GET /healthz', 'GET /metrics', 'POST /api/auth/login', 'POST /api/displays/exchange']);
   });
 });

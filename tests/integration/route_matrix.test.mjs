@@ -251,6 +251,42 @@ export const ROUTES = [
   { method: 'GET', path: '/api/sessions/{id}/export', query: '?format=json', params: { id: 'session' }, expect: owned(200) },
   { method: 'GET', path: '/api/sessions/{id}/report', query: '?format=html', params: { id: 'session' }, expect: owned(200) },
 
+  // Patient screens: a fresh session (created) per cell where a display is made, so that no
+  // cell meets the limit of four; the view of the shared (completed) session is readable by who
+  // may see it. The code's exchange is public, like the login.
+  {
+    method: 'POST', path: '/api/sessions/{id}/displays',
+    setup: async (fx) => ({ params: { id: (await fx.sessionIn('created')).id } }),
+    expect: owned(201),
+  },
+  { method: 'GET', path: '/api/sessions/{id}/displays', params: { id: 'session' }, expect: owned(200) },
+  {
+    method: 'DELETE', path: '/api/sessions/{id}/displays/{display_id}',
+    setup: async (fx) => {
+      const s = await fx.sessionIn('created');
+      const d = expectJson(await fx.own.post(`/api/sessions/${s.id}/displays`), 201, 'POST display');
+      return { params: { id: s.id, display_id: d.id } };
+    },
+    check: async (fx, col, ctx, status) => {
+      const list = expectJson(await fx.admin.get(`/api/sessions/${ctx.params.id}/displays`), 200, 'GET displays').displays;
+      const revoked = list.find((d) => d.id === ctx.params.display_id)?.revoked;
+      if (status === 200 && !revoked) return 'answered 200 but the display is not revoked';
+      if (status !== 200 && revoked) return `refused with ${status} but the display was revoked`;
+      return undefined;
+    },
+    expect: owned(200),
+  },
+  { method: 'GET', path: '/api/sessions/{id}/display', params: { id: 'session' }, expect: owned(200) },
+  {
+    method: 'POST', path: '/api/displays/exchange',
+    setup: async (fx) => {
+      const s = await fx.sessionIn('created');
+      return { code: expectJson(await fx.own.post(`/api/sessions/${s.id}/displays`), 201, 'POST display').code };
+    },
+    body: (fx, col, ctx) => ({ code: ctx.code }),
+    expect: everyone(200),
+  },
+
   // WebSocket: the upgrade refused (401/404) or accepted (101).
   { method: 'WS', path: '/ws/sessions/{id}', params: { id: 'session' }, expect: { none: 401, expired: 401, other: 404, own: 101, admin: 101 } },
 ];
