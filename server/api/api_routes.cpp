@@ -9,12 +9,13 @@
 #include "server/api/access_policy.hpp"
 #include "server/api/export_routes.hpp"
 #include "server/api/healthy_reference.hpp"
+#include "server/api/patient_socket.hpp"
 #include "server/api/route_helpers.hpp"
 #include "server/api/session_continuation.hpp"
 #include "server/api/stored_records.hpp"
+#include "server/api/websocket_support.hpp"
 #include "server/auth/token_authenticator.hpp"
 #include "server/http/internal_error.hpp"
-#include "server/http/own_host.hpp"
 #include "server/http/request_id.hpp"
 #include "server/json/json_reader.hpp"
 #include "server/json/openapi_document.hpp"
@@ -54,15 +55,6 @@ void add_command(Router& router, SessionService& service, engine::SessionCommand
              makes_safer(command) ? RouteThread::io : RouteThread::pool);
 }
 
-// Runs `work` on the pool when there is one, else here; false when the pool is full.
-bool run_blocking(WorkPool* pool, std::function<void()> work) {
-  if (pool == nullptr) {
-    work();
-    return true;
-  }
-  return pool->try_post(std::move(work));
-}
-
 json command_result(const std::string& name, const std::optional<engine::Error>& error) {
   json result = {{"type", "command_result"}, {"command", name}, {"ok", !error}};
   if (!error) return result;
@@ -99,22 +91,6 @@ Result<json> trajectory_preview(const json& body) {
       engine::SampleTimes::make(trajectory->duration_s(), rate_hz, "rate_hz", kMaxPreviewSamples);
   if (!times) return times.error();
   return trajectory_preview_json(*trajectory, *times);
-}
-
-bool origin_allowed(const Request& request, const ApiRoutesConfig& config) {
-  const auto origin = request.find(http::field::origin);
-  if (origin == request.end()) return true;
-  const std::string_view value = origin->value();
-  const auto& allowed = config.allowed_origins;
-  if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return true;
-  const auto host = request.find(http::field::host);
-  if (host == request.end()) return false;
-  // The server's own origin, as long as the Host is a name of this server's.
-  std::vector<std::string> names = config.public_hosts;
-  for (const auto& o : allowed) names.push_back(origin_host(o));
-  if (!host_is_ours(host->value(), names)) return false;
-  const std::string own(host->value());
-  return value == "http://" + own || value == "https://" + own;
 }
 
 void add_websocket(Router& router, SessionService& service, const ApiRoutesConfig& config) {
@@ -503,6 +479,7 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
              }));
   add_export_routes(router, services, config.report_limits);
   add_websocket(router, *services.sessions, config);
+  add_patient_websocket(router, *services.sessions, config);
   if (config.auth != nullptr) add_auth_routes(router, *config.auth, config.auth_routes);
   if (config.auth != nullptr)
     add_display_routes(router, services, *config.auth, config.auth_routes);

@@ -312,6 +312,12 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
   auto model =
       patient_model_from_json(body.value("patient_model", json::object()), "patient_model");
   if (!model) return model.error();
+  if (model->kind == engine::PatientKind::human && pacing != "realtime") {
+    return Error{engine::ErrorCode::invalid_field,
+                 "a person at a patient screen moves in real time: a session whose patient_model "
+                 "has \"kind\": \"human\" needs \"pacing\": \"realtime\"",
+                 "pacing"};
+  }
   n.patient_model_json = dump_json(patient_model_to_json(*model));
   n.pacing = pacing;
   if (actor.user_id > 0) n.created_by = actor.user_id;

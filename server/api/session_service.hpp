@@ -96,6 +96,10 @@ class SessionService {
   // a list shows it, with the live figures of a live one.
   engine::Result<nlohmann::json> set_notes(std::int64_t id, const nlohmann::json& body);
 
+  // The session on a control worker (started, not yet gone), or null. Takes the live map's
+  // lock briefly, never the database's.
+  std::shared_ptr<engine::Session> live_session(std::int64_t id) { return live(id); }
+
   // From memory, never waits (an io thread answers /healthz).
   ServiceHealth health() const;
   // For GET /metrics (server/api/service_metrics.cpp). Any thread.

@@ -11,7 +11,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::size_t kMaxNotesCharacters = 500;
+constexpr std::size_t kMaxScoreNotesCharacters = 500;
 
 std::vector<std::string_view> scale_ids() {
   std::vector<std::string_view> ids;
@@ -75,7 +75,7 @@ engine::Result<db::NewClinicalScore> clinical_score_from_json(const json& body) 
   db::NewClinicalScore n;
   n.scale = r.one_of("scale", std::nullopt, scale_ids());
   n.assessed_on = r.date("assessed_on", std::nullopt);
-  n.notes = r.string("notes", "", kMaxNotesCharacters);
+  n.notes = r.string("notes", "", kMaxScoreNotesCharacters);
   if (!r.ok()) return *r.error();
   const ClinicalScale& scale = *find_clinical_scale(n.scale);
   const std::string named = std::string(scale.abbreviation);

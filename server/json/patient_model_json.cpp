@@ -49,10 +49,17 @@ void read_intent(JsonReader& parent, engine::IntentConfig& intent) {
 engine::Result<engine::PatientModel> patient_model_from_json(const nlohmann::json& j,
                                                              const std::string& path) {
   JsonReader r(j, path);
-  r.only({"strength", "seed", "weight_support", "tone_ns_per_m", "tremor", "reaction_time_s",
-          "fatigue_per_min", "intent"});
+  r.only({"kind", "strength", "seed", "weight_support", "tone_ns_per_m", "tremor",
+          "reaction_time_s", "fatigue_per_min", "intent", "input_cap_n"});
   engine::PatientModel m;
-  m.strength = r.number("strength", 0.0, 0.0, 1.0);
+  const bool human = r.one_of("kind", "simulated", {"simulated", "human"}) == "human";
+  if (human) m.kind = engine::PatientKind::human;
+  // A person's push is theirs in full unless an impairment is simulated on top of it.
+  m.strength = r.number("strength", human ? 1.0 : 0.0, 0.0, 1.0);
+  if (r.has("input_cap_n") && !human)
+    r.fail(r.field("input_cap_n"), engine::ErrorCode::unknown_field,
+           "is taken only with \"kind\": \"human\" (a person at a patient screen)");
+  m.input_cap_n = r.number("input_cap_n", 40.0, 1.0, 40.0);
   m.seed = static_cast<std::uint64_t>(r.integer("seed", 0, 0, (1LL << 53)));
   m.weight_support = r.number("weight_support", 1.0, 0.0, 1.0);
   m.tone_ns_per_m = r.number("tone_ns_per_m", 0.0, 0.0, 50.0);
@@ -76,6 +83,10 @@ nlohmann::json patient_model_to_json(const engine::PatientModel& m) {
       {"reaction_time_s", m.reaction_time_s},
       {"fatigue_per_min", m.fatigue_per_min}};
   if (m.intent.random || !m.intent.targets.empty()) j["intent"] = intent;
+  if (m.kind == engine::PatientKind::human) {
+    j["kind"] = "human";
+    j["input_cap_n"] = m.input_cap_n;
+  }
   return j;
 }
 

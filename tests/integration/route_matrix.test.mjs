@@ -289,6 +289,7 @@ export const ROUTES = [
 
   // WebSocket: the upgrade refused (401/404) or accepted (101).
   { method: 'WS', path: '/ws/sessions/{id}', params: { id: 'session' }, expect: { none: 401, expired: 401, other: 404, own: 101, admin: 101 } },
+  { method: 'WS', path: '/ws/sessions/{id}/patient', params: { id: 'session' }, expect: { none: 401, expired: 401, other: 404, own: 101, admin: 101 } },
 ];
 
 function compare(tableKeys, other, otherName) {

@@ -19,14 +19,20 @@ import { createRequire } from 'node:module';
 import path from 'node:path';
 
 const ID = 'https://bead.invalid/openapi.json';
-const WS_FRAMES = {
-  hello: 'WsHello',
-  telemetry: 'WsTelemetry',
-  state: 'WsState',
-  trial: 'WsTrial',
-  event: 'WsEvent',
-  command_result: 'WsCommandResult',
-};
+// The schema names of a WebSocket path's server frames by their `type`, from its
+// x-websocket.serverFrames (a oneOf of frame schemas, each with a `type` const).
+function wsFrames(doc, template) {
+  const name = (ref) => ref.split('/').pop();
+  const frames = {};
+  const union = doc.components.schemas[name(doc.paths[template]['x-websocket'].serverFrames.$ref)];
+  for (const alt of union.oneOf) {
+    const schema = name(alt.$ref);
+    // A frame schema that is itself a oneOf (a command's result, ok or not) has its type in each.
+    const shapes = doc.components.schemas[schema].oneOf ?? [doc.components.schemas[schema]];
+    for (const shape of shapes) frames[shape.properties.type.const] = schema;
+  }
+  return frames;
+}
 
 export const contractEnabled = !['off', '0', 'false'].includes((process.env.BEAD_CONTRACT ?? '').toLowerCase());
 
@@ -146,8 +152,11 @@ function schemaPointers(doc) {
     }
   }
   responses(pointer('components', 'responses'), doc.components.responses);
-  for (const name of Object.values(WS_FRAMES)) out.push(pointer('components', 'schemas', name));
-  return out;
+  for (const [template, item] of Object.entries(doc.paths)) {
+    if (!item['x-websocket']) continue;
+    for (const name of Object.values(wsFrames(doc, template))) out.push(pointer('components', 'schemas', name));
+  }
+  return [...new Set(out)];
 }
 
 function validator(ptr) {
@@ -268,10 +277,10 @@ export function checkWsFrame(pathname, data, { binary = false } = {}) {
     message = `${where}: no x-websocket for this path`;
   } else if (binary || data === null || typeof data !== 'object' || 'unparsed' in data) {
     message = `${where}: a frame that is not a JSON text frame: ${JSON.stringify(data).slice(0, 200)}`;
-  } else if (!WS_FRAMES[data.type]) {
-    message = `${where}: a frame of unknown type ${JSON.stringify(data.type)} (components.schemas.WsServerFrame): ${JSON.stringify(data).slice(0, 200)}`;
+  } else if (!wsFrames(doc, template)[data.type]) {
+    message = `${where}: a frame of unknown type ${JSON.stringify(data.type)} (its x-websocket.serverFrames): ${JSON.stringify(data).slice(0, 200)}`;
   } else {
-    const ptr = pointer('components', 'schemas', WS_FRAMES[data.type]);
+    const ptr = pointer('components', 'schemas', wsFrames(doc, template)[data.type]);
     const validate = validator(ptr);
     if (validate(data)) return undefined;
     message = `${where}: a "${data.type}" frame does not match ${ptr}: ${describeErrors(validate.errors)}`;

@@ -61,6 +61,34 @@ TEST(PatientModelJson, RejectionsNameTheField) {
   EXPECT_EQ(model_error(R"({"mass_kg": 3})").field, "patient_model.mass_kg");
 }
 
+TEST(PatientModelJson, AHumanPatientPushesInFullUnlessAnImpairmentIsSimulated) {
+  auto person = patient_model_from_json(json::parse(R"({"kind": "human"})"), "patient_model");
+  ASSERT_TRUE(person.ok()) << person.error().message;
+  EXPECT_EQ(person->kind, engine::PatientKind::human);
+  EXPECT_EQ(person->strength, 1.0);
+  EXPECT_EQ(person->input_cap_n, 40.0);
+  const json written = patient_model_to_json(*person);
+  EXPECT_EQ(written["kind"], "human");
+  auto again = patient_model_from_json(written, "patient_model");
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->kind, engine::PatientKind::human);
+
+  auto impaired =
+      patient_model_from_json(json::parse(R"({"kind": "human", "strength": 0.4, "input_cap_n": 20,
+                      "tremor": {"amplitude_n": 2, "frequency_hz": 5}})"),
+                              "patient_model");
+  ASSERT_TRUE(impaired.ok()) << impaired.error().message;
+  EXPECT_EQ(impaired->strength, 0.4);
+  EXPECT_EQ(impaired->input_cap_n, 20.0);
+
+  // A simulated patient's JSON stays as it was.
+  EXPECT_FALSE(patient_model_to_json(engine::PatientModel{}).contains("kind"));
+  EXPECT_EQ(model_error(R"({"kind": "robot"})").field, "patient_model.kind");
+  EXPECT_EQ(model_error(R"({"kind": "human", "input_cap_n": 41})").field,
+            "patient_model.input_cap_n");
+  EXPECT_EQ(model_error(R"({"input_cap_n": 20})").field, "patient_model.input_cap_n");
+}
+
 TEST(PatientModelJson, AHugeIntentEntryGivesAShortMessage) {
   const auto e = model_error(R"({"intent": [0, ")" + std::string(500'000, '7') + R"("]})");
   EXPECT_EQ(e.field, "patient_model.intent[1]");
