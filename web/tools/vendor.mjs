@@ -19,6 +19,9 @@ const files = [
   ['three/examples/jsm/controls/OrbitControls.js', 'three/OrbitControls.js'],
   ['three/LICENSE', 'three/LICENSE'],
   ['uplot/LICENSE', 'uPlot.LICENSE'],
+  // qrcode-generator's ES module build (MIT; its licence is in the file's header comment): the
+  // patient screen dialog draws the QR code of the screen's address with it, on the page.
+  ['qrcode-generator/dist/qrcode.mjs', 'qrcode-generator.esm.js'],
 ];
 
 mkdirSync(vendor, { recursive: true });
