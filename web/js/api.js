@@ -109,6 +109,12 @@ export const api = {
   trialPath: (id, index, rateHz = 100) => request('GET', `/api/sessions/${id}/trials/${index}/path?rate_hz=${rateHz}`),
   /** command: start | pause | resume | stop | estop (empty body) → the session. */
   command: (id, command) => request('POST', `/api/sessions/${id}/${command}`),
+  /** A patient screen for the session → {id, code, code_expires_at, url, created_at, expires_at, …} (201). */
+  createDisplay: (id) => request('POST', `/api/sessions/${id}/displays`),
+  /** The session's patient screens: [{id, created_at, expires_at, active, revoked, code_used, connected}]. */
+  displays: (id) => request('GET', `/api/sessions/${id}/displays`).then((r) => r.displays || []),
+  /** Ends (revokes) one of the session's patient screens → {id, revoked: true}. */
+  revokeDisplay: (id, displayId) => request('DELETE', `/api/sessions/${id}/displays/${encodeURIComponent(displayId)}`),
   telemetryCsvUrl: (id) => `/api/sessions/${id}/telemetry?format=csv`,
   /** format: json | csv; table (csv): telemetry | trials | events. */
   exportUrl: (id, format, table) => `/api/sessions/${id}/export?format=${format}${table ? `&table=${table}` : ''}`,

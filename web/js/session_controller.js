@@ -12,6 +12,7 @@ import { SessionNotes } from './session_notes.js';
 import { serverLink } from './server_link.js';
 import { loadPlanFields } from './plan_fields.js';
 import { pdfWithProgress } from './pdf_download.js';
+import { PatientScreenDialog } from './patient_screen_dialog.js';
 
 const TRAIL_S = 2.0;         // seconds of hand and bead trail
 const POLL_MS = 1000;        // REST polling of the session while the socket is down
@@ -39,6 +40,7 @@ export class SessionController {
     this.frames = 0; this.frameWindowStart = performance.now(); this.renderMsMax = 0;
     this.unreachable = false; // no answer from the server: the robot's state is unknown here
     this.fields = null; // the plan schema's labels of kinds and modes, once loaded (logged in)
+    this.patientScreen = new PatientScreenDialog({ onEstop: () => this.estop('button') });
     this.reset(null);
     serverLink.onChange((reachable) => this.onServerReachable(reachable));
 
@@ -89,6 +91,7 @@ export class SessionController {
     this.estopInFlight = false;
     this.finished = false;
     this.socket = null;
+    this.patientScreen.setSession(id, null);
     this.dirty = true; this.textDirty = true; this.trialsDirty = true;
     this.plot.reset();
     this.forcePlot.reset();
@@ -164,6 +167,7 @@ export class SessionController {
 
   setViewVisible(visible) {
     this.viewVisible = visible;
+    if (!visible) this.patientScreen.hide();
     if (visible && !this.scene3d && webglAvailable()) {
       this.scene3d = new Scene3D($('#live-3d'));
       if (this.preview) this.scene3d.setPlan(this.preview.movements);
@@ -342,6 +346,7 @@ export class SessionController {
     this.state = state;
     if (this.session) this.session.state = state;
     this.hooks.state = state;
+    this.patientScreen.setSession(this.id, state);
     this.textDirty = true;
     this.updateBar();
     if (TERMINAL_STATES.has(state) && !this.finished) this.finish();
