@@ -184,13 +184,16 @@ void add_patient_websocket(Router& router, SessionService& service, const ApiRou
     // A revoked display, or one whose session has ended, shows nothing more.
     displays->set_end_listener([screens](const std::string& display_id, std::int64_t) {
       for (const auto& connection : screens->of_display(display_id)) {
-        connection->send_text(
-            dump_json(error_frame(engine::ErrorCode::unauthorized,
-                                  "this patient screen has been ended by the therapist")));
+        connection->send_text(dump_json(error_frame(
+            engine::ErrorCode::unauthorized,
+            "this patient screen has ended: the therapist ended it, or the session ended")));
         connection->close();
       }
     });
   }
+  if (displays != nullptr)
+    service.set_end_listener(
+        [displays](std::int64_t session_id) { displays->end_session(session_id); });
   ws.on_open = [&service, screens, displays, pool = config.pool](
                    std::shared_ptr<WsConnection> connection, const RouteParams&) {
     const std::int64_t id = session_id_of(*connection);

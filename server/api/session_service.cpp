@@ -67,6 +67,10 @@ void SessionService::finish(std::int64_t id, std::shared_ptr<engine::Session> se
   // committed before reads of it stop waiting; while that fails (the disk full) the session
   // stays unsettled, so that replies go on showing its live state, and it is tried again.
   const bool queued = finisher_->try_post([this, id, session] {
+    {
+      std::lock_guard lock(end_listener_mutex_);
+      if (end_listener_) end_listener_(id);
+    }
     db::SessionStateUpdate update;
     update.end_t_s = session->t_s();
     update.active_s = session->active_s();
@@ -249,6 +253,11 @@ json SessionService::session_json(const db::SessionRecord& s) {
                  : stored_session_json(s, schedule_of(plans_.get(s.plan_id, s.plan_json)));
   overlay_if_live(j, s);
   return j;
+}
+
+void SessionService::set_end_listener(std::function<void(std::int64_t)> listener) {
+  std::lock_guard lock(end_listener_mutex_);
+  end_listener_ = std::move(listener);
 }
 
 Result<json> SessionService::set_notes(std::int64_t id, const json& body) {

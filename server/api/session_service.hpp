@@ -3,6 +3,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -96,6 +97,10 @@ class SessionService {
   // a list shows it, with the live figures of a live one.
   engine::Result<nlohmann::json> set_notes(std::int64_t id, const nlohmann::json& body);
 
+  // Told (on the finisher thread) when a session has ended, its final row being written: the
+  // patient screens of the session end (server/api/patient_socket). Replaces the one before.
+  void set_end_listener(std::function<void(std::int64_t session_id)> listener);
+
   // The session on a control worker (started, not yet gone), or null. Takes the live map's
   // lock briefly, never the database's.
   std::shared_ptr<engine::Session> live_session(std::int64_t id) { return live(id); }
@@ -165,6 +170,8 @@ class SessionService {
   // An ended session's final row and its settling, off the pump (the store may wait for its
   // lock for seconds; the pump must go on draining the other sessions).
   void finish(std::int64_t id, std::shared_ptr<engine::Session> session);
+  std::mutex end_listener_mutex_;
+  std::function<void(std::int64_t)> end_listener_;
   std::unique_ptr<WorkPool> finisher_;
 
   // The storage watchdog: every 100 ms, telemetry uncommitted for longer than

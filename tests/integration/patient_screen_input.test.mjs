@@ -168,6 +168,11 @@ test('a simulated patient takes no input, and a person needs realtime pacing', a
   ws.send({ type: 'input', seq: 0, force_n: [0, 5, 0] });
   const refused = await ws.waitFor((d) => d.type === 'error', { what: 'input refused for a simulated patient' });
   assert.equal(refused.data.field, 'patient_model.kind');
-  await ws.close();
+  // The session's end ends its screens: the socket is told and closed, the display listed as ended.
   await command(server, simulated.id, 'stop');
+  const ended = await ws.waitFor((d) => d.type === 'error' && d.code === 'unauthorized', { what: 'the screen told the session ended', timeoutMs: 5000 });
+  assert.match(ended.data.message, /ended/);
+  await ws.closed;
+  const list = expectJson(await server.get(`/api/sessions/${simulated.id}/displays`), 200, 'GET displays').displays;
+  assert.ok(list.length > 0 && list.every((d) => !d.active), `every display of an ended session is ended: ${JSON.stringify(list)}`);
 });
