@@ -19,8 +19,10 @@ namespace {
 
 // The dashboard's own files, relative to the web root: a file, or a directory served with
 // everything under it. The rest of web/ (node_modules/, package*.json, README.md, tools/) is
-// for building and testing the dashboard, not for browsers.
-constexpr std::array<std::string_view, 4> kServedEntries{"index.html", "css", "js", "vendor"};
+// for building and testing the dashboard, not for browsers. patient.html is the patient's
+// screen, served at /patient.
+constexpr std::array<std::string_view, 5> kServedEntries{"index.html", "patient.html", "css", "js",
+                                                         "vendor"};
 
 constexpr std::uintmax_t kMaxBytes = 64 * 1024 * 1024;
 
@@ -191,6 +193,7 @@ Response StaticFiles::serve(const Request& request) const {
 
   auto file = files_.find(key.empty() ? "index.html" : key);
   if (file == files_.end() && !key.empty()) file = files_.find(key + "/index.html");
+  if (file == files_.end() && key == "patient") file = files_.find("patient.html");
   if (file == files_.end()) return not_found();
 
   Response res = text_response(http::status::ok, file->second.body, file->second.type);

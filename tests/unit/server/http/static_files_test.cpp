@@ -88,6 +88,34 @@ TEST_F(StaticFilesTest, HtmlCarriesThePolicyOfItsInlineScripts) {
   EXPECT_EQ(get("/vendor/lib/")["Content-Security-Policy"], page_policy("<p>lib</p>"));
 }
 
+TEST_F(StaticFilesTest, ThePatientScreenIsServedAtPatientWithThePolicyOfItsOwnScripts) {
+  const std::string page =
+      "<!doctype html><script type=\"importmap\">{\"imports\": {\"three\": \"/t.js\"}}</script>"
+      "<script type=\"module\" src=\"/js/app.mjs\"></script>";
+  write(root_ / "patient.html", page);
+  for (const char* target : {"/patient", "/patient?code=ABC234", "/patient/", "/patient.html"}) {
+    const auto res = get(target);
+    EXPECT_EQ(res.result(), http::status::ok) << target;
+    EXPECT_EQ(res.body(), page) << target;
+    EXPECT_EQ(res[http::field::content_type], "text/html; charset=utf-8") << target;
+    EXPECT_EQ(res[http::field::cache_control], "no-cache") << target;
+    EXPECT_EQ(res["Content-Security-Policy"], page_policy(page)) << target;
+    EXPECT_NE(res["Content-Security-Policy"].find(
+                  script_hash_source("{\"imports\": {\"three\": \"/t.js\"}}")),
+              std::string::npos)
+        << target;
+  }
+  EXPECT_EQ(get("/")["Content-Security-Policy"], page_policy("<h1>bead</h1>"));
+  // Only the patient's page goes by its name without ".html".
+  EXPECT_EQ(get("/index").result(), http::status::not_found);
+  EXPECT_EQ(get("/patients").result(), http::status::not_found);
+  EXPECT_EQ(get("/js/patient").result(), http::status::not_found);
+}
+
+TEST_F(StaticFilesTest, WithoutPatientHtmlPatientIsNotFound) {
+  EXPECT_EQ(get("/patient").result(), http::status::not_found);
+}
+
 TEST_F(StaticFilesTest, OnlyTheDashboardsOwnFilesAreServed) {
   for (const char* target :
        {"/node_modules/pkg/index.js", "/node_modules/pkg/package.json", "/node_modules/pkg/",
