@@ -96,6 +96,7 @@ export class DemoServer {
     this.inputs = 0;
     this.sessionId = 0;
     this.timer = null;
+    this.wall = null; // the wall clock (s) the slots have been run up to: not a session's, kept over a restart
     this.reset();
   }
 
@@ -120,7 +121,6 @@ export class DemoServer {
     this.bead = [...this.hand];
     this.caught = false;
     this.forkChoice = 0;
-    this.wall = null;
   }
 
   start() {

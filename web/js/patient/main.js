@@ -446,8 +446,10 @@ function showHud(v, prev, sound) {
   const resting = v.overlay === 'rest' && v.movement;
   restBar.hidden = !resting;
   if (resting) {
+    // A transform, not a width: the card is not painted again on each frame.
     const rest = v.movement.rest_s || 1;
-    $('rest-fill').style.width = `${Math.round(100 * Math.min(1, Math.max(0, 1 - v.countdownLeft / rest)))}%`;
+    const share = Math.round(200 * Math.min(1, Math.max(0, 1 - v.countdownLeft / rest))) / 200;
+    if (prev.restShare !== share) { $('rest-fill').style.transform = `scaleX(${share})`; prev.restShare = share; }
   }
   if (prev.instruction !== v.instruction) {
     const ins = $('instruction');
