@@ -146,10 +146,25 @@ test('demo: the room is drawn, the fps measured, the countdown and both verdicts
     assert.ok(['3', '2', '1', 'go'].every((c) => counts.has(c)), `3, 2, 1 and Go! shown (${[...counts]})`);
     assert.equal(await page.textContent('#progress-label'), 'Reach 1 of 2');
 
-    // The room drawn, the fps over 10 s while the hand moves.
+    // The room drawn while the hand moves.
     await midMovement(page, 0, 200);
     const pixels = await canvasPixels(page);
     assert.ok(pixels && pixels.colours > 20 && pixels.bright > 10, `the canvas has a picture (${JSON.stringify(pixels)})`);
+
+    // The verdicts: the first reach is reached, the second falls short.
+    await waitScreen(page, '"Well done"', () => window.__patientScreen.overlay === 'success', null, 30_000);
+    assert.match(await page.textContent('#message-big'), /Well done!|Great reach!|Excellent!/);
+    await waitScreen(page, '"Try again"', () => window.__patientScreen.overlay === 'retry'
+      && document.querySelector('#message-big').textContent === 'Try again', null, 30_000);
+    assert.deepEqual((await screen(page)).feedbacks, { success: 1, retry: 1 }, 'the first reach reached, the second short');
+    await page.waitForTimeout(400); // the message's pop
+    await page.screenshot({ path: artifact('patient-try-again.png') });
+    await waitScreen(page, 'the end screen', () => window.__patientScreen.overlay === 'end', null, 10_000);
+    assert.match(await page.textContent('#message-big'), /All done, Alex!/);
+    assert.match(await page.textContent('#message-small'), /You reached 1 of 2 targets/);
+    await page.waitForTimeout(400);
+    await page.screenshot({ path: artifact('patient-end.png') });
+    // The frames per second over 10 s, as the demo starts over (the room, the hand, the bead).
     const a = await page.evaluate(() => ({ r: window.__patientScreen.renders, t: performance.now() }));
     await page.waitForTimeout(10_000);
     const b = await page.evaluate(() => ({ r: window.__patientScreen.renders, t: performance.now(), ...window.__patientScreen }));
@@ -167,17 +182,6 @@ test('demo: the room is drawn, the fps measured, the countdown and both verdicts
     assert.equal(await page.textContent('#sound'), 'Sound on');
     assert.equal((await screen(page)).sound, true);
 
-    // The verdicts: the first reach is reached, the second falls short.
-    await waitScreen(page, '"Well done"', () => window.__patientScreen.feedbacks.success >= 1, null, 30_000);
-    await waitScreen(page, '"Try again"', () => window.__patientScreen.overlay === 'retry', null, 30_000);
-    assert.equal(await page.textContent('#message-big'), 'Try again');
-    await page.waitForTimeout(400); // the message's pop
-    await page.screenshot({ path: artifact('patient-try-again.png') });
-    await waitScreen(page, 'the end screen', () => window.__patientScreen.overlay === 'end', null, 10_000);
-    assert.match(await page.textContent('#message-big'), /All done, Alex!/);
-    assert.match(await page.textContent('#message-small'), /You reached 1 of 2 targets/);
-    await page.waitForTimeout(400);
-    await page.screenshot({ path: artifact('patient-end.png') });
     const seen = (await screen(page)).overlaysSeen;
     for (const k of ['waiting', 'rest', 'countdown', 'go', 'success', 'retry', 'end']) assert.ok(seen[k] >= 1, `the ${k} screen was shown (${JSON.stringify(seen)})`);
     assert.deepEqual(await page.evaluate(() => window.__cspViolations), [], 'no CSP violation');
