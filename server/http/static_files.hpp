@@ -1,8 +1,8 @@
 // Serves the dashboard's files from a web root directory.
 //
-// Only the dashboard's own files: index.html and the files under css/, js/ and vendor/
-// (kServedEntries in static_files.cpp, the one list), never what else lives in web/
-// (node_modules/, package.json, package-lock.json, README.md, tools/) nor a dot file. A
+// Only the dashboard's own files: index.html, patient.html (also at /patient) and the files under
+// css/, js/ and vendor/ (kServedEntries in static_files.cpp, the one list), never what else lives
+// in web/ (node_modules/, package.json, package-lock.json, README.md, tools/) nor a dot file. A
 // symbolic link is followed only to a file inside the web root (by its canonical path); a
 // symbolically linked directory is not entered.
 //
