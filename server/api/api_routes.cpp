@@ -103,26 +103,13 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
   }
   WsHandlers ws;
   ws.accept = [&service, config, views](const RequestContext& c) -> std::optional<Response> {
-    const auto note = [&](int status) {
-      if (config.auth != nullptr)
-        config.auth->audit(c.principal, "WS /ws/sessions/{id}", std::string(c.request.target()),
-                           c.remote_address, status);
-    };
+    constexpr std::string_view kAction = "WS /ws/sessions/{id}";
+    if (auto refused = refuse_session_socket(c, LiveSocket::session, service, config, kAction))
+      return refused;
     const auto refuse = [&](Response res) {
-      note(static_cast<int>(res.result_int()));
+      audit_socket(c, config, kAction, static_cast<int>(res.result_int()));
       return res;
     };
-    if (!origin_allowed(c.request, config)) {
-      return refuse(error_response(http::status::forbidden, engine::ErrorCode::forbidden,
-                                   "WebSocket connections from this Origin are not allowed (see "
-                                   "bead serve --allowed-origin)",
-                                   "Origin"));
-    }
-    auto id = id_param(c);
-    if (!id) return refuse(error_reply(id.error()));
-    if (auto allowed = check_live_socket(LiveSocket::session, service, nullptr, *c.principal, *id);
-        !allowed)
-      return refuse(error_reply(allowed.error()));
     if (!views->reserve(c.principal->user, config.max_websockets_per_user)) {
       Response busy =
           error_response(http::status::too_many_requests, engine::ErrorCode::too_many_requests,
@@ -131,7 +118,7 @@ void add_websocket(Router& router, SessionService& service, const ApiRoutesConfi
       busy.set(http::field::retry_after, "5");
       return refuse(std::move(busy));
     }
-    note(101);  // the upgrade goes ahead
+    audit_socket(c, config, kAction, 101);  // the upgrade goes ahead
     return std::nullopt;
   };
   ws.on_open = [&service, views, max = config.max_websockets_per_user, pool = config.pool](

@@ -154,29 +154,11 @@ void add_patient_websocket(Router& router, SessionService& service, const ApiRou
   auto screens = std::make_shared<PatientScreens>();
   WsHandlers ws;
   ws.accept = [&service, config](const RequestContext& c) -> std::optional<Response> {
-    const auto note = [&](int status) {
-      if (config.auth != nullptr)
-        config.auth->audit(c.principal, "WS /ws/sessions/{id}/patient",
-                           std::string(c.request.target()), c.remote_address, status);
-    };
-    const auto refuse = [&](Response res) {
-      note(static_cast<int>(res.result_int()));
-      return res;
-    };
-    if (!origin_allowed(c.request, config)) {
-      return refuse(error_response(http::status::forbidden, engine::ErrorCode::forbidden,
-                                   "WebSocket connections from this Origin are not allowed (see "
-                                   "bead serve --allowed-origin)",
-                                   "Origin"));
-    }
-    auto id = id_param(c);
-    if (!id) return refuse(error_reply(id.error()));
+    constexpr std::string_view kAction = "WS /ws/sessions/{id}/patient";
     // A screen sees its own session only; a therapist who may see the session may watch too.
-    DisplayRegistry* displays = config.auth != nullptr ? &config.auth->displays() : nullptr;
-    if (auto allowed = check_live_socket(LiveSocket::patient, service, displays, *c.principal, *id);
-        !allowed)
-      return refuse(error_reply(allowed.error()));
-    note(101);
+    if (auto refused = refuse_session_socket(c, LiveSocket::patient, service, config, kAction))
+      return refused;
+    audit_socket(c, config, kAction, 101);
     return std::nullopt;
   };
   DisplayRegistry* displays = config.auth != nullptr ? &config.auth->displays() : nullptr;

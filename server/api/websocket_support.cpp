@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "server/api/route_helpers.hpp"
+#include "server/http/error_reply.hpp"
 #include "server/http/own_host.hpp"
 
 namespace bead::server {
@@ -30,6 +32,37 @@ bool origin_allowed(const Request& request, const ApiRoutesConfig& config) {
   if (!host_is_ours(host->value(), names)) return false;
   const std::string own(host->value());
   return value == "http://" + own || value == "https://" + own;
+}
+
+void audit_socket(const RequestContext& c, const ApiRoutesConfig& config, std::string_view action,
+                  int status) {
+  if (config.auth != nullptr)
+    config.auth->audit(c.principal, std::string(action), std::string(c.request.target()),
+                       c.remote_address, status);
+}
+
+std::optional<Response> refuse_session_socket(const RequestContext& c, LiveSocket socket,
+                                              SessionService& service,
+                                              const ApiRoutesConfig& config,
+                                              std::string_view action) {
+  const auto refuse = [&](Response res) {
+    audit_socket(c, config, action, static_cast<int>(res.result_int()));
+    return res;
+  };
+  if (!origin_allowed(c.request, config)) {
+    return refuse(error_response(http::status::forbidden, engine::ErrorCode::forbidden,
+                                 "WebSocket connections from this Origin are not allowed (see "
+                                 "bead serve --allowed-origin)",
+                                 "Origin"));
+  }
+  auto id = id_param(c);
+  if (!id) return refuse(error_reply(id.error()));
+  // The patient screen's socket takes a display of its session; the therapist's never does.
+  DisplayRegistry* displays =
+      socket == LiveSocket::patient && config.auth != nullptr ? &config.auth->displays() : nullptr;
+  if (auto allowed = check_live_socket(socket, service, displays, *c.principal, *id); !allowed)
+    return refuse(error_reply(allowed.error()));
+  return std::nullopt;
 }
 
 }  // namespace bead::server

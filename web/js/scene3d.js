@@ -9,6 +9,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from '/vendor/three/OrbitControls.js';
 import { WORKSPACE } from './workspace_views.js';
+import { webglAvailable } from './webgl.js';
 
 const TRAIL_POINTS = 4000; // the hand's path so far: fixed buffer, thinned by half when full
 const ARC_STEPS = 48;
@@ -30,18 +31,10 @@ const COLORS = {
   ballPath: 0xf0b36a,
 };
 
+export { webglAvailable };
+
 export function toScene(p) {
   return new THREE.Vector3(p[1], p[2], -p[0]);
-}
-
-/** Whether this browser can draw WebGL at all (the views fall back to 2D without it). */
-export function webglAvailable() {
-  try {
-    const c = document.createElement('canvas');
-    return !!(c.getContext('webgl2') || c.getContext('webgl'));
-  } catch {
-    return false;
-  }
 }
 
 function lineOf(points, color, opts = {}) {

@@ -10,6 +10,7 @@
 // looks along −z.
 import * as THREE from 'three';
 import { WORKSPACE } from '../workspace_views.js';
+import { webglAvailable } from '../webgl.js';
 
 const COLORS = {
   background: 0x16233a,
@@ -123,14 +124,7 @@ class Baker {
   }
 }
 
-export function webglAvailable() {
-  try {
-    const c = document.createElement('canvas');
-    return !!(c.getContext('webgl2') || c.getContext('webgl'));
-  } catch {
-    return false;
-  }
-}
+export { webglAvailable };
 
 export class Room {
   constructor(container, { reducedMotion = false } = {}) {
