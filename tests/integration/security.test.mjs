@@ -959,7 +959,8 @@ describe('--max-connections-per-client 3: a fourth connection from one address i
 
   before(async () => {
     tmp = makeTempDir('bead-it-conns-');
-    server = await startServer({ dir: tmp.dir, args: ['--max-connections-per-client', '3'] });
+    // No login: the harness's own connection could still hold a place while the server closes it.
+    server = await startServer({ dir: tmp.dir, login: false, args: ['--max-connections-per-client', '3'] });
   });
 
   after(async () => {
