@@ -2,7 +2,7 @@
 
 namespace bead::engine {
 
-bool HumanInput::write(const Eigen::Vector3d& force_n, std::uint64_t at_tick) {
+bool HumanInput::write(const Eigen::Vector3d& force_n, std::int64_t seq, std::uint64_t at_tick) {
   if (writing_.exchange(true, std::memory_order_acquire)) return false;
   const std::uint32_t v = version_.load(std::memory_order_relaxed);
   version_.store(v + 1, std::memory_order_relaxed);
@@ -10,6 +10,7 @@ bool HumanInput::write(const Eigen::Vector3d& force_n, std::uint64_t at_tick) {
   fx_.store(force_n.x(), std::memory_order_relaxed);
   fy_.store(force_n.y(), std::memory_order_relaxed);
   fz_.store(force_n.z(), std::memory_order_relaxed);
+  seq_.store(seq, std::memory_order_relaxed);
   at_tick_.store(at_tick, std::memory_order_relaxed);
   written_.store(true, std::memory_order_relaxed);
   version_.store(v + 2, std::memory_order_release);
@@ -31,6 +32,7 @@ void HumanInput::read(Reading& last) const {
   Reading now;
   now.force_n = {fx_.load(std::memory_order_relaxed), fy_.load(std::memory_order_relaxed),
                  fz_.load(std::memory_order_relaxed)};
+  now.seq = seq_.load(std::memory_order_relaxed);
   now.at_tick = at_tick_.load(std::memory_order_relaxed);
   now.written = written_.load(std::memory_order_relaxed);
   std::atomic_thread_fence(std::memory_order_acquire);

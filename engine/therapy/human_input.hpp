@@ -17,13 +17,15 @@ class HumanInput {
   // The input socket. write(): false when another writer held the slot (the frame is
   // dropped). connect() and disconnect() count the socket's openings and ends (the tick makes
   // them session events, and applies no force while none is connected).
-  bool write(const Eigen::Vector3d& force_n, std::uint64_t at_tick);
+  // `seq` is the screen's frame number, carried to the samples of the ticks that apply it.
+  bool write(const Eigen::Vector3d& force_n, std::int64_t seq, std::uint64_t at_tick);
   void connect();
   void disconnect();
 
   // The tick.
   struct Reading {
     Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
+    std::int64_t seq = -1;
     std::uint64_t at_tick = 0;
     bool written = false;  // false before the first write
   };
@@ -37,6 +39,7 @@ class HumanInput {
   std::atomic<bool> writing_{false};
   std::atomic<std::uint32_t> version_{0};  // odd while a write is in progress
   std::atomic<double> fx_{0.0}, fy_{0.0}, fz_{0.0};
+  std::atomic<std::int64_t> seq_{-1};
   std::atomic<std::uint64_t> at_tick_{0};
   std::atomic<bool> written_{false};
   std::atomic<std::uint32_t> connects_{0};

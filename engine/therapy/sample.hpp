@@ -22,6 +22,9 @@ struct Sample {
   std::int32_t trial_index = -1;  // -1 while resting between movements
   SessionState state = SessionState::running;
   std::uint8_t safety_flags = 0;  // engine/control/safety_limits.hpp SafetyFlag bits
+  // The patient screen's input frame this tick applied (its seq); -1 when none did. Shown in
+  // the live telemetry frames only, not stored.
+  std::int64_t input_seq = -1;
 };
 
 // How a trial ended.

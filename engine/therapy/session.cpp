@@ -119,6 +119,7 @@ void Session::apply_human_input(double now_s) {
   const bool fresh =
       human_input_.connected() && human_reading_.written && human_reading_.at_tick + max_age >= now;
   patient_motor_->set_human_push(fresh ? human_reading_.force_n : Eigen::Vector3d::Zero());
+  applied_input_seq_ = fresh ? human_reading_.seq : -1;
 }
 
 void Session::report_overflow_run() {
@@ -251,6 +252,7 @@ void Session::tick() {
   sample.trial_index = terminal ? -1 : guidance.trial_index;
   sample.state = current;
   sample.safety_flags = static_cast<std::uint8_t>(terminal ? 0u : command.flags);
+  sample.input_seq = applied_input_seq_;
 
   if (!terminal)
     report_safety(command.flags, command.requested_force_n, before.velocity.norm(),

@@ -73,15 +73,19 @@ class PatientScreens {
     }
   }
 
-  // The frame applied to the session; an error frame's reason otherwise.
+  // The frame applied to the session; the answer (a pong, an error frame) otherwise.
   std::optional<json> input(const std::shared_ptr<WsConnection>& connection,
                             SessionService& service, const std::string& text) {
     const auto now = std::chrono::steady_clock::now();
     std::lock_guard lock(mutex_);
     auto it = links_.find(connection.get());
-    if (it == links_.end())
+    if (it == links_.end()) {
+      // A watcher's socket: it may ping, nothing more.
+      auto frame = parse_screen_frame(text);
+      if (frame && frame->ping) return json{{"type", "pong"}, {"seq", frame->seq}};
       return error_frame(engine::ErrorCode::forbidden,
                          "only the patient screen of this session sends input");
+    }
     Link& link = it->second;
     if (!link.rate.allow(now)) {
       // Said at most once a second; every frame beyond the rate is counted.
@@ -91,8 +95,9 @@ class PatientScreens {
                          "at most 250 input frames a second; " +
                              std::to_string(link.rate.refused()) + " refused so far");
     }
-    auto frame = parse_input_frame(text);
+    auto frame = parse_screen_frame(text);
     if (!frame) return error_frame(frame.error().code, frame.error().message, frame.error().field);
+    if (frame->ping) return json{{"type", "pong"}, {"seq", frame->seq}};
     if (!link.session) {
       link.session = service.live_session(link.session_id);
       if (!link.session)
@@ -106,7 +111,7 @@ class PatientScreens {
                          "this session's patient is simulated: input is taken only when its "
                          "patient_model has \"kind\": \"human\"",
                          "patient_model.kind");
-    session.human_input().write(frame->force_n, session.ticks());
+    session.human_input().write(frame->force_n, frame->seq, session.ticks());
     return std::nullopt;
   }
 

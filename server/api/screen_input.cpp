@@ -9,21 +9,28 @@
 
 namespace bead::server {
 
-engine::Result<InputFrame> parse_input_frame(std::string_view text) {
+engine::Result<ScreenFrame> parse_screen_frame(std::string_view text) {
   if (text.size() > kMaxInputFrameBytes) {
     return engine::Error{engine::ErrorCode::body_too_large,
-                         "an input frame is at most " + std::to_string(kMaxInputFrameBytes) +
+                         "a screen frame is at most " + std::to_string(kMaxInputFrameBytes) +
                              " bytes (got " + std::to_string(text.size()) + ")",
                          ""};
   }
   auto doc = parse_json_document(text, "frame");
   if (!doc) return doc.error();
   JsonReader r(*doc, "");
-  r.only({"type", "seq", "force_n"});
-  if (r.one_of("type", std::nullopt, {"input"}) != "input" || !r.ok()) return *r.error();
-  InputFrame frame;
+  const std::string type = r.one_of("type", std::nullopt, {"input", "ping"});
+  if (!r.ok()) return *r.error();
+  ScreenFrame frame;
+  frame.ping = type == "ping";
+  if (frame.ping) {
+    r.only({"type", "seq"});
+  } else {
+    r.only({"type", "seq", "force_n"});
+  }
   frame.seq = r.integer("seq", std::nullopt, 0, (1LL << 53));
   if (!r.ok()) return *r.error();
+  if (frame.ping) return frame;
   const nlohmann::json& force = r.array("force_n", 3, 3);
   if (!r.ok()) return *r.error();
   for (std::size_t i = 0; i < 3; ++i) {

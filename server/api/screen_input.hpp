@@ -1,6 +1,7 @@
-// A patient screen's input frames (docs/api.md "Patient screens"): {"type": "input", "seq": N,
+// A patient screen's frames (docs/api.md "Patient screens"): {"type": "input", "seq": N,
 // "force_n": [fx, fy, fz]}, the person's push on the simulated patient's hand in the robot's
-// frame, in newtons. Read on the io thread of the screen's socket, so nothing here waits.
+// frame, in newtons, and {"type": "ping", "seq": N}, answered at once with a pong (the round
+// trip of the socket alone). Read on the io thread of the screen's socket, so nothing here waits.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,7 +13,8 @@
 
 namespace bead::server {
 
-struct InputFrame {
+struct ScreenFrame {
+  bool ping = false;  // a ping: no force
   std::int64_t seq = 0;
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
 };
@@ -20,7 +22,7 @@ struct InputFrame {
 // The frame, or an error naming the field ("force_n" for a non-finite force); frames longer
 // than kMaxInputFrameBytes are refused before they are parsed.
 inline constexpr std::size_t kMaxInputFrameBytes = 512;
-engine::Result<InputFrame> parse_input_frame(std::string_view text);
+engine::Result<ScreenFrame> parse_screen_frame(std::string_view text);
 
 // At most `rate_per_s` frames a second on average, `burst` at once (a token bucket); the
 // frames beyond are refused and counted. One per socket, used by its io thread only.

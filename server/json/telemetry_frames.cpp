@@ -1,5 +1,6 @@
 #include "server/json/telemetry_frames.hpp"
 
+#include <algorithm>
 #include <utility>
 
 #include "server/http/http_types.hpp"
@@ -46,6 +47,7 @@ TelemetryFrameBuilder::TelemetryFrameBuilder(TelemetryFrameConfig config) : conf
 
 void TelemetryFrameBuilder::reset() {
   count_ = 0;
+  input_seq_ = -1;
   t_ = nlohmann::json::array();
   hand_ = nlohmann::json::array();
   bead_ = nlohmann::json::array();
@@ -63,6 +65,7 @@ bool TelemetryFrameBuilder::add(const engine::Sample& s) {
     due = true;
   }
   slot_ = slot;
+  input_seq_ = std::max(input_seq_, s.input_seq);
   if (seen_++ % static_cast<std::uint64_t>(config_.keep_every) == 0) {
     t_.push_back(s.t_s);
     hand_.push_back(point_to_json(s.hand_position));
@@ -83,6 +86,7 @@ std::string TelemetryFrameBuilder::close_frame() {
                           {"speed_m_per_s", std::move(speed_)},
                           {"force_n", std::move(force_)},
                           {"trial_index", std::move(trial_)}};
+  if (input_seq_ >= 0) frame["input_seq"] = input_seq_;
   reset();
   return dump_json(frame);
 }

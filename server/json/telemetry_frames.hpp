@@ -37,6 +37,7 @@ class TelemetryFrameBuilder {
   std::uint64_t seen_ = 0;
   std::size_t count_ = 0;
   std::int64_t slot_ = -1;
+  std::int64_t input_seq_ = -1;  // the latest patient-screen input the frame's ticks applied
   std::string ready_;
   nlohmann::json t_, hand_, bead_, speed_, force_, trial_;
 };

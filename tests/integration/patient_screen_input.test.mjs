@@ -78,6 +78,11 @@ test('input frames push the hand, and no input is no push within 100 ms', async 
   await push(ws, 20, 1000);
   const pushing = maxForceY(ws, before);
   assert.ok(pushing > 10, `held by the robot, the person's 20 N push shows on the handle (max |fy| ${pushing.toFixed(1)} N)`);
+  // The telemetry names the input frames its ticks applied, in order, up to one of the last.
+  const seqs = ws.messages.slice(before).filter((m) => m.data.type === 'telemetry' && 'input_seq' in m.data).map((m) => m.data.input_seq);
+  assert.ok(seqs.length > 10, `telemetry frames carry input_seq (${seqs.length})`);
+  assert.deepEqual(seqs, [...seqs].sort((a, b) => a - b), 'input_seq never goes back');
+  assert.ok(seqs.at(-1) >= 80, `the last input_seq is one of the last frames sent (${seqs.at(-1)} of ~100)`);
   const stopped = ws.messages.length;
   await sleep(600);
   // Skip the first 300 ms after the last frame: 100 ms until it is stale, then the arm settles.
@@ -85,6 +90,13 @@ test('input frames push the hand, and no input is no push within 100 ms', async 
   assert.ok(settledFrom > 0, 'telemetry after the input stopped');
   const after = maxForceY(ws, settledFrom);
   assert.ok(after < 3, `no push once the input is stale (max |fy| ${after.toFixed(2)} N)`);
+  const stale = ws.messages.slice(settledFrom).filter((m) => m.data.type === 'telemetry');
+  assert.ok(stale.every((m) => !('input_seq' in m.data)), 'stale input is applied by no tick: no input_seq');
+  // A ping is answered with its seq.
+  const pingFrom = ws.messages.length;
+  ws.send({ type: 'ping', seq: 4242 });
+  const pong = await ws.waitFor((d) => d.type === 'pong', { from: pingFrom, what: 'the pong' });
+  assert.equal(pong.data.seq, 4242);
   await ws.close();
   await command(server, s.id, 'stop');
   await waitForState(server, s.id, 'stopped');

@@ -13,10 +13,11 @@ TEST(HumanInput, TheLastWriteIsReadWithItsTick) {
   HumanInput::Reading r;
   input.read(r);
   EXPECT_FALSE(r.written);
-  EXPECT_TRUE(input.write(Eigen::Vector3d(1, -2, 3), 40));
+  EXPECT_TRUE(input.write(Eigen::Vector3d(1, -2, 3), 7, 40));
   input.read(r);
   EXPECT_TRUE(r.written);
   EXPECT_EQ(r.force_n, Eigen::Vector3d(1, -2, 3));
+  EXPECT_EQ(r.seq, 7);
   EXPECT_EQ(r.at_tick, 40u);
 }
 
@@ -41,7 +42,7 @@ TEST(HumanInput, AReadRacingAWriteIsNeverTorn) {
   std::thread writer([&] {
     for (std::uint64_t i = 1; !stop.load(); ++i) {
       const double v = static_cast<double>(i);
-      input.write(Eigen::Vector3d(v, v, v), i);
+      input.write(Eigen::Vector3d(v, v, v), static_cast<std::int64_t>(i), i);
     }
   });
   HumanInput::Reading r;
@@ -51,6 +52,7 @@ TEST(HumanInput, AReadRacingAWriteIsNeverTorn) {
     ASSERT_EQ(r.force_n.x(), r.force_n.y());
     ASSERT_EQ(r.force_n.y(), r.force_n.z());
     ASSERT_EQ(r.force_n.x(), static_cast<double>(r.at_tick));
+    ASSERT_EQ(r.seq, static_cast<std::int64_t>(r.at_tick));
   }
   stop = true;
   writer.join();

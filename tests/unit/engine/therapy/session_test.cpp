@@ -249,7 +249,7 @@ TEST(Session, AHumanPatientPushesWithTheScreensInputUntilItGoesStale) {
   Recording run = run_session(
       s,
       [&](Session& session, std::uint64_t tick) {
-        if (tick < 1000) session.human_input().write(push, session.ticks());
+        if (tick < 1000) session.human_input().write(push, static_cast<std::int64_t>(tick), session.ticks());
         if (tick == 2500) session.human_input().disconnect();
       },
       2600);
@@ -258,6 +258,10 @@ TEST(Session, AHumanPatientPushesWithTheScreensInputUntilItGoesStale) {
   EXPECT_GT(std::abs(run.samples[990].interaction_force.y()), 12.0);
   // ...and 100 ms after the last frame, and a settle, no longer.
   EXPECT_LT(std::abs(run.samples[1300].interaction_force.y()), 3.0);
+  // Each sample names the frame its tick applied, and none once the input is stale.
+  EXPECT_GE(run.samples[990].input_seq, 985);
+  EXPECT_LE(run.samples[990].input_seq, 990);
+  EXPECT_EQ(run.samples[1300].input_seq, -1);
   // The socket's opening and closing are events.
   int connected = 0, ended = 0;
   for (const auto& ev : run.events) {
