@@ -164,7 +164,7 @@ class Session {
   std::uint64_t overflow_run_ = 0;  // samples lost since the ring was last accepting
   double overflow_run_t_s_ = 0.0;
   HumanInput::Reading human_reading_;
-  std::int64_t applied_input_seq_ = -1;  // the seq of the input the last tick applied
+  std::int64_t applied_input_seq_ = -1;    // the seq of the input the last tick applied
   std::uint32_t input_connects_seen_ = 0;  // already made events
   std::uint32_t input_disconnects_seen_ = 0;
 

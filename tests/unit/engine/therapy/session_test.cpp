@@ -249,7 +249,8 @@ TEST(Session, AHumanPatientPushesWithTheScreensInputUntilItGoesStale) {
   Recording run = run_session(
       s,
       [&](Session& session, std::uint64_t tick) {
-        if (tick < 1000) session.human_input().write(push, static_cast<std::int64_t>(tick), session.ticks());
+        if (tick < 1000)
+          session.human_input().write(push, static_cast<std::int64_t>(tick), session.ticks());
         if (tick == 2500) session.human_input().disconnect();
       },
       2600);
