@@ -359,16 +359,26 @@ nlohmann::json plan_to_json(const engine::Plan& plan) {
 nlohmann::json movement_to_json(const engine::Movement& m) {
   nlohmann::json offered = nlohmann::json::array();
   for (std::size_t i = 0; i < m.option_count(); ++i) offered.push_back(point_to_json(m.option(i)));
-  return {{"index", m.index},
-          {"exercise", m.exercise_index},
-          {"kind", std::string(engine::to_string(m.kind))},
-          {"mode", std::string(engine::to_string(m.mode))},
-          {"from", point_to_json(m.path.start())},
-          {"to", point_to_json(m.path.end())},
-          {"targets", offered},
-          {"start_s", m.start_s},
-          {"duration_s", m.path.duration_s()},
-          {"is_return", m.is_return}};
+  nlohmann::json j = {{"index", m.index},
+                      {"exercise", m.exercise_index},
+                      {"kind", std::string(engine::to_string(m.kind))},
+                      {"mode", std::string(engine::to_string(m.mode))},
+                      {"from", point_to_json(m.path.start())},
+                      {"to", point_to_json(m.path.end())},
+                      {"targets", offered},
+                      {"start_s", m.start_s},
+                      {"duration_s", m.path.duration_s()},
+                      {"rest_s", m.rest_s},
+                      {"target_radius_m", m.target_radius_m},
+                      {"is_return", m.is_return},
+                      {"starts_where_previous_ended", m.starts_where_previous_ended}};
+  if (m.has_ball) {
+    j["launch"] = object_to_json(launch_fields(), m.ball);
+    j["catch_radius_m"] = m.ball.catch_radius_m;
+    j["ball_window_s"] = m.ball_window_s;
+    j["intercept_s"] = m.intercept_s;
+  }
+  return j;
 }
 
 nlohmann::json demo_plan_json() {

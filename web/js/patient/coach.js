@@ -81,9 +81,11 @@ export class Coach {
     if (d.state) this.state = d.state;
   }
 
+  /** The plan, and the server's layout of it when given (kept until another comes). */
   setPlan(plan, movements) {
     this.plan = plan || null;
-    this.movements = movementsFor({ plan, movements, trialsTotal: this.trialsTotal });
+    if (!Array.isArray(movements) || !movements.length) return;
+    this.movements = movementsFor({ plan, movements });
     this.reach = reachNumbers(this.movements);
   }
 

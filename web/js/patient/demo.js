@@ -100,6 +100,11 @@ export class DemoServer {
     this.reset();
   }
 
+  /** The session's movements as the server's hello gives them (copies: the demo moves its own). */
+  layout() {
+    return this.movements.map((m) => ({ ...m, starts_where_previous_ended: !m.start_known }));
+  }
+
   /** What GET /api/sessions/{id}/display answers. */
   display() {
     return {
@@ -124,7 +129,7 @@ export class DemoServer {
   }
 
   start() {
-    this.onMessage({ type: 'hello', session: { id: this.sessionId, state: this.state, trials_total: this.movements.length, trials_completed: 0 } });
+    this.onMessage({ type: 'hello', session: { id: this.sessionId, state: this.state, trials_total: this.movements.length, trials_completed: 0, plan: this.plan, movements: this.layout() } });
     this.timer = setInterval(() => this.pump(), SLOT_S * 1000);
   }
 
@@ -199,7 +204,7 @@ export class DemoServer {
         this.follow(this.bead, dt);
         if (this.phaseT >= AGAIN_S) {
           this.reset();
-          this.onMessage({ type: 'hello', session: { id: this.sessionId, state: 'created', trials_total: this.movements.length, trials_completed: 0 } });
+          this.onMessage({ type: 'hello', session: { id: this.sessionId, state: 'created', trials_total: this.movements.length, trials_completed: 0, plan: this.plan, movements: this.layout() } });
         }
         return null;
       default:

@@ -5,7 +5,7 @@
 // knows), then `start_at_trial` leaves the first trials out. The patient's screen needs no
 // paths, only what each movement is: where from, where to, what to show (targets, the obstacle,
 // the ball) and its rest before it. Positions are robot frame metres, [x, y, z].
-import { inWorkspace } from '../workspace_views.js';
+import { WORKSPACE, inWorkspace } from '../workspace_views.js';
 
 export const GRAVITY = [0, 0, -9.81];
 const SAME_POINT_M = 1e-9;
@@ -21,17 +21,25 @@ export function ballAt(launch, t) {
   return [0, 1, 2].map((i) => p[i] + v[i] * t + 0.5 * GRAVITY[i] * t * t);
 }
 
+// As the robot's plan searches (engine/therapy/intercept_plan): every ms from 0.3 s after the
+// launch, 1 cm inside the workspace.
+const INTERCEPT_STEP_S = 0.001;
+const INTERCEPT_MIN_LEAD_S = 0.3;
+const INTERCEPT_SPACE = { ...WORKSPACE, wall: 0.01 };
+
 /**
  * Where an intercept's ball is best met: the point of its flight nearest `start` inside the
- * workspace, from 0.3 s after the launch to `window_s` (as the robot's plan chooses it, sampled
- * every 10 ms here). {t_s, point}, or null when the ball never comes into reach.
+ * workspace, from 0.3 s after the launch to `window_s`, as the robot's plan chooses it.
+ * {t_s, point}, or null when the ball never comes into reach.
  */
 export function interceptPoint(start, launch, windowS) {
   if (!launch || !isPoint(launch.position) || !isPoint(launch.velocity)) return null;
   let best = null;
-  for (let t = 0.3; t <= windowS + 1e-9; t += 0.01) {
+  const steps = Math.floor(windowS / INTERCEPT_STEP_S + 1e-9);
+  for (let k = Math.ceil(INTERCEPT_MIN_LEAD_S / INTERCEPT_STEP_S - 1e-9); k <= steps; k++) {
+    const t = k * INTERCEPT_STEP_S;
     const p = ballAt(launch, t);
-    if (!inWorkspace(p)) continue;
+    if (!inWorkspace(p, INTERCEPT_SPACE)) continue;
     const d = dist(p, start);
     if (!best || d < best.d) best = { t_s: t, point: p, d };
   }
@@ -115,28 +123,29 @@ export function planMovements(plan) {
 }
 
 /**
- * The movements the screen shows: the server's (`movements` of a session, when it sends them),
- * completed from the plan's exercises, else the plan expanded here. With `trialsTotal` given an
- * expansion of another length is not trusted (null: the screen then counts trials only).
+ * The movements a live screen shows: the server's (a session's `movements`, laid out by the
+ * server as it runs them), with what the drawing needs from their exercises: an up-and-over's
+ * height, a superposition's parts. Null without them: the screen then counts trials only. The
+ * layout above (planMovements) is the demo's, which has no server.
  */
-export function movementsFor({ plan, movements, trialsTotal }) {
+export function movementsFor({ plan, movements }) {
+  if (!Array.isArray(movements) || !movements.length) return null;
   const exercises = plan?.exercises || [];
-  if (Array.isArray(movements) && movements.length) {
-    const mine = planMovements(plan) || [];
-    return movements.map((m, i) => {
-      const e = exercises[m.exercise] || {};
-      const own = mine[i] && mine[i].exercise === m.exercise ? mine[i] : {};
-      return {
-        ...own, ...m, index: m.index ?? i,
-        rest_s: Number.isFinite(m.rest_s) ? m.rest_s : own.rest_s ?? (Number.isFinite(e.rest_s) ? e.rest_s : 0.5),
-        targets: Array.isArray(m.targets) && m.targets.length ? m.targets : own.targets || (m.to ? [m.to] : []),
-      };
-    });
-  }
-  const mine = planMovements(plan);
-  if (!mine) return null;
-  if (Number.isInteger(trialsTotal) && trialsTotal > 0 && trialsTotal !== mine.length) return null;
-  return mine;
+  return movements.map((m, i) => {
+    const e = exercises[m.exercise] || {};
+    const shown = {
+      ...m, index: m.index ?? i, start_known: !m.starts_where_previous_ended,
+      rest_s: Number.isFinite(m.rest_s) ? m.rest_s : 0.5,
+      targets: Array.isArray(m.targets) && m.targets.length ? m.targets : m.to ? [m.to] : [],
+    };
+    if (m.kind === 'up_and_over') shown.height_m = e.height_m;
+    if (m.kind === 'superposition' && !m.is_return) {
+      shown.parts = partsOf(e);
+      shown.switching = !Array.isArray(e.parts);
+      shown.first_target = e.target;
+    }
+    return shown;
+  });
 }
 
 /** The reach numbers: for each movement that is not a move back, its number from 1; and how many. */
