@@ -431,6 +431,10 @@ test('the API as the page uses it: exchange, display, the socket\'s frames, inpu
   let trial = -1;
   let done = 0;
   const send = (m) => { if (ws?.readyState === 1) ws.send(JSON.stringify(m)); };
+  // The hello's movements as the real server lays the plan out (a session's `movements`).
+  const admin = await apiAs(server.baseUrl, 'admin', server.adminPassword);
+  const preview = await admin.post('/api/plans/preview', { plan: FAKE_PLAN, rate_hz: 10 });
+  const movements = preview.movements.map(({ path, offered_paths, ball, height_m, ...m }) => m);
   const fake = await fakeDisplayServer({
     onExchange: (r) => requests.push(r),
     onSocket: (socket, req) => {
@@ -443,7 +447,7 @@ test('the API as the page uses it: exchange, display, the socket\'s frames, inpu
         inputs.push(m);
         if (inputs.length % 20 === 0) send({ type: 'error', code: 'invalid_field', message: 'this session\'s patient is simulated: input is taken only when its patient_model has "kind": "human"' });
       });
-      send({ type: 'hello', session: { id: 41, state, t_s: t, trials_completed: done, trials_total: 2, plan: FAKE_PLAN } });
+      send({ type: 'hello', session: { id: 41, state, t_s: t, trials_completed: done, trials_total: 2, plan: FAKE_PLAN, movements } });
     },
   });
   const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
