@@ -235,6 +235,16 @@ ALTER TABLE sessions ADD COLUMN active_s REAL CHECK (active_s IS NULL OR active_
 ALTER TABLE sessions ADD COLUMN notes TEXT NOT NULL DEFAULT '';
 )sql";
 
+// Assist-as-needed: each trial keeps the assistance it ran with and why it changed from the
+// exercise's trial before (engine/therapy/assist_as_needed.hpp). NULL assistance: a trial from
+// before this version (it ran with its exercise's assistance, not kept per trial then).
+constexpr std::string_view kMigration7 = R"sql(
+ALTER TABLE trials ADD COLUMN assistance REAL
+  CHECK (assistance IS NULL OR (assistance >= 0 AND assistance <= 1));
+ALTER TABLE trials ADD COLUMN assistance_change TEXT NOT NULL DEFAULT 'none'
+  CHECK (assistance_change IN ('none', 'lowered', 'raised', 'therapist'));
+)sql";
+
 static_assert(kBeadApplicationId == 1113940324);
 
 }  // namespace
@@ -247,6 +257,7 @@ const std::vector<Migration>& migrations() {
       {4, "patients.disabled_at; plans.name; telemetry_by_time", kMigration4},
       {5, "sessions.duration_s", kMigration5},
       {6, "patient record, clinical_scores; sessions.created_by, active_s, notes", kMigration6},
+      {7, "trials.assistance, assistance_change", kMigration7},
   };
   return kMigrations;
 }

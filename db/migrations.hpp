@@ -14,6 +14,9 @@
 //   4  patients.disabled_at; plans.name (saved plans); telemetry_by_time.
 //   5  sessions.duration_s: the plan's nominal duration (NULL for sessions from before, which
 //      the server fills in when it opens the file).
+//   6  patients: diagnosis, onset_date, dominant_hand; clinical_scores; sessions: created_by,
+//      active_s, notes.
+//   7  trials: assistance (NULL before), assistance_change (assist-as-needed).
 
 #include <cstdint>
 #include <string_view>

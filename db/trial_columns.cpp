@@ -1,6 +1,8 @@
 #include "db/trial_columns.hpp"
 
 #include <array>
+#include <cmath>
+#include <limits>
 #include <string_view>
 
 #include "engine/therapy/plan.hpp"
@@ -66,6 +68,25 @@ constexpr TrialColumn named(std::string_view name) {
           }};
 }
 
+// A number that older rows do not have: NULL reads as NaN, and NaN is written as NULL.
+template <auto Member>
+constexpr TrialColumn optional_real(std::string_view name) {
+  return {name,
+          [](Statement& s, int i, const TrialRow& r) {
+            const double v = r.trial.*Member;
+            if (std::isnan(v)) {
+              s.bind_null(i);
+            } else {
+              s.bind_double(i, v);
+            }
+          },
+          [](const Statement& s, int i, TrialRow& r) {
+            r.trial.*Member =
+                s.column_is_null(i) ? std::numeric_limits<double>::quiet_NaN() : s.column_double(i);
+            return true;
+          }};
+}
+
 constexpr std::array kColumns = {
     TrialColumn{"session_id",
                 [](Statement& s, int i, const TrialRow& r) { s.bind_int64(i, r.session_id); },
@@ -101,6 +122,9 @@ constexpr std::array kColumns = {
     real<&TrialRecord::initiation_s>("initiation_s"),
     integer<&TrialRecord::stalls>("stalls"),
     real<&TrialRecord::assist_impulse_ns>("assist_impulse_ns"),
+    optional_real<&TrialRecord::assistance>("assistance"),
+    named<&TrialRecord::assistance_change, engine::assistance_change_from_string>(
+        "assistance_change"),
     TrialColumn{"metrics_json",
                 [](Statement& s, int i, const TrialRow& r) { s.bind_text(i, r.metrics_json); },
                 [](const Statement& s, int i, TrialRow& r) {

@@ -8,6 +8,7 @@
 #include "engine/device/robot_config.hpp"
 #include "engine/sim/ball.hpp"
 #include "engine/sim/patient_model.hpp"
+#include "engine/therapy/assist_as_needed.hpp"
 #include "engine/trajectory/time_map.hpp"
 
 namespace bead::engine {
@@ -54,6 +55,8 @@ struct MovementSettings {
   double movement_timeout_s = 120.0;
   // A movement has reached its target when the hand is this close to it.
   double target_radius_m = 0.02;
+  // Assistance adapted between trials (active modes only).
+  AssistAsNeeded adaptation;
 };
 
 // One exercise of a session plan, with the defaults docs/api.md lists. Plain configuration:

@@ -66,6 +66,9 @@ struct TrialRecord {
   double initiation_s = 0.0;       // from the cue to the movement's start (passive: 0)
   std::int32_t stalls = 0;         // active: stalls of progress along the path
   double assist_impulse_ns = 0.0;  // the integral of the robot's force magnitude over the trial
+  // The assistance the trial ran with, and why it differs from the exercise's trial before.
+  double assistance = 1.0;
+  AssistanceChange assistance_change = AssistanceChange::none;
 };
 
 enum class SessionEventKind : std::uint8_t {

@@ -27,8 +27,9 @@ TrajectoryPoint resting_at(const Eigen::Vector3d& p) {
   return rest;
 }
 
-BeadSpringConfig spring_of(const Movement& m) {
-  return BeadSpringConfig{m.stiffness_n_per_m, m.damping_ns_per_m, m.assistance};
+
+BeadSpringConfig spring_of(const Movement& m, double assistance) {
+  return BeadSpringConfig{m.stiffness_n_per_m, m.damping_ns_per_m, assistance};
 }
 
 bool waits_for_patient(const Movement& m) {
@@ -66,6 +67,17 @@ double TrialRunner::LivePath::duration_s() const {
 TrialRunner::TrialRunner(const MovementSchedule& schedule)
     : schedule_(schedule), hold_(schedule.home), origin_(schedule.home) {}
 
+bool TrialRunner::adapts(const Movement& m) const {
+  return m.adaptation.enabled && m.mode != TherapyMode::passive &&
+         static_cast<std::size_t>(m.exercise_index) < assistance_.size();
+}
+
+double TrialRunner::assistance_of(const Movement& m) const {
+  if (!adapts(m)) return m.assistance;
+  const auto e = static_cast<std::size_t>(m.exercise_index);
+  return m.is_return ? reach_assistance_[e] : assistance_[e].assistance;
+}
+
 void TrialRunner::reserve(double dt_s) {
   // The longest window a trial can have, with room for pauses; a longer one keeps its earliest
   // speeds only (TrialTracker).
@@ -79,6 +91,22 @@ void TrialRunner::reserve(double dt_s) {
   }
   longest = std::min(longest + 20.0 * 0.6, 300.0);
   tracker_.reserve(static_cast<std::size_t>(std::ceil(longest / dt_s)) + 16);
+  // Each adapting exercise starts at its own assistance, within the rule's bounds.
+  std::size_t exercises = 0;
+  for (const Movement& m : schedule_.movements)
+    exercises = std::max(exercises, static_cast<std::size_t>(m.exercise_index) + 1);
+  assistance_.assign(exercises, AssistanceState{});
+  reach_assistance_.assign(exercises, 1.0);
+  for (const Movement& m : schedule_.movements) {
+    const auto e = static_cast<std::size_t>(m.exercise_index);
+    if (m.is_return || m.mode == TherapyMode::passive) continue;
+    const double a = m.adaptation.enabled
+                         ? std::clamp(m.assistance, m.adaptation.min_assistance,
+                                      m.adaptation.max_assistance)
+                         : m.assistance;
+    assistance_[e].assistance = a;
+    reach_assistance_[e] = a;
+  }
 }
 
 void TrialRunner::set_intended(std::int32_t target) {
@@ -90,6 +118,14 @@ void TrialRunner::begin_trial(double now_s, const DeviceState& hand, Guidance& g
   const Movement& m = movement();
   tracker_.begin(m);
   tracking_ = true;
+  TrialRecord& record = tracker_.record();
+  record.assistance = assistance_of(m);
+  if (adapts(m) && !m.is_return) {
+    AssistanceState& state = assistance_[static_cast<std::size_t>(m.exercise_index)];
+    record.assistance_change = state.change;
+    state.change = AssistanceChange::none;
+    reach_assistance_[static_cast<std::size_t>(m.exercise_index)] = state.assistance;
+  }
   origin_ = hold_;  // where the bead rests: the planned start, or where the last movement ended
   selected_ = 0;
   // A fork's choice is not made yet.
@@ -154,6 +190,11 @@ void TrialRunner::finish_trial(TrialOutcome outcome, const Eigen::Vector3d& hold
   finished_ = tracker_.finish(outcome);
   tracking_ = false;
   g.trial_finished = true;
+  const Movement& m = movement();
+  if (adapts(m) && !m.is_return) {
+    AssistanceState& state = assistance_[static_cast<std::size_t>(m.exercise_index)];
+    state = next_assistance(m.adaptation, state, finished_);
+  }
   hold_ = hold;
   phase_ = Phase::rest;
   phase_t_s_ = 0.0;
@@ -200,7 +241,7 @@ void TrialRunner::follow_progress(const DeviceState& hand, Guidance& g) {
                                        hand.position, progress_s_, kSearchWindow * d);
   g.bead = resting_at(path_.at(progress_s_).position);
   const CorridorConfig corridor{m.corridor_m, m.stiffness_n_per_m, m.damping_ns_per_m,
-                                m.assistance};
+                                assistance_of(m)};
   g.force_n = corridor_force(corridor, g.bead.position, hand.position, hand.velocity);
   if (progress_s_ > last_progress_s_ + kProgressStep * d) {
     last_progress_s_ = progress_s_;
@@ -226,7 +267,7 @@ void TrialRunner::guide_moving(const DeviceState& hand, double clock_rate, Guida
   p.acceleration *= clock_rate * clock_rate;
   p.jerk *= clock_rate * clock_rate * clock_rate;
   g.bead = p;
-  g.force_n = bead_spring_force(spring_of(m), p, hand);
+  g.force_n = bead_spring_force(spring_of(m, assistance_of(m)), p, hand);
 }
 
 void TrialRunner::advance(double now_s, double plan_dt_s, const DeviceState& hand, Guidance& g) {
@@ -262,24 +303,24 @@ void TrialRunner::advance(double now_s, double plan_dt_s, const DeviceState& han
 void TrialRunner::guide(const DeviceState& hand, double clock_rate, bool holding, Guidance& g) {
   const Movement& m = movement();
   if (phase_ == Phase::rest) {
-    g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
+    g.force_n = bead_spring_force(spring_of(m, assistance_of(m)), g.bead, hand);
   } else if (phase_ == Phase::waiting) {
     // The robot holds the hand at the start: the force sensor reads the patient's push alone
     // (an active fork too: only once the choice is made does the robot let go).
     g.bead = resting_at(origin_);
-    g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
+    g.force_n = bead_spring_force(spring_of(m, assistance_of(m)), g.bead, hand);
   } else if (phase_ == Phase::moving || m.mode == TherapyMode::active) {
     guide_moving(hand, clock_rate, g);
   } else {
     g.bead = resting_at(path_.end());
-    g.force_n = bead_spring_force(spring_of(m), g.bead, hand);
+    g.force_n = bead_spring_force(spring_of(m, assistance_of(m)), g.bead, hand);
   }
   // An active movement pauses by holding the hand where it was when the pause began, the spring
   // stiffening from the exercise's assistance to full as the plan clock eases to a standstill,
   // so the hold's force ramps in (the others hold it at their bead, which stands still).
   if (holding && m.mode == TherapyMode::active && phase_ != Phase::rest &&
       phase_ != Phase::waiting) {
-    BeadSpringConfig hold = spring_of(m);
+    BeadSpringConfig hold = spring_of(m, assistance_of(m));
     hold.assistance += (1.0 - hold.assistance) * (1.0 - clock_rate);
     g.force_n = bead_spring_force(hold, resting_at(pause_hold_), hand);
   }

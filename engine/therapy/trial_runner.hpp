@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "engine/device/device_state.hpp"
 #include "engine/device/robot_config.hpp"
@@ -80,8 +81,15 @@ class TrialRunner {
   void decide(const DeviceState& hand, Guidance& g);
   void guide_moving(const DeviceState& hand, double clock_rate, Guidance& g);
   void follow_progress(const DeviceState& hand, Guidance& g);
+  // The assistance a movement runs with: its exercise's, or the rule's for its exercise.
+  double assistance_of(const Movement& m) const;
+  bool adapts(const Movement& m) const;
 
   const MovementSchedule& schedule_;
+  // Per exercise: the assist-as-needed state, and the assistance of its last reach (its
+  // returns run with that one). Sized by reserve().
+  std::vector<AssistanceState> assistance_;
+  std::vector<double> reach_assistance_;
   TrialTracker tracker_;
   TrialRecord finished_;
   PatientCue cue_;

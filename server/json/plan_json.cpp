@@ -224,6 +224,29 @@ void read_launch(JsonReader& r, Exercise& e) {
   if (!lr.ok()) r.adopt(*lr.error());
 }
 
+// An exercise's adaptation rule: absent, none.
+void read_adaptation(JsonReader& r, const PlanField& field, Exercise& e) {
+  if (!r.has(field.name)) return;
+  JsonReader ar(r.object().at(std::string(field.name)), r.field(field.name));
+  std::vector<std::string_view> known = names_of(adaptation_fields());
+  known.insert(known.begin(), "kind");
+  ar.only(known);
+  ar.one_of("kind", std::nullopt, {kAdaptationKind});
+  engine::AssistAsNeeded rule;
+  for (const PlanField& f : adaptation_fields()) read_member(ar, f, rule);
+  if (ar.ok() && rule.min_assistance > rule.max_assistance) {
+    ar.fail(ar.field("max_assistance"), engine::ErrorCode::invalid_field,
+            "must be at least min_assistance (" + number_text(rule.min_assistance) + ", got " +
+                number_text(rule.max_assistance) + ")");
+  }
+  if (!ar.ok()) {
+    r.adopt(*ar.error());
+    return;
+  }
+  rule.enabled = true;
+  e.adaptation = rule;
+}
+
 // The structured fields of an exercise: points, target lists, parts, the launch, the time map.
 void read_structured(JsonReader& r, const PlanField& f, Exercise& e,
                      std::optional<Eigen::Vector3d>& new_target) {
@@ -241,6 +264,9 @@ void read_structured(JsonReader& r, const PlanField& f, Exercise& e,
       return;
     case PlanFieldType::launch:
       read_launch(r, e);
+      return;
+    case PlanFieldType::adaptation:
+      read_adaptation(r, f, e);
       return;
     case PlanFieldType::time_map:
       e.time_map = engine::default_time_map(e.mode);
@@ -311,6 +337,10 @@ nlohmann::json exercise_to_json(const Exercise& e) {
       for (const auto& p : e.parts) j[name].push_back(object_to_json(part_fields(), p));
     }
     if (f.type == PlanFieldType::launch) j[name] = object_to_json(launch_fields(), e.launch);
+    if (f.type == PlanFieldType::adaptation && e.adaptation.enabled) {
+      j[name] = object_to_json(adaptation_fields(), e.adaptation);
+      j[name]["kind"] = kAdaptationKind;
+    }
     if (f.type == PlanFieldType::time_map) j[name] = time_map_to_json(e.time_map);
   }
   return j;

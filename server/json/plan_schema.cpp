@@ -65,6 +65,9 @@ bool initiation_timeout_taken(ExerciseKind, TherapyMode mode) {
 bool active_taken(ExerciseKind, TherapyMode mode) {
   return mode == TherapyMode::active;
 }
+bool adaptation_taken(ExerciseKind, TherapyMode mode) {
+  return mode != TherapyMode::passive;
+}
 // An intercept's time is the ball's flight (duration_s), so it has no movement timeout.
 bool movement_timeout_taken(ExerciseKind kind, TherapyMode mode) {
   return mode == TherapyMode::active && kind != ExerciseKind::intercept;
@@ -369,6 +372,17 @@ const std::vector<PlanField> kExerciseFields = {
      .min = 0.0,
      .max = 1.0,
      .step = 0.05},
+    {.name = "adaptation",
+     .type = PlanFieldType::adaptation,
+     .group = PlanFieldGroup::guidance,
+     .label = "Assist as needed",
+     .help = "Adapts the assistance between reaches: a step less after a run of good reaches, a "
+             "step more after a failed one, within the bounds given.",
+     .takes = adaptation_taken,
+     .advanced = true,
+     .for_whom = "modes \"active_assisted\" and \"active\" (a passive exercise is moved by the "
+                 "robot)",
+     .example = R"({"kind": "assist_as_needed", "step": 0.1, "min_assistance": 0.2})"},
     {.name = "force_cap_n",
      .type = PlanFieldType::number,
      .group = PlanFieldGroup::guidance,
@@ -424,6 +438,62 @@ const std::vector<PlanField> kPartFields = {
      .default_field = "duration_s"},
 };
 
+const std::vector<PlanField> kAdaptationFields = {
+    {.name = "step",
+     .type = PlanFieldType::number,
+     .label = "Step",
+     .unit = "0–1",
+     .help = "How much the assistance changes at a time.",
+     .member = &engine::AssistAsNeeded::step,
+     .min = 0.01,
+     .max = 0.5,
+     .step = 0.05},
+    {.name = "min_assistance",
+     .type = PlanFieldType::number,
+     .label = "Least assistance",
+     .unit = "0–1",
+     .help = "The assistance never falls below this.",
+     .member = &engine::AssistAsNeeded::min_assistance,
+     .min = 0.0,
+     .max = 1.0,
+     .step = 0.05},
+    {.name = "max_assistance",
+     .type = PlanFieldType::number,
+     .label = "Most assistance",
+     .unit = "0–1",
+     .help = "The assistance never rises above this.",
+     .member = &engine::AssistAsNeeded::max_assistance,
+     .min = 0.0,
+     .max = 1.0,
+     .step = 0.05},
+    {.name = "successes_to_lower",
+     .type = PlanFieldType::integer,
+     .label = "Good reaches before less help",
+     .help = "How many good reaches in a row lower the assistance by a step.",
+     .member = &engine::AssistAsNeeded::successes_to_lower,
+     .min = 1,
+     .max = 20,
+     .step = 1},
+    {.name = "max_endpoint_error_m",
+     .type = PlanFieldType::number,
+     .label = "Good reach: accuracy",
+     .unit = "m",
+     .help = "A good reach ends at most this far from its target.",
+     .member = &engine::AssistAsNeeded::max_endpoint_error_m,
+     .min = 0.001,
+     .max = 0.2,
+     .step = 0.005},
+    {.name = "max_time_ratio",
+     .type = PlanFieldType::number,
+     .label = "Good reach: time",
+     .unit = "× planned",
+     .help = "A good reach moves within this multiple of its planned duration.",
+     .member = &engine::AssistAsNeeded::max_time_ratio,
+     .min = 1.0,
+     .max = 10.0,
+     .step = 0.1},
+};
+
 const std::vector<PlanField> kLaunchFields = {
     {.name = "position",
      .type = PlanFieldType::point,
@@ -466,6 +536,9 @@ const std::vector<PlanField>& part_fields() {
 const std::vector<PlanField>& launch_fields() {
   return kLaunchFields;
 }
+const std::vector<PlanField>& adaptation_fields() {
+  return kAdaptationFields;
+}
 
 bool takes_field(const PlanField& field, ExerciseKind kind, TherapyMode mode) {
   if (field.kinds != 0 && (field.kinds & kind_bit(kind)) == 0) return false;
@@ -479,7 +552,8 @@ nlohmann::json field_default(const PlanField& field, TherapyMode mode) {
   if (field.name == "mode") return std::string(engine::to_string(Exercise{}.mode));
   for (const json& d : {member_default<Exercise>(field), member_default<engine::Plan>(field),
                         member_default<engine::SuperpositionPart>(field),
-                        member_default<engine::BallConfig>(field)}) {
+                        member_default<engine::BallConfig>(field),
+                        member_default<engine::AssistAsNeeded>(field)}) {
     if (!d.is_null()) return d;
   }
   return nullptr;

@@ -30,6 +30,7 @@ enum class PlanFieldType : std::uint8_t {
   time_map,  // {"kind": ..., "b_per_s": ...} (docs/api.md "Trajectory specs")
   parts,     // min..max superposition parts (part_fields)
   launch,    // {"position", "velocity"} (launch_fields)
+  adaptation,  // {"kind": "assist_as_needed", ...} (adaptation_fields)
   exercises  // min..max exercises (exercise_fields)
 };
 
@@ -46,7 +47,8 @@ using PlanFieldMember =
                  bool engine::Exercise::*, Eigen::Vector3d engine::Exercise::*, FirstTarget,
                  AllTargets, double engine::Plan::*, int engine::Plan::*,
                  double engine::SuperpositionPart::*, Eigen::Vector3d engine::SuperpositionPart::*,
-                 Eigen::Vector3d engine::BallConfig::*>;
+                 Eigen::Vector3d engine::BallConfig::*, double engine::AssistAsNeeded::*,
+                 int engine::AssistAsNeeded::*>;
 
 // Which exercises take a field; null: every one.
 using TakesField = bool (*)(engine::ExerciseKind, engine::TherapyMode);
@@ -95,6 +97,9 @@ const std::vector<PlanField>& plan_fields();      // force_cap_n, exercises
 const std::vector<PlanField>& exercise_fields();  // in the order forms and messages list them
 const std::vector<PlanField>& part_fields();      // a superposition part
 const std::vector<PlanField>& launch_fields();    // an intercept's launch
+// An exercise's adaptation rule, besides its "kind" (the one kind: kAdaptationKind).
+const std::vector<PlanField>& adaptation_fields();
+inline constexpr std::string_view kAdaptationKind = "assist_as_needed";
 
 // Every exercise kind and therapy mode, with a label and help for a form.
 inline constexpr engine::ExerciseKind kExerciseKinds[] = {

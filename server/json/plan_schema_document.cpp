@@ -63,6 +63,8 @@ OrderedJson value_schema(const PlanField& field) {
       return array_schema("part", field);
     case PlanFieldType::launch:
       return {{"$ref", def_ref("launch_spec")}};
+    case PlanFieldType::adaptation:
+      return {{"$ref", def_ref("adaptation_spec")}};
     case PlanFieldType::exercises:
       return array_schema("exercise", field);
     case PlanFieldType::choice:
@@ -181,6 +183,10 @@ OrderedJson build_schema() {
   defs["time_map_spec"] = time_map_schema();
   defs["part"] = object_schema(part_fields());
   defs["launch_spec"] = object_schema(launch_fields());
+  OrderedJson adaptation = object_schema(adaptation_fields());
+  adaptation["properties"]["kind"] = {{"const", kAdaptationKind}};
+  adaptation["required"].push_back("kind");
+  defs["adaptation_spec"] = std::move(adaptation);
   std::vector<std::pair<std::string_view, PlanChoice>> kinds, modes;
   for (ExerciseKind k : kExerciseKinds) kinds.emplace_back(engine::to_string(k), kind_choice(k));
   for (TherapyMode m : kTherapyModes) modes.emplace_back(engine::to_string(m), mode_choice(m));

@@ -1,6 +1,7 @@
 #include "server/json/telemetry_frames.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "server/http/http_types.hpp"
@@ -24,6 +25,8 @@ nlohmann::json trial_to_json(const engine::TrialRecord& t) {
           {"initiation_s", t.initiation_s},
           {"stalls", t.stalls},
           {"assist_impulse_ns", t.assist_impulse_ns},
+          {"assistance", std::isnan(t.assistance) ? nlohmann::json() : nlohmann::json(t.assistance)},
+          {"assistance_change", std::string(engine::to_string(t.assistance_change))},
           {"start_s", t.start_s},
           {"end_s", t.end_s},
           {"planned_duration_s", t.planned_duration_s},

@@ -75,14 +75,16 @@ test('input frames push the hand, and no input is no push within 100 ms', async 
     assert.ok(!(hidden in hello.data.session), `the screen's hello shows no ${hidden}`);
 
   const before = ws.messages.length;
-  await push(ws, 20, 1000);
+  const sent = { n: 0 };
+  await push(ws, 20, 1000, sent);
   const pushing = maxForceY(ws, before);
   assert.ok(pushing > 10, `held by the robot, the person's 20 N push shows on the handle (max |fy| ${pushing.toFixed(1)} N)`);
-  // The telemetry names the input frames its ticks applied, in order, up to one of the last.
+  // The telemetry names the input frames its ticks applied, in order, up to the last one sent.
+  const last = sent.n - 1;
+  await ws.waitFor((d) => d.type === 'telemetry' && d.input_seq === last, { from: before, what: `a telemetry frame with input_seq ${last}, the last sent` });
   const seqs = ws.messages.slice(before).filter((m) => m.data.type === 'telemetry' && 'input_seq' in m.data).map((m) => m.data.input_seq);
   assert.ok(seqs.length > 10, `telemetry frames carry input_seq (${seqs.length})`);
   assert.deepEqual(seqs, [...seqs].sort((a, b) => a - b), 'input_seq never goes back');
-  assert.ok(seqs.at(-1) >= 80, `the last input_seq is one of the last frames sent (${seqs.at(-1)} of ~100)`);
   const stopped = ws.messages.length;
   await sleep(600);
   // Skip the first 300 ms after the last frame: 100 ms until it is stale, then the arm settles.

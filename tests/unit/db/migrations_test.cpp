@@ -122,12 +122,13 @@ TEST(Migrations, UpgradesAnOlderFile) {
 TEST(Migrations, NewerFileIsRefused) {
   TempDir dir;
   Connection c = raw(dir.file("m.db"));
-  ASSERT_TRUE(c.exec("PRAGMA user_version = 7").ok());
+  const int newer = latest_schema_version() + 1;
+  ASSERT_TRUE(c.exec("PRAGMA user_version = " + std::to_string(newer)).ok());
   auto status = apply_migrations(c);
   ASSERT_FALSE(status.ok());
   EXPECT_EQ(status.error().code, "db_newer_version");
-  EXPECT_NE(status.error().message.find("7"), std::string::npos);
-  EXPECT_EQ(*schema_version(c), 7);
+  EXPECT_NE(status.error().message.find(std::to_string(newer)), std::string::npos);
+  EXPECT_EQ(*schema_version(c), newer);
 }
 
 TEST(Migrations, BadNumberingIsRefused) {

@@ -106,6 +106,7 @@ TEST(PlanSchema, ReaderWriterAndSchemaAgreeOnEveryVariant) {
     std::set<std::string> expected, got;
     for (const auto& [key, property] : v.at("properties").items()) {
       if (key == "switch_at_s" || key == "new_target") continue;
+      if (key == "adaptation") continue;  // a rule the exercise may have: written when it has
       expected.insert(key);
       if (exercise.contains(key) || !written.contains(key)) continue;
       const json fallback = property.contains("default")
@@ -118,6 +119,35 @@ TEST(PlanSchema, ReaderWriterAndSchemaAgreeOnEveryVariant) {
     for (const auto& [key, value] : written.items()) got.insert(key);
     EXPECT_EQ(got, expected);
   }
+}
+
+TEST(PlanSchema, AnAdaptationRuleIsReadWithItsDefaultsAndWrittenBack) {
+  const json exercise = json::parse(R"({"kind": "point_to_point", "mode": "active_assisted",
+    "targets": [[0.12, 0, 0]], "adaptation": {"kind": "assist_as_needed", "step": 0.2}})");
+  auto plan = read_exercise(exercise);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  const auto& rule = plan->exercises[0].adaptation;
+  EXPECT_TRUE(rule.enabled);
+  EXPECT_EQ(rule.step, 0.2);
+  EXPECT_EQ(rule.successes_to_lower, engine::AssistAsNeeded{}.successes_to_lower);
+  const json written = json(plan_to_json(*plan)["exercises"][0]);
+  EXPECT_EQ(written.at("adaptation").at("kind"), "assist_as_needed");
+  EXPECT_EQ(written.at("adaptation").at("step"), 0.2);
+  // Bounds the wrong way round, another kind, a passive exercise: refused, naming the field.
+  json crossed = exercise;
+  crossed["adaptation"]["min_assistance"] = 0.8;
+  crossed["adaptation"]["max_assistance"] = 0.5;
+  EXPECT_EQ(read_exercise(crossed).error().field, "plan.exercises[0].adaptation.max_assistance");
+  json other = exercise;
+  other["adaptation"]["kind"] = "staircase";
+  EXPECT_EQ(read_exercise(other).error().field, "plan.exercises[0].adaptation.kind");
+  json passive = exercise;
+  passive["mode"] = "passive";
+  const auto refused = read_exercise(passive);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().code, "unknown_field");
+  EXPECT_NE(refused.error().message.find("active_assisted"), std::string::npos)
+      << refused.error().message;
 }
 
 TEST(PlanSchema, AnUnknownFieldListsTheVariantsFields) {
