@@ -27,7 +27,6 @@ TrajectoryPoint resting_at(const Eigen::Vector3d& p) {
   return rest;
 }
 
-
 BeadSpringConfig spring_of(const Movement& m, double assistance) {
   return BeadSpringConfig{m.stiffness_n_per_m, m.damping_ns_per_m, assistance};
 }
@@ -100,10 +99,9 @@ void TrialRunner::reserve(double dt_s) {
   for (const Movement& m : schedule_.movements) {
     const auto e = static_cast<std::size_t>(m.exercise_index);
     if (m.is_return || m.mode == TherapyMode::passive) continue;
-    const double a = m.adaptation.enabled
-                         ? std::clamp(m.assistance, m.adaptation.min_assistance,
-                                      m.adaptation.max_assistance)
-                         : m.assistance;
+    const double a = m.adaptation.enabled ? std::clamp(m.assistance, m.adaptation.min_assistance,
+                                                       m.adaptation.max_assistance)
+                                          : m.assistance;
     assistance_[e].assistance = a;
     reach_assistance_[e] = a;
   }

@@ -550,10 +550,10 @@ nlohmann::json field_default(const PlanField& field, TherapyMode mode) {
   if (field.type == PlanFieldType::time_map)
     return time_map_to_json(engine::default_time_map(mode));
   if (field.name == "mode") return std::string(engine::to_string(Exercise{}.mode));
-  for (const json& d : {member_default<Exercise>(field), member_default<engine::Plan>(field),
-                        member_default<engine::SuperpositionPart>(field),
-                        member_default<engine::BallConfig>(field),
-                        member_default<engine::AssistAsNeeded>(field)}) {
+  for (const json& d :
+       {member_default<Exercise>(field), member_default<engine::Plan>(field),
+        member_default<engine::SuperpositionPart>(field), member_default<engine::BallConfig>(field),
+        member_default<engine::AssistAsNeeded>(field)}) {
     if (!d.is_null()) return d;
   }
   return nullptr;

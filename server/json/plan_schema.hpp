@@ -25,13 +25,13 @@ enum class PlanFieldType : std::uint8_t {
   number,   // min..max
   integer,  // min..max
   boolean,
-  point,     // [x, y, z] in metres (or m/s for a launch velocity)
-  points,    // min..max points
-  time_map,  // {"kind": ..., "b_per_s": ...} (docs/api.md "Trajectory specs")
-  parts,     // min..max superposition parts (part_fields)
-  launch,    // {"position", "velocity"} (launch_fields)
+  point,       // [x, y, z] in metres (or m/s for a launch velocity)
+  points,      // min..max points
+  time_map,    // {"kind": ..., "b_per_s": ...} (docs/api.md "Trajectory specs")
+  parts,       // min..max superposition parts (part_fields)
+  launch,      // {"position", "velocity"} (launch_fields)
   adaptation,  // {"kind": "assist_as_needed", ...} (adaptation_fields)
-  exercises  // min..max exercises (exercise_fields)
+  exercises    // min..max exercises (exercise_fields)
 };
 
 // Where a form shows a field of an exercise.
