@@ -237,12 +237,16 @@ ALTER TABLE sessions ADD COLUMN notes TEXT NOT NULL DEFAULT '';
 
 // Assist-as-needed: each trial keeps the assistance it ran with and why it changed from the
 // exercise's trial before (engine/therapy/assist_as_needed.hpp). NULL assistance: a trial from
-// before this version (it ran with its exercise's assistance, not kept per trial then).
+// before this version (it ran with its exercise's assistance, not kept per trial then). An
+// event keeps who asked for it: the therapist who changed the assistance live.
 constexpr std::string_view kMigration7 = R"sql(
 ALTER TABLE trials ADD COLUMN assistance REAL
   CHECK (assistance IS NULL OR (assistance >= 0 AND assistance <= 1));
 ALTER TABLE trials ADD COLUMN assistance_change TEXT NOT NULL DEFAULT 'none'
   CHECK (assistance_change IN ('none', 'lowered', 'raised', 'therapist'));
+-- Who asked for an event (the therapist's change of assistance); NULL for the robot's own.
+-- (No foreign key: an event is never refused, whatever the id; the join reads the name.)
+ALTER TABLE events ADD COLUMN by_user_id INTEGER;
 )sql";
 
 static_assert(kBeadApplicationId == 1113940324);
@@ -257,7 +261,7 @@ const std::vector<Migration>& migrations() {
       {4, "patients.disabled_at; plans.name; telemetry_by_time", kMigration4},
       {5, "sessions.duration_s", kMigration5},
       {6, "patient record, clinical_scores; sessions.created_by, active_s, notes", kMigration6},
-      {7, "trials.assistance, assistance_change", kMigration7},
+      {7, "trials.assistance, assistance_change; events.by_user_id", kMigration7},
   };
   return kMigrations;
 }

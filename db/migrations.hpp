@@ -16,7 +16,7 @@
 //      the server fills in when it opens the file).
 //   6  patients: diagnosis, onset_date, dominant_hand; clinical_scores; sessions: created_by,
 //      active_s, notes.
-//   7  trials: assistance (NULL before), assistance_change (assist-as-needed).
+//   7  trials: assistance (NULL before), assistance_change (assist-as-needed); events.by_user_id.
 
 #include <cstdint>
 #include <string_view>

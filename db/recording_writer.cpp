@@ -142,8 +142,8 @@ struct RecordingWriter::Impl {
          "VALUES (?1, ?2, ?3, ?4, ?5)"},
         {&insert_trial, trial_insert_sql()},
         {&insert_event,
-         "INSERT INTO events (session_id, t_s, kind, state, value, created_at) "
-         "VALUES (?1, ?2, ?3, ?4, ?5, ?6)"},
+         "INSERT INTO events (session_id, t_s, kind, state, value, created_at, by_user_id) "
+         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
         {&update_state,
          "UPDATE sessions SET state = ?2, "
          "started_at = CASE WHEN ?3 AND started_at IS NULL THEN ?5 ELSE started_at END, "
@@ -287,6 +287,11 @@ struct RecordingWriter::Impl {
     }
     s.bind_double(5, e.value);
     s.bind_text(6, item.created_at);
+    if (e.by_user > 0) {
+      s.bind_int64(7, e.by_user);
+    } else {
+      s.bind_null(7);
+    }
     auto status = s.run();
     s.reset();
     if (status && state_change) {

@@ -532,8 +532,9 @@ Result<std::vector<EventRow>> Store::list_events(std::int64_t session_id) {
   if (!tx) return tx.error();
   if (auto known = require_session(db, session_id); !known) return known.error();
   auto stmt = db.prepare(
-      "SELECT id, session_id, t_s, kind, state, value, created_at FROM events "
-      "WHERE session_id = ?1 ORDER BY id");
+      "SELECT e.id, e.session_id, e.t_s, e.kind, e.state, e.value, e.created_at, u.username "
+      "FROM events e LEFT JOIN users u ON u.id = e.by_user_id "
+      "WHERE e.session_id = ?1 ORDER BY e.id");
   if (!stmt) return stmt.error();
   stmt->bind_int64(1, session_id);
   return collect<EventRow>(*stmt, [](const Statement& s) -> Result<EventRow> {
@@ -557,6 +558,7 @@ Result<std::vector<EventRow>> Store::list_events(std::int64_t session_id) {
     }
     row.value = s.column_double(5);
     row.created_at = s.column_text(6);
+    row.by_username = s.column_optional_text(7);
     return row;
   });
 }

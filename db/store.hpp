@@ -178,6 +178,7 @@ struct EventRow {
   std::optional<engine::SessionState> state;  // set for state_changed only
   double value = 0.0;
   std::string created_at;
+  std::optional<std::string> by_username;  // who asked for it (assistance_changed)
 };
 
 class Store {

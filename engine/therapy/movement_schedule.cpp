@@ -110,6 +110,7 @@ MovementSchedule MovementSchedule::from_plan(const Plan& plan, const RobotConfig
     Movement m;
     m.exercise_index = exercise;
     m.is_return = true;
+    m.is_transfer = true;
     m.rest_s = e.rest_s;
     m.force_cap_n = std::min(e.force_cap_n, plan.force_cap_n);
     TrajectorySpec spec;

@@ -16,6 +16,8 @@ struct Movement : MovementSettings {
   std::int32_t exercise_index = 0;
   std::int32_t repetition = 0;
   bool is_return = false;
+  // The robot's move to an exercise's start between exercises, with the default guidance.
+  bool is_transfer = false;
   ExerciseKind kind = ExerciseKind::point_to_point;
   TherapyMode mode = TherapyMode::passive;
   double start_s = 0.0;  // nominal: the bead starts moving

@@ -5,9 +5,10 @@
 namespace bead::engine {
 namespace {
 
-constexpr EnumNames<SessionEventKind, 10> kEventKinds{
+constexpr EnumNames<SessionEventKind, 11> kEventKinds{
     {"state_changed", "force_clamped", "speed_limited", "breakaway", "telemetry_overflow",
-     "workspace_wall", "stall", "storage_fault", "input_connected", "input_ended"}};
+     "workspace_wall", "stall", "storage_fault", "input_connected", "input_ended",
+     "assistance_changed"}};
 constexpr EnumNames<TrialOutcome, 5> kOutcomes{
     {"reached", "timed_out", "caught", "missed", "aborted"}};
 

@@ -82,6 +82,7 @@ enum class SessionEventKind : std::uint8_t {
   storage_fault,    // the session was stopped: telemetry could not be stored for value seconds
   input_connected,  // a patient screen's input socket opened (value: how many are open)
   input_ended,      // it closed (value: how many are open)
+  assistance_changed,  // the therapist's change (value: the assistance; by_user: who)
 };
 
 // A state change or safety event, carried to the database and the dashboard.
@@ -90,6 +91,7 @@ struct SessionEvent {
   SessionEventKind kind = SessionEventKind::state_changed;
   SessionState state = SessionState::running;  // the new state for state_changed
   double value = 0.0;                          // e.g. requested force for force_clamped
+  std::int64_t by_user = 0;                    // who asked for it (0: nobody, or not known)
 };
 
 std::string_view to_string(SessionEventKind kind);

@@ -205,6 +205,11 @@ void Session::tick() {
   Guidance guidance;
   if (!terminal) {
     advance_clock_rate();
+    if (auto change = live_assistance_.take(live_assistance_seen_)) {
+      if (auto applied = runner_.set_assistance(change->assistance))
+        emit(SessionEvent{now_s, SessionEventKind::assistance_changed, current, *applied,
+                          change->by_user});
+    }
     guidance = runner_.step(now_s, clock_rate_ * dt_s_, clock_rate_,
                             current == SessionState::paused, before);
     bead_ = guidance.bead;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/control/bead_spring.hpp"
 #include "engine/control/corridor_force.hpp"
@@ -72,9 +73,46 @@ bool TrialRunner::adapts(const Movement& m) const {
 }
 
 double TrialRunner::assistance_of(const Movement& m) const {
-  if (!adapts(m)) return m.assistance;
+  if (m.is_transfer) return m.assistance;
   const auto e = static_cast<std::size_t>(m.exercise_index);
-  return m.is_return ? reach_assistance_[e] : assistance_[e].assistance;
+  double a = m.assistance;
+  if (adapts(m)) {
+    a = m.is_return ? reach_assistance_[e] : assistance_[e].assistance;
+  } else if (e < live_assistance_.size() && !std::isnan(live_assistance_[e])) {
+    a = live_assistance_[e];
+  }
+  if (m.exercise_index == ramp_exercise_ && ramp_t_s_ < kAssistanceRampS)
+    a = ramp_from_ + (a - ramp_from_) * (ramp_t_s_ / kAssistanceRampS);
+  return a;
+}
+
+std::optional<double> TrialRunner::set_assistance(double assistance) {
+  if (done()) return std::nullopt;
+  const Movement& m = movement();
+  const auto e = static_cast<std::size_t>(m.exercise_index);
+  if (e >= live_assistance_.size()) return std::nullopt;
+  const double from = assistance_of(m);
+  double a = std::clamp(assistance, 0.0, 1.0);
+  AssistanceState& state = assistance_[e];
+  if (adapts(m)) {
+    a = std::clamp(a, m.adaptation.min_assistance, m.adaptation.max_assistance);
+    state.assistance = a;
+    state.successes = 0;
+    reach_assistance_[e] = a;
+  } else {
+    live_assistance_[e] = a;
+  }
+  if (tracking_ && !m.is_transfer) {
+    // The running trial ends with it: its record says so.
+    tracker_.record().assistance = a;
+    tracker_.record().assistance_change = AssistanceChange::therapist;
+  } else {
+    state.change = AssistanceChange::therapist;  // said by the exercise's next reach
+  }
+  ramp_exercise_ = m.exercise_index;
+  ramp_from_ = from;
+  ramp_t_s_ = 0.0;
+  return a;
 }
 
 void TrialRunner::reserve(double dt_s) {
@@ -96,6 +134,7 @@ void TrialRunner::reserve(double dt_s) {
     exercises = std::max(exercises, static_cast<std::size_t>(m.exercise_index) + 1);
   assistance_.assign(exercises, AssistanceState{});
   reach_assistance_.assign(exercises, 1.0);
+  live_assistance_.assign(exercises, std::numeric_limits<double>::quiet_NaN());
   for (const Movement& m : schedule_.movements) {
     const auto e = static_cast<std::size_t>(m.exercise_index);
     if (m.is_return || m.mode == TherapyMode::passive) continue;
@@ -118,11 +157,11 @@ void TrialRunner::begin_trial(double now_s, const DeviceState& hand, Guidance& g
   tracking_ = true;
   TrialRecord& record = tracker_.record();
   record.assistance = assistance_of(m);
-  if (adapts(m) && !m.is_return) {
+  if (!m.is_return) {
     AssistanceState& state = assistance_[static_cast<std::size_t>(m.exercise_index)];
     record.assistance_change = state.change;
     state.change = AssistanceChange::none;
-    reach_assistance_[static_cast<std::size_t>(m.exercise_index)] = state.assistance;
+    if (adapts(m)) reach_assistance_[static_cast<std::size_t>(m.exercise_index)] = state.assistance;
   }
   origin_ = hold_;  // where the bead rests: the planned start, or where the last movement ended
   selected_ = 0;
@@ -370,6 +409,7 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
   }
   g.force_cap_n = movement().force_cap_n;
   phase_t_s_ += plan_dt_s;
+  ramp_t_s_ += plan_dt_s;
   if (tracking_) trial_t_s_ += plan_dt_s;
   if (cue_.has_ball && tracking_) ball_.step(plan_dt_s, hand.position);
   // While paused nothing begins or ends: the phase's guidance holds the hand.

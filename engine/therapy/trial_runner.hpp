@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "engine/device/device_state.hpp"
@@ -47,6 +48,12 @@ class TrialRunner {
   // (finished_trial() holds it).
   bool abort();
 
+  // The therapist's change of assistance: the current movement's exercise runs with
+  // `assistance` (within its rule's bounds, if it has one) from now on, ramped in over
+  // kAssistanceRampS. The assistance it applied; nullopt once every movement has run.
+  std::optional<double> set_assistance(double assistance);
+  static constexpr double kAssistanceRampS = 0.5;
+
   // The patient's intent for the trial that began this tick (forks: an offered target's index).
   void set_intended(std::int32_t target);
   const PatientCue& cue() const { return cue_; }
@@ -90,6 +97,12 @@ class TrialRunner {
   // returns run with that one). Sized by reserve().
   std::vector<AssistanceState> assistance_;
   std::vector<double> reach_assistance_;
+  std::vector<double>
+      live_assistance_;  // the therapist's, of an exercise without a rule (NaN: none)
+  // The ramp from the assistance before the therapist's change to the one after.
+  std::int32_t ramp_exercise_ = -1;
+  double ramp_from_ = 1.0;
+  double ramp_t_s_ = 0.0;
   TrialTracker tracker_;
   TrialRecord finished_;
   PatientCue cue_;

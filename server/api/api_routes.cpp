@@ -438,6 +438,12 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
                if (!body) return error_reply(body.error());
                return reply(services.sessions->set_notes(id, *body));
              }));
+  router.add(http::verb::post, "/api/sessions/{id}/assistance",
+             with_id([&services](const RequestContext& c, std::int64_t id) {
+               auto body = body_json(c);
+               if (!body) return error_reply(body.error());
+               return reply(services.sessions->set_live_assistance(id, *body, *c.principal));
+             }));
   router.add(http::verb::post, "/api/sessions/{id}/continue",
              with_id([&services](const RequestContext& c, std::int64_t id) {
                return reply(continue_session(services, id, *c.principal), http::status::created);

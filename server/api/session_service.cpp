@@ -266,6 +266,26 @@ Result<json> SessionService::set_notes(std::int64_t id, const json& body) {
   return session_list_entry(*record);
 }
 
+Result<json> SessionService::set_live_assistance(std::int64_t id, const json& body,
+                                                 const Principal& actor) {
+  JsonReader r(body, "");
+  r.only({"assistance"});
+  const double assistance = r.number("assistance", std::nullopt, 0.0, 1.0);
+  if (!r.ok()) return *r.error();
+  auto session = live(id);
+  const engine::SessionState state =
+      session ? session->target_state() : engine::SessionState::created;
+  if (!session || (state != engine::SessionState::running && state != engine::SessionState::paused))
+    return Error{engine::ErrorCode::invalid_transition,
+                 std::string(session ? "the session is " + std::string(to_string(state))
+                                     : "the session is not running") +
+                     ": the assistance is changed while it runs or is paused (before it "
+                     "starts, set the plan's assistance)",
+                 ""};
+  session->live_assistance().request(assistance, actor.user_id);
+  return json{{"session_id", id}, {"assistance", assistance}};
+}
+
 json SessionService::session_list_entry(const db::SessionRecord& s) {
   json j = session_summary_json(s);
   overlay_if_live(j, s);

@@ -96,6 +96,12 @@ class SessionService {
   // PATCH /api/sessions/{id}: the therapist's notes replaced (set_session_notes); the session as
   // a list shows it, with the live figures of a live one.
   engine::Result<nlohmann::json> set_notes(std::int64_t id, const nlohmann::json& body);
+  // POST /api/sessions/{id}/assistance {"assistance": 0..1}: the running session's current
+  // exercise runs with it from the next tick on (ramped in; within its rule's bounds), an
+  // `assistance_changed` event by `actor`. "invalid_transition" unless the session runs or is
+  // paused. Never reads the database.
+  engine::Result<nlohmann::json> set_live_assistance(std::int64_t id, const nlohmann::json& body,
+                                                     const Principal& actor);
 
   // Told (on the finisher thread) when a session has ended, its final row being written: the
   // patient screens of the session end (server/api/patient_socket). Replaces the one before.

@@ -113,6 +113,7 @@ json event_row_json(const db::EventRow& row) {
       row.t_s, row.kind, row.state.value_or(engine::SessionState::created), row.value});
   e["state"] = row.state ? json(std::string(to_string(*row.state))) : json(nullptr);
   e["created_at"] = row.created_at;
+  if (row.by_username) e["by"] = *row.by_username;
   return e;
 }
 

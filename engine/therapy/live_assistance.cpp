@@ -1,0 +1,38 @@
+#include "engine/therapy/live_assistance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bead::engine {
+namespace {
+
+constexpr std::uint64_t kUserBits = 39;
+constexpr std::uint64_t kValueBits = 17;  // 0..10000
+constexpr double kScale = 10000.0;
+
+}  // namespace
+
+void LiveAssistance::request(double assistance, std::int64_t by_user) {
+  const double a = std::isfinite(assistance) ? std::clamp(assistance, 0.0, 1.0) : 1.0;
+  const auto value = static_cast<std::uint64_t>(std::llround(a * kScale));
+  const std::uint64_t user =
+      static_cast<std::uint64_t>(std::max<std::int64_t>(by_user, 0)) & ((1ULL << kUserBits) - 1);
+  // The count is never 0 in a written word, so a word of 0 is "nothing written yet".
+  std::uint8_t count = static_cast<std::uint8_t>(count_.fetch_add(1) + 1);
+  if (count == 0) count = static_cast<std::uint8_t>(count_.fetch_add(1) + 1);
+  const std::uint64_t word =
+      (static_cast<std::uint64_t>(count) << (kUserBits + kValueBits)) | (value << kUserBits) | user;
+  word_.store(word, std::memory_order_release);
+}
+
+std::optional<LiveAssistance::Change> LiveAssistance::take(std::uint64_t& seen) const {
+  const std::uint64_t word = word_.load(std::memory_order_acquire);
+  if (word == seen) return std::nullopt;
+  seen = word;
+  Change c;
+  c.by_user = static_cast<std::int64_t>(word & ((1ULL << kUserBits) - 1));
+  c.assistance = static_cast<double>((word >> kUserBits) & ((1ULL << kValueBits) - 1)) / kScale;
+  return c;
+}
+
+}  // namespace bead::engine
