@@ -40,6 +40,7 @@ const std::vector<std::string>& progress_metric_names() {
                                                   "sparc",
                                                   "ldlj",
                                                   "assistance_ratio",
+                                                  "assistance",
                                                   "robot_work_j",
                                                   "patient_work_j",
                                                   "choice_correct",
@@ -100,6 +101,8 @@ SessionTrials analysed_session(const db::SessionRecord& session,
   for (const auto& row : trials) {
     if (row.trial.is_return || row.analysis_version == 0) continue;
     nlohmann::json m = nlohmann::json::parse(row.metrics_json, nullptr, false);
+    // The assistance the reach ran with, beside what the patient did with it.
+    if (m.is_object() && !std::isnan(row.trial.assistance)) m["assistance"] = row.trial.assistance;
     if (m.is_object() && !m.contains("error"))
       t.trials.push_back({std::string(engine::to_string(row.trial.mode)), std::move(m)});
   }

@@ -80,10 +80,14 @@ test('a rule\u2019s bounds hold, and the rule goes on from the therapist\u2019s 
   await command(server, s.id, 'start');
   await waitForState(server, s.id, 'running');
   expectJson(await setAssistance(s.id, { assistance: 0.1 }), 200, 'POST assistance below the rule');
+  await sleep(1500); // into the first reach
   await command(server, s.id, 'stop');
   await waitForState(server, s.id, 'stopped');
   const events = expectJson(await server.get(`/api/sessions/${s.id}/events`), 200, 'GET events').events;
   const change = events.find((e) => e.kind === 'assistance_changed');
   assert.equal(change?.value, 0.5, `applied within the rule's bounds: ${JSON.stringify(change)}`);
   expectError(await setAssistance(s.id, { assistance: 0.5 }), 409, 'invalid_transition', undefined, 'after the stop');
+  // "Continue plan" goes on with the assistance the session ended with.
+  const next = expectJson(await server.post(`/api/sessions/${s.id}/continue`), 201, 'POST continue');
+  assert.equal(next.plan.exercises[0].assistance, 0.5, 'the continued plan starts from the assistance it ended with');
 });

@@ -21,6 +21,7 @@ const CHARTS = [
   { key: 'endpoint_error_m', label: 'Missed the target by', unit: 'cm', scale: CM_PER_M, better: 'lower is more accurate', floor: 0, minSpan: 1 },
   { key: 'min_jerk_fit.residual_area_m2', label: 'Fit to a smooth reach', unit: 'cm²', scale: 1e4, better: 'below 50 cm² is one smooth movement', floor: 0, minSpan: 50 },
   { key: 'assistance_ratio', label: 'Robot share of the work', unit: '%', scale: 100, better: 'lower is more independent', fixed: [0, 100] },
+  { key: 'assistance', label: 'Assistance set', unit: '%', scale: 100, better: 'lower is less help from the robot', fixed: [0, 100] },
   { key: 'reaction_time_s', label: 'Reaction time', unit: 's', better: 'lower is quicker', floor: 0, minSpan: 0.5 },
   { key: 'choice_correct', label: 'Fork choices right', unit: '%', scale: 100, better: 'higher is better', fixed: [0, 100] },
 ];
