@@ -166,6 +166,8 @@ export class PlanBuilder {
         return this.timeMapField(ex, f, path);
       case 'launch':
         return this.launchField(ex, f, path);
+      case 'adaptation':
+        return this.adaptationField(ex, f, path);
       default:
         return el('p', {}, `unsupported field ${f.key}`);
     }
@@ -315,6 +317,26 @@ export class PlanBuilder {
     const add = el('button', { type: 'button', class: 'btn btn-small', disabled: parts.length >= (f.max ?? 8),
       onclick: () => { parts.push({ displacement: [0, 0.05, 0], start_s: 0.5 }); this.changed(true); } }, '+ Movement');
     return el('div', { class: 'pb-field pb-list', dataset: fieldData(path, f) }, chooser, el('span', { class: 'pb-label' }, f.label), help(f), ...rows, add, el('p', { class: 'field-error', hidden: true }));
+  }
+
+  /** Assist-as-needed: off (no field), or on with its settings (each with the schema's default). */
+  adaptationField(ex, f, path) {
+    const on = el('input', { type: 'checkbox', checked: !!ex.adaptation });
+    const settings = el('div', { class: 'pb-subfields', hidden: !ex.adaptation },
+      ...this.fields.adaptationFields().map((sub) => this.numberInput(sub, ex.adaptation?.[sub.key],
+        (v) => {
+          if (!ex.adaptation) return;
+          if (v === undefined) delete ex.adaptation[sub.key]; else ex.adaptation[sub.key] = v;
+        }, `${path}.${sub.key}`)));
+    on.addEventListener('change', () => {
+      if (on.checked) ex.adaptation = { kind: this.fields.adaptationKind() };
+      else delete ex.adaptation;
+      settings.hidden = !on.checked;
+      this.changed(false);
+    });
+    return el('div', { class: 'pb-field pb-list', dataset: fieldData(path, f) },
+      el('label', {}, on, ` ${f.label}`), help(f), settings,
+      el('p', { class: 'field-error', hidden: true }));
   }
 
   launchField(ex, f, path) {

@@ -11,12 +11,13 @@ const GROUP_TITLES = { where: 'Where', timing: 'Timing', guidance: 'Guidance' };
 
 const refName = (schema) => (schema && typeof schema.$ref === 'string' ? schema.$ref.replace('#/$defs/', '') : null);
 
-/** The builder's type of a field schema: number | integer | bool | point | points | time_map | parts | launch. */
+/** The builder's type of a field schema: number | integer | bool | point | points | time_map | parts | launch | adaptation. */
 function fieldType(def) {
   const ref = refName(def);
   if (ref === 'point') return 'point';
   if (ref === 'time_map_spec') return 'time_map';
   if (ref === 'launch_spec') return 'launch';
+  if (ref === 'adaptation_spec') return 'adaptation';
   if (def.type === 'boolean') return 'bool';
   if (def.type === 'number' || def.type === 'integer') return def.type;
   if (def.type === 'array') {
@@ -116,6 +117,9 @@ export class PlanFields {
   /** The fields of a superposition's part and of an intercept's launch. */
   partFields() { return this.objectFields('part'); }
   launchFields() { return this.objectFields('launch_spec'); }
+  /** An adaptation rule's settings (its `kind` left out: there is one kind). */
+  adaptationFields() { return this.objectFields('adaptation_spec').filter((f) => f.key !== 'kind'); }
+  adaptationKind() { return this.defs.adaptation_spec?.properties?.kind?.const ?? null; }
 
   objectFields(name) {
     const def = this.defs[name] || {};

@@ -13,6 +13,7 @@ import { serverLink } from './server_link.js';
 import { loadPlanFields } from './plan_fields.js';
 import { pdfWithProgress } from './pdf_download.js';
 import { PatientScreenDialog } from './patient_screen_dialog.js';
+import { LiveAssistanceControl } from './live_assistance_control.js';
 
 const TRAIL_S = 2.0;         // seconds of hand and bead trail
 const POLL_MS = 1000;        // REST polling of the session while the socket is down
@@ -35,6 +36,7 @@ export class SessionController {
     this.scene3d = null; // made when first shown (WebGL)
     this.review = new TrialReview(hooks);
     this.notes = new SessionNotes();
+    this.assistance = new LiveAssistanceControl();
     this.notes.onSaved = (s) => { if (s && this.session && s.id === this.session.id) this.session.notes = s.notes; };
     this.viewVisible = false;
     this.frames = 0; this.frameWindowStart = performance.now(); this.renderMsMax = 0;
@@ -394,13 +396,15 @@ export class SessionController {
 
   addEvent(ev) {
     this.events.push(ev);
-    if (ev.kind && ev.kind !== 'state_changed') this.flashSafetyEvent(ev);
+    if (ev.kind === 'assistance_changed') this.assistance.applied(ev);
+    if (ev.kind && ev.kind !== 'state_changed' && !NOT_SAFETY.has(ev.kind)) this.flashSafetyEvent(ev);
     $('#events-box').hidden = false;
     // A state change's value is the session clock; the others' are shown as in the bar's flash.
-    const value = ev.kind === 'state_changed' || typeof ev.value !== 'number' || ev.value === 0 ? ''
+    const value = ev.kind === 'state_changed' || NOT_SAFETY.has(ev.kind) || typeof ev.value !== 'number' || ev.value === 0 ? ''
       : ` (${fmtNum(ev.value * (SAFETY_SCALE[ev.kind] ?? 1), 1)}${SAFETY_UNITS[ev.kind] || ''})`;
     const what = ev.kind === 'state_changed' ? `Session ${(STATE_LABELS[ev.state] || ev.state || '').toLowerCase()}`
-      : SAFETY_LABELS[ev.kind] || ev.kind || 'event';
+      : ev.kind === 'assistance_changed' ? `Assistance set to ${Math.round(ev.value * 100)} %${ev.by ? ` by ${ev.by}` : ''}`
+        : SAFETY_LABELS[ev.kind] || OTHER_LABELS[ev.kind] || ev.kind || 'event';
     $('#events-list').append(el('li', { dataset: { kind: ev.kind || '' } }, el('span', { class: 'num' }, fmtClock(ev.t_s)), ' ', what, value));
   }
 
@@ -607,6 +611,7 @@ export class SessionController {
     setText($('#current-exercise'), cur
       ? `${cur.exercise + 1}/${exCount} ${this.kindLabel(cur.kind)} · ${this.modeLabel(cur.mode)}` : '—');
     setText($('#current-target'), target);
+    this.assistance.update(s, this.state, cur);
     $('#current-target').title = target;
     setText($('#current-target-label'), cur && !current.moving ? 'Next target' : 'Current target');
     setText($('#force'), this.force ? `${Math.hypot(...this.force).toFixed(1)} N` : '—');
@@ -741,6 +746,9 @@ const SAFETY_LABELS = {
   telemetry_overflow: 'Telemetry samples lost', workspace_wall: 'Hand at the workspace wall', stall: 'Patient stalled',
   storage_fault: 'Stopped: the recording could not be stored',
 };
+// Events that are not about safety: listed, never flashed in the session bar.
+const NOT_SAFETY = new Set(['assistance_changed', 'input_connected', 'input_ended']);
+const OTHER_LABELS = { input_connected: 'Patient screen connected', input_ended: 'Patient screen disconnected' };
 const SAFETY_UNITS = { force_clamped: ' N', speed_limited: ' cm/s', breakaway: ' N', workspace_wall: ' cm', stall: ' s', telemetry_overflow: ' samples', storage_fault: ' s' };
 // The events' values are SI (docs/api.md "Events"); the screen shows centimetres.
 const SAFETY_SCALE = { speed_limited: CM_PER_M, workspace_wall: CM_PER_M };
