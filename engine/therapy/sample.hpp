@@ -77,11 +77,11 @@ enum class SessionEventKind : std::uint8_t {
   speed_limited,
   breakaway,
   telemetry_overflow,
-  workspace_wall,   // value: how far into the soft wall's band (m)
-  stall,            // active: no progress along the path for the exercise's stall_s (value)
-  storage_fault,    // the session was stopped: telemetry could not be stored for value seconds
-  input_connected,  // a patient screen's input socket opened (value: how many are open)
-  input_ended,      // it closed (value: how many are open)
+  workspace_wall,      // value: how far into the soft wall's band (m)
+  stall,               // active: no progress along the path for the exercise's stall_s (value)
+  storage_fault,       // the session was stopped: telemetry could not be stored for value seconds
+  input_connected,     // a patient screen's input socket opened (value: how many are open)
+  input_ended,         // it closed (value: how many are open)
   assistance_changed,  // the therapist's change (value: the assistance; by_user: who)
 };
 
