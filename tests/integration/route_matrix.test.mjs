@@ -231,6 +231,25 @@ export const ROUTES = [
   },
   ...['start', 'pause', 'resume', 'stop', 'estop'].map(commandRoute),
   {
+    method: 'POST', path: '/api/sessions/{id}/assistance',
+    // A running session of its own per cell; a refused change leaves no event behind.
+    setup: async (fx) => {
+      const s = await fx.sessionIn('running');
+      return { params: { id: s.id }, session: s };
+    },
+    body: () => ({ assistance: 0.5 }),
+    check: async (fx, col, ctx, status) => {
+      await sleep(100); // a tick or more
+      await fx.stopQuietly(ctx.session.id);
+      const events = expectJson(await fx.admin.get(`/api/sessions/${ctx.session.id}/events`), 200, 'GET events').events;
+      const changed = events.some((e) => e.kind === 'assistance_changed');
+      if (status === 200 && !changed) return 'answered 200 but no assistance_changed event';
+      if (status !== 200 && changed) return `refused with ${status} but the assistance changed`;
+      return undefined;
+    },
+    expect: owned(200),
+  },
+  {
     method: 'POST', path: '/api/sessions/{id}/continue',
     // A session stopped part-way, of its own per cell: continued as a new session (created).
     setup: async (fx) => {
