@@ -166,6 +166,9 @@ export function runBead(args, input = '') {
   const bin = requiredEnv('BEAD_BIN');
   assert.ok(fs.existsSync(bin), `BEAD_BIN=${bin} does not exist: build the bead target first`);
   const r = spawnSync(bin, args, { input, encoding: 'utf8', timeout: 120_000, maxBuffer: 1 << 28 });
-  assert.equal(r.error, undefined, `running ${bin} ${args.join(' ')}: ${r.error}`);
+  // A command may end without reading its input (a refusal): writing it then fails with EPIPE,
+  // and what the command answered still counts.
+  const unread = r.error?.code === 'EPIPE' && typeof r.status === 'number';
+  if (!unread) assert.equal(r.error, undefined, `running ${bin} ${args.join(' ')}: ${r.error}`);
   return { status: r.status, signal: r.signal, stdout: r.stdout, stderr: r.stderr };
 }
