@@ -18,10 +18,8 @@ void LiveAssistance::request(double assistance, std::int64_t by_user) {
   const std::uint64_t user =
       static_cast<std::uint64_t>(std::max<std::int64_t>(by_user, 0)) & ((1ULL << kUserBits) - 1);
   // The count is never 0 in a written word, so a word of 0 is "nothing written yet".
-  std::uint8_t count = static_cast<std::uint8_t>(count_.fetch_add(1) + 1);
-  if (count == 0) count = static_cast<std::uint8_t>(count_.fetch_add(1) + 1);
-  const std::uint64_t word =
-      (static_cast<std::uint64_t>(count) << (kUserBits + kValueBits)) | (value << kUserBits) | user;
+  const std::uint64_t count = count_.fetch_add(1) % 255 + 1;
+  const std::uint64_t word = (count << (kUserBits + kValueBits)) | (value << kUserBits) | user;
   word_.store(word, std::memory_order_release);
 }
 

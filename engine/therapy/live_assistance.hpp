@@ -23,7 +23,7 @@ class LiveAssistance {
 
  private:
   std::atomic<std::uint64_t> word_{0};
-  std::atomic<std::uint8_t> count_{0};
+  std::atomic<std::uint64_t> count_{0};
 };
 
 }  // namespace bead::engine

@@ -1,0 +1,35 @@
+#include "engine/therapy/live_assistance.hpp"
+
+#include <gtest/gtest.h>
+
+namespace bead::engine {
+namespace {
+
+TEST(LiveAssistance, TheTickTakesEachChangeOnceWithWhoAskedForIt) {
+  LiveAssistance live;
+  std::uint64_t seen = 0;
+  EXPECT_FALSE(live.take(seen)) << "nothing written yet";
+  live.request(0.4, 7);
+  auto c = live.take(seen);
+  ASSERT_TRUE(c);
+  EXPECT_DOUBLE_EQ(c->assistance, 0.4);
+  EXPECT_EQ(c->by_user, 7);
+  EXPECT_FALSE(live.take(seen)) << "taken once";
+  // The same value asked again is a change of its own; a value out of range is clamped.
+  live.request(0.4, 7);
+  EXPECT_TRUE(live.take(seen));
+  live.request(1.7, 2);
+  EXPECT_DOUBLE_EQ(live.take(seen)->assistance, 1.0);
+}
+
+TEST(LiveAssistance, EveryRequestIsSeenAcrossTheCountsWrap) {
+  LiveAssistance live;
+  std::uint64_t seen = 0;
+  for (int i = 0; i < 600; ++i) {
+    live.request(0.5, 3);
+    ASSERT_TRUE(live.take(seen)) << "request " << i;
+  }
+}
+
+}  // namespace
+}  // namespace bead::engine
