@@ -107,6 +107,21 @@ add_custom_command(
 add_library(bead_openapi_text STATIC ${BEAD_OPENAPI_CPP})
 target_link_libraries(bead_server PUBLIC bead_openapi_text)
 
+# presets/shipped.json, the exercise library Bead ships (read-only presets, loaded into the
+# database at start: server/api/exercise_library.cpp).
+set(BEAD_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_presets_json.cpp)
+add_custom_command(
+  OUTPUT ${BEAD_PRESETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/presets/shipped.json
+          -DOUTPUT=${BEAD_PRESETS_CPP} -DFUNCTION=shipped_presets_text
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/presets/shipped.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "Embedding presets/shipped.json"
+  VERBATIM)
+add_library(bead_presets_text STATIC ${BEAD_PRESETS_CPP})
+target_link_libraries(bead_server PUBLIC bead_presets_text)
+
 add_executable(bead server/cli/main.cpp)
 target_link_libraries(bead PRIVATE bead_server)
 

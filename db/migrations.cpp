@@ -249,6 +249,39 @@ ALTER TABLE trials ADD COLUMN assistance_change TEXT NOT NULL DEFAULT 'none'
 ALTER TABLE events ADD COLUMN by_user_id INTEGER;
 )sql";
 
+// Fitting therapy to the patient: each reach calibration of a patient (history kept, the
+// newest is what plans relative to the reach resolve against) and the exercise library's
+// presets, versioned (a changed preset is a new version of its key; shipped ones are loaded
+// from the server's data at start and never changed). Goals are the server's table
+// (server/json/exercise_presets_json.hpp), so no CHECK repeats them here.
+constexpr std::string_view kMigration8 = R"sql(
+CREATE TABLE reach_calibrations (
+  id              INTEGER PRIMARY KEY,
+  patient_id      INTEGER NOT NULL REFERENCES patients (id),
+  session_id      INTEGER REFERENCES sessions (id),  -- the session recorded; NULL: points given
+  workspace_json  TEXT NOT NULL,  -- centre, axes, semi_axes_m
+  points_json     TEXT NOT NULL,  -- the points it was fitted to, as kept for views
+  point_count     INTEGER NOT NULL CHECK (point_count > 0),  -- the points fitted
+  notes           TEXT NOT NULL DEFAULT '',
+  recorded_by     INTEGER REFERENCES users (id),
+  created_at      TEXT NOT NULL
+) STRICT;
+CREATE INDEX reach_calibrations_by_patient ON reach_calibrations (patient_id, id);
+CREATE TABLE exercise_presets (
+  id             INTEGER PRIMARY KEY,
+  key            TEXT NOT NULL,
+  version        INTEGER NOT NULL CHECK (version >= 1),
+  name           TEXT NOT NULL,
+  goal           TEXT NOT NULL,
+  purpose        TEXT NOT NULL DEFAULT '',
+  exercise_json  TEXT NOT NULL,
+  shipped        INTEGER NOT NULL DEFAULT 0 CHECK (shipped IN (0, 1)),
+  created_by     INTEGER REFERENCES users (id),
+  created_at     TEXT NOT NULL,
+  UNIQUE (key, version)
+) STRICT;
+)sql";
+
 static_assert(kBeadApplicationId == 1113940324);
 
 }  // namespace
@@ -262,6 +295,7 @@ const std::vector<Migration>& migrations() {
       {5, "sessions.duration_s", kMigration5},
       {6, "patient record, clinical_scores; sessions.created_by, active_s, notes", kMigration6},
       {7, "trials.assistance, assistance_change; events.by_user_id", kMigration7},
+      {8, "reach_calibrations, exercise_presets", kMigration8},
   };
   return kMigrations;
 }

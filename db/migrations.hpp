@@ -17,6 +17,7 @@
 //   6  patients: diagnosis, onset_date, dominant_hand; clinical_scores; sessions: created_by,
 //      active_s, notes.
 //   7  trials: assistance (NULL before), assistance_change (assist-as-needed); events.by_user_id.
+//   8  reach_calibrations (a patient's workspaces, history kept); exercise_presets (versioned).
 
 #include <cstdint>
 #include <string_view>

@@ -170,6 +170,53 @@ struct ClinicalScoreRecord {
   std::string created_at;
 };
 
+struct NewReachCalibration {
+  std::int64_t patient_id = 0;
+  std::optional<std::int64_t> session_id;  // the session recorded; none: points given
+  std::string workspace_json;
+  std::string points_json;
+  std::int64_t point_count = 0;
+  std::string notes;
+  std::optional<std::int64_t> recorded_by;  // users.id
+};
+
+struct ReachCalibrationRecord {
+  std::int64_t id = 0;
+  std::int64_t patient_id = 0;
+  std::optional<std::int64_t> session_id;
+  std::string workspace_json;
+  std::string points_json;
+  std::int64_t point_count = 0;
+  std::string notes;
+  std::optional<std::int64_t> recorded_by;
+  std::optional<std::string> recorded_by_username;
+  std::string created_at;
+};
+
+struct NewExercisePreset {
+  std::string key;  // the preset across its versions
+  std::string name;
+  std::string goal;
+  std::string purpose;
+  std::string exercise_json;
+  bool shipped = false;
+  std::optional<std::int64_t> created_by;
+};
+
+struct ExercisePresetRecord {
+  std::int64_t id = 0;
+  std::string key;
+  std::int64_t version = 0;
+  std::string name;
+  std::string goal;
+  std::string purpose;
+  std::string exercise_json;
+  bool shipped = false;
+  std::optional<std::int64_t> created_by;
+  std::optional<std::string> created_by_username;
+  std::string created_at;
+};
+
 struct EventRow {
   std::int64_t id = 0;
   std::int64_t session_id = 0;
@@ -238,6 +285,26 @@ class Store {
   engine::Result<ClinicalScoreRecord> add_clinical_score(const NewClinicalScore& score);
   engine::Result<std::vector<ClinicalScoreRecord>> list_clinical_scores(std::int64_t patient_id);
   engine::Status delete_clinical_score(std::int64_t patient_id, std::int64_t score_id);
+
+  // Reach calibrations (db/reach_calibrations.cpp). add: "not_found" (field patient_id) for an
+  // unknown patient. list: oldest first; "not_found" for an unknown patient. latest: none when
+  // the patient has no calibration.
+  engine::Result<ReachCalibrationRecord> add_reach_calibration(const NewReachCalibration& c);
+  engine::Result<std::vector<ReachCalibrationRecord>> list_reach_calibrations(
+      std::int64_t patient_id);
+  engine::Result<std::optional<ReachCalibrationRecord>> latest_reach_calibration(
+      std::int64_t patient_id);
+
+  // Exercise presets (db/exercise_presets.cpp). add: the next version of its key (1 for a new
+  // key), in one transaction. add_shipped: a shipped version unless that key and version is
+  // stored already (false then). list: the newest version of each key, shipped ones and those
+  // `created_by` made (every one when none is given), by goal and name. get: "not_found".
+  engine::Result<ExercisePresetRecord> add_exercise_preset(const NewExercisePreset& p);
+  engine::Result<bool> add_shipped_exercise_preset(const NewExercisePreset& p,
+                                                   std::int64_t version);
+  engine::Result<std::vector<ExercisePresetRecord>> list_exercise_presets(
+      std::optional<std::int64_t> created_by);
+  engine::Result<ExercisePresetRecord> get_exercise_preset(std::int64_t id);
 
   // Stores analysis results for one trial ("not_found" when the trial does not exist).
   engine::Status set_trial_metrics(std::int64_t session_id, std::int32_t index,

@@ -22,6 +22,8 @@ struct IntentConfig {
 // added, so that a healthy person can feel a simulated impairment).
 enum class PatientKind : std::uint8_t { simulated, human };
 
+inline constexpr double kUnlimitedReachM = 1.0;  // farther than the robot reaches
+
 // The simulated patient (docs/api.md "Patient model"); plain configuration with defaults.
 // The same model and seed give the same forces, tick for tick.
 struct PatientModel {
@@ -34,6 +36,9 @@ struct PatientModel {
   TremorConfig tremor;           // amplitude 0: none
   double reaction_time_s = 0.3;  // from a movement's cue to the patient's own start
   double fatigue_per_min = 0.0;  // fraction of strength lost per minute of pushing
+  // The farthest from the workspace centre the patient's own movements take the hand (a short
+  // reach after a stroke); a target beyond it is aimed at only as far as this.
+  double reach_m = kUnlimitedReachM;
   IntentConfig intent;
   // Of the motor model itself (not in the JSON): the push of a healthy arm at the wrist, and the
   // gains with which the patient follows its own planned movement.

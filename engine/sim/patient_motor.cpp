@@ -109,6 +109,8 @@ void PatientMotor::plan(double t_s, const Eigen::Vector3d& hand_position,
                         const Eigen::Vector3d& hand_velocity, const PatientCue& cue) {
   const BoundaryState from{hand_position, hand_velocity, Eigen::Vector3d::Zero()};
   BoundaryState to{cue.target, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  if (const double distance = to.p.norm(); distance > model_.reach_m)
+    to.p *= model_.reach_m / distance;
   double duration = std::max(cue.duration_s, 0.05);
   if (cue.has_ball && sub_movement_ == 0) {
     // Predict where the ball passes closest to the hand, no sooner than it could get there.

@@ -114,8 +114,12 @@ inline bool mode_allows_time_map(TherapyMode mode, TimeMapKind kind) {
   return false;
 }
 
+// The arm a plan was made for; a plan for the other arm runs mirrored (server/json/plan_frame.hpp).
+enum class PlanArm : std::uint8_t { unspecified, left, right };
+
 struct Plan {
   std::vector<Exercise> exercises;
+  PlanArm arm = PlanArm::unspecified;
   // The session's own force cap: every exercise's force_cap_n is limited to it.
   double force_cap_n = kMaxTherapyForceCapN;
   // The session runs the plan's trials from this one on (0: all of them); a session that was

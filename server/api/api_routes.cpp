@@ -8,6 +8,7 @@
 
 #include "server/api/access_policy.hpp"
 #include "server/api/export_routes.hpp"
+#include "server/api/fit_routes.hpp"
 #include "server/api/healthy_reference.hpp"
 #include "server/api/patient_socket.hpp"
 #include "server/api/route_helpers.hpp"
@@ -354,7 +355,7 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
   router.add(http::verb::post, "/api/plans/preview", [&services](const RequestContext& c) {
     auto body = body_json(c);
     if (!body) return error_reply(body.error());
-    return reply(services.patients.preview_plan(*body));
+    return reply(services.patients.preview_plan(*body, *c.principal));
   });
 
   router.add(http::verb::post, "/api/patients", [&services](const RequestContext& c) {
@@ -471,6 +472,7 @@ void add_api_routes(Router& router, Services& services, const ApiRoutesConfig& c
                return reply(stored_events(services.store, id));
              }));
   add_export_routes(router, services, config.report_limits);
+  add_fit_routes(router, services);
   add_websocket(router, *services.sessions, config);
   add_patient_websocket(router, *services.sessions, config);
   if (config.auth != nullptr) add_auth_routes(router, *config.auth, config.auth_routes);

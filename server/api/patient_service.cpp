@@ -2,6 +2,7 @@
 
 #include "server/api/patient_access.hpp"
 #include "server/api/plan_preview.hpp"
+#include "server/api/reach_calibrations.hpp"
 #include "server/json/clinical_scales.hpp"
 #include "server/json/json_reader.hpp"
 #include "server/json/patient_input.hpp"
@@ -93,13 +94,16 @@ Result<json> PatientService::save_plan(std::int64_t patient_id, const json& body
   n.name = r.string("name", std::nullopt, 100, true);
   if (!r.ok()) return *r.error();
   if (!r.has("plan")) return Error{engine::ErrorCode::missing_field, "plan is required", "plan"};
-  // Checked (every path sampled) without the store's lock.
-  auto loaded = load_plan_json(body.at("plan"), "plan", plans_.robot());
+  // Fitted to the patient and stored so; checked (every path sampled) without the store's lock.
+  auto framed = frame_plan_for_patient(store_, patient_id, body.at("plan"), "plan");
+  if (!framed) return framed.error();
+  auto loaded = load_plan_json(framed->plan, "plan", plans_.robot());
   if (!loaded) return loaded.error();
   n.spec_json = dump_json(plan_to_json(loaded->plan));
   auto created = store_.with([&](db::Store& s) { return s.create_plan(n); });
   if (!created) return created.error();
   json saved = saved_plan_json(*created, &loaded->schedule);
+  saved["fitted"] = fitted_json(*framed);
   plans_.put(created->id, std::move(*loaded));
   return saved;
 }
@@ -113,8 +117,35 @@ Result<json> PatientService::list_plans(std::int64_t patient_id) {
   return json{{"plans", list}};
 }
 
-Result<json> PatientService::preview_plan(const json& body) {
-  return plan_preview(body, plans_.robot());
+Result<json> PatientService::preview_plan(const json& body, const Principal& actor) {
+  if (!body.is_object() || !body.contains("plan"))
+    return plan_preview(body, plans_.robot());  // its error
+  std::optional<FramedPlan> framed;
+  if (body.contains("patient_id")) {
+    JsonReader r(body, "");
+    const auto patient_id = r.integer("patient_id", std::nullopt, 1, (1LL << 62));
+    if (!r.ok()) return *r.error();
+    if (auto ok = check_patient_access(patient_id, actor); !ok)
+      return Error{ok.error().code, ok.error().message, "patient_id"};
+    auto f = frame_plan_for_patient(store_, patient_id, body.at("plan"), "plan");
+    if (!f) return f.error();
+    framed = std::move(*f);
+  } else {
+    // No patient: places relative to the reach are shown for a reach as wide as the robot's.
+    const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(plans_.robot());
+    PatientFrame frame;
+    frame.workspace = &nominal;
+    auto f = frame_plan_json(body.at("plan"), "plan", frame);
+    if (!f) return f.error();
+    framed = std::move(*f);
+  }
+  json fitted_body = body;
+  fitted_body["plan"] = framed->plan;
+  fitted_body.erase("patient_id");
+  auto preview = plan_preview(fitted_body, plans_.robot());
+  if (!preview) return preview;
+  (*preview)["fitted"] = fitted_json(*framed);
+  return preview;
 }
 
 }  // namespace bead::server

@@ -43,8 +43,10 @@ class PatientService {
   // Saved plans of a patient: {"name", "plan"} checked as POST /api/sessions checks a plan.
   engine::Result<nlohmann::json> save_plan(std::int64_t patient_id, const nlohmann::json& body);
   engine::Result<nlohmann::json> list_plans(std::int64_t patient_id);
-  // POST /api/plans/preview (server/api/plan_preview.hpp) with this server's robot.
-  engine::Result<nlohmann::json> preview_plan(const nlohmann::json& body);
+  // POST /api/plans/preview (server/api/plan_preview.hpp) with this server's robot; with a
+  // "patient_id" the plan is fitted to that patient (server/api/reach_calibrations.hpp), without
+  // one places relative to the reach are resolved against the robot's whole reach.
+  engine::Result<nlohmann::json> preview_plan(const nlohmann::json& body, const Principal& actor);
 
  private:
   SharedStore& store_;

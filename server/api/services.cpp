@@ -1,5 +1,6 @@
 #include "server/api/services.hpp"
 
+#include "server/api/exercise_library.hpp"
 #include "server/api/session_durations.hpp"
 
 namespace bead::server {
@@ -16,6 +17,8 @@ engine::Result<std::unique_ptr<Services>> Services::open(ServiceConfig config) {
           [&](db::Store& s) { return backfill_session_durations(s, services->plans); });
       !filled)
     return filled.error();
+  if (auto shipped = store_shipped_presets(services->store, config.session.robot); !shipped)
+    return shipped.error();
   auto sessions = SessionService::open(std::move(config), services->store, services->plans);
   if (!sessions) return sessions.error();
   services->sessions = std::move(*sessions);

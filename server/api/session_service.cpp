@@ -9,6 +9,7 @@
 #include "db/clock.hpp"
 #include "engine/core/thread_name.hpp"
 #include "server/api/patient_access.hpp"
+#include "server/api/reach_calibrations.hpp"
 #include "server/api/stored_records.hpp"
 #include "server/http/log.hpp"
 #include "server/http/router.hpp"
@@ -330,8 +331,13 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
   n.patient_id = patient_id;
   n.plan_id = plan_id;
   std::optional<engine::LoadedPlan> inline_plan;
+  std::optional<FramedPlan> framed;
   if (!plan_id) {
-    auto loaded = load_plan_json(body.at("plan"), "plan", config_.session.robot);
+    // Fitted to the patient (their arm, their reach) and stored as fitted.
+    auto fitted = frame_plan_for_patient(store_, patient_id, body.at("plan"), "plan");
+    if (!fitted) return fitted.error();
+    framed = std::move(*fitted);
+    auto loaded = load_plan_json(framed->plan, "plan", config_.session.robot);
     if (!loaded) return loaded.error();
     n.plan_json = dump_json(plan_to_json(loaded->plan));
     n.trials_total = static_cast<int>(loaded->schedule.movements.size());
@@ -392,7 +398,9 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
   });
   if (!record) return record.error();
   if (inline_plan) plans_.put(record->plan_id, std::move(*inline_plan));
-  return session_json(*record);
+  json created = session_json(*record);
+  if (framed) created["fitted"] = fitted_json(*framed);
+  return created;
 }
 
 Result<json> SessionService::get_session(std::int64_t id) {

@@ -50,7 +50,7 @@ engine::Result<engine::PatientModel> patient_model_from_json(const nlohmann::jso
                                                              const std::string& path) {
   JsonReader r(j, path);
   r.only({"kind", "strength", "seed", "weight_support", "tone_ns_per_m", "tremor",
-          "reaction_time_s", "fatigue_per_min", "intent", "input_cap_n"});
+          "reaction_time_s", "fatigue_per_min", "intent", "input_cap_n", "reach_m"});
   engine::PatientModel m;
   const bool human = r.one_of("kind", "simulated", {"simulated", "human"}) == "human";
   if (human) m.kind = engine::PatientKind::human;
@@ -65,6 +65,7 @@ engine::Result<engine::PatientModel> patient_model_from_json(const nlohmann::jso
   m.tone_ns_per_m = r.number("tone_ns_per_m", 0.0, 0.0, 50.0);
   m.reaction_time_s = r.number("reaction_time_s", 0.3, 0.0, 3.0);
   m.fatigue_per_min = r.number("fatigue_per_min", 0.0, 0.0, 1.0);
+  m.reach_m = r.number("reach_m", engine::kUnlimitedReachM, 0.01, engine::kUnlimitedReachM);
   read_tremor(r, m.tremor);
   read_intent(r, m.intent);
   if (!r.ok()) return *r.error();
@@ -83,6 +84,7 @@ nlohmann::json patient_model_to_json(const engine::PatientModel& m) {
       {"reaction_time_s", m.reaction_time_s},
       {"fatigue_per_min", m.fatigue_per_min}};
   if (m.intent.random || !m.intent.targets.empty()) j["intent"] = intent;
+  if (m.reach_m < engine::kUnlimitedReachM) j["reach_m"] = m.reach_m;
   if (m.kind == engine::PatientKind::human) {
     j["kind"] = "human";
     j["input_cap_n"] = m.input_cap_n;

@@ -355,6 +355,10 @@ engine::Result<engine::LoadedPlan> load_plan_json(const nlohmann::json& j, const
   engine::LoadedPlan loaded;
   engine::Plan& plan = loaded.plan;
   for (const PlanField& f : plan_fields()) read_member(r, f, plan);
+  if (r.has("arm")) {
+    plan.arm = r.one_of("arm", std::nullopt, {"left", "right"}) == "left" ? engine::PlanArm::left
+                                                                          : engine::PlanArm::right;
+  }
   const PlanField& list = plan_fields().back();
   const nlohmann::json& exercises =
       r.array(list.name, static_cast<std::size_t>(list.min), static_cast<std::size_t>(list.max));
@@ -380,6 +384,8 @@ engine::Result<engine::Plan> plan_from_json(const nlohmann::json& j, const std::
 
 nlohmann::json plan_to_json(const engine::Plan& plan) {
   nlohmann::json j = object_to_json(plan_fields(), plan);
+  if (plan.arm != engine::PlanArm::unspecified)
+    j["arm"] = plan.arm == engine::PlanArm::left ? "left" : "right";
   nlohmann::json exercises = nlohmann::json::array();
   for (const Exercise& e : plan.exercises) exercises.push_back(exercise_to_json(e));
   j[std::string(plan_fields().back().name)] = std::move(exercises);

@@ -82,6 +82,9 @@ struct PlanField {
   std::string_view default_field{};
   // Read but written as another field: target switching is written as its one part.
   bool written = true;
+  // A place the hand goes (not a displacement or a ball's launch): it may be given relative to
+  // the patient's calibrated reach (server/json/plan_frame.hpp).
+  bool position = false;
 };
 
 // The field's member as a `T` (e.g. double engine::Exercise::*), or null.
@@ -93,7 +96,7 @@ constexpr std::uint8_t kind_bit(engine::ExerciseKind kind) {
   return static_cast<std::uint8_t>(1u << static_cast<unsigned>(kind));
 }
 
-const std::vector<PlanField>& plan_fields();      // force_cap_n, exercises
+const std::vector<PlanField>& plan_fields();      // force_cap_n, ..., exercises (the last)
 const std::vector<PlanField>& exercise_fields();  // in the order forms and messages list them
 const std::vector<PlanField>& part_fields();      // a superposition part
 const std::vector<PlanField>& launch_fields();    // an intercept's launch

@@ -2,6 +2,7 @@
 #include <string>
 
 #include "engine/core/enum_names.hpp"
+#include "server/json/plan_frame.hpp"
 #include "server/json/plan_schema.hpp"
 
 namespace bead::server {
@@ -54,9 +55,9 @@ OrderedJson value_schema(const PlanField& field) {
     case PlanFieldType::boolean:
       return {{"type", "boolean"}};
     case PlanFieldType::point:
-      return {{"$ref", def_ref("point")}};
+      return {{"$ref", def_ref(field.position ? "position" : "point")}};
     case PlanFieldType::points:
-      return array_schema("point", field);
+      return array_schema(field.position ? "position" : "point", field);
     case PlanFieldType::time_map:
       return {{"$ref", def_ref("time_map_spec")}};
     case PlanFieldType::parts:
@@ -107,6 +108,31 @@ OrderedJson choices_schema(const std::vector<std::pair<std::string_view, PlanCho
   for (const auto& [name, choice] : choices)
     one_of.push_back({{"const", name}, {"title", choice.label}, {"description", choice.help}});
   return {{"type", "string"}, {"oneOf", std::move(one_of)}};
+}
+
+OrderedJson reach_point_schema() {
+  OrderedJson names = OrderedJson::array();
+  for (std::string_view name : kReachDirectionNames) names.push_back(name);
+  return {{"type", "object"},
+          {"properties",
+           {{"reach_percent",
+             {{"type", "number"},
+              {"minimum", 0},
+              {"maximum", kMaxReachPercent},
+              {"title", "Share of reach"},
+              {"x-unit", "%"},
+              {"description",
+               "How far along the direction, in percent of the patient's reach "
+               "from the centre of their workspace (100: as far as they reach)"}}},
+            {"direction",
+             {{"title", "Direction"},
+              {"description",
+               "In the patient's frame: one or more of the names joined by '-' "
+               "(\"forward-right\"), or [x, y, z]"},
+              {"oneOf", OrderedJson::array({{{"type", "string"}, {"x-names", names}},
+                                            {{"$ref", def_ref("point")}}})}}}}},
+          {"required", OrderedJson::array({"reach_percent"})},
+          {"additionalProperties", false}};
 }
 
 OrderedJson time_map_schema() {
@@ -179,6 +205,13 @@ OrderedJson build_schema() {
                    {"description",
                     "[x, y, z] in metres from the centre of the workspace: x toward the robot, "
                     "y to the patient's right, z up"}};
+  defs["reach_point"] = reach_point_schema();
+  defs["position"] = {
+      {"description",
+       "A place the hand goes: a point in metres, or a share of the patient's calibrated reach "
+       "along a direction (resolved when a session is created)"},
+      {"oneOf",
+       OrderedJson::array({{{"$ref", def_ref("point")}}, {{"$ref", def_ref("reach_point")}}})}};
   // The shapes fields share; each field's own definition is under its name.
   defs["time_map_spec"] = time_map_schema();
   defs["part"] = object_schema(part_fields());
@@ -215,6 +248,7 @@ OrderedJson build_schema() {
        "A therapy session's plan (docs/api.md \"Plans\"). Beyond these fields the "
        "server checks every point and planned path against the robot's workspace."}};
   OrderedJson plan = object_schema(plan_fields());
+  plan["properties"]["arm"]["enum"] = OrderedJson::array({"left", "right"});
   for (const auto& [key, value] : plan.items()) root[key] = value;
   root["$defs"] = std::move(defs);
   return root;
