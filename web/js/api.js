@@ -87,7 +87,18 @@ export const api = {
   patientPlans: (id) => request('GET', `/api/patients/${id}/plans`).then((r) => r.plans || []),
   savePlan: (id, name, plan) => request('POST', `/api/patients/${id}/plans`, { name, plan }),
   /** → {plan, duration_s, trials_total, home, workspace, movements: [{…, path: {t, position, speed}}]} */
-  previewPlan: (plan, rateHz = 50) => request('POST', '/api/plans/preview', { plan, rate_hz: rateHz }),
+  /** patientId: fit the plan to that patient (their arm and calibrated reach); the answer's `fitted` says how. */
+  previewPlan: (plan, rateHz = 50, patientId = null) => request('POST', '/api/plans/preview',
+    patientId ? { plan, rate_hz: rateHz, patient_id: patientId } : { plan, rate_hz: rateHz }),
+  /** → {plan}: the reach calibration exercise of this robot. */
+  calibrationPlan: () => request('GET', '/api/calibration/plan'),
+  /** → {calibrations: [...] (oldest first), latest} */
+  calibrations: (id) => request('GET', `/api/patients/${id}/calibrations`),
+  /** body: {session_id} or {points}, and notes. */
+  addCalibration: (id, body) => request('POST', `/api/patients/${id}/calibrations`, body),
+  /** → {goals: [{name, label}], presets: [...]} */
+  presets: () => request('GET', '/api/presets'),
+  savePreset: (body) => request('POST', '/api/presets', body),
   /** → {scales: [{id, label, abbreviation, unit, better, minimum, maximum, grades?, part_label?, parts?}], scores: [...]} */
   scores: (id) => request('GET', `/api/patients/${id}/scores`),
   /** body: {scale, assessed_on, score | grade, part?, notes?} → the score (201). */

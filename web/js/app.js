@@ -31,6 +31,9 @@ const hooks = (window.__bead = {
   trials: 0,
   estopRequests: 0,
   planPreviews: 0,       // plans previewed by the server
+  planWarnings: 0,       // warnings of the last preview (places beyond the patient's reach)
+  presetsListed: 0,      // exercise presets shown on the new-session page
+  calibrations: 0,       // reach calibrations of the patient shown
   planSpeedPoints: 0,    // points of the planned speed plot
   planPreviewError: null,
   planMovements: 0,      // movements of the last previewed plan
@@ -111,8 +114,19 @@ function setServerStatus(text, bad) {
   n.classList.toggle('bad', !!bad);
 }
 
-const patientsView = new PatientsView({ hooks, showView, clearErrors, showFieldError, setServerStatus });
 const newSession = new NewSessionView(hooks, { clearErrors, showFieldError });
+// "Calibrate reach": the robot's calibration exercise opened on the new-session page, for a
+// patient who moves (the simulated one at full strength; a person at the patient screen instead).
+async function calibrate(patientId) {
+  try {
+    const { plan } = await api.calibrationPlan();
+    newSession.startWith(plan, { strength: 1, seed: 1 });
+    location.hash = `#/patients/${patientId}/new-session`;
+  } catch (err) {
+    setServerStatus(`Could not load the calibration exercise: ${err.message}`, true);
+  }
+}
+const patientsView = new PatientsView({ hooks, showView, clearErrors, showFieldError, setServerStatus, calibrate });
 
 async function showNewSession(patientId) {
   showView('new-session');

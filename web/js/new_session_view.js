@@ -7,6 +7,8 @@ import { PlanBuilder } from './plan_builder.js';
 import { loadPlanFields } from './plan_fields.js';
 import { PlanPreview } from './plan_preview.js';
 import { PointPlacer } from './point_placer.js';
+import { ExerciseLibraryView } from './exercise_library_view.js';
+import { reachSummary } from './reach_outline.js';
 
 export class NewSessionView {
   /** form helpers: {clearErrors(form), showFieldError(form, err)} from app.js; hooks: test hook. */
@@ -37,6 +39,7 @@ export class NewSessionView {
       }
       this.hooks.planFieldError = err ? (err.field || '') : null;
     };
+    this.library = new ExerciseLibraryView($('#library-box'), this.builder, (plan) => this.setPlan(plan), hooks);
     this.setup();
   }
 
@@ -80,13 +83,38 @@ export class NewSessionView {
       }
       this.hooks.planSchemaLoaded = true;
     }
-    if (this.patientId !== patient.id) {
+    this.preview.patientId = patient.id;
+    const plan = this.pendingPlan;
+    this.pendingPlan = null;
+    if (plan) {
+      this.patientId = patient.id;
+      this.setPlan(plan.plan);
+      if (plan.patientModel) $('#patient-model-json').value = JSON.stringify(plan.patientModel);
+    } else if (this.patientId !== patient.id) {
       this.patientId = patient.id;
       await this.fillDemo();
     } else {
       this.preview.update(this.builder.getPlan());
     }
     this.loadSavedList();
+    this.library.load(patient.id);
+    this.showReach(patient);
+  }
+
+  /** The next show() starts from this plan (e.g. the reach calibration) instead of the demo's. */
+  startWith(plan, patientModel = null) { this.pendingPlan = { plan, patientModel }; }
+
+  async showReach(patient) {
+    const slot = $('#library-reach');
+    try {
+      const { latest } = await api.calibrations(patient.id);
+      slot.classList.toggle('warn', !latest);
+      slot.textContent = latest
+        ? `Places given as a share of reach are fitted to ${patient.display_name}\u2019s reach calibrated on ${latest.created_at.slice(0, 10)} (${reachSummary(latest.workspace.reach_m)}).`
+        : `${patient.display_name} has no reach calibration yet: a session from these presets is refused until their reach is calibrated (patient page, \u201cCalibrate reach\u201d).`;
+    } catch (err) {
+      slot.textContent = `Could not read the reach calibration: ${err.message}`;
+    }
   }
 
   async fillDemo() {

@@ -6,6 +6,7 @@ import { api } from './api.js';
 import { $, el, fmtDateTime, fmtDay, timeSince, todayIso, SIDE_LABELS, HAND_LABELS } from './dom.js';
 import { ProgressCharts } from './progress_charts.js';
 import { ClinicalScoresView } from './clinical_scores_view.js';
+import { ReachView } from './reach_view.js';
 import { historyRows } from './session_history.js';
 import { loadPlanFields } from './plan_fields.js';
 import { pdfWithProgress } from './pdf_download.js';
@@ -25,6 +26,7 @@ export class PatientsView {
       note: $('#progress-note'), scoresHeading: $('#score-charts-heading'),
     });
     this.scoresView = new ClinicalScoresView(ui, (answer) => { this.ui.hooks.scoreCharts = this.progress.showScores(answer); });
+    this.reachView = new ReachView(ui.hooks, (id) => ui.calibrate?.(id));
     // Exercise kinds and modes by the plan schema's labels (raw names until it is loaded).
     this.labels = { kindLabel: (k) => (k || '').replace(/_/g, ' '), modeLabel: (m) => (m || '').replace(/_/g, '-') };
     this.labelsLoaded = null;
@@ -191,14 +193,15 @@ export class PatientsView {
       $('#patient-notes').hidden = true;
       $('#patient-facts').hidden = true;
       this.scoresView.reset(null);
+      this.reachView.reset(null);
       for (const sel of ['#new-session', '#edit-patient', '#toggle-patient', '#patient-report', '#patient-report-pdf', '#patient-disabled-badge']) $(sel).hidden = true;
       this.progress.clear();
       this.renderList();
       return;
     }
-    if (!this.current || this.current.id !== p.id) { this.progress.clear(); this.scoresView.reset(p.id); }
+    if (!this.current || this.current.id !== p.id) { this.progress.clear(); this.scoresView.reset(p.id); this.reachView.reset(p.id); }
     this.renderPatient(p);
-    await Promise.all([this.loadSessions(p.id), this.loadProgress(p.id), this.scoresView.load(p.id)]);
+    await Promise.all([this.loadSessions(p.id), this.loadProgress(p.id), this.scoresView.load(p.id), this.reachView.load(p.id)]);
   }
 
   renderPatient(p) {

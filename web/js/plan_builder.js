@@ -32,6 +32,18 @@ const fieldData = (path, f) => ({ field: path, ...(f.default !== undefined ? { d
 // launch are not).
 const PLACEABLE = /^plan\.exercises\[(\d+)\]\.[a-z_]+(\[\d+\])?$/;
 
+// A place given relative to the patient's reach: {"reach_percent", "direction"} (docs/api.md
+// "Plans relative to the patient").
+const isRelative = (p) => p !== null && typeof p === 'object' && !Array.isArray(p);
+
+// The directions a form offers, in the patient's frame.
+const DIRECTIONS = [
+  ['centre', 'the centre of their reach'], ['forward', 'forward'], ['forward-right', 'forward and right'],
+  ['right', 'right'], ['back-right', 'back and right'], ['back', 'back'], ['back-left', 'back and left'],
+  ['left', 'left'], ['forward-left', 'forward and left'], ['up', 'up'], ['down', 'down'],
+  ['forward-up', 'forward and up'],
+];
+
 /** The "Advanced" section of a card: closed until opened, and opened when one of its fields is wrong. */
 function advancedSection(path, inputs) {
   return el('details', { class: 'pb-advanced', dataset: { testid: 'pb-advanced', advancedFor: path } },
@@ -196,6 +208,51 @@ export class PlanBuilder {
    * exercise's own point is also listed in `placeable`, to be set by a click on the views.
    */
   pointField(f, point, onSet, path) {
+    const place = PLACEABLE.exec(path);
+    if (place && (f.unit || 'm') === 'm') {
+      if (isRelative(point)) return this.reachField(f, point, onSet, path);
+    }
+    return this.metresField(f, point, onSet, path);
+  }
+
+  /**
+   * A place given as a share of the patient's calibrated reach along a direction (resolved by the
+   * server when the session is made); "In metres" turns it into a point, "Share of reach" back.
+   */
+  reachField(f, point, onSet, path) {
+    const value = { reach_percent: point.reach_percent ?? 50, ...(point.direction !== undefined ? { direction: point.direction } : {}) };
+    const percent = el('input', {
+      type: 'number', min: 0, max: 150, step: 5, value: String(value.reach_percent), class: 'pb-percent',
+      'aria-label': `${f.label}: share of the patient's reach (%)`,
+    });
+    const known = DIRECTIONS.some(([name]) => name === value.direction);
+    const direction = el('select', { 'aria-label': `${f.label}: direction` },
+      ...DIRECTIONS.map(([name, label]) => el('option', { value: name, selected: name === value.direction }, label)),
+      ...(known || value.direction === undefined ? [] : [el('option', { value: JSON.stringify(value.direction), selected: true }, `as given (${JSON.stringify(value.direction)})`)]));
+    if (value.direction === undefined) direction.value = 'centre';
+    const emit = () => {
+      const next = { reach_percent: Number(percent.value) };
+      const d = direction.value;
+      if (d === 'centre') next.reach_percent = 0;
+      else next.direction = d.startsWith('[') ? JSON.parse(d) : d;
+      if (d === 'centre') percent.value = '0';
+      onSet(next);
+      this.changed(false);
+    };
+    percent.addEventListener('input', emit);
+    direction.addEventListener('change', emit);
+    const toMetres = el('button', { type: 'button', class: 'btn btn-small', dataset: { testid: 'pb-to-metres' },
+      onclick: () => { onSet([0, 0, 0]); this.changed(true); } }, 'In metres');
+    return el('div', { class: 'pb-field pb-point pb-reach', dataset: fieldData(path, f) },
+      el('span', { class: 'pb-label' }, f.label, el('span', { class: 'pb-unit' }, ' (share of the patient\u2019s reach)')),
+      el('div', { class: 'pb-coords' },
+        el('label', { class: 'pb-axis' }, el('span', {}, '%'), percent),
+        el('label', { class: 'pb-axis' }, el('span', {}, 'toward'), direction), toMetres),
+      el('p', { class: 'pb-help' }, 'Resolved against the patient\u2019s latest reach calibration when the session is made.'),
+      el('p', { class: 'field-error', hidden: true }));
+  }
+
+  metresField(f, point, onSet, path) {
     const { label } = f;
     const { unit, scale } = screenUnit(f.unit || 'm');
     const placeholder = f.default;
@@ -225,9 +282,13 @@ export class PlanBuilder {
         },
       });
     }
+    const toReach = place && (f.unit || 'm') === 'm'
+      ? el('button', { type: 'button', class: 'btn btn-small', dataset: { testid: 'pb-to-reach' }, title: 'Give this place as a share of the patient\u2019s calibrated reach',
+        onclick: () => { onSet({ reach_percent: 70, direction: 'forward' }); this.changed(true); } }, 'Share of reach')
+      : null;
     return el('div', { class: 'pb-field pb-point', dataset: fieldData(path, f) },
       el('span', { class: 'pb-label' }, label, el('span', { class: 'pb-unit' }, ` (${unit})`)),
-      el('div', { class: 'pb-coords' }, ...inputs.map((input, k) => el('label', { class: 'pb-axis' }, el('span', {}, AXES[k]), input))),
+      el('div', { class: 'pb-coords' }, ...inputs.map((input, k) => el('label', { class: 'pb-axis' }, el('span', {}, AXES[k]), input)), toReach),
       help(f), el('p', { class: 'field-error', hidden: true }));
   }
 
@@ -249,7 +310,11 @@ export class PlanBuilder {
       el('button', { type: 'button', class: 'btn btn-small btn-icon', 'aria-label': `Remove target ${j + 1}`, title: 'Remove', disabled: list.length <= f.min,
         onclick: () => { list.splice(j, 1); this.changed(true); } }, '✕')));
     const add = el('button', { type: 'button', class: 'btn btn-small', dataset: { testid: 'pb-add-target' }, disabled: list.length >= f.max,
-      onclick: () => { const last = list[list.length - 1] || [0.1, 0, 0]; list.push([last[0], Number((last[1] + 0.05).toFixed(3)), last[2]]); this.changed(true); } }, '+ Target');
+      onclick: () => {
+        const last = list[list.length - 1] || [0.1, 0, 0];
+        list.push(isRelative(last) ? { ...last } : [last[0], Number((last[1] + 0.05).toFixed(3)), last[2]]);
+        this.changed(true);
+      } }, '+ Target');
     return el('div', { class: 'pb-field pb-list', dataset: fieldData(path, f) }, el('span', { class: 'pb-label' }, f.label), help(f), ...rows, add, el('p', { class: 'field-error', hidden: true }));
   }
 

@@ -14,7 +14,7 @@ const refName = (schema) => (schema && typeof schema.$ref === 'string' ? schema.
 /** The builder's type of a field schema: number | integer | bool | point | points | time_map | parts | launch | adaptation. */
 function fieldType(def) {
   const ref = refName(def);
-  if (ref === 'point') return 'point';
+  if (ref === 'point' || ref === 'position') return 'point';
   if (ref === 'time_map_spec') return 'time_map';
   if (ref === 'launch_spec') return 'launch';
   if (ref === 'adaptation_spec') return 'adaptation';
@@ -22,7 +22,7 @@ function fieldType(def) {
   if (def.type === 'number' || def.type === 'integer') return def.type;
   if (def.type === 'array') {
     const item = refName(def.items);
-    if (item === 'point') return 'points';
+    if (item === 'point' || item === 'position') return 'points';
     if (item === 'part') return 'parts';
   }
   return 'unknown';

@@ -10,6 +10,20 @@ import { PlannedSpeedPlot } from './planned_speed_plot.js';
 
 const DEBOUNCE_MS = 250;
 
+/** What fitting the plan to the patient did, in a sentence or two ('' when nothing). */
+function fittedText(fitted) {
+  if (!fitted) return '';
+  const parts = [];
+  if (fitted.mirrored) parts.push('Mirrored for the patient\u2019s other arm.');
+  if (fitted.resolved_places) {
+    parts.push(fitted.calibrated
+      ? `${fitted.resolved_places} place${fitted.resolved_places === 1 ? '' : 's'} set from the patient\u2019s reach calibration.`
+      : `${fitted.resolved_places} place${fitted.resolved_places === 1 ? '' : 's'} shown for the robot\u2019s whole reach (no patient calibration).`);
+  }
+  for (const w of fitted.warnings || []) parts.push(`Check: ${w.field.replace(/^plan\./, '')} ${w.message}.`);
+  return parts.length ? ` ${parts.join(' ')}` : '';
+}
+
 export class PlanPreview {
   /** els: {scene, top, side, speed, summary}; hooks: the test hook object. */
   constructor(els, hooks) {
@@ -24,6 +38,7 @@ export class PlanPreview {
     this.onResult = null; // (answer | null, error | null)
     this.describeError = (err) => err.message; // an error as the page words it
     this.placing = null; // the point a click on the views would place, ringed in them
+    this.patientId = null; // the plan is fitted to this patient (their arm, their reach)
   }
 
   ensureDrawn() {
@@ -45,7 +60,7 @@ export class PlanPreview {
     this.ensureDrawn();
     let answer;
     try {
-      answer = await api.previewPlan(plan);
+      answer = await api.previewPlan(plan, 50, this.patientId);
     } catch (err) {
       if (generation !== this.generation) return;
       this.hooks.planPreviewError = err.message;
@@ -61,7 +76,10 @@ export class PlanPreview {
     const ex = answer.plan.exercises.length;
     this.els.summary.classList.remove('bad');
     this.els.summary.textContent = `${ex} exercise${ex === 1 ? '' : 's'}, ${answer.trials_total} movements, `
-      + `about ${answer.duration_s.toFixed(1)} s (rests included; active modes wait for the patient).`;
+      + `about ${answer.duration_s.toFixed(1)} s (rests included; active modes wait for the patient).`
+      + fittedText(answer.fitted);
+    this.els.summary.classList.toggle('warn', !!answer.fitted?.warnings?.length);
+    this.hooks.planWarnings = answer.fitted?.warnings?.length || 0;
     this.hooks.planPreviewError = null;
     this.hooks.planPreviews++;
     this.hooks.planMovements = answer.movements.length;
@@ -81,7 +99,8 @@ export class PlanPreview {
   drawViews() {
     const a = this.last;
     const movements = a ? a.movements.map((m) => ({ ...m, points: m.path?.position })) : [];
-    this.views.draw({ plan: a?.plan, movements, currentMovement: null, placing: this.placing });
+    const reach = a?.fitted?.calibrated ? a.fitted.reach : null;
+    this.views.draw({ plan: a?.plan, movements, currentMovement: null, placing: this.placing, reach });
   }
 
   /** Rings `point` (or nothing, null) as the one a click on the views places. */

@@ -13,6 +13,7 @@ import { serverLink } from './server_link.js';
 import { loadPlanFields } from './plan_fields.js';
 import { pdfWithProgress } from './pdf_download.js';
 import { PatientScreenDialog } from './patient_screen_dialog.js';
+import { reachSummary } from './reach_outline.js';
 import { LiveAssistanceControl } from './live_assistance_control.js';
 
 const TRAIL_S = 2.0;         // seconds of hand and bead trail
@@ -53,6 +54,7 @@ export class SessionController {
     estop.addEventListener('click', () => this.estop('button'));
 
     $('#continue-plan').addEventListener('click', () => this.continuePlan());
+    $('#save-calibration').addEventListener('click', () => this.saveCalibration());
     $('#trials-body').addEventListener('click', (e) => this.openTrialRow(e.target.closest('tr')));
     $('#trials-body').addEventListener('keydown', (e) => { if (e.key === 'Enter') this.openTrialRow(e.target.closest('tr')); });
     const frame = () => {
@@ -455,6 +457,29 @@ export class SessionController {
     }
   }
 
+  /** "Save as reach calibration": the patient's reach fitted to what this ended session recorded. */
+  async saveCalibration() {
+    const id = this.id;
+    const s = this.session;
+    const button = $('#save-calibration');
+    const note = $('#calibrate-note');
+    button.disabled = true;
+    try {
+      const c = await api.addCalibration(s.patient_id, { session_id: id });
+      if (this.id !== id) return;
+      note.replaceChildren(`Saved as ${this.patient?.display_name || 'the patient'}\u2019s reach: ${reachSummary(c.workspace.reach_m)} from ${c.point_count} points. `,
+        el('a', { href: `#/patients/${s.patient_id}`, dataset: { testid: 'calibrate-patient-link' } }, 'See it on the patient\u2019s page'));
+      note.classList.remove('bad');
+      this.hooks.calibrationSaved = c.id;
+    } catch (err) {
+      if (this.id !== id) return;
+      note.textContent = `Not saved: ${err.message}`;
+      note.classList.add('bad');
+    } finally {
+      button.disabled = false;
+    }
+  }
+
   /** Stops the open session (the logout dialog): {ok} once the server says it is no longer active. */
   async stopSession() {
     const id = this.id;
@@ -642,6 +667,13 @@ export class SessionController {
     const doneTrials = s?.trials_completed ?? 0;
     const resumable = TERMINAL_STATES.has(this.state) && this.state !== 'completed' && s && doneTrials < total;
     $('#continue-box').hidden = !resumable;
+    const calibrating = TERMINAL_STATES.has(this.state) && s && doneTrials > 0;
+    if ($('#calibrate-box').hidden && calibrating && this.calibrateFor !== this.id) {
+      this.calibrateFor = this.id;
+      $('#calibrate-note').classList.remove('bad');
+      setText($('#calibrate-note'), 'The hand positions this session recorded become the patient\u2019s reach (the points it reached, as far as was comfortable).');
+    }
+    $('#calibrate-box').hidden = !calibrating;
     if (resumable) {
       const from = planStart + doneTrials + 1;
       setText($('#continue-plan'), `Continue plan from trial ${from}`);

@@ -5,6 +5,8 @@
 //              as seen by a therapist standing behind the patient).
 //   Side view: +x to the right (toward the robot), +z up.
 
+import { reachAlong, reachOutline } from './reach_outline.js';
+
 export const WORKSPACE = Object.freeze({
   axisX: 0.46,   // column axis, m in front of the workspace centre
   rMin: 0.28,    // radial extension, m from the column axis
@@ -68,6 +70,9 @@ const COLORS = {
   ball: '#d97706',
   beadTrail: '192, 86, 33',
   placing: '#7c3aed',
+  reach: '#2563eb',
+  reachFill: 'rgba(37, 99, 235, 0.07)',
+  reachPoint: 'rgba(37, 99, 235, 0.45)',
 };
 
 const TOP_BOUNDS = { u0: -0.36, u1: 0.36, v0: -0.23, v1: 0.53 };  // u = y, v = x
@@ -191,7 +196,9 @@ function annularSector(view, W) {
 
 /**
  * Draws both views from a scene: { plan, movements, currentMovement, hand, bead, ball,
- * handTrail, beadTrail, paths: [{points, color, width, dash}], placing }. Returns the canvas positions of the hand (for the test hook).
+ * handTrail, beadTrail, paths: [{points, color, width, dash}], placing, reach, reachPoints }.
+ * `reach`: a patient's calibrated reach (web/js/reach_outline.js), drawn as its outline;
+ * `reachPoints`: the points it was fitted to. Returns the canvas positions of the hand (for the test hook).
  * `placing`: the point a click would place, ringed.
  */
 export class WorkspaceViews {
@@ -226,6 +233,11 @@ export class WorkspaceViews {
       ctx.clearRect(0, 0, view.cssW, view.cssH);
       view.grid();
       if (name === 'top') this.drawTopWorkspace(view); else this.drawSideWorkspace(view);
+      if (scene.reach) this.drawReach(view, name, scene.reach);
+      for (const p of scene.reachPoints || []) {
+        const [x, y] = view.px(p);
+        ctx.fillStyle = COLORS.reachPoint; ctx.fillRect(x - 1, y - 1, 2, 2);
+      }
       this.drawPlan(view, scene);
       if (Array.isArray(scene.placing)) {
         const [x, y] = view.px(scene.placing);
@@ -287,6 +299,17 @@ export class WorkspaceViews {
     view.text('+x \u2192', view.cssW - 6, view.cssH - 10, 'right');
     view.text('+z', view.uv(0, 0)[0] + 6, 10, 'left');
     view.text('SIDE', 8, 12, 'left', '#3e4c59', '600 11px system-ui, sans-serif');
+  }
+
+  /** The patient's calibrated reach: its outline through its centre, dashed. */
+  drawReach(view, name, reach) {
+    const pts = (name === 'top' ? reachOutline(reach, 1, 0) : reachOutline(reach, 0, 2)).map((p) => view.px(p));
+    const { ctx } = view;
+    ctx.fillStyle = COLORS.reachFill; ctx.strokeStyle = COLORS.reach; ctx.lineWidth = 1.5; ctx.setLineDash([5, 3]);
+    ctx.beginPath(); pts.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.closePath();
+    ctx.fill(); ctx.stroke(); ctx.setLineDash([]);
+    const [lx, ly] = view.px(reach.centre);
+    view.text('patient\u2019s reach', lx, ly - reachAlong(reach, name === 'top' ? [1, 0, 0] : [0, 0, 1]) * view.scale - 8, 'center', COLORS.reach);
   }
 
   drawPlan(view, scene) {
