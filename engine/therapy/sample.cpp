@@ -5,10 +5,10 @@
 namespace bead::engine {
 namespace {
 
-constexpr EnumNames<SessionEventKind, 11> kEventKinds{
+constexpr EnumNames<SessionEventKind, 12> kEventKinds{
     {"state_changed", "force_clamped", "speed_limited", "breakaway", "telemetry_overflow",
      "workspace_wall", "stall", "storage_fault", "input_connected", "input_ended",
-     "assistance_changed"}};
+     "assistance_changed", "stiffness_changed"}};
 constexpr EnumNames<TrialOutcome, 5> kOutcomes{
     {"reached", "timed_out", "caught", "missed", "aborted"}};
 

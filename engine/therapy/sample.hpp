@@ -83,6 +83,7 @@ enum class SessionEventKind : std::uint8_t {
   input_connected,     // a patient screen's input socket opened (value: how many are open)
   input_ended,         // it closed (value: how many are open)
   assistance_changed,  // the therapist's change (value: the assistance; by_user: who)
+  stiffness_changed,   // the therapist's change (value: the guidance stiffness, N/m; by_user: who)
 };
 
 // A state change or safety event, carried to the database and the dashboard.

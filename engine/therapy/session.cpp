@@ -206,8 +206,13 @@ void Session::tick() {
   if (!terminal) {
     advance_clock_rate();
     if (auto change = live_assistance_.take(live_assistance_seen_)) {
-      if (auto applied = runner_.set_assistance(change->assistance))
+      if (auto applied = runner_.set_assistance(change->value))
         emit(SessionEvent{now_s, SessionEventKind::assistance_changed, current, *applied,
+                          change->by_user});
+    }
+    if (auto change = live_stiffness_.take(live_stiffness_seen_)) {
+      if (auto applied = runner_.set_stiffness_scale(change->value))
+        emit(SessionEvent{now_s, SessionEventKind::stiffness_changed, current, *applied,
                           change->by_user});
     }
     guidance = runner_.step(now_s, clock_rate_ * dt_s_, clock_rate_,

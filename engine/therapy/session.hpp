@@ -17,7 +17,7 @@
 #include "engine/sim/patient_arm_config.hpp"
 #include "engine/sim/patient_motor.hpp"
 #include "engine/therapy/human_input.hpp"
-#include "engine/therapy/live_assistance.hpp"
+#include "engine/therapy/live_setting.hpp"
 #include "engine/therapy/movement_schedule.hpp"
 #include "engine/therapy/period_claim.hpp"
 #include "engine/therapy/plan.hpp"
@@ -127,9 +127,11 @@ class Session {
   // A patient screen's input (a human patient model's push): written by the screen's socket,
   // read by the tick. Input older than kHumanInputMaxAgeS, or none connected, is no push.
   HumanInput& human_input() { return human_input_; }
-  // The therapist's changes of assistance, written from any thread and applied by the tick
-  // (TrialRunner::set_assistance), each an `assistance_changed` event.
-  LiveAssistance& live_assistance() { return live_assistance_; }
+  // The therapist's changes of assistance and of the guidance stiffness's share of the plan's,
+  // written from any thread and applied by the tick (TrialRunner::set_assistance,
+  // set_stiffness_scale), each an `assistance_changed` or `stiffness_changed` event.
+  LiveSetting& live_assistance() { return live_assistance_; }
+  LiveSetting& live_stiffness() { return live_stiffness_; }
   bool patient_is_human() const { return patient_motor_ && patient_motor_->human(); }
   static constexpr double kHumanInputMaxAgeS = 0.1;
 
@@ -189,8 +191,10 @@ class Session {
   std::atomic<std::int64_t> estop_honoured_ns_{0};
   std::mutex request_mutex_;  // serialises request() callers; never taken by tick()
   HumanInput human_input_;
-  LiveAssistance live_assistance_;
+  LiveSetting live_assistance_;
   std::uint64_t live_assistance_seen_ = 0;
+  LiveSetting live_stiffness_;
+  std::uint64_t live_stiffness_seen_ = 0;
 };
 
 }  // namespace bead::engine

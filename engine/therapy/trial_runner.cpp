@@ -28,8 +28,8 @@ TrajectoryPoint resting_at(const Eigen::Vector3d& p) {
   return rest;
 }
 
-BeadSpringConfig spring_of(const Movement& m, double assistance) {
-  return BeadSpringConfig{m.stiffness_n_per_m, m.damping_ns_per_m, assistance};
+BeadSpringConfig spring_of(const Movement& m, double assistance, double stiffness_n_per_m) {
+  return BeadSpringConfig{stiffness_n_per_m, m.damping_ns_per_m, assistance};
 }
 
 bool waits_for_patient(const Movement& m) {
@@ -115,6 +115,29 @@ std::optional<double> TrialRunner::set_assistance(double assistance) {
   return a;
 }
 
+double TrialRunner::stiffness_of(const Movement& m) const {
+  const auto e = static_cast<std::size_t>(m.exercise_index);
+  if (m.is_transfer || e >= stiffness_scale_.size()) return m.stiffness_n_per_m;
+  double scale = stiffness_scale_[e];
+  if (m.exercise_index == stiffness_ramp_exercise_ && stiffness_ramp_t_s_ < kAssistanceRampS)
+    scale = stiffness_ramp_from_ +
+            (scale - stiffness_ramp_from_) * (stiffness_ramp_t_s_ / kAssistanceRampS);
+  return scale * m.stiffness_n_per_m;
+}
+
+std::optional<double> TrialRunner::set_stiffness_scale(double scale) {
+  if (done()) return std::nullopt;
+  const Movement& m = movement();
+  const auto e = static_cast<std::size_t>(m.exercise_index);
+  if (e >= stiffness_scale_.size()) return std::nullopt;
+  const double from = stiffness_of(m) / std::max(m.stiffness_n_per_m, 1e-9);
+  stiffness_scale_[e] = std::clamp(scale, kMinStiffnessScale, 1.0);
+  stiffness_ramp_exercise_ = m.exercise_index;
+  stiffness_ramp_from_ = m.stiffness_n_per_m > 0.0 ? from : stiffness_scale_[e];
+  stiffness_ramp_t_s_ = 0.0;
+  return stiffness_scale_[e] * m.stiffness_n_per_m;
+}
+
 void TrialRunner::reserve(double dt_s) {
   // The longest window a trial can have, with room for pauses; a longer one keeps its earliest
   // speeds only (TrialTracker).
@@ -135,6 +158,7 @@ void TrialRunner::reserve(double dt_s) {
   assistance_.assign(exercises, AssistanceState{});
   reach_assistance_.assign(exercises, 1.0);
   live_assistance_.assign(exercises, std::numeric_limits<double>::quiet_NaN());
+  stiffness_scale_.assign(exercises, 1.0);
   for (const Movement& m : schedule_.movements) {
     const auto e = static_cast<std::size_t>(m.exercise_index);
     if (m.is_return || m.mode == TherapyMode::passive) continue;
@@ -277,7 +301,7 @@ void TrialRunner::follow_progress(const DeviceState& hand, Guidance& g) {
   progress_s_ = nearest_path_parameter([this](double u) { return path_.at(u).position; }, d,
                                        hand.position, progress_s_, kSearchWindow * d);
   g.bead = resting_at(path_.at(progress_s_).position);
-  const CorridorConfig corridor{m.corridor_m, m.stiffness_n_per_m, m.damping_ns_per_m,
+  const CorridorConfig corridor{m.corridor_m, stiffness_of(m), m.damping_ns_per_m,
                                 assistance_of(m)};
   g.force_n = corridor_force(corridor, g.bead.position, hand.position, hand.velocity);
   if (progress_s_ > last_progress_s_ + kProgressStep * d) {
@@ -304,7 +328,7 @@ void TrialRunner::guide_moving(const DeviceState& hand, double clock_rate, Guida
   p.acceleration *= clock_rate * clock_rate;
   p.jerk *= clock_rate * clock_rate * clock_rate;
   g.bead = p;
-  g.force_n = bead_spring_force(spring_of(m, assistance_of(m)), p, hand);
+  g.force_n = bead_spring_force(spring_of(m, assistance_of(m), stiffness_of(m)), p, hand);
 }
 
 void TrialRunner::advance(double now_s, double plan_dt_s, const DeviceState& hand, Guidance& g) {
@@ -340,24 +364,24 @@ void TrialRunner::advance(double now_s, double plan_dt_s, const DeviceState& han
 void TrialRunner::guide(const DeviceState& hand, double clock_rate, bool holding, Guidance& g) {
   const Movement& m = movement();
   if (phase_ == Phase::rest) {
-    g.force_n = bead_spring_force(spring_of(m, assistance_of(m)), g.bead, hand);
+    g.force_n = bead_spring_force(spring_of(m, assistance_of(m), stiffness_of(m)), g.bead, hand);
   } else if (phase_ == Phase::waiting) {
     // The robot holds the hand at the start: the force sensor reads the patient's push alone
     // (an active fork too: only once the choice is made does the robot let go).
     g.bead = resting_at(origin_);
-    g.force_n = bead_spring_force(spring_of(m, assistance_of(m)), g.bead, hand);
+    g.force_n = bead_spring_force(spring_of(m, assistance_of(m), stiffness_of(m)), g.bead, hand);
   } else if (phase_ == Phase::moving || m.mode == TherapyMode::active) {
     guide_moving(hand, clock_rate, g);
   } else {
     g.bead = resting_at(path_.end());
-    g.force_n = bead_spring_force(spring_of(m, assistance_of(m)), g.bead, hand);
+    g.force_n = bead_spring_force(spring_of(m, assistance_of(m), stiffness_of(m)), g.bead, hand);
   }
   // An active movement pauses by holding the hand where it was when the pause began, the spring
   // stiffening from the exercise's assistance to full as the plan clock eases to a standstill,
   // so the hold's force ramps in (the others hold it at their bead, which stands still).
   if (holding && m.mode == TherapyMode::active && phase_ != Phase::rest &&
       phase_ != Phase::waiting) {
-    BeadSpringConfig hold = spring_of(m, assistance_of(m));
+    BeadSpringConfig hold = spring_of(m, assistance_of(m), stiffness_of(m));
     hold.assistance += (1.0 - hold.assistance) * (1.0 - clock_rate);
     g.force_n = bead_spring_force(hold, resting_at(pause_hold_), hand);
   }
@@ -410,6 +434,7 @@ Guidance TrialRunner::step(double now_s, double plan_dt_s, double clock_rate, bo
   g.force_cap_n = movement().force_cap_n;
   phase_t_s_ += plan_dt_s;
   ramp_t_s_ += plan_dt_s;
+  stiffness_ramp_t_s_ += plan_dt_s;
   if (tracking_) trial_t_s_ += plan_dt_s;
   if (cue_.has_ball && tracking_) ball_.step(plan_dt_s, hand.position);
   // While paused nothing begins or ends: the phase's guidance holds the hand.

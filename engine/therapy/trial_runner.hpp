@@ -53,6 +53,12 @@ class TrialRunner {
   // kAssistanceRampS. The assistance it applied; nullopt once every movement has run.
   std::optional<double> set_assistance(double assistance);
   static constexpr double kAssistanceRampS = 0.5;
+  // The therapist's change of guidance stiffness: the current movement's exercise guides with
+  // `scale` (kMinStiffnessScale..1) of its planned stiffness from now on, ramped in over
+  // kAssistanceRampS, so the guidance never gets stiffer than the plan that was checked. The
+  // stiffness it applied (N/m); nullopt once every movement has run.
+  std::optional<double> set_stiffness_scale(double scale);
+  static constexpr double kMinStiffnessScale = 0.1;
 
   // The patient's intent for the trial that began this tick (forks: an offered target's index).
   void set_intended(std::int32_t target);
@@ -90,6 +96,7 @@ class TrialRunner {
   void follow_progress(const DeviceState& hand, Guidance& g);
   // The assistance a movement runs with: its exercise's, or the rule's for its exercise.
   double assistance_of(const Movement& m) const;
+  double stiffness_of(const Movement& m) const;  // N/m, the live share of the planned
   bool adapts(const Movement& m) const;
 
   const MovementSchedule& schedule_;
@@ -103,6 +110,12 @@ class TrialRunner {
   std::int32_t ramp_exercise_ = -1;
   double ramp_from_ = 1.0;
   double ramp_t_s_ = 0.0;
+  // Per exercise, the share of its planned stiffness it guides with (1 until changed), and the
+  // ramp from the share before the therapist's change to the one after.
+  std::vector<double> stiffness_scale_;
+  std::int32_t stiffness_ramp_exercise_ = -1;
+  double stiffness_ramp_from_ = 1.0;
+  double stiffness_ramp_t_s_ = 0.0;
   TrialTracker tracker_;
   TrialRecord finished_;
   PatientCue cue_;

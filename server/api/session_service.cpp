@@ -270,9 +270,20 @@ Result<json> SessionService::set_notes(std::int64_t id, const json& body) {
 Result<json> SessionService::set_live_assistance(std::int64_t id, const json& body,
                                                  const Principal& actor) {
   JsonReader r(body, "");
-  r.only({"assistance"});
-  const double assistance = r.number("assistance", std::nullopt, 0.0, 1.0);
+  r.only({"assistance", "stiffness_scale"});
+  std::optional<double> assistance, stiffness_scale;
+  if (r.has("assistance")) assistance = r.number("assistance", std::nullopt, 0.0, 1.0);
+  if (r.has("stiffness_scale")) {
+    stiffness_scale =
+        r.number("stiffness_scale", std::nullopt, engine::TrialRunner::kMinStiffnessScale, 1.0);
+  }
   if (!r.ok()) return *r.error();
+  if (!assistance && !stiffness_scale) {
+    return Error{engine::ErrorCode::missing_field,
+                 "give the assistance (0 to 1) or the stiffness_scale (0.1 to 1, the share of "
+                 "the exercise's planned guidance stiffness), or both",
+                 "assistance"};
+  }
   auto session = live(id);
   const engine::SessionState state =
       session ? session->target_state() : engine::SessionState::created;
@@ -283,8 +294,16 @@ Result<json> SessionService::set_live_assistance(std::int64_t id, const json& bo
                      ": the assistance is changed while it runs or is paused (before it "
                      "starts, set the plan's assistance)",
                  ""};
-  session->live_assistance().request(assistance, actor.user_id);
-  return json{{"session_id", id}, {"assistance", assistance}};
+  json answer = {{"session_id", id}};
+  if (assistance) {
+    session->live_assistance().request(*assistance, actor.user_id);
+    answer["assistance"] = *assistance;
+  }
+  if (stiffness_scale) {
+    session->live_stiffness().request(*stiffness_scale, actor.user_id);
+    answer["stiffness_scale"] = *stiffness_scale;
+  }
+  return answer;
 }
 
 json SessionService::session_list_entry(const db::SessionRecord& s) {

@@ -96,10 +96,11 @@ class SessionService {
   // PATCH /api/sessions/{id}: the therapist's notes replaced (set_session_notes); the session as
   // a list shows it, with the live figures of a live one.
   engine::Result<nlohmann::json> set_notes(std::int64_t id, const nlohmann::json& body);
-  // POST /api/sessions/{id}/assistance {"assistance": 0..1}: the running session's current
-  // exercise runs with it from the next tick on (ramped in; within its rule's bounds), an
-  // `assistance_changed` event by `actor`. "invalid_transition" unless the session runs or is
-  // paused. Never reads the database.
+  // POST /api/sessions/{id}/assistance {"assistance": 0..1, "stiffness_scale": 0.1..1, one or
+  // both}: the running session's current exercise runs with them from the next tick on (ramped
+  // in; the assistance within its rule's bounds; the stiffness a share of the planned), an
+  // `assistance_changed` / `stiffness_changed` event by `actor`. "invalid_transition" unless
+  // the session runs or is paused. Never reads the database.
   engine::Result<nlohmann::json> set_live_assistance(std::int64_t id, const nlohmann::json& body,
                                                      const Principal& actor);
 

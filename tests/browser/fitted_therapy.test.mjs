@@ -1,8 +1,8 @@
 // Therapy fitted to the patient, in Chromium against the real server: the therapist calibrates a
 // patient's reach (the calibration exercise from the patient page, run, saved as the reach, shown
 // in the top and side views), builds a session from two presets of the exercise library (their
-// places resolved against that reach), changes the assistance live while it runs, and reviews a
-// trial of it.
+// places resolved against that reach), changes the assistance and the guidance stiffness live
+// while it runs, and reviews a trial of it.
 //   BEAD_BIN=build/bead BEAD_WEB=$PWD/web BEAD_ARTIFACTS=/tmp/bead-art node --test tests/browser/fitted_therapy.test.mjs
 // Screenshots: fitted-*.png in $BEAD_ARTIFACTS.
 import { test, before, after } from 'node:test';
@@ -98,6 +98,13 @@ test('calibrate the reach, build a session from two presets, change the assistan
       && document.querySelector('#assistance-value').textContent === '80 %', null, 15_000);
     await page.fill('#assistance-range', '50');
     await waitFor(page, 'the robot’s answer', () => /now helps at 50 %/.test(document.querySelector('#assistance-status').textContent), null, 10_000);
+    await page.fill('#stiffness-range', '60');
+    await waitFor(page, 'the robot’s answer on stiffness', () => /now guides at 600 N\/m \(60 % of the plan’s\)/.test(document.querySelector('#stiffness-status').textContent), null, 10_000);
+    await waitFor(page, 'both changes listed', () => {
+      const items = [...document.querySelectorAll('#events-list li')].map((li) => li.textContent);
+      return items.some((x) => /Assistance set to 50 %/.test(x)) && items.some((x) => /Guidance stiffness set to 600 N\/m/.test(x));
+    });
+    await page.locator('#assistance-box').screenshot({ path: artifact('fitted-live-controls.png') });
     await waitFor(page, 'a trial done', () => window.__bead.trials >= 2, null, 30_000);
     await page.screenshot({ path: artifact('fitted-live.png') });
     await page.click('#stop');
@@ -110,6 +117,8 @@ test('calibrate the reach, build a session from two presets, change the assistan
     await page.locator('#trial-review').screenshot({ path: artifact('fitted-review.png') });
     const events = (await admin.get(`/api/sessions/${created.id}/events`)).events.filter((e) => e.kind === 'assistance_changed');
     assert.deepEqual(events.map((e) => [e.value, e.by]), [[0.5, 'admin']]);
+    const stiffness = (await admin.get(`/api/sessions/${created.id}/events`)).events.filter((e) => e.kind === 'stiffness_changed');
+    assert.deepEqual(stiffness.map((e) => [e.value, e.by]), [[600, 'admin']]);
     assert.deepEqual(watched.errors, [], 'no errors in the page');
   } catch (err) {
     await page.screenshot({ path: artifact('fitted-failure.png') }).catch(() => {});

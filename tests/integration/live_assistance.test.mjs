@@ -91,3 +91,34 @@ test('a rule\u2019s bounds hold, and the rule goes on from the therapist\u2019s 
   const next = expectJson(await server.post(`/api/sessions/${s.id}/continue`), 201, 'POST continue');
   assert.equal(next.plan.exercises[0].assistance, 0.5, 'the continued plan starts from the assistance it ended with');
 });
+
+test('the guidance stiffness changed during a reach: a share of the plan\u2019s, ramped, recorded with who asked', async (t) => {
+  const s = await createSession(server, patient.id, { plan: PLAN, pacing: 'realtime', patientModel: STIFF });
+  expectError(await setAssistance(s.id, { stiffness_scale: 0.5 }), 409, 'invalid_transition', undefined, 'before the start');
+  await command(server, s.id, 'start');
+  await waitForState(server, s.id, 'running');
+  await sleep(1500); // into the first reach
+  expectError(await setAssistance(s.id, { stiffness_scale: 1.2 }), 422, 'invalid_field', 'stiffness_scale', 'firmer than the plan');
+  expectError(await setAssistance(s.id, { stiffness_scale: 0.05 }), 422, 'invalid_field', 'stiffness_scale', 'below a tenth');
+  expectError(await setAssistance(s.id, {}), 422, 'missing_field', 'assistance', 'neither');
+  const answer = expectJson(await setAssistance(s.id, { stiffness_scale: 0.2 }), 200, 'POST stiffness');
+  assert.deepEqual(answer, { session_id: s.id, stiffness_scale: 0.2 });
+  await waitForState(server, s.id, 'completed', 30_000);
+
+  const events = expectJson(await server.get(`/api/sessions/${s.id}/events`), 200, 'GET events').events;
+  const changes = events.filter((e) => e.kind === 'stiffness_changed');
+  assert.equal(changes.length, 1, `one stiffness_changed event: ${JSON.stringify(changes)}`);
+  assert.equal(changes[0].value, 600, 'a fifth of the planned 3000 N/m');
+  assert.equal(changes[0].by, 'admin');
+  assert.equal(events.filter((e) => e.kind === 'assistance_changed').length, 0, 'the assistance untouched');
+
+  const csv = parseCsv((await getCsv(server, s.id)).text);
+  const at = changes[0].t_s;
+  const force = (r) => [csv.num(r, 'cmd_fx_n'), csv.num(r, 'cmd_fy_n'), csv.num(r, 'cmd_fz_n')];
+  const near = csv.rows.filter((r) => csv.num(r, 't_s') >= at - 0.2 && csv.num(r, 't_s') <= at + 0.8).map(force);
+  let step = 0;
+  for (let i = 1; i < near.length; i++) step = Math.max(step, Math.hypot(...near[i].map((v, k) => v - near[i - 1][k])));
+  t.diagnostic(`largest step of the robot's force between ticks around the stiffness change: ${step.toFixed(3)} N`);
+  assert.ok(near.length > 900, `telemetry around the change (${near.length} samples)`);
+  assert.ok(step <= 5, `the largest change of the robot's force between ticks: ${step.toFixed(2)} N`);
+});

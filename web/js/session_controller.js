@@ -399,6 +399,7 @@ export class SessionController {
   addEvent(ev) {
     this.events.push(ev);
     if (ev.kind === 'assistance_changed') this.assistance.applied(ev);
+    if (ev.kind === 'stiffness_changed') this.assistance.appliedStiffness(ev);
     if (ev.kind && ev.kind !== 'state_changed' && !NOT_SAFETY.has(ev.kind)) this.flashSafetyEvent(ev);
     $('#events-box').hidden = false;
     // A state change's value is the session clock; the others' are shown as in the bar's flash.
@@ -406,6 +407,7 @@ export class SessionController {
       : ` (${fmtNum(ev.value * (SAFETY_SCALE[ev.kind] ?? 1), 1)}${SAFETY_UNITS[ev.kind] || ''})`;
     const what = ev.kind === 'state_changed' ? `Session ${(STATE_LABELS[ev.state] || ev.state || '').toLowerCase()}`
       : ev.kind === 'assistance_changed' ? `Assistance set to ${Math.round(ev.value * 100)} %${ev.by ? ` by ${ev.by}` : ''}`
+        : ev.kind === 'stiffness_changed' ? `Guidance stiffness set to ${Math.round(ev.value)} N/m${ev.by ? ` by ${ev.by}` : ''}`
         : SAFETY_LABELS[ev.kind] || OTHER_LABELS[ev.kind] || ev.kind || 'event';
     $('#events-list').append(el('li', { dataset: { kind: ev.kind || '' } }, el('span', { class: 'num' }, fmtClock(ev.t_s)), ' ', what, value));
   }
@@ -779,7 +781,7 @@ const SAFETY_LABELS = {
   storage_fault: 'Stopped: the recording could not be stored',
 };
 // Events that are not about safety: listed, never flashed in the session bar.
-const NOT_SAFETY = new Set(['assistance_changed', 'input_connected', 'input_ended']);
+const NOT_SAFETY = new Set(['assistance_changed', 'stiffness_changed', 'input_connected', 'input_ended']);
 const OTHER_LABELS = { input_connected: 'Patient screen connected', input_ended: 'Patient screen disconnected' };
 const SAFETY_UNITS = { force_clamped: ' N', speed_limited: ' cm/s', breakaway: ' N', workspace_wall: ' cm', stall: ' s', telemetry_overflow: ' samples', storage_fault: ' s' };
 // The events' values are SI (docs/api.md "Events"); the screen shows centimetres.

@@ -1,4 +1,4 @@
-#include "engine/therapy/live_assistance.hpp"
+#include "engine/therapy/live_setting.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,8 +12,8 @@ constexpr double kScale = 10000.0;
 
 }  // namespace
 
-void LiveAssistance::request(double assistance, std::int64_t by_user) {
-  const double a = std::isfinite(assistance) ? std::clamp(assistance, 0.0, 1.0) : 1.0;
+void LiveSetting::request(double value_0_1, std::int64_t by_user) {
+  const double a = std::isfinite(value_0_1) ? std::clamp(value_0_1, 0.0, 1.0) : 1.0;
   const auto value = static_cast<std::uint64_t>(std::llround(a * kScale));
   const std::uint64_t user =
       static_cast<std::uint64_t>(std::max<std::int64_t>(by_user, 0)) & ((1ULL << kUserBits) - 1);
@@ -23,13 +23,13 @@ void LiveAssistance::request(double assistance, std::int64_t by_user) {
   word_.store(word, std::memory_order_release);
 }
 
-std::optional<LiveAssistance::Change> LiveAssistance::take(std::uint64_t& seen) const {
+std::optional<LiveSetting::Change> LiveSetting::take(std::uint64_t& seen) const {
   const std::uint64_t word = word_.load(std::memory_order_acquire);
   if (word == seen) return std::nullopt;
   seen = word;
   Change c;
   c.by_user = static_cast<std::int64_t>(word & ((1ULL << kUserBits) - 1));
-  c.assistance = static_cast<double>((word >> kUserBits) & ((1ULL << kValueBits) - 1)) / kScale;
+  c.value = static_cast<double>((word >> kUserBits) & ((1ULL << kValueBits) - 1)) / kScale;
   return c;
 }
 
