@@ -43,9 +43,17 @@ engine::Result<ReachCalibrationRecord> Store::add_reach_calibration(const NewRea
   stmt->bind_optional_int64(7, c.recorded_by);
   stmt->bind_text(8, utc_now_iso8601());
   if (auto status = stmt->run(); !status) {
-    if (status.error().code == engine::ErrorCode::db_foreign_key)
-      return rows::not_found("patient", c.patient_id, "patient_id");
-    return status.error();
+    if (status.error().code != engine::ErrorCode::db_foreign_key) return status.error();
+    // Which reference is missing: the patient, the session recorded, or the user.
+    auto patient = rows::exists(db, "SELECT 1 FROM patients WHERE id = ?1", c.patient_id);
+    if (!patient) return patient.error();
+    if (!*patient) return rows::not_found("patient", c.patient_id, "patient_id");
+    if (c.session_id) {
+      auto session = rows::exists(db, "SELECT 1 FROM sessions WHERE id = ?1", *c.session_id);
+      if (!session) return session.error();
+      if (!*session) return rows::not_found("session", *c.session_id, "session_id");
+    }
+    return rows::not_found("user", c.recorded_by.value_or(0), "recorded_by");
   }
   return rows::read_by_id<ReachCalibrationRecord>(
       db, std::string(kCalibrationColumns) + " WHERE c.id = ?1", db.last_insert_rowid(),

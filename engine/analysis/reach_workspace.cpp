@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -77,7 +78,7 @@ Result<ReachWorkspace> fit_reach_workspace(const std::vector<Eigen::Vector3d>& p
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   for (const auto& p : points) covariance += (p - w.centre) * (p - w.centre).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  // Eigen gives the eigenvalues in increasing order: the widest direction is the last.
+  // Eigen gives the eigenvalues in increasing order.
   for (int i = 0; i < 3; ++i) w.axes.col(i) = solver.eigenvectors().col(2 - i);
   orient(w.axes);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -87,9 +88,17 @@ Result<ReachWorkspace> fit_reach_workspace(const std::vector<Eigen::Vector3d>& p
     lo = lo.cwiseMin(q);
     hi = hi.cwiseMax(q);
   }
-  for (int i = 0; i < 2; ++i) {
-    const double span = hi[i] - lo[i];
-    if (span < limits.min_span_m) {
+  // The widest first by how far the points spread (a variance can rank them otherwise).
+  std::array<int, 3> order{0, 1, 2};
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return hi[a] - lo[a] > hi[b] - lo[b]; });
+  const Eigen::Matrix3d axes = w.axes;
+  for (int i = 0; i < 3; ++i) {
+    const int k = order[static_cast<std::size_t>(i)];
+    w.axes.col(i) = axes.col(k);
+    w.semi_axes_m[i] = std::max({-lo[k], hi[k], limits.min_semi_axis_m});
+    const double span = hi[k] - lo[k];
+    if (i < 2 && span < limits.min_span_m) {
       return Error{ErrorCode::invalid_field,
                    "the points span only " + cm(span) + " in their " +
                        (i == 0 ? "widest" : "second-widest") + " direction (at least " +
@@ -99,7 +108,6 @@ Result<ReachWorkspace> fit_reach_workspace(const std::vector<Eigen::Vector3d>& p
                    "points"};
     }
   }
-  for (int i = 0; i < 3; ++i) w.semi_axes_m[i] = std::max({-lo[i], hi[i], limits.min_semi_axis_m});
   return w;
 }
 

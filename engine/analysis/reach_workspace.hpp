@@ -14,7 +14,7 @@ namespace bead::engine {
 // centre along each. Plain data; the fit is deterministic for the same points in the same order.
 struct ReachWorkspace {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  // Columns: the principal directions, the widest first; each unit length, its largest
+  // Columns: the principal directions, the widest spread first; each unit length, its largest
   // component positive.
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
   Eigen::Vector3d semi_axes_m = Eigen::Vector3d::Constant(0.1);

@@ -93,9 +93,14 @@ Eigen::Vector3d PatientMotor::force(double t_s, double dt_s, const Eigen::Vector
   }
   const double local = paused_ ? paused_local_s_ : t_s - plan_start_s_;
   // Both hold their end after it.
-  const TrajectoryPoint ref = shaped_ != nullptr
-                                  ? shaped_->at(local)
-                                  : plan_.at(std::clamp(local, 0.0, plan_.duration_s()));
+  TrajectoryPoint ref = shaped_ != nullptr ? shaped_->at(local)
+                                           : plan_.at(std::clamp(local, 0.0, plan_.duration_s()));
+  // A shaped path or a catch may lead past the patient's reach: they follow it only that far.
+  if (const double out = ref.position.norm(); out > model_.reach_m) {
+    const Eigen::Vector3d radial = ref.position / out;
+    ref.position = model_.reach_m * radial;
+    ref.velocity -= std::max(0.0, ref.velocity.dot(radial)) * radial;
+  }
   Eigen::Vector3d push = model_.tracking_stiffness_n_per_m * (ref.position - hand_position) +
                          model_.tracking_damping_ns_per_m * (ref.velocity - hand_velocity);
   const double limit = effort_ * strength * model_.max_force_n;

@@ -31,6 +31,17 @@ Result<engine::LoadedPlan> load_for_nominal_reach(const json& exercise, const st
   return load_plan_json(framed->plan, path, robot);
 }
 
+// The plan around a preset's one exercise is not the client's: the error names the exercise's
+// own field ("exercise.targets[0]", not "exercise.exercises[0].targets[0]").
+Error preset_error(Error e) {
+  const std::string wrapped = "exercise.exercises[0]";
+  for (std::string* text : {&e.field, &e.message}) {
+    for (std::size_t at = text->find(wrapped); at != std::string::npos; at = text->find(wrapped))
+      text->replace(at, wrapped.size(), "exercise");
+  }
+  return e;
+}
+
 bool may_see(const db::ExercisePresetRecord& p, const Principal& actor) {
   return p.shipped || actor.role == "admin" || (p.created_by && *p.created_by == actor.user_id);
 }
@@ -97,13 +108,8 @@ Result<json> save_exercise_preset(SharedStore& store, const json& body, const Pr
                                   const engine::RobotConfig& robot) {
   auto n = new_preset_from_json(body);
   if (!n) return n.error();
-  if (auto loaded = load_for_nominal_reach(body.at("exercise"), "exercise", robot); !loaded) {
-    Error e = loaded.error();
-    // The plan around the one exercise is not the client's: name the exercise's own field.
-    const std::string prefix = "exercise.exercises[0]";
-    if (e.field.rfind(prefix, 0) == 0) e.field = "exercise" + e.field.substr(prefix.size());
-    return e;
-  }
+  if (auto loaded = load_for_nominal_reach(body.at("exercise"), "exercise", robot); !loaded)
+    return preset_error(loaded.error());
   std::string lowered;
   for (const char c : n->name)
     lowered += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -124,18 +130,18 @@ Result<std::string> exercise_preset_picture(SharedStore& store, std::int64_t id,
   std::optional<FramedPlan> framed;
   if (patient_id) {
     auto f = frame_plan_for_patient(store, *patient_id, plan_of(exercise), "exercise");
-    if (!f) return f.error();
+    if (!f) return preset_error(f.error());
     framed = std::move(*f);
   } else {
     const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(robot);
     PatientFrame frame;
     frame.workspace = &nominal;
     auto f = frame_plan_json(plan_of(exercise), "exercise", frame);
-    if (!f) return f.error();
+    if (!f) return preset_error(f.error());
     framed = std::move(*f);
   }
   auto loaded = load_plan_json(framed->plan, "exercise", robot);
-  if (!loaded) return loaded.error();
+  if (!loaded) return preset_error(loaded.error());
   const engine::ReachWorkspace* reach =
       framed->calibrated && framed->reach ? &*framed->reach : nullptr;
   return plan_picture_svg(loaded->schedule, reach, preset->name);

@@ -346,13 +346,30 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
                          : "plan is required (or the plan_id of a saved plan)",
                  "plan"};
   }
+  // The patient may have a session (the store's lock held): it exists, actor may see it, and it
+  // is not disabled.
+  const auto patient_allows = [&](db::Store& store) -> engine::Status {
+    auto patient = store.get_patient(patient_id);
+    if (!patient) return Error{patient.error().code, patient.error().message, "patient_id"};
+    if (auto ok = patient_visible(*patient, actor, "patient_id"); !ok) return ok.error();
+    if (patient->disabled_at) {
+      return Error{engine::ErrorCode::patient_disabled,
+                   "patient " + std::to_string(patient_id) + " is disabled (since " +
+                       *patient->disabled_at + "); enable them first (POST /api/patients/" +
+                       std::to_string(patient_id) + "/enable) to start a session",
+                   "patient_id"};
+    }
+    return engine::Ok{};
+  };
   db::NewSession n;
   n.patient_id = patient_id;
   n.plan_id = plan_id;
   std::optional<engine::LoadedPlan> inline_plan;
   std::optional<FramedPlan> framed;
   if (!plan_id) {
-    // Fitted to the patient (their arm, their reach) and stored as fitted.
+    // Fitted to the patient (their arm, their reach) and stored as fitted; only for a patient
+    // actor may see (what fitting says would tell of one they may not).
+    if (auto ok = store_.with(patient_allows); !ok) return ok.error();
     auto fitted = frame_plan_for_patient(store_, patient_id, body.at("plan"), "plan");
     if (!fitted) return fitted.error();
     framed = std::move(*fitted);
@@ -375,21 +392,6 @@ Result<json> SessionService::create_session(const json& body, const Principal& a
   n.patient_model_json = dump_json(patient_model_to_json(*model));
   n.pacing = pacing;
   if (actor.user_id > 0) n.created_by = actor.user_id;
-  // The patient may have a session (the store's lock held): it exists, actor may see it, and it
-  // is not disabled.
-  const auto patient_allows = [&](db::Store& store) -> engine::Status {
-    auto patient = store.get_patient(patient_id);
-    if (!patient) return Error{patient.error().code, patient.error().message, "patient_id"};
-    if (auto ok = patient_visible(*patient, actor, "patient_id"); !ok) return ok.error();
-    if (patient->disabled_at) {
-      return Error{engine::ErrorCode::patient_disabled,
-                   "patient " + std::to_string(patient_id) + " is disabled (since " +
-                       *patient->disabled_at + "); enable them first (POST /api/patients/" +
-                       std::to_string(patient_id) + "/enable) to start a session",
-                   "patient_id"};
-    }
-    return engine::Ok{};
-  };
   if (plan_id) {
     // A saved plan of this patient, checked again for this server's robot. The check samples
     // every path, so it runs without the store lock (which commands, e-stop included, take).

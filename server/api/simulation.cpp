@@ -6,6 +6,7 @@
 #include "server/json/analysis_json.hpp"
 #include "server/json/device_config_json.hpp"
 #include "server/json/patient_model_json.hpp"
+#include "server/json/plan_frame.hpp"
 #include "server/json/plan_json.hpp"
 #include "server/json/telemetry_frames.hpp"
 
@@ -15,7 +16,14 @@ using nlohmann::json;
 
 engine::Result<json> simulate_session(const json& plan_json, const json& patient_json,
                                       engine::SessionConfig config) {
-  auto plan = load_plan_json(plan_json, "plan", config.robot);
+  // No patient and no calibration: places given as a share of reach are resolved against the
+  // robot's whole reach (as a preview without a patient).
+  const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(config.robot);
+  PatientFrame frame;
+  frame.workspace = &nominal;
+  auto framed = frame_plan_json(plan_json, "plan", frame);
+  if (!framed) return framed.error();
+  auto plan = load_plan_json(framed->plan, "plan", config.robot);
   if (!plan) return plan.error();
   auto model = patient_model_from_json(patient_json, "patient_model");
   if (!model) return model.error();

@@ -61,6 +61,10 @@ json reach_calibration_json(const db::ReachCalibrationRecord& c) {
 
 json calibration_plan_json(const engine::RobotConfig& robot) {
   const engine::ReachWorkspace edge = engine::nominal_reach_workspace(robot);
+  // To the micrometre, so a coordinate of 0 reads 0 (not the rounding of a cosine).
+  const auto point_to_json = [](const Eigen::Vector3d& p) {
+    return server::point_to_json(((p * 1e6).array().round() / 1e6).matrix());
+  };
   json targets = json::array();
   constexpr int kAround = 8;
   for (int i = 0; i < kAround; ++i) {

@@ -42,6 +42,13 @@ const adminOnly = (s) => ({ none: 401, expired: 401, other: 403, own: 403, admin
 
 const UP_AND_OVER = { kind: 'up_and_over', from: [0.1, 0, 0.02], to: [-0.1, 0.1, 0.02], duration_s: 1, height_m: 0.05 };
 
+// The points of a reach calibration given as points (docs/api.md "Reach calibration"): 40 on an
+// ellipse 20 cm across forward and back, 12 cm to the sides, rising and falling 2 cm.
+const CALIBRATION_POINTS = Array.from({ length: 40 }, (_, i) => {
+  const a = (2 * Math.PI * i) / 40;
+  return [0.1 * Math.cos(a), 0.06 * Math.sin(a), 0.02 * Math.sin(3 * a)];
+});
+
 // The state a session must be in for a command to succeed.
 const COMMAND_FROM = { start: 'created', pause: 'running', resume: 'paused', stop: 'running', estop: 'running' };
 
@@ -137,6 +144,48 @@ export const ROUTES = [
   { method: 'GET', path: '/api/openapi.json', expect: anyUser(200) },
   { method: 'POST', path: '/api/trajectories/preview', body: () => ({ spec: UP_AND_OVER, rate_hz: 10 }), expect: anyUser(200) },
   { method: 'POST', path: '/api/plans/preview', body: () => ({ plan: clone(DEMO_PLAN), rate_hz: 10 }), expect: anyUser(200) },
+  { method: 'GET', path: '/api/calibration/plan', expect: anyUser(200) },
+
+  // The exercise library: every logged-in user reads it and saves presets of their own; a
+  // therapist's own presets are theirs (and the admins'), the shipped ones everyone's.
+  { method: 'GET', path: '/api/presets', expect: anyUser(200) },
+  {
+    method: 'POST', path: '/api/presets',
+    body: (fx, col) => ({
+      name: `MX preset ${col}`, goal: 'forward_reach',
+      exercise: { kind: 'point_to_point', targets: [{ reach_percent: 60, direction: 'forward' }] },
+    }),
+    check: async (fx, col, ctx, status) => {
+      const presets = expectJson(await fx.admin.get('/api/presets'), 200, 'GET /api/presets').presets;
+      const stored = presets.some((x) => x.name === `MX preset ${col}`);
+      if (status === 201 && !stored) return 'answered 201 but the preset is not listed';
+      if (status !== 201 && stored) return `refused with ${status} but the preset was stored`;
+      return undefined;
+    },
+    expect: anyUser(201),
+  },
+  {
+    method: 'GET', path: '/api/presets/{id}', params: { id: 'preset' }, // a shipped one
+    // Therapist A's own preset: A's and the admins', 404 to B as if it did not exist.
+    check: async (fx, col) => {
+      if (col === 'none' || col === 'expired') return undefined;
+      const want = col === 'other' ? 404 : 200;
+      const got = (await fx.views[col].get(`/api/presets/${fx.ownPreset.id}`)).status;
+      return got === want ? undefined : `A's own preset: expected ${want}, got ${got}`;
+    },
+    expect: anyUser(200),
+  },
+  {
+    method: 'GET', path: '/api/presets/{id}/picture.svg', params: { id: 'preset' },
+    check: async (fx, col, ctx, status) => {
+      if (status !== 200) return undefined;
+      const res = await fx.views[col].get(`/api/presets/${fx.preset.id}/picture.svg`);
+      const type = res.headers['content-type'] ?? '';
+      if (type !== 'image/svg+xml') return `Content-Type "${type}", not image/svg+xml`;
+      return res.text.startsWith('<svg') ? undefined : `not an SVG: ${res.text.slice(0, 80)}`;
+    },
+    expect: anyUser(200),
+  },
 
   // Patients
   { method: 'POST', path: '/api/patients', body: (fx, col) => ({ display_name: `MX-${col}` }), expect: anyUser(201) },
@@ -176,6 +225,19 @@ export const ROUTES = [
     expect: owned(201),
   },
   { method: 'GET', path: '/api/patients/{id}/plans', params: { id: 'patient' }, expect: owned(200) },
+  {
+    method: 'POST', path: '/api/patients/{id}/calibrations', params: { id: 'patient' },
+    body: (fx, col) => ({ points: CALIBRATION_POINTS, notes: `calibrated by ${col}` }),
+    check: async (fx, col, ctx, status) => {
+      const list = expectJson(await fx.admin.get(`/api/patients/${fx.patient.id}/calibrations`), 200, 'GET calibrations').calibrations;
+      const stored = list.some((x) => x.notes === `calibrated by ${col}`);
+      if (status === 201 && !stored) return 'answered 201 but the calibration is not listed';
+      if (status !== 201 && stored) return `refused with ${status} but the calibration was stored`;
+      return undefined;
+    },
+    expect: owned(201),
+  },
+  { method: 'GET', path: '/api/patients/{id}/calibrations', params: { id: 'patient' }, expect: owned(200) },
   { method: 'GET', path: '/api/patients/{id}/scores', params: { id: 'patient' }, expect: owned(200) },
   {
     method: 'POST', path: '/api/patients/{id}/scores', params: { id: 'patient' },
@@ -442,6 +504,13 @@ describe('route matrix: every route × {none, expired, other, own, admin}', () =
     }, 1000);
 
     fx.patient = await createPatient(fx.own, { display_name: 'MX-P', birth_year: 1960, affected_side: 'right' });
+    // A shipped preset (everyone's) and one of therapist A's own (A's and the admins').
+    fx.preset = expectJson(await fx.own.get('/api/presets'), 200, 'GET /api/presets').presets.find((x) => x.shipped);
+    assert.ok(fx.preset, 'a shipped preset');
+    fx.ownPreset = expectJson(await fx.own.post('/api/presets', {
+      name: 'MX own preset', goal: 'lateral_reach',
+      exercise: { kind: 'point_to_point', targets: [{ reach_percent: 50, direction: 'right' }] },
+    }), 201, 'POST /api/presets');
     let s = await createSession(fx.own, fx.patient.id, { pacing: 'fast' });
     await command(fx.own, s.id, 'start');
     await waitForState(fx.own, s.id, 'completed', 30_000);

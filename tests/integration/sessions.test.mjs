@@ -129,8 +129,13 @@ describe('sessions: patients and a fast passive session', () => {
     assert.ok(session.duration_s >= prevEnd - 1e-9 && session.duration_s <= prevEnd + 0.5 + 1e-9,
               `duration_s: expected between the last movement's end ${prevEnd} and that + rest, got ${session.duration_s}`);
 
+    // The POST's answer alone says what fitting the plan to the patient did (docs/api.md "Plans
+    // relative to the patient"): the demo plan, in metres and for no arm, is not changed.
+    const { fitted, ...stored } = session;
+    assert.deepEqual(fitted, { mirrored: false, resolved_places: 0, calibrated: false, reach: null, warnings: [] },
+                     'POST /api/sessions: fitted of a plan in metres for a patient without a calibration');
     const got = await getSession(server, session.id);
-    assert.deepEqual(got, session, 'GET /api/sessions/{id}: expected the session as POST returned it');
+    assert.deepEqual(got, stored, 'GET /api/sessions/{id}: expected the session as POST returned it (without fitted)');
   });
 
   test('start runs the fast session to "completed" by itself', async () => {

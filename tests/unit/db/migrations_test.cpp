@@ -58,15 +58,25 @@ TEST(Migrations, FreshFileGetsTheWholeSchema) {
   EXPECT_EQ(*version, latest_schema_version());
   EXPECT_EQ(*c.query_int64("PRAGMA application_id"), kBeadApplicationId);
 
-  const std::set<std::string> tables = {"patients",  "plans",          "sessions", "trials",
-                                        "telemetry", "events",         "users",    "auth_tokens",
-                                        "audit_log", "clinical_scores"};
+  const std::set<std::string> tables = {"patients",
+                                        "plans",
+                                        "sessions",
+                                        "trials",
+                                        "telemetry",
+                                        "events",
+                                        "users",
+                                        "auth_tokens",
+                                        "audit_log",
+                                        "clinical_scores",
+                                        "reach_calibrations",
+                                        "exercise_presets"};
   EXPECT_EQ(names(c, "table"), tables);
   const auto indexes = names(c, "index");
   for (const char* index :
        {"plans_by_patient", "sessions_by_patient", "sessions_by_plan", "sessions_by_state",
         "events_by_session", "auth_tokens_by_user", "audit_log_by_user", "patients_by_owner",
-        "telemetry_by_time", "sessions_without_duration", "clinical_scores_by_patient"}) {
+        "telemetry_by_time", "sessions_without_duration", "clinical_scores_by_patient",
+        "reach_calibrations_by_patient"}) {
     EXPECT_TRUE(indexes.count(index)) << index;
   }
   EXPECT_EQ(names(c, "trigger"),
@@ -210,6 +220,10 @@ TEST(Migrations, ReadsUseIndexes) {
       "DELETE FROM auth_tokens WHERE user_id = 1 AND created_at <= 'x'",
       "SELECT * FROM audit_log WHERE id < 100 ORDER BY id DESC LIMIT 50",
       "SELECT * FROM patients WHERE owner_id = 1",
+      // db/reach_calibrations.cpp, db/exercise_presets.cpp
+      "SELECT * FROM reach_calibrations WHERE patient_id = 1 ORDER BY id",
+      "SELECT * FROM reach_calibrations WHERE patient_id = 1 ORDER BY id DESC LIMIT 1",
+      "SELECT COALESCE(MAX(version), 0) FROM exercise_presets WHERE key = 'user4:reach'",
   };
   for (const char* query : queries) {
     auto plan = c.prepare(std::string("EXPLAIN QUERY PLAN ") + query);

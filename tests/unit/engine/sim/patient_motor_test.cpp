@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -225,6 +226,104 @@ TEST(PatientMotor, CatchesABallWithAPredictiveThenACorrectiveSubMovement) {
   EXPECT_GT(healthy.first_peak_speed, 0.1);
   EXPECT_LT(healthy.pmv_speed, 0.6 * healthy.first_peak_speed);
   EXPECT_FALSE(throw_ball(0.0).caught);  // a limp arm leaves the hand where the ball misses it
+}
+
+// A point mass of 2 kg moved by the patient's push alone from the workspace centre (the hand on
+// a frictionless device), for `seconds`; the forces of each tick are kept.
+struct Driven {
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();
+  double farthest_m = 0.0;  // from the centre
+  std::vector<Eigen::Vector3d> forces;
+};
+
+Driven drive_point_mass(const PatientModel& model, const PatientCue& cue, double seconds) {
+  constexpr double kMassKg = 2.0;
+  PatientMotor motor(model);
+  Driven out;
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  const int steps = static_cast<int>(seconds / kDt);
+  for (int i = 0; i < steps; ++i) {
+    const Eigen::Vector3d f = motor.force(i * kDt, kDt, x, v, cue);
+    out.forces.push_back(f);
+    v += f / kMassKg * kDt;
+    x += v * kDt;
+    out.farthest_m = std::max(out.farthest_m, x.norm());
+  }
+  out.end = x;
+  return out;
+}
+
+PatientModel reaching_patient(double reach_m) {
+  PatientModel model;
+  model.strength = 1.0;
+  model.reaction_time_s = 0.0;
+  model.reach_m = reach_m;
+  return model;
+}
+
+PatientCue far_cue() {
+  PatientCue cue = reach_cue();
+  cue.start_s = 0.0;
+  cue.target = Eigen::Vector3d(0.12, 0.09, 0.0);  // 0.15 m from the centre
+  return cue;
+}
+
+TEST(PatientMotor, AShortReachTakesTheHandOnlyAsFarAsItReaches) {
+  const PatientCue cue = far_cue();
+  const Eigen::Vector3d toward = cue.target.normalized();
+  const Driven short_reach = drive_point_mass(reaching_patient(0.06), cue, 4.0);
+  // Aimed along the way to the target, but only 0.06 m from the centre.
+  EXPECT_NEAR(short_reach.end.norm(), 0.06, 1e-3) << short_reach.end.transpose();
+  EXPECT_NEAR((short_reach.end - 0.06 * toward).norm(), 0.0, 1e-3) << short_reach.end.transpose();
+  // On the way it goes no farther (the plan ends at rest; the hand overshoots by under 5 mm).
+  EXPECT_LT(short_reach.farthest_m, 0.065);
+
+  // A hand put at the target after the movement is pulled back toward the reach's end:
+  // tracking stiffness x (0.06 - 0.15) m along the way.
+  PatientMotor motor(reaching_patient(0.06));
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 2000; ++i)  // plans at once, at the centre; the movement takes 1 s
+    f = motor.force(i * kDt, kDt, i == 0 ? Eigen::Vector3d::Zero() : cue.target,
+                    Eigen::Vector3d::Zero(), cue);
+  const PatientModel defaults;
+  const double expected = defaults.tracking_stiffness_n_per_m * (0.06 - 0.15);
+  EXPECT_NEAR(f.dot(toward), expected, 1e-6) << f.transpose();
+  EXPECT_NEAR((f - f.dot(toward) * toward).norm(), 0.0, 1e-9) << f.transpose();
+}
+
+TEST(PatientMotor, TheUnlimitedReachLeavesTheMovementAsItWas) {
+  EXPECT_EQ(PatientModel{}.reach_m, kUnlimitedReachM);
+  const PatientCue cue = far_cue();
+  const Driven unlimited = drive_point_mass(reaching_patient(kUnlimitedReachM), cue, 4.0);
+  EXPECT_NEAR((unlimited.end - cue.target).norm(), 0.0, 1e-3) << unlimited.end.transpose();
+  // A reach longer than the target's distance changes nothing, tick for tick.
+  const Driven longer = drive_point_mass(reaching_patient(0.5), cue, 4.0);
+  ASSERT_EQ(longer.forces.size(), unlimited.forces.size());
+  for (std::size_t i = 0; i < longer.forces.size(); ++i)
+    ASSERT_EQ(longer.forces[i], unlimited.forces[i]) << i;
+  // Nor does one exactly as long as it.
+  const Driven exact = drive_point_mass(reaching_patient(0.15), cue, 4.0);
+  EXPECT_NEAR((exact.end - cue.target).norm(), 0.0, 1e-3) << exact.end.transpose();
+  // A target inside a short reach is reached.
+  PatientCue near = cue;
+  near.target = Eigen::Vector3d(0.04, -0.03, 0.0);  // 0.05 m
+  const Driven inside = drive_point_mass(reaching_patient(0.06), near, 4.0);
+  EXPECT_NEAR((inside.end - near.target).norm(), 0.0, 1e-3) << inside.end.transpose();
+}
+
+// A shaped movement (an up-and-over's or a superposition's path) is followed only as far as
+// the patient reaches, like a straight reach.
+TEST(PatientMotor, AShortReachAlsoLimitsAShapedMovement) {
+  const Trajectory shelf =
+      Trajectory::min_jerk(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.12, 0.09, 0.0), 1.0);
+  PatientCue cue = far_cue();
+  cue.path = &shelf;
+  const Driven shaped = drive_point_mass(reaching_patient(0.06), cue, 4.0);
+  // Following the path along the edge of its reach the hand swings out a little (the patient's
+  // own tracking spring); without the limit it goes to 0.15 m.
+  EXPECT_LT(shaped.farthest_m, 0.07) << shaped.end.transpose();
+  EXPECT_LT(shaped.end.norm(), 0.065) << shaped.end.transpose();
 }
 
 TEST(PatientMotor, ForceAllocatesNothing) {

@@ -89,6 +89,40 @@ TEST(PatientModelJson, AHumanPatientPushesInFullUnlessAnImpairmentIsSimulated) {
   EXPECT_EQ(model_error(R"({"input_cap_n": 20})").field, "patient_model.input_cap_n");
 }
 
+TEST(PatientModelJson, ReachIsReadCheckedAndWrittenOnlyWhenLimited) {
+  auto unlimited = patient_model_from_json(json::parse(R"({"strength": 0.5})"), "patient_model");
+  ASSERT_TRUE(unlimited.ok()) << unlimited.error().message;
+  EXPECT_EQ(unlimited->reach_m, engine::kUnlimitedReachM);
+  EXPECT_FALSE(patient_model_to_json(*unlimited).contains("reach_m"));
+
+  const json in = json::parse(R"({"strength": 0.5, "reach_m": 0.08})");
+  auto limited = patient_model_from_json(in, "patient_model");
+  ASSERT_TRUE(limited.ok()) << limited.error().message;
+  EXPECT_DOUBLE_EQ(limited->reach_m, 0.08);
+  const json written = patient_model_to_json(*limited);
+  EXPECT_EQ(written["reach_m"], 0.08);
+  auto again = patient_model_from_json(written, "patient_model");
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_DOUBLE_EQ(again->reach_m, 0.08);
+  EXPECT_EQ(patient_model_to_json(*again), written);
+
+  // The limits are accepted; 1 m is the robot's whole reach: as if not given.
+  auto shortest = patient_model_from_json(json::parse(R"({"reach_m": 0.01})"), "patient_model");
+  ASSERT_TRUE(shortest.ok()) << shortest.error().message;
+  EXPECT_DOUBLE_EQ(shortest->reach_m, 0.01);
+  EXPECT_EQ(patient_model_to_json(*shortest)["reach_m"], 0.01);
+  auto whole = patient_model_from_json(json::parse(R"({"reach_m": 1})"), "patient_model");
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  EXPECT_EQ(whole->reach_m, engine::kUnlimitedReachM);
+  EXPECT_FALSE(patient_model_to_json(*whole).contains("reach_m"));
+
+  EXPECT_EQ(model_error(R"({"reach_m": 0.005})").field, "patient_model.reach_m");
+  EXPECT_EQ(model_error(R"({"reach_m": 0})").field, "patient_model.reach_m");
+  EXPECT_EQ(model_error(R"({"reach_m": -0.1})").field, "patient_model.reach_m");
+  EXPECT_EQ(model_error(R"({"reach_m": 1.01})").field, "patient_model.reach_m");
+  EXPECT_EQ(model_error(R"({"reach_m": "short"})").field, "patient_model.reach_m");
+}
+
 TEST(PatientModelJson, AHugeIntentEntryGivesAShortMessage) {
   const auto e = model_error(R"({"intent": [0, ")" + std::string(500'000, '7') + R"("]})");
   EXPECT_EQ(e.field, "patient_model.intent[1]");
