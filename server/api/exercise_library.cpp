@@ -1,5 +1,7 @@
 #include "server/api/exercise_library.hpp"
 
+#include <map>
+
 #include "engine/analysis/reach_workspace.hpp"
 #include "server/api/reach_calibrations.hpp"
 #include "server/http/http_types.hpp"
@@ -64,9 +66,17 @@ engine::Status store_shipped_presets(SharedStore& store, const engine::RobotConf
   if (!library.is_object() || !library.contains("presets") || !library["presets"].is_array())
     return Error{engine::ErrorCode::internal_error, "presets/shipped.json is not a preset list",
                  ""};
+  // What is stored already is not checked again (its plan laid out at every start).
+  auto stored = store.with([](db::Store& s) { return s.list_exercise_presets(std::nullopt); });
+  if (!stored) return stored.error();
+  std::map<std::string, std::int64_t> newest;
+  for (const auto& r : *stored)
+    if (r.shipped) newest[r.key] = r.version;
   for (const json& p : library["presets"]) {
     const std::string key = p.value("key", "");
     const std::string at = "presets/shipped.json preset \"" + key + "\"";
+    if (auto it = newest.find(key); it != newest.end() && it->second >= p.value("version", 0))
+      continue;
     if (key.empty() || !p.contains("exercise") || !p.contains("version"))
       return Error{engine::ErrorCode::internal_error,
                    at + " needs a key, a version and an exercise", ""};
@@ -81,9 +91,9 @@ engine::Status store_shipped_presets(SharedStore& store, const engine::RobotConf
     n.purpose = p.value("purpose", "");
     n.exercise_json = dump_json(p["exercise"]);
     n.shipped = true;
-    auto stored = store.with(
+    auto added = store.with(
         [&](db::Store& s) { return s.add_shipped_exercise_preset(n, p["version"].get<int>()); });
-    if (!stored) return stored.error();
+    if (!added) return added.error();
   }
   return engine::Ok{};
 }

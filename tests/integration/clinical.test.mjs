@@ -224,7 +224,9 @@ describe('clinical workflow', () => {
     const second = expectJson(await ann.post(`/api/patients/${patient.id}/plans`, { name: 'Every kind', plan: EVERY_KIND }), 201, 'save');
 
     const list = expectJson(await ann.get(`/api/patients/${patient.id}/plans`), 200, 'list').plans;
-    assert.deepEqual(list, [second, first], 'newest first, named only');
+    const asListed = ({ fitted, ...saved }) => saved; // what fitting did is said when it is saved
+    assert.deepEqual(list, [asListed(second), asListed(first)], 'newest first, named only');
+    assert.equal(first.fitted.mirrored, false);
     assert.deepEqual(expectJson(await ann.get(`/api/patients/${other.id}/plans`), 200, 'list').plans, []);
     expectError(await bob.get(`/api/patients/${patient.id}/plans`), 404, 'not_found', undefined, 'another therapist');
 
@@ -252,7 +254,7 @@ describe('clinical workflow', () => {
     const done = await waitForSettled(ann, s.id);
     assert.equal(done.plan_name, 'Reaching, week 1');
     assert.equal(done.trials_completed, 8);
-    assert.deepEqual(expectJson(await ann.get(`/api/patients/${patient.id}/plans`), 200, 'list').plans, [second, first], 'running it changed no saved plan');
+    assert.deepEqual(expectJson(await ann.get(`/api/patients/${patient.id}/plans`), 200, 'list').plans, [asListed(second), asListed(first)], 'running it changed no saved plan');
 
     const mk = (body) => ann.post('/api/sessions', { patient_id: patient.id, pacing: 'fast', ...body });
     expectError(await mk({ plan_id: first.id, plan: clone(DEMO_PLAN) }), 422, 'invalid_field', 'plan', 'both');

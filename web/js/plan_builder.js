@@ -94,11 +94,13 @@ export class PlanBuilder {
     }, '+ Add exercise');
     const planInput = (f) => this.numberInput(f,
       this.plan[f.key], (v) => { if (v === undefined) delete this.plan[f.key]; else this.plan[f.key] = v; }, `plan.${f.key}`);
-    const numeric = this.fields.planFields().filter((f) => f.type === 'number' || f.type === 'integer');
-    const planAdvanced = numeric.filter((f) => f.advanced);
+    const planChoice = (f) => this.choiceInput(f, this.plan[f.key], (v) => { if (v === undefined) delete this.plan[f.key]; else this.plan[f.key] = v; }, `plan.${f.key}`);
+    const shown = this.fields.planFields().filter((f) => f.type === 'number' || f.type === 'integer' || f.type === 'choice');
+    const input = (f) => (f.type === 'choice' ? planChoice(f) : planInput(f));
+    const planAdvanced = shown.filter((f) => f.advanced);
     this.root.replaceChildren(
-      el('div', { class: 'pb-plan-fields' }, ...numeric.filter((f) => !f.advanced).map(planInput),
-        ...(planAdvanced.length ? [advancedSection('plan', planAdvanced.map(planInput))] : [])),
+      el('div', { class: 'pb-plan-fields' }, ...shown.filter((f) => !f.advanced).map(input),
+        ...(planAdvanced.length ? [advancedSection('plan', planAdvanced.map(input))] : [])),
       el('ol', { class: 'pb-exercises' }, ...list),
       el('div', { class: 'pb-add-row', dataset: { field: 'plan.exercises' } }, addKind, add,
         el('p', { class: 'field-error', hidden: true })));
@@ -200,6 +202,18 @@ export class PlanBuilder {
     });
     return el('div', { class: 'pb-field', dataset: fieldData(path, f) },
       el('label', {}, el('span', { class: 'pb-label' }, f.label, unit ? el('span', { class: 'pb-unit' }, ` (${unit})`) : null), input),
+      help(f), el('p', { class: 'field-error', hidden: true }));
+  }
+
+  /** A choice of the schema's values, or none ("not said": the field left out). */
+  choiceInput(f, value, onSet, path) {
+    const label = (c) => (f.key === 'arm' ? `${c} arm` : c);
+    const select = el('select', { 'aria-label': f.label },
+      el('option', { value: '' }, 'not said'),
+      ...f.choices.map((c) => el('option', { value: c, selected: c === value }, label(c))));
+    select.addEventListener('change', () => { onSet(select.value || undefined); this.changed(false); });
+    return el('div', { class: 'pb-field', dataset: fieldData(path, f) },
+      el('label', {}, el('span', { class: 'pb-label' }, f.label), select),
       help(f), el('p', { class: 'field-error', hidden: true }));
   }
 

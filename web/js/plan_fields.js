@@ -11,7 +11,7 @@ const GROUP_TITLES = { where: 'Where', timing: 'Timing', guidance: 'Guidance' };
 
 const refName = (schema) => (schema && typeof schema.$ref === 'string' ? schema.$ref.replace('#/$defs/', '') : null);
 
-/** The builder's type of a field schema: number | integer | bool | point | points | time_map | parts | launch | adaptation. */
+/** The builder's type of a field schema: number | integer | bool | choice | point | points | time_map | parts | launch | adaptation. */
 function fieldType(def) {
   const ref = refName(def);
   if (ref === 'point' || ref === 'position') return 'point';
@@ -19,6 +19,7 @@ function fieldType(def) {
   if (ref === 'launch_spec') return 'launch';
   if (ref === 'adaptation_spec') return 'adaptation';
   if (def.type === 'boolean') return 'bool';
+  if (Array.isArray(def.enum)) return 'choice';
   if (def.type === 'number' || def.type === 'integer') return def.type;
   if (def.type === 'array') {
     const item = refName(def.items);
@@ -46,6 +47,7 @@ function fieldSpec(key, def, required) {
     default: def.default,
     required,
     initial: Array.isArray(def.examples) ? def.examples[0] : undefined,
+    choices: Array.isArray(def.enum) ? def.enum : undefined,
   };
 }
 

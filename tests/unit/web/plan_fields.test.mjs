@@ -60,7 +60,8 @@ test('defaults, ranges, units and help come from the server', () => {
   assert.deepEqual(fields.fields('fork', 'active').find((f) => f.key === 'targets').min, 2);
   for (const f of Object.values(byKey)) assert.ok(f.help.length > 10, `${f.key} has help: "${f.help}"`);
   assert.deepEqual(byKey.time_map.default, { kind: 'progress' });
-  assert.deepEqual(fields.planFields().map((f) => [f.key, f.default]), [['force_cap_n', 100], ['start_at_trial', 0]]);
+  assert.deepEqual(fields.planFields().map((f) => [f.key, f.default]), [['force_cap_n', 100], ['start_at_trial', 0], ['arm', undefined]]);
+  assert.deepEqual(fields.planFields().find((f) => f.key === 'arm').choices, ['left', 'right']);
   assert.deepEqual(fields.partFields().map((f) => f.key), ['displacement', 'start_s', 'duration_s']);
   assert.deepEqual(fields.launchFields().map((f) => [f.key, f.unit]), [['position', 'm'], ['velocity', 'm/s']]);
 });

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/therapy/movement_schedule.hpp"
+#include "server/api/exercise_library.hpp"
 #include "server/http/log.hpp"
 #include "tests/unit/db/test_support.hpp"
 #include "tests/unit/server/api/open_services.hpp"
@@ -64,7 +65,9 @@ TEST_F(SessionDurations, ASchemaFourFileGetsThemWhenTheServerOpensIt) {
     const auto before = expansions();
     auto service = testing::open_services(path);
     ASSERT_TRUE(service);
-    EXPECT_EQ(expansions() - before, 2u) << "each of the two plans is laid out once";
+    // Each of the two plans once, and each shipped preset once as it is stored.
+    const auto shipped = nlohmann::json::parse(shipped_presets_text()).at("presets").size();
+    EXPECT_EQ(expansions() - before, 2u + shipped) << "each of the two plans is laid out once";
     EXPECT_NE(log_text().find("event=session_durations_filled sessions=3 plans=2 plans_refused=0"),
               std::string::npos)
         << log_text();
