@@ -105,6 +105,9 @@ test('calibrate the reach, build a session from two presets, change the assistan
       return items.some((x) => /Assistance set to 50 %/.test(x)) && items.some((x) => /Guidance stiffness set to 600 N\/m/.test(x));
     });
     await page.locator('#assistance-box').screenshot({ path: artifact('fitted-live-controls.png') });
+    await waitFor(page, 'both marked in both live plots', () => window.__bead.plotMarks === 2);
+    await page.waitForTimeout(300);
+    await page.locator('#speed-plot').screenshot({ path: artifact('fitted-live-plot.png') });
     await waitFor(page, 'a trial done', () => window.__bead.trials >= 2, null, 30_000);
     await page.screenshot({ path: artifact('fitted-live.png') });
     await page.click('#stop');

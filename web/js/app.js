@@ -50,6 +50,8 @@ const hooks = (window.__bead = {
   connectionLost: false, // the live link is down while the session runs
   reviewTrial: null,     // the trial shown in the session review
   reviewPoints: 0,       // recorded samples of that trial drawn
+  plotMarks: 0,          // changes of assistance or stiffness marked in the live plots
+  calibrationSaved: null, // the id of the reach calibration the session page saved
 });
 
 const controller = new SessionController(hooks);

@@ -1,6 +1,8 @@
 // A live plot (uPlot) of the last WINDOW_S seconds of session time. Samples are buffered by
 // pushSample() and drawn by render() from the animation frame, at most once per frame; the
-// buffers hold the window only, so memory stays flat over a session of any length.
+// buffers hold the window only, so memory stays flat over a session of any length. mark() puts
+// a labelled vertical line at a moment (a therapist's change of assistance), kept while it is in
+// the window.
 import uPlot from '/vendor/uPlot.esm.js';
 
 export const WINDOW_S = 10;
@@ -18,6 +20,7 @@ export class RollingPlot {
     this.dirty = false;
     this.samplesPushed = 0; // samples received since the last reset
     this.updates = 0;       // setData calls
+    this.marks = [];        // [{t, label}] in the window, drawn as vertical lines
     const width = Math.max(200, container.clientWidth);
     this.plot = new uPlot(this.options(width), [[], ...this.columns], container);
     this.resizer = new ResizeObserver(() => {
@@ -34,6 +37,7 @@ export class RollingPlot {
     return {
       width, height: c.height,
       legend: { live: true },
+      hooks: { draw: [(u) => this.drawMarks(u)] },
       cursor: { drag: { x: false, y: false } },
       scales: {
         x: { time: false, range: (u, min, max) => { const hi = Math.max(WINDOW_S, max ?? 0); return [hi - WINDOW_S, hi]; } },
@@ -50,7 +54,32 @@ export class RollingPlot {
     };
   }
 
+  /** A labelled vertical line at session time t (kept while t is in the window). */
+  mark(t, label) {
+    this.marks.push({ t, label });
+    this.dirty = true;
+  }
+
+  drawMarks(u) {
+    const { ctx } = u;
+    const top = u.bbox.top;
+    const bottom = u.bbox.top + u.bbox.height;
+    const dpr = u.bbox.width / Math.max(1, u.over.clientWidth || u.bbox.width);
+    ctx.save();
+    ctx.strokeStyle = '#2563eb'; ctx.fillStyle = '#1e40af'; ctx.lineWidth = dpr; ctx.setLineDash([4 * dpr, 3 * dpr]);
+    ctx.font = `${11 * dpr}px system-ui, sans-serif`; ctx.textBaseline = 'top'; ctx.textAlign = 'left';
+    this.marks.forEach((m, k) => {
+      const x = u.valToPos(m.t, 'x', true);
+      if (!(x >= u.bbox.left && x <= u.bbox.left + u.bbox.width)) return;
+      ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, bottom); ctx.stroke();
+      // Labels of changes close together are stacked, not drawn over each other.
+      ctx.fillText(m.label, x + 3 * dpr, top + (2 + 13 * (k % 3)) * dpr);
+    });
+    ctx.restore();
+  }
+
   reset() {
+    this.marks = [];
     this.t = [];
     this.columns = this.config.series.map(() => []);
     this.samplesPushed = 0;
@@ -73,6 +102,7 @@ export class RollingPlot {
     let k = 0;
     while (k < this.t.length && this.t[k] < cut) k++;
     if (k) { this.t.splice(0, k); for (const col of this.columns) col.splice(0, k); }
+    this.marks = this.marks.filter((m) => m.t >= cut);
   }
 
   render() {

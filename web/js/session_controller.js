@@ -400,6 +400,12 @@ export class SessionController {
     this.events.push(ev);
     if (ev.kind === 'assistance_changed') this.assistance.applied(ev);
     if (ev.kind === 'stiffness_changed') this.assistance.appliedStiffness(ev);
+    if (ev.kind === 'assistance_changed' || ev.kind === 'stiffness_changed') {
+      const label = ev.kind === 'assistance_changed' ? `assistance ${Math.round(ev.value * 100)} %` : `stiffness ${Math.round(ev.value)} N/m`;
+      this.plot.mark(ev.t_s, label);
+      this.forcePlot.mark(ev.t_s, label);
+      this.hooks.plotMarks = (this.hooks.plotMarks || 0) + 1;
+    }
     if (ev.kind && ev.kind !== 'state_changed' && !NOT_SAFETY.has(ev.kind)) this.flashSafetyEvent(ev);
     $('#events-box').hidden = false;
     // A state change's value is the session clock; the others' are shown as in the bar's flash.

@@ -5,6 +5,8 @@ import { CM_PER_M } from './dom.js';
 
 export { WINDOW_S } from './rolling_plot.js';
 
+const BEAD_JUMP_M_PER_S = 1.0; // the device's speed cap (docs/safety.md)
+
 
 export class SpeedPlot extends RollingPlot {
   constructor(container) {
@@ -29,6 +31,9 @@ export class SpeedPlot extends RollingPlot {
       if (b && this.prevBead && this.prevT !== null) {
         const dt = t - this.prevT;
         if (dt > 0 && dt < 0.1) bs = Math.hypot(b[0] - this.prevBead[0], b[1] - this.prevBead[1], b[2] - this.prevBead[2]) / dt;
+        // Faster than the device lets the hand go is no movement but the bead set anew (from the
+        // hand, when the patient starts an assisted movement): a gap, not a spike.
+        if (bs !== null && bs > BEAD_JUMP_M_PER_S) bs = null;
       }
       if (b) { this.prevBead = b; this.prevT = t; }
       const hand = speeds?.[i];
