@@ -53,9 +53,11 @@ root=$tmp/root
 dpkg -x "$deb" "$root"
 bin=$root/usr/bin/bead
 "$bin" --version | grep -qx "bead $version" || fail "bead --version: $("$bin" --version)"
-if readelf -S "$bin" | grep -q '\.debug_info'; then fail "the packaged binary is not stripped"; fi
+sections=$(readelf -S "$bin")
+if grep -q '\.debug_info' <<<"$sections"; then fail "the packaged binary is not stripped"; fi
 [[ -f $ddeb ]] || fail "no debug symbols package $ddeb"
-dpkg-deb -c "$ddeb" | grep -q '/usr/lib/debug/.build-id/.*\.debug$' || fail "$ddeb holds no .debug file"
+ddeb_files=$(dpkg-deb -c "$ddeb")
+grep -q '/usr/lib/debug/.build-id/.*\.debug$' <<<"$ddeb_files" || fail "$ddeb holds no .debug file"
 echo "deb_test: binary $(du -h "$bin" | cut -f1) stripped; symbols in $(basename "$ddeb")"
 
 # --- the unit: systemd's own check, on the unpacked root
@@ -84,12 +86,16 @@ password=$(grep -o 'with password [^ ]*' "$tmp/serve.log" | head -1 | cut -d' ' 
 [[ -n $port && -n $password ]] || { cat "$tmp/serve.log" >&2; fail "the packaged bead serve did not start"; }
 base=http://127.0.0.1:$port
 [[ $(curl -s -o /dev/null -w '%{http_code}' "$base/healthz") == 200 ]] || fail "/healthz"
-curl -sf "$base/" | grep -q '<title>' || fail "the dashboard is not served from the package's web root"
+# Read whole before matching: `grep -q` stops at the first match, and under pipefail the curl
+# it cut off (SIGPIPE) would fail the check.
+page=$(curl -sf "$base/") || fail "GET / of the packaged server"
+grep -q '<title>' <<<"$page" || fail "the dashboard is not served from the package's web root"
 token=$(curl -sf -H 'Content-Type: application/json' \
   -d "{\"username\":\"admin\",\"password\":\"$password\"}" "$base/api/auth/login" |
   node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>console.log(JSON.parse(s).token))') ||
   fail "login"
-curl -sf -H "Authorization: Bearer $token" "$base/api/patients" | grep -q 'FIXTURE-V2 Jansen' ||
+patients=$(curl -sf -H "Authorization: Bearer $token" "$base/api/patients") || fail "GET /api/patients"
+grep -q 'FIXTURE-V2 Jansen' <<<"$patients" ||
   fail "the patient of the old database is not listed after the upgrade"
 latest=$(sqlite3 "$tmp/data/bead.db" 'PRAGMA user_version')
 ((latest > 2)) || fail "the database was not migrated (user_version $latest)"
