@@ -80,6 +80,7 @@ export class SessionController {
     this.hand = null; this.bead = null; this.force = null; this.trialIndex = null; this.lastTrialIndex = null;
     this.handTrail = []; this.beadTrail = []; this.trailT = [];
     this.preview = null; // the plan's sampled movements (POST /api/plans/preview)
+    this.reach = null; // the patient's newest calibrated reach (GET /api/patients/{id}/calibrations)
     this.ball = null; this.ballTrial = null; this.ballElapsed = 0; this.ballLastT = null;
     this.everLive = false;
     this.linkLost = false;
@@ -159,6 +160,7 @@ export class SessionController {
         this.applySession(s);
         this.loadPreview(s);
         this.loadPatient(s.patient_id);
+        this.loadReach(s.patient_id);
         this.loadTrials();
         if (!TERMINAL_STATES.has(s.state)) this.connect();
       } catch (err) {
@@ -189,6 +191,17 @@ export class SessionController {
       const p = await api.patient(patientId);
       if (this.session && this.session.patient_id === patientId) { this.patient = p; this.updateBar(); }
     } catch { /* the bar just shows no name */ }
+  }
+
+  /** The patient's newest calibrated reach, drawn behind the top and side views (none: not drawn). */
+  async loadReach(patientId) {
+    const id = this.id;
+    try {
+      const { latest } = await api.calibrations(patientId);
+      if (this.id !== id) return;
+      this.reach = latest?.workspace || null;
+      this.dirty = true;
+    } catch { /* drawn without it */ }
   }
 
   /** The plan's movements sampled by the server, for the 3D and 2D paths and an intercept's ball. */
@@ -750,7 +763,7 @@ export class SessionController {
       movements: sampled ? sampled.map((m) => ({ ...m, points: m.path?.position })) : this.session?.movements,
       currentMovement: current,
       hand: this.hand, bead: this.bead, ball: this.ball,
-      handTrail: this.handTrail, beadTrail: this.beadTrail,
+      handTrail: this.handTrail, beadTrail: this.beadTrail, reach: this.reach,
     });
     if (this.hand) {
       this.hooks.handDraws++;
