@@ -75,7 +75,7 @@ Result<MovementMetrics> analyze_movement(const SampledPath& path, const Movement
   m.speed_peaks = count_speed_peaks(speed, span, hysteresis);
 
   const std::size_t pmv = point_of_minimal_velocity(speed, span, hysteresis);
-  m.pmv = {path.time_at(pmv), speed[pmv], path.positions[pmv]};
+  m.pmv = {path.time_at(pmv), speed[pmv], path.positions[pmv], pmv < span.offset};
 
   for (std::size_t k = span.onset; k < span.offset; ++k)
     m.path_length_m += (path.positions[k + 1] - path.positions[k]).norm();

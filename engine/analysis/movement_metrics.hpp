@@ -12,7 +12,7 @@ namespace bead::engine {
 
 // Bumped whenever a metric's definition or computation changes: stored results carry it, so
 // they can be recomputed (bead reanalyze).
-inline constexpr int kAnalysisVersion = 1;
+inline constexpr int kAnalysisVersion = 2;
 
 // What is known about a movement besides its samples (all optional).
 struct MovementContext {
@@ -22,10 +22,15 @@ struct MovementContext {
   std::optional<Eigen::Vector3d> target;  // where it should end
 };
 
+// Fligge's point of minimal velocity: where the first sub-movement gives way to the next.
+// Distinct when the speed rises again after it by more than the hysteresis (two overlapping
+// sub-movements); otherwise there is none, and the point is the movement's end (its offset),
+// where a single rest-to-rest sub-movement stops.
 struct PointOfMinimalVelocity {
   double time_s = 0.0;
   double speed_m_per_s = 0.0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  bool distinct = false;
 };
 
 // The metrics of one movement (docs/architecture.md "Analysis"; names as in the JSON of

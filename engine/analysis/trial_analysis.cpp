@@ -81,6 +81,17 @@ TrialMetrics TrialAnalyzer::analyze(const TrialRecord& trial) {
     }
   }
   out.movement = analyze_movement(path, context);
+  // The trial of a caught ball ends at the catch: its last sample is the interception point.
+  if (trial.kind == ExerciseKind::intercept && trial.outcome == TrialOutcome::caught) {
+    Interception ip;
+    ip.time_s = mine.back().t_s;
+    ip.position = mine.back().hand_position;
+    if (out.movement && out.movement->pmv.distinct && out.movement->pmv.time_s <= ip.time_s) {
+      ip.pmv_to_ip_s = ip.time_s - out.movement->pmv.time_s;
+      ip.pmv_to_ip_m = (ip.position - out.movement->pmv.position).norm();
+    }
+    out.interception = ip;
+  }
   return out;
 }
 

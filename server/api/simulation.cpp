@@ -15,7 +15,8 @@ namespace bead::server {
 using nlohmann::json;
 
 engine::Result<json> simulate_session(const json& plan_json, const json& patient_json,
-                                      engine::SessionConfig config) {
+                                      engine::SessionConfig config,
+                                      const std::function<void(const engine::Sample&)>& on_sample) {
   // No patient and no calibration: places given as a share of reach are resolved against the
   // robot's whole reach (as a preview without a patient).
   const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(config.robot);
@@ -45,6 +46,7 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
     session.tick();
     while (session.samples().pop(sample)) {
       analyzer.add(sample);
+      if (on_sample) on_sample(sample);
       ++samples;
     }
     while (session.trials().pop(trial)) {

@@ -11,6 +11,7 @@
 #include "server/json/json_input.hpp"
 #include "server/json/plan_json.hpp"
 #include "server/json/telemetry_frames.hpp"
+#include "server/report/telemetry_rows.hpp"
 
 namespace bead::server {
 
@@ -42,7 +43,39 @@ int run_simulate(const SimulateOptions& options) {
     return 2;
   }
   if (options.control_rate_hz) config.control_rate_hz = *options.control_rate_hz;
-  auto result = simulate_session(plan_body, patient, config);
+  // Every sample, as the server's telemetry CSV (docs/api.md "Exports"), written as it comes.
+  std::ofstream telemetry;
+  std::string rows;
+  if (!options.telemetry_path.empty()) {
+    telemetry.open(options.telemetry_path, std::ios::binary | std::ios::trunc);
+    if (!telemetry) {
+      std::cerr << "bead simulate: cannot write the telemetry to " << options.telemetry_path
+                << "\n";
+      return 2;
+    }
+    rows = telemetry_csv_header();
+  }
+  constexpr std::size_t kFlushBytes = 1 << 20;
+  const auto on_sample = [&](const engine::Sample& s) {
+    append_telemetry_csv_row(rows, s);
+    if (rows.size() >= kFlushBytes) {
+      telemetry << rows;
+      rows.clear();
+    }
+  };
+  auto result = simulate_session(plan_body, patient, config,
+                                 options.telemetry_path.empty()
+                                     ? std::function<void(const engine::Sample&)>{}
+                                     : std::function<void(const engine::Sample&)>(on_sample));
+  if (telemetry.is_open()) {
+    telemetry << rows;
+    telemetry.close();
+    if (!telemetry) {
+      std::cerr << "bead simulate: cannot write the telemetry to " << options.telemetry_path
+                << "\n";
+      return 2;
+    }
+  }
   if (!result) {
     const auto& e = result.error();
     std::cerr << "bead simulate: " << e.message
@@ -77,6 +110,9 @@ Command add_simulate_command(CLI::App& bead) {
             ->check(CLI::Range(100.0, 2500.0));
         app.add_option("--device", o.device_path,
                        "Device JSON file: virtual mass, caps, arm (docs/api.md \"Device\")");
+        app.add_option("--telemetry", o.telemetry_path,
+                       "Also write every sample to this CSV file (the columns of the server's "
+                       "telemetry CSV)");
       },
       run_simulate);
 }

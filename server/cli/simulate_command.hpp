@@ -14,11 +14,13 @@ struct SimulateOptions {
   std::string out_path = "-";             // "-" for stdout
   std::optional<double> control_rate_hz;  // overrides the device file's
   std::string device_path;                // empty: the default device
+  std::string telemetry_path;             // empty: none; every sample as CSV
 };
 
 int run_simulate(const SimulateOptions& options);
 
-// `bead simulate --plan FILE [--patient FILE] [--out FILE] [--rate HZ] [--device FILE]`.
+// `bead simulate --plan FILE [--patient FILE] [--out FILE] [--rate HZ] [--device FILE]
+//  [--telemetry FILE.csv]`.
 Command add_simulate_command(CLI::App& bead);
 
 }  // namespace bead::server

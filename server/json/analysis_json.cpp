@@ -26,7 +26,8 @@ nlohmann::json metrics_to_json(const engine::MovementMetrics& m) {
           {"pmv",
            {{"time_s", m.pmv.time_s},
             {"speed_m_per_s", m.pmv.speed_m_per_s},
-            {"position", point_to_json(m.pmv.position)}}},
+            {"position", point_to_json(m.pmv.position)},
+            {"distinct", m.pmv.distinct}}},
           {"path_length_m", m.path_length_m},
           {"path_length_ratio", m.path_length_ratio},
           {"max_deviation_m", optional_number(m.max_deviation_m)},
@@ -50,6 +51,13 @@ nlohmann::json trial_metrics_to_json(const engine::TrialMetrics& t) {
   j["assistance_ratio"] = t.assistance_ratio;
   j["choice_correct"] = t.choice_correct ? nlohmann::json(*t.choice_correct) : nlohmann::json();
   j["decision_time_s"] = optional_number(t.decision_time_s);
+  j["interception"] = nullptr;
+  if (t.interception) {
+    j["interception"] = {{"time_s", t.interception->time_s},
+                         {"position", point_to_json(t.interception->position)},
+                         {"pmv_to_ip_s", optional_number(t.interception->pmv_to_ip_s)},
+                         {"pmv_to_ip_m", optional_number(t.interception->pmv_to_ip_m)}};
+  }
   return j;
 }
 

@@ -113,16 +113,26 @@ std::string objects_csv(const std::vector<json>& objects, std::vector<std::strin
   return out;
 }
 
+// A trial as a CSV row: one without an interception has empty cells in the interception's
+// columns, not a column of its own.
+json trial_csv_shape(json trial) {
+  if (auto m = trial.find("metrics"); m != trial.end() && m->is_object()) {
+    if (auto ip = m->find("interception"); ip != m->end() && ip->is_null()) m->erase(ip);
+  }
+  return trial;
+}
+
 // The columns every trials CSV has, whatever its trials' metrics.
 std::vector<json> trial_columns() {
   engine::TrialMetrics analysed;
   analysed.movement = engine::MovementMetrics{};
+  analysed.interception = engine::Interception{0.0, Eigen::Vector3d::Zero(), 0.0, 0.0};
   json ok = trial_to_json(engine::TrialRecord{});
   ok["analysis_version"] = 0;
   ok["metrics"] = trial_metrics_to_json(analysed);
   json failed = ok;
   failed["metrics"] = trial_metrics_to_json(engine::TrialMetrics{});
-  return {ok, failed};
+  return {ok, trial_csv_shape(failed)};
 }
 
 }  // namespace
@@ -207,7 +217,9 @@ Result<std::unique_ptr<BodyStream>> open_session_export(const std::string& db_pa
   auto events = store->list_events(id);
   if (!events) return events.error();
   std::vector<json> trial_list, event_list;
-  for (const auto& row : *trials) trial_list.push_back(trial_row_json(row));
+  const bool csv_rows = request.format == ExportFormat::csv;
+  for (const auto& row : *trials)
+    trial_list.push_back(csv_rows ? trial_csv_shape(trial_row_json(row)) : trial_row_json(row));
   for (const auto& row : *events) event_list.push_back(event_row_json(row));
 
   if (request.format == ExportFormat::csv) {

@@ -90,7 +90,7 @@ describe('bead reanalyze', () => {
     } finally {
       await server.stop();
     }
-    assert.ok(before.every((t) => t.analysis_version === 1), 'analysed as they ended');
+    assert.ok(before.every((t) => t.analysis_version === 2), 'analysed as they ended');
     const stale = runBead(['reanalyze', '--db', dbPath]);
     assert.equal(stale.status, 0, stale.stderr);
     assert.match(stale.stdout, /reanalysed 0 trial\(s\)/, 'nothing is stale');

@@ -138,7 +138,7 @@ describe('server: plans of every kind', () => {
     checkTrials(trials, 'GET trials');
     // Every trial was analysed as it ended.
     for (const t of trials) {
-      assert.equal(t.analysis_version, 1, `trial ${t.index}: analysis_version`);
+      assert.equal(t.analysis_version, 2, `trial ${t.index}: analysis_version`);
       assert.ok(typeof t.metrics.movement_time_s === 'number' && typeof t.metrics.assistance_ratio === 'number',
                 `trial ${t.index}: metrics ${JSON.stringify(t.metrics).slice(0, 200)}`);
       if (t.kind === 'fork') assert.equal(t.metrics.choice_correct, true, `fork trial ${t.index}: choice_correct`);

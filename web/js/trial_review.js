@@ -46,8 +46,11 @@ export class TrialReview {
       `${fmtClock(answer.start_s)}–${fmtClock(answer.end_s)} session time`,
       `outcome ${trial.outcome}`,
       `peak speed ${fmtNum(trial.peak_speed_m_per_s, 1, CM_PER_M)} cm/s`,
-      fit ? `minimum-jerk fit residual ${fmtNum(fit.residual_area_m2 * 1e4, 2)} cm² (${fit.adequate ? 'adequate' : 'not adequate'}; onset ${fmtNum(fit.onset_s, 2)} s, PMV ${fmtNum(fit.pmv_s, 2)} s)`
+      fit ? `minimum-jerk fit residual ${fmtNum(fit.residual_area_m2 * 1e4, 2)} cm² (${fit.adequate ? 'adequate' : 'not adequate'}; onset ${fmtNum(fit.onset_s, 2)} s, `
+        + `${trial.metrics?.pmv?.distinct === false ? `no distinct PMV: one sub-movement, fitted to its end ${fmtNum(fit.pmv_s, 2)} s` : `PMV ${fmtNum(fit.pmv_s, 2)} s`})`
         : 'no minimum-jerk fit (the hand did not move)',
+      ...(trial.metrics?.interception?.pmv_to_ip_s != null
+        ? [`caught ${fmtNum(trial.metrics.interception.pmv_to_ip_s, 2)} s after the PMV, ${fmtNum(trial.metrics.interception.pmv_to_ip_m * 1000, 0)} mm from it`] : []),
     ].join(' · ');
     $('#review-events').replaceChildren(...(answer.events || []).map((e) => el('li', {}, el('span', { class: 'num' }, fmtClock(e.t_s)), ` ${e.kind}`,
       e.state ? ` → ${e.state}` : '', typeof e.value === 'number' && e.value !== 0 ? ` (${fmtNum(e.value, 3)})` : '')));

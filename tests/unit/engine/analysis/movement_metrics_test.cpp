@@ -38,8 +38,9 @@ TEST(MovementMetrics, AMinimumJerkReachIsOneAdequateSubMovement) {
   // Not exactly zero: the boundary velocity and acceleration come from a parabola fitted over
   // +-25 ms; still 1000 times below the adequacy limit.
   EXPECT_LT(m->min_jerk_fit.residual_area_m2, 5e-6);
-  // PMV at the offset for one sub-movement, rest to rest.
+  // No distinct PMV for one sub-movement, rest to rest: the point is the offset.
   EXPECT_DOUBLE_EQ(m->pmv.time_s, m->offset_s);
+  EXPECT_FALSE(m->pmv.distinct);
   // Fligge eq 3: speed 30 e^2 (1 - e)^2 D / T crosses 5% of its peak (1.875 D / T) at
   // e = 0.0594 and 0.9406.
   EXPECT_NEAR(m->onset_s, 0.2 + 0.0594, 0.002);
@@ -90,6 +91,7 @@ TEST(MovementMetrics, TwoSubMovementsHaveTwoPeaksAndThePmvBetweenThem) {
   EXPECT_GT(m->pmv.time_s, 0.75);
   EXPECT_LT(m->pmv.time_s, 1.0);
   EXPECT_LT(m->pmv.time_s, m->offset_s);
+  EXPECT_TRUE(m->pmv.distinct) << "the speed rises again after it";
   auto single = analyze_movement(min_jerk_reach(), MovementContext{});
   EXPECT_GT(m->min_jerk_fit.residual_area_m2, 10.0 * single->min_jerk_fit.residual_area_m2);
   EXPECT_GT(m->path_length_ratio, 1.1);

@@ -111,3 +111,51 @@ TEST(TrialAnalysis, APauseKeepsTheTimeBaseAndAGapIsReported) {
 
 }  // namespace
 }  // namespace bead::engine
+
+namespace bead::engine {
+namespace {
+
+// A caught ball: a predictive sub-movement, then a corrective one that starts before the first
+// has stopped, the catch at the trial's last sample.
+TEST(TrialAnalysis, ACaughtBallHasItsInterceptionPointAfterTheDistinctPmv) {
+  const MovementSchedule schedule = MovementSchedule::from_plan(Plan{{Exercise{}}});
+  TrialAnalyzer analyzer(schedule);
+  const Trajectory predictive = Trajectory::min_jerk(Eigen::Vector3d::Zero(), {0.1, 0, 0}, 0.6);
+  const Trajectory corrective = Trajectory::min_jerk(Eigen::Vector3d::Zero(), {0, 0.04, 0}, 0.4);
+  constexpr double kCorrectiveAtS = 0.5;
+  constexpr int kSamples = 800;  // caught at 0.8 s, before the corrective one ends
+  for (int k = 0; k <= kSamples; ++k) {
+    const double t = k * 0.001;
+    Sample s;
+    s.t_s = 1.0 + t;
+    s.hand_position = predictive.at(t).position;
+    if (t > kCorrectiveAtS) s.hand_position += corrective.at(t - kCorrectiveAtS).position;
+    s.trial_index = 0;
+    analyzer.add(s);
+  }
+  TrialRecord trial;
+  trial.index = 0;
+  trial.start_s = 1.0;
+  trial.kind = ExerciseKind::intercept;
+  trial.outcome = TrialOutcome::caught;
+  const TrialMetrics m = analyzer.analyze(trial);
+  ASSERT_TRUE(m.movement.ok()) << m.movement.error().message;
+  ASSERT_TRUE(m.movement->pmv.distinct);
+  ASSERT_TRUE(m.interception.has_value());
+  EXPECT_DOUBLE_EQ(m.interception->time_s, 1.0 + kSamples * 0.001);
+  ASSERT_TRUE(m.interception->pmv_to_ip_s && m.interception->pmv_to_ip_m);
+  EXPECT_NEAR(*m.interception->pmv_to_ip_s, m.interception->time_s - m.movement->pmv.time_s, 1e-12);
+  EXPECT_GT(*m.interception->pmv_to_ip_s, 0.05);
+  EXPECT_NEAR(*m.interception->pmv_to_ip_m,
+              (m.interception->position - m.movement->pmv.position).norm(), 1e-12);
+
+  // Missed, or not an intercept: no interception.
+  add_trial(analyzer, 1, 3.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  TrialRecord missed = trial;
+  missed.index = 1;
+  missed.outcome = TrialOutcome::missed;
+  EXPECT_FALSE(analyzer.analyze(missed).interception.has_value());
+}
+
+}  // namespace
+}  // namespace bead::engine
