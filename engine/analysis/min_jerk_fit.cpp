@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/analysis/polyline_distance.hpp"
 #include "engine/trajectory/quintic.hpp"
 
 namespace bead::engine {
@@ -38,17 +39,24 @@ MinJerkFit fit_min_jerk(const SampledPath& path, std::size_t from, std::size_t t
   const BoundaryState end = measured_state(path, to);
   fit.model = Quintic(start, end, static_cast<double>(to - from) * path.dt_s);
   const Quintic& model = fit.model;
-  Eigen::Vector3d previous_model = model.at(0.0).position;
-  double previous_distance = (path.positions[from] - previous_model).norm();
+  std::vector<Eigen::Vector3d> m(to - from + 1);
+  for (std::size_t k = from; k <= to; ++k)
+    m[k - from] = model.at(static_cast<double>(k - from) * path.dt_s).position;
+  PolylineDistance to_model_path(m);
+  double previous_time = (path.positions[from] - m[0]).norm();
+  double previous_path = to_model_path.next(path.positions[from]);
   for (std::size_t k = from + 1; k <= to; ++k) {
-    const Eigen::Vector3d m = model.at(static_cast<double>(k - from) * path.dt_s).position;
-    const double d = (path.positions[k] - m).norm();
-    fit.residual_area_m2 += 0.5 * (previous_distance + d) * (m - previous_model).norm();
-    fit.max_distance_m = std::max(fit.max_distance_m, d);
-    previous_model = m;
-    previous_distance = d;
+    const double along = (m[k - from] - m[k - from - 1]).norm();
+    const double time_matched = (path.positions[k] - m[k - from]).norm();
+    const double path_matched = to_model_path.next(path.positions[k]);
+    fit.residual_area_m2 += 0.5 * (previous_time + time_matched) * along;
+    fit.path_residual_area_m2 += 0.5 * (previous_path + path_matched) * along;
+    fit.max_distance_m = std::max(fit.max_distance_m, time_matched);
+    previous_time = time_matched;
+    previous_path = path_matched;
   }
   fit.adequate = fit.residual_area_m2 < MinJerkFit::kAdequateAreaM2;
+  fit.path_adequate = fit.path_residual_area_m2 < MinJerkFit::kAdequateAreaM2;
   return fit;
 }
 

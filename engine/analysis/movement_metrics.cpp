@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/analysis/polyline_distance.hpp"
 #include "engine/analysis/smoothness.hpp"
 
 namespace bead::engine {
@@ -11,34 +12,6 @@ namespace {
 
 constexpr std::size_t kMinSamples = 5;
 constexpr int kPlannedPathSamples = 2000;
-// The nearest segment is searched this far each way from the last sample's, and every
-// kWideSearchEvery samples over kWideSearchSegments each way (so a local minimum is left).
-constexpr std::size_t kSearchSegments = 3;
-constexpr std::size_t kWideSearchEvery = 64;
-constexpr std::size_t kWideSearchSegments = 64;
-
-// Distance from p to the polyline through `points`, searched over the segments within `window`
-// of `hint` (the previous sample's nearest segment; updated), or all of them when hint is past
-// the end.
-double distance_to_polyline(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& p,
-                            std::size_t& hint, std::size_t window) {
-  const std::size_t segments = points.size() - 1;
-  const bool all = hint >= segments;
-  const std::size_t lo = all || hint < window ? 0 : hint - window;
-  const std::size_t hi = all ? segments : std::min(segments, hint + window + 1);
-  double best = (points[lo] - p).norm();
-  for (std::size_t i = lo; i < hi; ++i) {
-    const Eigen::Vector3d a = points[i], ab = points[i + 1] - a;
-    const double length2 = ab.squaredNorm();
-    const double s = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
-    const double d = (a + s * ab - p).norm();
-    if (d < best) {
-      best = d;
-      hint = i;
-    }
-  }
-  return best;
-}
 
 }  // namespace
 
@@ -89,11 +62,9 @@ Result<MovementMetrics> analyze_movement(const SampledPath& path, const Movement
       planned[static_cast<std::size_t>(i)] =
           context.planned->at(d * i / kPlannedPathSamples).position;
     double max = 0.0, sum_sq = 0.0;
-    std::size_t hint = planned.size();  // the first sample searches the whole path
+    PolylineDistance to_planned(planned);
     for (std::size_t k = span.onset; k <= span.offset; ++k) {
-      const std::size_t window =
-          (k - span.onset) % kWideSearchEvery == 0 ? kWideSearchSegments : kSearchSegments;
-      const double e = distance_to_polyline(planned, path.positions[k], hint, window);
+      const double e = to_planned.next(path.positions[k]);
       max = std::max(max, e);
       sum_sq += e * e;
     }

@@ -36,7 +36,9 @@ nlohmann::json metrics_to_json(const engine::MovementMetrics& m) {
           {"min_jerk_fit",
            {{"residual_area_m2", m.min_jerk_fit.residual_area_m2},
             {"max_distance_m", m.min_jerk_fit.max_distance_m},
-            {"adequate", m.min_jerk_fit.adequate}}},
+            {"adequate", m.min_jerk_fit.adequate},
+            {"path_residual_area_m2", m.min_jerk_fit.path_residual_area_m2},
+            {"path_adequate", m.min_jerk_fit.path_adequate}}},
           {"sparc", m.sparc},
           {"ldlj", m.ldlj},
           {"analysis_version", engine::kAnalysisVersion}};

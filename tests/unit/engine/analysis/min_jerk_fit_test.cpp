@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine/trajectory/trajectory.hpp"
 
@@ -35,6 +36,28 @@ TEST(MinJerkFit, TheModelRunsFromSampleFromToSampleTo) {
     max = std::max(max, (fit.model.at(t).position - path.positions[k]).norm());
   }
   EXPECT_DOUBLE_EQ(max, fit.max_distance_m);
+}
+
+// The same straight reach with its timing warped (u = t + 0.1 sin 2πt, rest to rest still): on
+// the model's path throughout, but early then late. Time-matched, that is a residual;
+// path-matched, nearly none.
+TEST(MinJerkFit, AHandOnTheModelsPathButOffItsTimingHasAPathMatchedResidualNearZero) {
+  const Trajectory r = Trajectory::min_jerk(Eigen::Vector3d::Zero(), {0.15, 0.05, 0}, 1.0);
+  SampledPath warped;
+  warped.dt_s = 0.001;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = k * 0.001;
+    warped.positions.push_back(r.at(t + 0.1 * std::sin(2.0 * M_PI * t)).position);
+  }
+  const MinJerkFit fit = fit_min_jerk(warped, 0, 1000);
+  EXPECT_GT(fit.residual_area_m2, 1e-4);
+  EXPECT_GT(fit.residual_area_m2, 100.0 * fit.path_residual_area_m2);
+  EXPECT_LT(fit.path_residual_area_m2, 1e-6);
+  EXPECT_TRUE(fit.path_adequate);
+  // A minimum-jerk hand: both readings agree it fits.
+  const MinJerkFit same = fit_min_jerk(reach(), 250, 1150);
+  EXPECT_LE(same.path_residual_area_m2, same.residual_area_m2 + 1e-15);
+  EXPECT_TRUE(same.adequate && same.path_adequate);
 }
 
 TEST(MinJerkFit, NoSpanGivesNoModel) {
