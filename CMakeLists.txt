@@ -92,35 +92,26 @@ set_source_files_properties(server/http/http_session.cpp server/http/websocket_s
 set_source_files_properties(server/cli/cli.cpp PROPERTIES
                             COMPILE_DEFINITIONS BEAD_VERSION="${PROJECT_VERSION}")
 
-# docs/openapi.json, the API's description, built into the binary (GET /api/openapi.json and
-# `bead openapi` serve it with the plan schema put in, server/json/openapi_document.cpp).
-set(BEAD_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/openapi_json.cpp)
-add_custom_command(
-  OUTPUT ${BEAD_OPENAPI_CPP}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/docs/openapi.json
-          -DOUTPUT=${BEAD_OPENAPI_CPP} -DFUNCTION=openapi_source_text
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/docs/openapi.json
-          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
-  COMMENT "Embedding docs/openapi.json"
-  VERBATIM)
-add_library(bead_openapi_text STATIC ${BEAD_OPENAPI_CPP})
-target_link_libraries(bead_server PUBLIC bead_openapi_text)
-
-# presets/shipped.json, the exercise library Bead ships (read-only presets, loaded into the
-# database at start: server/api/exercise_library.cpp).
-set(BEAD_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_presets_json.cpp)
-add_custom_command(
-  OUTPUT ${BEAD_PRESETS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/presets/shipped.json
-          -DOUTPUT=${BEAD_PRESETS_CPP} -DFUNCTION=shipped_presets_text
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/presets/shipped.json
-          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
-  COMMENT "Embedding presets/shipped.json"
-  VERBATIM)
-add_library(bead_presets_text STATIC ${BEAD_PRESETS_CPP})
-target_link_libraries(bead_server PUBLIC bead_presets_text)
+# A file of the source tree built into bead_server as `std::string_view bead::server::FUNCTION()`
+# (cmake/embed_file.cmake), in a library of its own named LIBRARY.
+function(bead_embed_file INPUT FUNCTION LIBRARY)
+  set(output ${CMAKE_CURRENT_BINARY_DIR}/generated/${FUNCTION}.cpp)
+  add_custom_command(
+    OUTPUT ${output}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/${INPUT} -DOUTPUT=${output}
+            -DFUNCTION=${FUNCTION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${INPUT} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
+    COMMENT "Embedding ${INPUT}"
+    VERBATIM)
+  add_library(${LIBRARY} STATIC ${output})
+  target_link_libraries(bead_server PUBLIC ${LIBRARY})
+endfunction()
+# docs/openapi.json, the API's description (GET /api/openapi.json and `bead openapi` serve it
+# with the plan schema put in, server/json/openapi_document.cpp).
+bead_embed_file(docs/openapi.json openapi_source_text bead_openapi_text)
+# presets/shipped.json, the exercise library Bead ships (read-only presets, stored at start:
+# server/api/exercise_library.cpp).
+bead_embed_file(presets/shipped.json shipped_presets_text bead_presets_text)
 
 add_executable(bead server/cli/main.cpp)
 target_link_libraries(bead PRIVATE bead_server)

@@ -2,7 +2,6 @@
 
 #include <map>
 
-#include "engine/analysis/reach_workspace.hpp"
 #include "server/api/reach_calibrations.hpp"
 #include "server/http/http_types.hpp"
 #include "server/json/exercise_presets_json.hpp"
@@ -25,10 +24,7 @@ json plan_of(const json& exercise) {
 // The exercise as a plan fitted to the robot's whole reach, loaded; errors under `path`.
 Result<engine::LoadedPlan> load_for_nominal_reach(const json& exercise, const std::string& path,
                                                   const engine::RobotConfig& robot) {
-  const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(robot);
-  PatientFrame frame;
-  frame.workspace = &nominal;
-  auto framed = frame_plan_json(plan_of(exercise), path, frame);
+  auto framed = frame_plan_for_robot(plan_of(exercise), path, robot);
   if (!framed) return framed.error();
   return load_plan_json(framed->plan, path, robot);
 }
@@ -137,19 +133,10 @@ Result<std::string> exercise_preset_picture(SharedStore& store, std::int64_t id,
   auto preset = visible_preset(store, id, actor);
   if (!preset) return preset.error();
   const json exercise = json::parse(preset->exercise_json, nullptr, false);
-  std::optional<FramedPlan> framed;
-  if (patient_id) {
-    auto f = frame_plan_for_patient(store, *patient_id, plan_of(exercise), "exercise");
-    if (!f) return preset_error(f.error());
-    framed = std::move(*f);
-  } else {
-    const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(robot);
-    PatientFrame frame;
-    frame.workspace = &nominal;
-    auto f = frame_plan_json(plan_of(exercise), "exercise", frame);
-    if (!f) return preset_error(f.error());
-    framed = std::move(*f);
-  }
+  auto framed = patient_id
+                    ? frame_plan_for_patient(store, *patient_id, plan_of(exercise), "exercise")
+                    : frame_plan_for_robot(plan_of(exercise), "exercise", robot);
+  if (!framed) return preset_error(framed.error());
   auto loaded = load_plan_json(framed->plan, "exercise", robot);
   if (!loaded) return preset_error(loaded.error());
   const engine::ReachWorkspace* reach =

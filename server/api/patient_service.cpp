@@ -132,10 +132,7 @@ Result<json> PatientService::preview_plan(const json& body, const Principal& act
     framed = std::move(*f);
   } else {
     // No patient: places relative to the reach are shown for a reach as wide as the robot's.
-    const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(plans_.robot());
-    PatientFrame frame;
-    frame.workspace = &nominal;
-    auto f = frame_plan_json(body.at("plan"), "plan", frame);
+    auto f = frame_plan_for_robot(body.at("plan"), "plan", plans_.robot());
     if (!f) return f.error();
     framed = std::move(*f);
   }

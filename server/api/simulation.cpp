@@ -19,10 +19,7 @@ engine::Result<json> simulate_session(const json& plan_json, const json& patient
                                       const std::function<void(const engine::Sample&)>& on_sample) {
   // No patient and no calibration: places given as a share of reach are resolved against the
   // robot's whole reach (as a preview without a patient).
-  const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(config.robot);
-  PatientFrame frame;
-  frame.workspace = &nominal;
-  auto framed = frame_plan_json(plan_json, "plan", frame);
+  auto framed = frame_plan_for_robot(plan_json, "plan", config.robot);
   if (!framed) return framed.error();
   auto plan = load_plan_json(framed->plan, "plan", config.robot);
   if (!plan) return plan.error();

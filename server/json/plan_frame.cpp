@@ -214,6 +214,14 @@ engine::Result<FramedPlan> frame_plan_json(const json& plan, const std::string& 
   return framed;
 }
 
+engine::Result<FramedPlan> frame_plan_for_robot(const json& plan, const std::string& path,
+                                                const engine::RobotConfig& robot) {
+  const engine::ReachWorkspace nominal = engine::nominal_reach_workspace(robot);
+  PatientFrame frame;
+  frame.workspace = &nominal;
+  return frame_plan_json(plan, path, frame);
+}
+
 json warnings_json(const std::vector<PlanWarning>& warnings) {
   json list = json::array();
   for (const auto& w : warnings) list.push_back({{"field", w.field}, {"message", w.message}});

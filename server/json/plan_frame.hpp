@@ -14,6 +14,7 @@
 
 #include "engine/analysis/reach_workspace.hpp"
 #include "engine/core/result.hpp"
+#include "engine/device/robot_config.hpp"
 #include "engine/therapy/plan.hpp"
 
 namespace bead::server {
@@ -54,6 +55,11 @@ struct FramedPlan {
 // Errors name the field under `path` ("plan.exercises[0].targets[1].reach_percent").
 engine::Result<FramedPlan> frame_plan_json(const nlohmann::json& plan, const std::string& path,
                                            const PatientFrame& frame);
+
+// The same for no patient: nothing mirrored, places relative to the reach resolved against the
+// robot's whole reach (engine::nominal_reach_workspace), no warnings.
+engine::Result<FramedPlan> frame_plan_for_robot(const nlohmann::json& plan, const std::string& path,
+                                                const engine::RobotConfig& robot);
 
 // [{"field", "message"}, ...]
 nlohmann::json warnings_json(const std::vector<PlanWarning>& warnings);
